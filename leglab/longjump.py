@@ -24,7 +24,7 @@ import mujoco
 import numpy as np
 from scipy.optimize import brentq
 
-from . import engine, mjcf, params, passive
+from . import engine, fibres, mjcf, params, passive
 from . import muscle as mus
 from . import mtc_geometry as geo
 from .chain import Chain
@@ -474,15 +474,45 @@ class LongJumpRun:
         self.root = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "foot")
         self.act_ids = np.array([mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, n) for n in MUSCLES])
         self.coeffs = geo.coefficient_arrays(params.MTC_GEOMETRY, MUSCLES)
+        self._touchdown = None
         self.reset()
 
+    def _touchdown_state(self):
+        """The onset-independent part of the touch-down state, computed once: joint angles and rates, and each
+        MTC's length and lengthening velocity there (with the parameter rows the compiled fibre state needs)."""
+        if self._touchdown is None:
+            m, d, s = self.model, self.data, self.setup
+            mujoco.mj_resetData(m, d)
+            d.qpos[self.qadr] = self.theta0
+            v_ball, dtheta = touchdown_velocities(s.touchdown, self.theta0)
+            d.qvel[self.ball_dof], d.qvel[self.dof] = v_ball, dtheta
+            mujoco.mj_fwdPosition(m, d)
+            lengths = engine.mtc_state(m, d)[0][self.act_ids]
+            v_mtc = mtc_velocities(m, d)
+            self._touchdown = dict(v_ball=v_ball, dtheta=dtheta, l_mtc=np.ascontiguousarray(lengths),
+                                   v_mtc=np.array([v_mtc[n] for n in MUSCLES]),
+                                   P=np.ascontiguousarray(m.actuator_user[self.act_ids]),
+                                   actadr=m.actuator_actadr[self.act_ids].copy(), fibres=np.empty((len(MUSCLES), 4)))
+        return self._touchdown
+
     def reset(self):
+        """Back to the touch-down state with the current ``setup.onsets`` (the onset-dependent muscle state in
+        compiled code, :mod:`leglab.fibres`; the same bits as :func:`initial_muscle_state`)."""
         m, d, s = self.model, self.data, self.setup
+        td = self._touchdown_state()
         mujoco.mj_resetData(m, d)
         d.qpos[self.qadr] = self.theta0
-        d.qvel[self.ball_dof], d.qvel[self.dof] = touchdown_velocities(s.touchdown, self.theta0)
-        self.onsets = np.array([s.onsets[n] for n in MUSCLES])
-        self.q_td = initial_muscle_state(m, d, s.onsets, s.touchdown.fibres)
+        d.qvel[self.ball_dof], d.qvel[self.dof] = td["v_ball"], td["dtheta"]
+        self.onsets = np.array([s.onsets[n] for n in MUSCLES], float)
+        steady = s.touchdown.fibres == "steady"
+        rows = td["fibres"]
+        bad = fibres.fibre_states(td["P"], td["l_mtc"], td["v_mtc"], self.onsets, steady, rows)
+        if bad >= 0:
+            raise ValueError(fibres.error_message(MUSCLES[bad], s.onsets[MUSCLES[bad]], rows[bad], td["P"][bad],
+                                                  td["v_mtc"][bad], steady))
+        d.act[td["actadr"]] = rows[:, 1]
+        d.act[td["actadr"] + 1] = rows[:, 2]
+        self.q_td = dict(zip(MUSCLES, rows[:, 3].tolist()))
 
     def _ctrl(self, t0, dt):
         ctrl = np.zeros(self.model.nu)
