@@ -14,6 +14,7 @@ moment arm is the exact r(theta) = dl/dtheta of VSB §3).
 from __future__ import annotations
 
 import contextlib
+import math
 import os
 import warnings
 import weakref
@@ -256,8 +257,42 @@ def fast_forward(m: mujoco.MjModel, d: mujoco.MjData, k0: int, k_end: int, break
     return k_end
 
 
+@njit(cache=True, nogil=True)
+def _first_bad(qvel, qpos, act, user, actadr, mtc_ids):
+    """0 if the state is fine; else 1 + index for qvel, 1 + nv + index for qpos, 1 + nv + nq + index for act,
+    -1 - i for the CE length of MTC actuator i outside (0, k) l_opt (the order of :func:`check_state`)."""
+    nv, nq = qvel.shape[0], qpos.shape[0]
+    for k in range(nv):
+        if not math.isfinite(qvel[k]):
+            return 1 + k
+    for k in range(nq):
+        if not math.isfinite(qpos[k]):
+            return 1 + nv + k
+    for k in range(act.shape[0]):
+        if not math.isfinite(act[k]):
+            return 1 + nv + nq + k
+    for i in mtc_ids:
+        p = user[i]
+        l_rel = act[actadr[i] + 1] / p[mus.P_LOPT]
+        if not 0.0 < l_rel < p[mus.P_HATZE_K]:
+            return -1 - i
+    return 0
+
+
 def check_state(m: mujoco.MjModel, d: mujoco.MjData, names=None) -> None:
-    """Raise :class:`SimulationDiverged` naming the first non-finite or unphysical state variable."""
+    """Raise :class:`SimulationDiverged` naming the first non-finite or unphysical state variable.
+
+    One compiled pass over the state (:func:`_first_bad`); the message is built only on failure.
+    """
+    s = structure(m)
+    if _first_bad(d.qvel, d.qpos, d.act, m.actuator_user, s.actadr, s.mtc_ids) == 0:
+        if d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number:
+            raise SimulationDiverged(f"simulation diverged at t = {d.time:.6f} s: MuJoCo reports a bad acceleration")
+        return
+    _raise_diverged(m, d)
+
+
+def _raise_diverged(m: mujoco.MjModel, d: mujoco.MjData) -> None:
     # mechanical states first: a diverging contact or soft-tissue law shows there before it reaches the muscles
     for label, arr in (("qvel", d.qvel), ("qpos", d.qpos), ("act", d.act)):
         bad = np.flatnonzero(~np.isfinite(arr))
@@ -311,6 +346,23 @@ def _mtc_state(lay, user, act, actadr, lengths, qpos, ids, out):
         out[3, i] = act[adr + 1]
         out[4, i] = fse
         out[5, i] = fpe
+
+
+@njit(cache=True)
+def _mtc_series(lay, user, act, actadr, lengths, qpos, ids, out):
+    tmp = np.empty((6, out.shape[2]))
+    for k in range(act.shape[0]):
+        _mtc_state(lay, user, act[k], actadr, lengths[k], qpos[k], ids, tmp)
+        out[k] = tmp
+
+
+def mtc_state_series(m: mujoco.MjModel, act, actuator_length, qpos) -> np.ndarray:
+    """(n, 6, nu) :func:`mtc_state` of recorded rows of act, actuator_length and qpos (the same kernel)."""
+    s = structure(m)
+    out = np.full((act.shape[0], 6, m.nu), np.nan)
+    _mtc_series(layout(m), m.actuator_user, np.ascontiguousarray(act), s.actadr, np.ascontiguousarray(actuator_length),
+                np.ascontiguousarray(qpos), s.mtc_ids, out)
+    return out
 
 
 def mtc_state(m: mujoco.MjModel, d: mujoco.MjData) -> np.ndarray:

@@ -514,6 +514,77 @@ class LongJumpRun:
         d.act[td["actadr"] + 1] = rows[:, 2]
         self.q_td = dict(zip(MUSCLES, rows[:, 3].tolist()))
 
+    def _ctrl_table(self) -> np.ndarray:
+        """(n_max + 1, nu) controls of every step, the same values as :meth:`_ctrl` (vectorised)."""
+        m, s = self.model, self.setup
+        dt = m.opt.timestep
+        n = int(round((s.t_max + s.flight) / dt)) + 1
+        t = np.arange(n) * dt
+        frac = np.clip((t[:, None] + dt - self.onsets[None, :]) / dt, 0.0, 1.0)
+        ctrl = np.zeros((n, m.nu))
+        ctrl[:, self.act_ids] = np.where(self.onsets[None, :] < 0, 1.0, frac)
+        return ctrl
+
+    def takeoff(self):
+        """(contact time, COM, COM velocity, ball position) at take-off, or None without take-off within t_max.
+
+        The lean path of the optimiser: C steps in chunks to just before take-off, then single steps that
+        keep the last two states, and one forward pass on each of them; nothing is recorded.  The values are
+        those of :meth:`run` bit for bit (tested).  Call after :meth:`reset`.
+        """
+        m, d, s = self.model, self.data, self.setup
+        dt = m.opt.timestep
+        n_max = int(round((s.t_max + s.flight) / dt))
+        ctrl = self._ctrl_table()
+        lay = engine.layout(m)
+        numeric = m.numeric_data
+
+        def fy_of(d_):
+            return passive.ball_force_y(lay, d_.qpos, d_.qvel, numeric) + passive.heel_force(lay, d_.qpos, d_.qvel,
+                                                                                           numeric)[0]
+        breaks = [int(o // dt) for o in self.onsets if o > 0] + [int(o // dt) + 1 for o in self.onsets if o > 0]
+        spec = engine._STATE
+        hist = np.empty((2, mujoco.mj_stateSize(m, spec)))
+        with engine.hill_callbacks():
+            k = engine.fast_forward(m, d, 0, n_max, breaks, lambda j: ctrl[j],
+                                    lambda m_, d_: d_.time > _MIN_CONTACT and fy_of(d_) <= 0.0)
+            kept = 0
+            for j in range(k, n_max + 1):
+                if j * dt > _MIN_CONTACT and fy_of(d) <= 0.0:
+                    break
+                if j == n_max:
+                    return None
+                hist[0] = hist[1]
+                mujoco.mj_getState(m, d, hist[1], spec)
+                kept += 1
+                d.ctrl[:] = ctrl[j]
+                mujoco.mj_step(m, d)
+                engine.check_state(m, d)
+            if kept < 2 or j < 3:  # too little history for the recorder's extrapolation: the recorded run decides
+                self.reset()
+                res = self.run()
+                if res.contact_time is None:
+                    return None
+                return res.contact_time, res.takeoff_com, res.takeoff_velocity, res.takeoff_ball
+            samples = []
+            fys = []
+            for i, jj in ((0, j - 2), (1, j - 1)):
+                mujoco.mj_setState(m, d, hist[i], spec)
+                engine.forward_at(m, d, jj * dt, ctrl[jj])
+                fys.append(fy_of(d))
+                samples.append((jj * dt, d.subtree_com[self.root, [0, 2]].copy(),
+                                d.subtree_linvel[self.root, [0, 2]].copy(), d.qpos[self.ball_q].copy()))
+        w = crossing_weight(fys[0], fys[1])
+        return tuple(samples[0][i] + w * (samples[1][i] - samples[0][i]) for i in range(4))
+
+    def distance(self) -> float | None:
+        """Jump distance (m, ch. IV Eq. A10) by the lean :meth:`takeoff` path; None without take-off."""
+        to = self.takeoff()
+        if to is None:
+            return None
+        _, com, vel, ball = to
+        return jump_distance(com[0] - ball[0], com[1], vel[0], vel[1], -self.model.opt.gravity[2])
+
     def _ctrl(self, t0, dt):
         ctrl = np.zeros(self.model.nu)
         ctrl[self.act_ids] = self.stim(t0, dt)
@@ -530,9 +601,15 @@ class LongJumpRun:
         m, d, s = self.model, self.data, self.setup
         dt = m.opt.timestep
         n_max = int(round((s.t_max + s.flight) / dt))
-        rec = Recorder(n_max + 1)
-        takeoff = None
-        t_stop = None
+        ctrl = self._ctrl_table()
+        lay, numeric = engine.layout(m), m.numeric_data
+        n_buf = n_max + 1
+        qpos, qvel, act = np.empty((n_buf, m.nq)), np.empty((n_buf, m.nv)), np.empty((n_buf, m.na))
+        com, com_vel = np.empty((n_buf, 2)), np.empty((n_buf, 2))
+        lengths, qfrc_heel = np.empty((n_buf, m.nu)), np.empty(n_buf)
+        ball_dof = self.dof[0]
+        root = self.root
+        k_t_stop = None
         k_start = 0
         with engine.hill_callbacks():
             if fast and s.flight == 0.0:
@@ -541,29 +618,44 @@ class LongJumpRun:
 
                 def ended(m_, d_):
                     return d_.time > _MIN_CONTACT and grf(m_, d_)[1] <= 0.0
-                k_start = engine.fast_forward(m, d, 0, n_max, breaks, lambda k: self._ctrl(k * dt, dt), ended)
+                k_start = engine.fast_forward(m, d, 0, n_max, breaks, lambda k: ctrl[k], ended)
                 k_start = max(0, min(k_start, n_max) if k_start >= k_min else 0)
                 if k_start == 0:
                     self.reset()
+            # raw state per sample; every channel is computed afterwards from these by the same kernels
+            i = -1
             for k in range(k_start, n_max + 1):
                 t = k * dt
-                engine.forward_at(m, d, t, self._ctrl(t, dt))
-                force = grf(m, d)
-                mtc = engine.mtc_state(m, d)[:, self.act_ids]
-                theta = d.qpos[self.qadr]
-                torque = geo.joint_torques(self.coeffs, theta, mtc[4])
-                rec.add(t=t, grf=force, com=d.subtree_com[self.root, [0, 2]],
-                        com_velocity=d.subtree_linvel[self.root, [0, 2]], ball=d.qpos[self.ball_q],
-                        ball_velocity=d.qvel[self.ball_dof], joint_angles=theta, joint_velocities=d.qvel[self.dof],
-                        joint_torques=torque, ball_torque=heel_moment(m, d),
-                        stim=np.where(self.onsets < 0, 1.0, (t >= self.onsets).astype(float)), mtc=mtc,
-                        qpos=d.qpos)
-                if takeoff is None and t > _MIN_CONTACT and force[1] <= 0.0:
-                    takeoff = rec.zero_crossing("grf", 1, "t", "com", "com_velocity", "ball")
-                    t_stop = t + s.flight
-                if (t_stop is not None and t >= t_stop - 1e-12) or k == n_max:
+                engine.forward_at(m, d, t, ctrl[k])
+                i += 1
+                qpos[i], qvel[i], act[i] = d.qpos, d.qvel, d.act
+                com[i], com_vel[i] = d.subtree_com[root, 0:3:2], d.subtree_linvel[root, 0:3:2]
+                lengths[i], qfrc_heel[i] = d.actuator_length, d.qfrc_constraint[ball_dof]
+                if k_t_stop is None and t > _MIN_CONTACT and (
+                        passive.ball_force_y(lay, d.qpos, d.qvel, numeric)
+                        + passive.heel_force(lay, d.qpos, d.qvel, numeric)[0]) <= 0.0:
+                    k_t_stop = k, t + s.flight
+                if (k_t_stop is not None and t >= k_t_stop[1] - 1e-12) or k == n_max:
                     break
                 engine.advance(m, d)
+        n = i + 1
+        qpos, qvel, act = qpos[:n], qvel[:n], act[:n]
+        steps = np.arange(k_start, k_start + n)
+        t = steps * dt
+        force, m01 = passive.grf_series(lay, qpos, qvel, act, numeric)
+        mtc = engine.mtc_state_series(m, act, lengths[:n], qpos)[:, :, self.act_ids]
+        theta = qpos[:, self.qadr]
+        torque = -np.einsum("km,kmj->kj", mtc[:, 4, :], geo.moment_arms(self.coeffs, theta[:, None, :]))
+        stim = np.where(self.onsets[None, :] < 0, 1.0, (t[:, None] >= self.onsets[None, :]).astype(float))
+        rec = Recorder.from_arrays(
+            t=t, grf=force, com=com[:n], com_velocity=com_vel[:n], ball=qpos[:, self.ball_q],
+            ball_velocity=qvel[:, self.ball_dof], joint_angles=theta, joint_velocities=qvel[:, self.dof],
+            joint_torques=torque, ball_torque=m01 + qfrc_heel[:n], stim=stim, mtc=mtc, qpos=qpos)
+        takeoff = None
+        if k_t_stop is not None:
+            rec.n = k_t_stop[0] - k_start + 1  # the recorder's crossing is taken at the first sample with F_Y <= 0
+            takeoff = rec.zero_crossing("grf", 1, "t", "com", "com_velocity", "ball")
+            rec.n = n
         return self._result(rec, takeoff)
 
     def _result(self, rec: Recorder, takeoff) -> SimulationResult:
@@ -681,7 +773,7 @@ class DistanceObjective:
         run.setup.onsets = dict(zip(MUSCLES, x.tolist()))
         try:
             run.reset()
-            jd = run.run(fast=True).distance
+            jd = run.distance()
         except (ValueError, engine.SimulationDiverged):
             return -1.0
         return -1.0 if jd is None else float(jd)

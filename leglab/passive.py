@@ -181,6 +181,21 @@ def grf_y_series(lay, qpos, qvel, numeric):
 
 
 @njit(cache=True)
+def grf_series(lay, qpos, qvel, act, numeric):
+    """(n, 2) GRF (ball F_X with its friction anchor, ball F_Y + heel pad) and (n,) heel-pad M01 for recorded rows."""
+    n = qpos.shape[0]
+    out = np.empty((n, 2))
+    m01 = np.empty(n)
+    for k in range(n):
+        fx, fy = ball_force(lay, qpos[k], qvel[k], act[k], numeric)
+        fh, x_h = heel_force(lay, qpos[k], qvel[k], numeric)
+        out[k, 0] = fx
+        out[k, 1] = fy + fh
+        m01[k] = x_h * fh
+    return out, m01
+
+
+@njit(cache=True)
 def mtc_dyn(lay, i, p, act, ctrl_i, l_tendon, qpos):
     """(d gamma/dt, d l_CE/dt) of MTC actuator i (VSB §5-§6); STIM = ctrl clamped to [0, 1], as MuJoCo's
     ctrlrange does for built-in actuators (user dynamics receive ctrl unclamped)."""

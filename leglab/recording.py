@@ -27,6 +27,15 @@ class Recorder:
             arr[k] = value
         self.n += 1
 
+    @classmethod
+    def from_arrays(cls, **channels) -> "Recorder":
+        """A full recorder holding ``channels`` (arrays sharing their first axis)."""
+        n = len(next(iter(channels.values())))
+        rec = cls(n)
+        rec._data = {k: np.asarray(v, float) for k, v in channels.items()}
+        rec.n = n
+        return rec
+
     def __getitem__(self, name) -> np.ndarray:
         return self._data[name][: self.n]
 
