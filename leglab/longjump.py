@@ -25,6 +25,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from . import engine, fibres, mjcf, params, passive
+from . import engine as _eng
 from . import muscle as mus
 from . import mtc_geometry as geo
 from .chain import Chain
@@ -743,30 +744,51 @@ def preactivation_limits(setup: LongJumpSetup, timestep: float | None = None) ->
 class DistanceObjective:
     """Jump distance as a function of the six onsets (clipped to [-1, 1] s); -1 for failed jumps.
 
-    Picklable: each process builds its own model on first use, so CMA-ES populations can run on any
-    executor.  Every evaluation starts from the touch-down state, so the value does not depend on history.
+    ``engine``: ``"mujoco"`` (the MJCF model, lean :meth:`LongJumpRun.distance` path) or ``"planar"`` (the
+    compiled twin, :mod:`leglab.planar`).  Picklable: each process builds its own model on first use, so CMA-ES
+    populations can run on any executor.  Every evaluation starts from the touch-down state, so the value does
+    not depend on history.
     """
 
     def __init__(self, wobbling=False, variant=DEFAULT_VARIANT, timestep=None, touchdown=None, ball_law=None,
-                 heel=None, se_compliance=1.0):
+                 heel=None, se_compliance=1.0, engine="mujoco"):
+        from .planar import ENGINES
+        from .validate import choice
+        self.engine = choice("engine", engine, ENGINES)
         self.setup = LongJumpSetup(dict(params.THESIS_OPTIMUM_ONSETS), bool(wobbling), variant,
                                    touchdown or params.TOUCHDOWN, ball_law=ball_law, heel=heel,
                                    se_compliance=se_compliance)
         self.timestep = timestep
         self._run = None
+        self._twin = None
 
     def __getstate__(self):
-        return {"setup": self.setup, "timestep": self.timestep, "_run": None}
+        return {"setup": self.setup, "timestep": self.timestep, "engine": self.engine, "_run": None, "_twin": None}
+
+    def twin(self):
+        """The planar twin of this objective's model (built once)."""
+        if self._twin is None:
+            from .planar import PlanarTwin
+            self._twin = PlanarTwin(self.setup, self.timestep)
+        return self._twin
 
     def batch(self, xs, nthread=None) -> list:
-        """Distances of a population in one threaded rollout (:func:`batch_distances`); same values as calls."""
+        """Distances of a population: one threaded rollout (MuJoCo) or the twin on threads; same values as calls."""
         import os
-        onsets = [dict(zip(MUSCLES, np.clip(np.asarray(x, float), -1.0, 1.0).tolist())) for x in xs]
-        ds = batch_distances(onsets, nthread=nthread or os.cpu_count() or 1, timestep=self.timestep, setup=self.setup)
+        nthread = nthread or os.cpu_count() or 1
+        rows = np.clip(np.asarray(xs, float).reshape(-1, len(MUSCLES)), -1.0, 1.0)
+        if self.engine == "planar":
+            ds = self.twin().distances(rows, nthread)
+            return [-1.0 if math.isnan(v) else float(v) for v in ds]
+        onsets = [dict(zip(MUSCLES, x.tolist())) for x in rows]
+        ds = batch_distances(onsets, nthread=nthread, timestep=self.timestep, setup=self.setup)
         return [-1.0 if v is None else float(v) for v in ds]
 
     def __call__(self, x):
         x = np.clip(np.asarray(x, float), -1.0, 1.0)
+        if self.engine == "planar":
+            v = float(self.twin().distances(x[None, :])[0])
+            return -1.0 if math.isnan(v) else v
         if self._run is None:
             self._run = LongJumpRun(replace(self.setup), self.timestep)
         run = self._run
@@ -805,26 +827,37 @@ def optimum_bounds(onsets: dict, limits: dict, contact_time: float | None = None
 def optimize(onsets0=None, *, method: str = "nelder-mead", wobbling: bool = False, variant: str = DEFAULT_VARIANT,
              max_evaluations: int = 400, progress: bool = True, out=None, timestep: float | None = None, seed: int = 0,
              executor="process", max_workers=None, touchdown: params.TouchDown | None = None,
-             ball_law: dict | None = None, heel: dict | None = None, se_compliance: float = 1.0):
+             ball_law: dict | None = None, heel: dict | None = None, se_compliance: float = 1.0,
+             engine: str = "mujoco"):
     """Switch times that maximise the jump distance (Nelder-Mead as the thesis did, or CMA-ES).
 
     Starts from ``onsets0`` (default: the thesis's reported optimum).  Onsets are bounded to [-1, 1] s.
     ``executor`` evaluates CMA-ES populations in parallel (:mod:`leglab.parallel`; e.g. ``"process"`` or a
-    Dask client's executor).  Writes the result as JSON to ``out`` if given.  ``result.on_bound`` lists the
-    parameters of the optimum that lie on a bound of the feasible region (:func:`optimum_bounds`).
+    Dask client's executor).  ``engine="planar"`` searches on the compiled planar twin (:mod:`leglab.planar`;
+    CMA-ES populations on ``max_workers`` threads, default all cores) and re-simulates the optimum in MuJoCo;
+    ``result.distances`` holds both ({"planar": ..., "mujoco": ...}) and the returned distance is MuJoCo's.
+    Writes the result as JSON to ``out`` if given.  ``result.on_bound`` lists the parameters of the optimum that
+    lie on a bound of the feasible region (:func:`optimum_bounds`).
     Returns ``(onsets, distance, OptimizationResult)``.
     """
     from .optimize import maximize
     onsets0 = dict(params.THESIS_OPTIMUM_ONSETS) if onsets0 is None else check_longjump_onsets(onsets0)
-    distance = DistanceObjective(wobbling, variant, timestep, touchdown, ball_law, heel, se_compliance)
+    distance = DistanceObjective(wobbling, variant, timestep, touchdown, ball_law, heel, se_compliance, engine)
+    if engine == "planar" and executor == "process":
+        executor = "rollout"  # the twin's own threads: no processes, no pickling, no GIL in the compiled loop
 
     x0 = np.array([onsets0[m] for m in MUSCLES])
     res = maximize(distance, x0, method=method, max_evaluations=max_evaluations, initial_step=0.05, progress=progress,
-                   desc="long jump onsets", seed=seed, executor=executor, max_workers=max_workers)
+                   desc=f"long jump onsets ({engine})", seed=seed, executor=executor, max_workers=max_workers)
     if res.value <= -1.0:
         raise ValueError(f"no feasible onset set found in {res.n_evaluations} simulations from onsets0 = {onsets0} "
                          f"(every jump failed or had an infeasible preactivation)")
     best = dict(zip(MUSCLES, np.clip(res.x, -1.0, 1.0).tolist()))
+    res.distances = {engine: res.value}
+    if engine == "planar":
+        check = DistanceObjective(wobbling, variant, timestep, touchdown, ball_law, heel, se_compliance)
+        res.distances["mujoco"] = check(np.array([best[m] for m in MUSCLES]))
+        res.value = res.distances["mujoco"]
     limits = preactivation_limits(replace(distance.setup, onsets=best), timestep)
     try:
         t_c = LongJumpRun(replace(distance.setup, onsets=best), timestep).run(fast=True).contact_time
@@ -834,36 +867,60 @@ def optimize(onsets0=None, *, method: str = "nelder-mead", wobbling: bool = Fals
     res.preactivation_limits = limits
     if out is not None:
         save_onsets(out, best, distance_m=res.value, method=method, n_evaluations=res.n_evaluations,
-                    wobbling=wobbling, variant=variant, on_bound=res.on_bound)
+                    wobbling=wobbling, variant=variant, on_bound=res.on_bound, engine=engine,
+                    distances_m=res.distances)
     return best, res.value, res
 
 
-def batch_distances(onsets_list, *, nthread: int = 2, window: float = 0.2, wobbling: bool = False,
-                    variant: str = DEFAULT_VARIANT, timestep: float | None = None,
+#: first rollout window (s) of :func:`batch_distances`: a little above the stored optimum's 90 ms contact; jumps
+#: still in contact at its end are rolled out again from touch-down over windows 1.5x longer, up to t_max (continuing from the saved state would
+#: lose MuJoCo's constraint warm start and change the last bits)
+BATCH_WINDOW = 0.11
+#: the most threads a batch may use
+MAX_THREADS = 256
+
+
+def batch_distances(onsets_list, *, engine: str = "mujoco", nthread: int = 2, window: float | None = None,
+                    wobbling: bool = False, variant: str = DEFAULT_VARIANT, timestep: float | None = None,
                     setup: LongJumpSetup | None = None) -> list:
-    """Jump distances of many onset sets in one threaded ``mujoco.rollout`` (native callbacks, no GIL).
+    """Jump distances (m) of many onset sets; None for an infeasible preactivation or no take-off.
 
-    Every jump runs open loop for ``window`` s (step-mean stimulation as in :meth:`LongJumpRun.run`); take-off
-    is then located in the recorded states exactly as in the recorded run, so the distances are the same
-    bit for bit.  A jump that has not taken off within ``window`` is simulated on its own; an infeasible
-    preactivation gives None.  ``setup`` (a :class:`LongJumpSetup`, onsets ignored) sets the model, touch-down
-    and contact laws instead of ``wobbling`` and ``variant``.
+    ``engine="mujoco"``: threaded ``mujoco.rollout`` (native callbacks, no GIL), first for ``window`` s
+    (default :data:`BATCH_WINDOW`); jumps still in contact are rolled out again from touch-down over windows
+    1.5x longer, up to t_max; take-off is located in the states exactly as in the recorded run, so the distances are those
+    of :meth:`LongJumpRun.run` bit for bit.  ``engine="planar"``: the compiled planar twin
+    (:mod:`leglab.planar`) on ``nthread`` threads (it agrees with MuJoCo to ~1e-13 m, tested).
+    ``setup`` (a :class:`LongJumpSetup`, onsets ignored) sets the model, touch-down and contact laws instead
+    of ``wobbling`` and ``variant``.
     """
+    from .planar import ENGINES, PlanarTwin
+    from .validate import choice, number
+    choice("engine", engine, ENGINES)
+    nthread = number("nthread", nthread, 1, MAX_THREADS, integer=True)
+    window = BATCH_WINDOW if window is None else number("window (s)", window, 0.0, 2.0, lo_open=True)
     setup = replace(setup) if setup is not None else LongJumpSetup(dict(params.THESIS_OPTIMUM_ONSETS), wobbling, variant)
+    onsets_list = [check_longjump_onsets(o) for o in onsets_list]
+    if engine == "planar":
+        rows = np.array([[o[m] for m in MUSCLES] for o in onsets_list], float).reshape(-1, len(MUSCLES))
+        ds = PlanarTwin(setup, timestep).distances(rows, nthread)
+        return [None if math.isnan(v) else float(v) for v in ds]
+    return _rollout_distances(onsets_list, nthread, window, setup, timestep)
 
+
+def _rollout_distances(onsets_list, nthread, window, setup, timestep) -> list:
     def single(onsets):
-        return LongJumpRun(replace(setup, onsets=check_longjump_onsets(onsets)), timestep).run().distance
+        return LongJumpRun(replace(setup, onsets=onsets), timestep).run().distance
     import mujoco.rollout as rollout
-    if engine.resolve_backend("native") != "native":
+    if _eng.resolve_backend("native") != "native":
         return [single(o) for o in onsets_list]
     runs = LongJumpRun(setup, timestep)
     m = runs.model
     dt = m.opt.timestep
-    nstep = int(round(window / dt))
+    n_max = int(round((setup.t_max + setup.flight) / dt))
     spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
-    states0, controls, valid = [], [], []
+    trajs, controls, valid = [], [], []
     for onsets in onsets_list:
-        runs.setup.onsets = check_longjump_onsets(onsets)
+        runs.setup.onsets = onsets
         try:
             runs.reset()
         except ValueError:  # infeasible preactivation at touch-down: no jump (as DistanceObjective)
@@ -872,43 +929,52 @@ def batch_distances(onsets_list, *, nthread: int = 2, window: float = 0.2, wobbl
         valid.append(True)
         s0 = np.empty(mujoco.mj_stateSize(m, spec))
         mujoco.mj_getState(m, runs.data, s0, spec)
-        states0.append(s0)
-        t = np.arange(nstep) * dt
-        frac = np.clip((t[:, None] + dt - runs.onsets[None, :]) / dt, 0.0, 1.0)  # step-mean STIM, as stim()
-        ctrl = np.zeros((nstep, m.nu))
-        ctrl[:, runs.act_ids] = np.where(runs.onsets[None, :] < 0, 1.0, frac)
-        controls.append(ctrl)
-    if not states0:
-        return [None] * len(onsets_list)
-    datas = [mujoco.MjData(m) for _ in range(max(1, nthread))]
-    with engine.hill_callbacks("native"):
-        states, _ = rollout.rollout(m, datas, np.array(states0), np.array(controls), nstep=nstep)
-    out = []
-    d = runs.data
-    lay = engine.layout(m)
+        trajs.append([s0[None, :]])
+        controls.append(runs._ctrl_table())
+    out = [None] * len(trajs)
+    lay = _eng.layout(m)
     nq, nv = m.nq, m.nv
+    datas = [mujoco.MjData(m) for _ in range(max(1, nthread))]
     feasible = [o for o, v in zip(onsets_list, valid) if v]
-    with engine.hill_callbacks("native"):
-        for b, onsets in enumerate(feasible):
-            # sample k of the recorded run is the state at time k dt: sample 0 = states0, sample k = states[k - 1]
-            traj = np.vstack([states0[b][None, :], states[b]])
-            qpos, qvel = traj[:, 1:1 + nq], traj[:, 1 + nq:1 + nq + nv]
-            fy = passive.grf_y_series(lay, np.ascontiguousarray(qpos), np.ascontiguousarray(qvel), m.numeric_data)
-            t = np.arange(traj.shape[0]) * dt
-            idx = np.flatnonzero((t > _MIN_CONTACT) & (fy <= 0.0))
-            if idx.size == 0 or idx[0] < 3:
-                out.append(single(onsets))
-                continue
-            k = int(idx[0])
-            samples = []
-            for j in (k - 2, k - 1):
-                mujoco.mj_setState(m, d, traj[j], spec)
-                engine.forward_at(m, d, j * dt, controls[b][j])
-                samples.append((d.subtree_com[runs.root, [0, 2]].copy(), d.subtree_linvel[runs.root, [0, 2]].copy(),
-                                d.qpos[runs.ball_q].copy()))
-            f0, f1 = fy[k - 2], fy[k - 1]
-            w = crossing_weight(f0, f1)
-            com, vel, ball = (samples[0][i] + w * (samples[1][i] - samples[0][i]) for i in range(3))
-            out.append(jump_distance(com[0] - ball[0], com[1], vel[0], vel[1], -m.opt.gravity[2]))
+    pending = list(range(len(trajs)))
+    d = runs.data
+    first = max(3, int(round(window / dt)))
+    windows = sorted({min(n_max, int(first * 1.5 ** i)) for i in range(12)})  # growing, up to t_max
+    for nstep in windows:
+        if not pending:
+            break
+        state0 = np.array([trajs[b][0][0] for b in pending])
+        ctrl = np.array([controls[b][:nstep] for b in pending])
+        with _eng.hill_callbacks("native"):
+            states, _ = rollout.rollout(m, datas, state0, ctrl, nstep=nstep)
+        still = []
+        with _eng.hill_callbacks("native"):
+            for row, b in enumerate(pending):
+                # sample k of the recorded run is the state at time k dt: sample 0 = the touch-down state
+                traj = np.vstack([trajs[b][0], states[row]])
+                qpos, qvel = traj[:, 1:1 + nq], traj[:, 1 + nq:1 + nq + nv]
+                fy = passive.grf_y_series(lay, np.ascontiguousarray(qpos), np.ascontiguousarray(qvel), m.numeric_data)
+                t = np.arange(traj.shape[0]) * dt
+                idx = np.flatnonzero((t > _MIN_CONTACT) & (fy <= 0.0))
+                if idx.size == 0 or not np.all(np.isfinite(traj)):
+                    if nstep < n_max and np.all(np.isfinite(traj)):
+                        still.append(b)
+                    else:  # no take-off within t_max, or diverged: the recorded run says which
+                        out[b] = single(feasible[b])
+                    continue
+                k = int(idx[0])
+                if k < 3:
+                    out[b] = single(feasible[b])
+                    continue
+                samples = []
+                for j in (k - 2, k - 1):
+                    mujoco.mj_setState(m, d, traj[j], spec)
+                    _eng.forward_at(m, d, j * dt, controls[b][j])
+                    samples.append((d.subtree_com[runs.root, [0, 2]].copy(),
+                                    d.subtree_linvel[runs.root, [0, 2]].copy(), d.qpos[runs.ball_q].copy()))
+                w = crossing_weight(fy[k - 2], fy[k - 1])
+                com, vel, ball = (samples[0][i] + w * (samples[1][i] - samples[0][i]) for i in range(3))
+                out[b] = jump_distance(com[0] - ball[0], com[1], vel[0], vel[1], -m.opt.gravity[2])
+        pending = still
     it = iter(out)
     return [next(it) if v else None for v in valid]

@@ -22,6 +22,7 @@ class OptimizationResult:
     history: list = field(default_factory=list)  # (evaluation, best value so far)
     message: str = ""
     on_bound: list = field(default_factory=list)  # parameters of x on a bound of the feasible region (model's report)
+    distances: dict = field(default_factory=dict)  # objective value per engine where a model reports several
 
 
 def on_bounds(x, lower, upper, *, atol=1e-6, names=None) -> list:
