@@ -440,6 +440,21 @@ def _rhs(q, v, act, stim, seg, soft, P, A1, A2, ball, heel, lim, limprm, invw, g
 
 
 @_jit
+def _derivative(x, stim, seg, soft, P, A1, A2, ball, heel, lim, limprm, invw, g):
+    """dx/dt = (q', q'', act') at state x with stimulation ``stim`` (the right-hand side RK4 integrates)."""
+    nx = x.shape[0]
+    nv = (nx - NACT) // 2
+    M, f, L, qacc, dact, out, xs, F, wk, c4 = _workspace(nv, nx, soft.shape[0])
+    _rhs(x[:nv], x[nv:2 * nv], x[2 * nv:], stim, seg, soft, P, A1, A2, ball, heel, lim, limprm, invw, g, M, f, L,
+         qacc, dact, out, wk)
+    dx = np.empty(nx)
+    dx[:nv] = x[nv:2 * nv]
+    dx[nv:2 * nv] = qacc
+    dx[2 * nv:] = dact
+    return dx
+
+
+@_jit
 def _step(x, stim, h, seg, soft, P, A1, A2, ball, heel, lim, limprm, invw, g, w):
     """One RK4 step of x = (q, v, act) in place, the stage layout of MuJoCo's mj_RungeKutta."""
     nv = (x.shape[0] - NACT) // 2
@@ -763,6 +778,38 @@ class PlanarTwin:
             distance=float(_distance(info, self.g)) if took else None,
             takeoff_com=info[1:3].copy() if took else None, takeoff_velocity=info[3:5].copy() if took else None,
             takeoff_ball=info[5:7].copy() if took else None, timestep=self.timestep)
+
+    def derivative(self, x, stim) -> np.ndarray:
+        """dx/dt at state x = (q, q', act) with per-MTC stimulation ``stim`` (6,)."""
+        return _derivative(np.ascontiguousarray(x, float), np.ascontiguousarray(stim, float), *self._args())
+
+    def jacobian(self, x, stim, rel_step: float = 1e-7) -> np.ndarray:
+        """d(dx/dt)/dx at x by central differences (step rel_step * max(|x_i|, 1e-3)): the linearised dynamics
+        whose eigenvalues set the stable RK4 step (stiffness analysis, docs/accuracy.md)."""
+        x = np.asarray(x, float)
+        f0 = self.derivative(x, stim)
+        J = np.empty((x.size, x.size))
+        for i in range(x.size):
+            h = rel_step * max(abs(x[i]), 1e-3)
+            xp, xm = x.copy(), x.copy()
+            xp[i] += h
+            xm[i] -= h
+            fp, fm = self.derivative(xp, stim), self.derivative(xm, stim)
+            if np.all(np.isfinite(fm)):
+                J[:, i] = (fp - fm) / (2.0 * h)
+            else:  # at the edge of a law's domain (gamma = 0): one-sided
+                J[:, i] = (fp - f0) / h
+        return J
+
+    def state_names(self) -> list:
+        """Names of the state components (q, q', act)."""
+        from .longjump import MUSCLES
+        joints = ["ball_x", "ball_z", "ball", "ankle", "knee", "hip"]
+        for s in range(self.soft.shape[0]):
+            seg = ("foot", "shank", "thigh", "hatl")[int(self.soft[s, 0])]
+            joints += [f"{seg}_soft_x", f"{seg}_soft_z"]
+        acts = [f"{kind} {m}" for m in MUSCLES for kind in ("gamma", "l_CE")] + ["ball anchor"]
+        return [f"q {j}" for j in joints] + [f"v {j}" for j in joints] + acts
 
     def state_name(self, idx: int) -> str:
         """Readable name of a state index (or of a CE-range code) reported by a diverged jump."""
