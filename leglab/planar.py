@@ -760,7 +760,8 @@ class PlanarTwin:
             _mtc_kinematics(self.q0, self.v0, self.P, self.A1, self.A2, l_mtc, v_mtc)
             rows = np.empty((NMUS, 4))
             fibres.fibre_states(self.P, l_mtc, v_mtc, row, self.steady, rows)
-            raise ValueError(fibres.error_message(MUSCLES[i], row[i], rows[i], self.P[i], v_mtc[i], self.steady))
+            raise ValueError(fibres.error_message(MUSCLES[i], onsets[MUSCLES[i]], rows[i], self.P[i], v_mtc[i],
+                                                  self.steady))
         trace = np.empty((self.n_max + 1, 8 + self.nx))
         info = np.zeros(10)
         st = _jump(x0s[0], row, self.timestep, self.n_max, *self._args(), trace, info)
@@ -801,13 +802,19 @@ class PlanarTwin:
                 J[:, i] = (fp - f0) / h
         return J
 
-    def state_names(self) -> list:
-        """Names of the state components (q, q', act)."""
-        from .longjump import MUSCLES
+    def joint_names(self) -> list:
+        """Names of the generalised coordinates, as the MJCF joints are named (MuJoCo orders the soft slides
+        differently: map by name)."""
         joints = ["ball_x", "ball_z", "ball", "ankle", "knee", "hip"]
         for s in range(self.soft.shape[0]):
             seg = ("foot", "shank", "thigh", "hatl")[int(self.soft[s, 0])]
             joints += [f"{seg}_soft_x", f"{seg}_soft_z"]
+        return joints
+
+    def state_names(self) -> list:
+        """Names of the state components (q, q', act)."""
+        from .longjump import MUSCLES
+        joints = self.joint_names()
         acts = [f"{kind} {m}" for m in MUSCLES for kind in ("gamma", "l_CE")] + ["ball anchor"]
         return [f"q {j}" for j in joints] + [f"v {j}" for j in joints] + acts
 
@@ -817,10 +824,7 @@ class PlanarTwin:
         if idx <= _CE_RANGE:
             i = _CE_RANGE - idx
             return f"CE length of {MUSCLES[i]} out of range (valid 0 < l_CE < {self.P[i, mus.P_HATZE_K]} l_opt)"
-        names = ["ball_x", "ball_z", "ball", "ankle", "knee", "hip"]
-        for s in range(self.soft.shape[0]):
-            seg = ("foot", "shank", "thigh", "hatl")[int(self.soft[s, 0])]
-            names += [f"{seg}_soft_x", f"{seg}_soft_z"]
+        names = self.joint_names()
         nv = self.nv
         if idx < nv:
             return f"qpos of joint {names[idx]} is not finite"

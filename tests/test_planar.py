@@ -1,0 +1,240 @@
+"""The compiled planar twin (leglab.planar) against the MJCF long jumper, and the lean MuJoCo paths.
+
+The twin's equations of motion are written without MuJoCo; agreement with MuJoCo is the independent check of
+both.  Tolerances are far tighter than the issue's (1 mm, one step, 1 %): the two integrate the same equations
+with the same RK4 stages and agree to rounding, so any looser agreement means a modelling difference.
+"""
+from dataclasses import replace
+
+import mujoco
+import numpy as np
+import pytest
+
+from leglab import engine, fibres, longjump, planar
+from leglab import timestep_study as ts
+from leglab.longjump import MUSCLES
+
+RNG_SEED = 7
+
+
+def _setups():
+    return {
+        "rigid": longjump.LongJumpSetup(longjump.stored_optimum()),
+        "wobbling": longjump.LongJumpSetup(longjump.stored_optimum(True), wobbling=True),
+        "fixation": longjump.LongJumpSetup(longjump.stored_optimum(), heel={"mode": "fixation"}),
+    }
+
+
+@pytest.fixture(scope="module")
+def study_sets():
+    return ts.onset_set()
+
+
+@pytest.mark.parametrize("name", ["rigid", "wobbling"])
+def test_mass_matrix_and_bias_match_mujoco(name):
+    """M(q) and the gravity/velocity-product forces: Kane's Jacobian form, the subtree-sum form and MuJoCo agree."""
+    setup = _setups()[name]
+    run = longjump.LongJumpRun(setup)
+    twin = planar.PlanarTwin(setup)
+    m, d = run.model, run.data
+    mj_names = [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, j) for j in range(m.njnt)]
+    perm = np.array([mj_names.index(n) for n in twin.joint_names()])  # MuJoCo orders the soft slides otherwise
+    rng = np.random.default_rng(RNG_SEED)
+    nv = twin.nv
+    for _ in range(5):
+        d.qpos[:] = rng.normal(0, 0.5, m.nq)
+        d.qvel[:] = rng.normal(0, 3.0, m.nv)
+        mujoco.mj_forward(m, d)
+        M_mj = np.zeros((nv, nv))
+        mujoco.mj_fullM(m, d, M_mj)
+        M_mj, bias = M_mj[np.ix_(perm, perm)], -d.qfrc_bias[perm]
+        q, v = d.qpos[perm].copy(), d.qvel[perm].copy()
+        M_j, f_j = np.empty((nv, nv)), np.empty(nv)
+        planar.mass_matrix_and_bias(q, v, twin.seg, twin.soft, twin.g, M_j, f_j)
+        M_s, f_s = np.empty((nv, nv)), np.empty(nv)
+        planar._dynamics(q, v, twin.seg, twin.soft, twin.g, M_s, f_s, np.empty((planar.NB + twin.soft.shape[0], 16)))
+        scale = np.abs(M_mj).max()
+        assert np.allclose(M_j, M_mj, rtol=0, atol=1e-12 * scale)
+        assert np.allclose(M_s, M_mj, rtol=0, atol=1e-12 * scale)
+        assert np.allclose(f_j, bias, rtol=0, atol=1e-10 * np.abs(bias).max())
+        assert np.allclose(f_s, bias, rtol=0, atol=1e-10 * np.abs(bias).max())
+    # MuJoCo's limit regulariser uses M^-1 at the reference pose: the twin derives the same numbers itself
+    assert np.allclose(twin.invw, m.dof_invweight0[2:6], rtol=1e-12)
+
+
+def test_joint_limit_force_matches_mujoco():
+    """A state beyond the knee's and the hip's range: the twin's soft-constraint accelerations are MuJoCo's."""
+    setup = _setups()["rigid"]
+    run = longjump.LongJumpRun(setup)
+    twin = planar.PlanarTwin(setup)
+    m, d = run.model, run.data
+    d.qpos[5] = 0.36        # hip beyond 0.35 rad
+    d.qpos[4] = -0.0004     # knee beyond full extension
+    d.qvel[4], d.qvel[5] = -2.0, 1.5
+    stim = np.ones(6)
+    d.ctrl[:6] = stim
+    with engine.hill_callbacks("native"):
+        mujoco.mj_forward(m, d)
+    assert d.nefc == 2
+    x = np.concatenate([d.qpos, d.qvel, d.act])
+    dx = twin.derivative(x, stim)
+    assert np.allclose(dx[twin.nv:2 * twin.nv], d.qacc, rtol=1e-9, atol=1e-9 * np.abs(d.qacc).max())
+    assert np.allclose(dx[2 * twin.nv:], d.act_dot, rtol=1e-12, atol=1e-12)
+
+
+def _compare(setup, onsets, dt=None):
+    ref = longjump.LongJumpRun(replace(setup, onsets=onsets), dt).run()
+    r = planar.PlanarTwin(setup, dt).simulate(onsets)
+    assert ref.distance is not None and r.distance is not None
+    # the issue's bounds are 1 mm, one step and 1 %; the twin is far inside them
+    assert abs(r.distance - ref.distance) < 1e-9
+    assert abs(r.contact_time - ref.contact_time) < 1e-9 * ref.timestep
+    n = min(len(r.t), len(ref.t))
+    assert np.allclose(r.grf[:n], ref.grf[:n], rtol=0, atol=1e-6)
+    assert np.allclose(r.joint_angles[:n], ref.joint_angles[:n], atol=1e-10)
+    for a, b in zip(*(longjump_peaks(x) for x in (ref, r))):
+        assert (a.value is None) == (b.value is None)
+        if a.value is not None:
+            assert abs(a.value - b.value) <= 1e-9 * a.value and a.time == pytest.approx(b.time, abs=1e-12)
+    return ref, r
+
+
+def longjump_peaks(res):
+    from leglab import analysis
+    return analysis.grf_peaks(res.t, res.grf[:, 1], res.contact_time, passive_until=analysis.PASSIVE_PEAK_UNTIL)
+
+
+@pytest.mark.parametrize("name", ["rigid", "wobbling", "fixation"])
+def test_twin_agrees_with_mujoco_at_the_optimum(name):
+    setup = _setups()[name]
+    _compare(setup, setup.onsets)
+
+
+def test_twin_agrees_with_mujoco_on_the_study_set(study_sets):
+    """Heel-loaded, joint-limit and other jumps of the time-step study's fixed set (every third one, for time)."""
+    setup = _setups()["rigid"]
+    kinds = set()
+    for label, onsets in study_sets[::3]:
+        _compare(setup, onsets)
+        kinds.add(label.split("(")[-1].split(":")[0].rstrip(")"))
+    assert {"heel", "limit", "other"} <= kinds
+
+
+def test_python_native_and_planar_agree(monkeypatch):
+    setup = _setups()["rigid"]
+    run = longjump.LongJumpRun(setup)
+    monkeypatch.setattr(engine, "BACKEND", "python")
+    d_py = run.run().distance
+    monkeypatch.setattr(engine, "BACKEND", "native")
+    run.reset()
+    d_nat = run.run().distance
+    d_tw = planar.PlanarTwin(setup).simulate(setup.onsets).distance
+    assert abs(d_py - d_nat) < 1e-12 and abs(d_tw - d_nat) < 1e-9
+
+
+def test_compiled_fibre_state_is_the_reference_bit_for_bit():
+    """fibres.fibre_state == longjump.initial_muscle_state (same bits, same error messages) over random onsets."""
+    run = longjump.LongJumpRun(_setups()["rigid"])
+    m, d = run.model, run.data
+    td = run._touchdown_state()
+    rng = np.random.default_rng(RNG_SEED)
+    n_ok = n_bad = 0
+    for steady in (True, False):
+        for _ in range(60):
+            ons = {k: (-rng.uniform(0, 0.8) if rng.random() < 0.5 else rng.uniform(0, 0.1)) for k in MUSCLES}
+            rows = np.empty((6, 4))
+            bad = fibres.fibre_states(td["P"], td["l_mtc"], td["v_mtc"], np.array([ons[k] for k in MUSCLES]), steady,
+                                      rows)
+            mujoco.mj_resetData(m, d)
+            d.qpos[run.qadr] = run.theta0
+            d.qvel[run.ball_dof], d.qvel[run.dof] = td["v_ball"], td["dtheta"]
+            try:
+                q = longjump.initial_muscle_state(m, d, ons, "steady" if steady else "isometric")
+            except ValueError as exc:
+                assert bad >= 0
+                i = bad
+                assert fibres.error_message(MUSCLES[i], ons[MUSCLES[i]], rows[i], td["P"][i], td["v_mtc"][i],
+                                            steady) == str(exc)
+                n_bad += 1
+                continue
+            assert bad == -1
+            assert np.array_equal(rows[:, 1], d.act[td["actadr"]]) and np.array_equal(rows[:, 2], d.act[td["actadr"] + 1])
+            assert np.array_equal(rows[:, 3], [q[k] for k in MUSCLES])
+            n_ok += 1
+    assert n_ok > 20 and n_bad > 20
+
+
+def test_cached_touchdown_and_lean_paths_are_bit_identical(study_sets):
+    """Repeated resets (cached touch-down state), the lean take-off path, the recorded run and the contact-sized
+    rollout batch give the same distance bits."""
+    setup = _setups()["rigid"]
+    run = longjump.LongJumpRun(setup)
+    onsets = [o for _, o in study_sets[:8]]
+    recorded = []
+    for o in onsets:
+        fresh = longjump.LongJumpRun(replace(setup, onsets=o)).run().distance
+        run.setup.onsets = o
+        run.reset()
+        lean = run.distance()
+        run.reset()
+        again = run.run()
+        recorded.append(again.distance)
+        assert fresh == lean == again.distance
+        run.reset()
+        assert run.run(fast=True).distance == fresh
+    assert longjump.batch_distances(onsets, nthread=2) == recorded
+
+
+def test_optimiser_on_twin_and_on_mujoco_agree():
+    kw = dict(method="cma", max_evaluations=40, progress=False, seed=3, max_workers=2)
+    best_t, d_t, res_t = longjump.optimize(engine="planar", **kw)
+    best_m, d_m, res_m = longjump.optimize(engine="mujoco", executor="rollout", **kw)
+    assert set(res_t.distances) == {"planar", "mujoco"}
+    assert abs(res_t.distances["planar"] - res_t.distances["mujoco"]) < 1e-9
+    assert abs(d_t - d_m) < 1e-3
+    assert max(abs(best_t[k] - best_m[k]) for k in MUSCLES) < 1e-6
+
+
+def test_twin_batch_matches_single_jumps_and_threads(study_sets):
+    twin = planar.twin()
+    rows = np.array([[o[k] for k in MUSCLES] for _, o in study_sets])
+    serial = twin.distances(rows, 1)
+    threaded = twin.distances(rows, 2)
+    assert np.array_equal(serial, threaded)
+    assert serial[0] == twin.simulate(study_sets[0][1]).distance
+
+
+def test_twin_reports_divergence_like_mujoco():
+    setup = longjump.LongJumpSetup(longjump.stored_optimum(), ball_law={"v_unit": 1e-4})
+    with pytest.warns(RuntimeWarning):
+        run = longjump.LongJumpRun(setup, 9e-4)
+    with pytest.raises(engine.SimulationDiverged, match=r"t = 0\.007200 s: qvel of joint ball_x") as mj:
+        run.run()
+    with pytest.raises(engine.SimulationDiverged, match=r"t = 0\.007200 s: qvel of joint ball_x") as tw:
+        planar.PlanarTwin(setup, 9e-4).simulate(setup.onsets)
+    assert "planar twin" in str(tw.value) and "nan" in str(mj.value)
+
+
+def test_twin_infeasible_preactivation_message():
+    onsets = {**longjump.stored_optimum(), "SOL": -0.99}
+    with pytest.raises(ValueError, match=r"onsets\['SOL'\] = -0.99: .*feasible is"):
+        planar.twin().simulate(onsets)
+    assert np.isnan(planar.twin().distances(np.array([[onsets[k] for k in MUSCLES]]))[0])
+
+
+@pytest.mark.parametrize("kw, match", [
+    (dict(engine="bullet"), r"engine = 'bullet' is unknown; expected one of \['mujoco', 'planar'\]"),
+    (dict(nthread=0), r"nthread = 0 is out of range"),
+    (dict(nthread=2.5), r"nthread = 2.5 is not an integer"),
+    (dict(window=-0.1), r"window \(s\) = -0.1 is out of range"),
+])
+def test_batch_bad_input(kw, match):
+    with pytest.raises((ValueError, TypeError), match=match):
+        longjump.batch_distances([longjump.stored_optimum()], **kw)
+
+
+def test_bad_engine_and_timestep():
+    with pytest.raises(ValueError, match="engine = 'fast' is unknown"):
+        longjump.optimize(engine="fast", max_evaluations=2, progress=False)
+    with pytest.raises(ValueError, match=r"timestep \(s\) = 0.002 is out of range"):
+        planar.twin(timestep=0.002)
