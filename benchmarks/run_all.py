@@ -1,4 +1,4 @@
-"""All leglab speed figures in one run, side by side on this machine (issue 7).  Not part of the tests.
+"""All leglab speed figures in one run, side by side on this machine (issues 7, 11).  Not part of the tests.
 
 Usage: python benchmarks/run_all.py [--quick] [--out benchmarks/results.json]
 Every timing is reported with the accuracy it was measured at.
@@ -82,25 +82,86 @@ def jumps():
     w, r = median_time(lambda: squatjump.simulate(**REF, stop_at_takeoff=True), 3)
     out["squat_recorded_dt0.5ms"] = dict(wall_ms=w * 1e3, rtf=r.takeoff_time / w)
     ljr = longjump.LongJumpRun(longjump.LongJumpSetup(longjump.stored_optimum()))
+    fine = longjump.simulate(timestep=2.5e-5)
+    t_c = fine.contact_time
+
+    def ljlean():
+        ljr.reset()
+        return ljr.distance()
+    w_lean, d = median_time(ljlean)
+    out["longjump_lean_dt0.2ms"] = dict(wall_ms=w_lean * 1e3, simulated_s=t_c, rtf=t_c / w_lean,
+                                        distance_error_mm=(d - fine.distance) * 1e3)
 
     def ljfast():
         ljr.reset()
         return ljr.run(fast=True)
     w, r = median_time(ljfast)
-    fine = longjump.simulate(timestep=2.5e-5)
     out["longjump_fast_dt0.2ms"] = dict(wall_ms=w * 1e3, simulated_s=r.contact_time, rtf=r.contact_time / w,
                                         distance_error_mm=(r.distance - fine.distance) * 1e3)
     ljc = longjump.LongJumpRun(longjump.LongJumpSetup(longjump.stored_optimum()), timestep=5e-4)
 
     def ljcoarse():
         ljc.reset()
-        return ljc.run(fast=True)
-    w, r = median_time(ljcoarse)
-    out["longjump_fast_dt0.5ms"] = dict(wall_ms=w * 1e3, rtf=r.contact_time / w,
-                                        distance_error_mm=(r.distance - fine.distance) * 1e3)
-    w, r = median_time(lambda: longjump.simulate(), 3)
-    out["longjump_recorded_dt0.2ms"] = dict(wall_ms=w * 1e3, rtf=r.contact_time / w)
+        return ljc.distance()
+    w, d = median_time(ljcoarse)
+    out["longjump_lean_dt0.5ms"] = dict(wall_ms=w * 1e3, rtf=t_c / w, distance_error_mm=(d - fine.distance) * 1e3)
+
+    def ljrec():
+        ljr.reset()
+        return ljr.run()
+    w, r = median_time(ljrec, 3)
+    out["longjump_recorded_dt0.2ms"] = dict(wall_ms=w * 1e3, rtf=r.contact_time / w, over_lean=w / w_lean)
     return out, ode
+
+
+def long_jump_engines(repeats=5):
+    """The long jump on MuJoCo (lean path, its floor) and on the planar twin, side by side."""
+    from leglab import planar
+    out = {}
+    setup = longjump.LongJumpSetup(longjump.stored_optimum())
+    run = longjump.LongJumpRun(setup)
+    t_c = run.run().contact_time
+    n_steps = int(t_c / run.model.opt.timestep) + 1
+    # MuJoCo's own floor: the same model and steps without leglab's callbacks (forces then wrong; cost only)
+    run.reset()
+    m, d = run.model, run.data
+    ws = []
+    for _ in range(repeats):
+        run.reset()
+        t0 = time.perf_counter()
+        mujoco.mj_step(m, d, n_steps)
+        ws.append(time.perf_counter() - t0)
+    floor = float(np.median(ws))
+    out["mujoco_floor_no_callbacks"] = dict(wall_ms=floor * 1e3, rtf=t_c / floor, steps=n_steps)
+    ws = []
+    for _ in range(repeats):
+        run.reset()
+        with engine.hill_callbacks("native"):
+            t0 = time.perf_counter()
+            mujoco.mj_step(m, d, n_steps)
+            ws.append(time.perf_counter() - t0)
+    w = float(np.median(ws))
+    out["mujoco_native_callbacks_c_loop"] = dict(wall_ms=w * 1e3, rtf=t_c / w)
+    twin = planar.PlanarTwin(setup)
+    row = np.array([[setup.onsets[k] for k in longjump.MUSCLES]])
+    w, dist = median_time(lambda: twin.distances(row)[0], repeats)
+    run.reset()
+    out["planar_one_jump"] = dict(wall_ms=w * 1e3, rtf=t_c / w, distance_m=float(dist),
+                                  mujoco_distance_m=run.run().distance)
+    rng = np.random.default_rng(0)
+    limits = longjump.preactivation_limits(setup)
+    rows = np.array([[(-rng.uniform(0, 0.99 * limits[k]) if rng.random() < 0.4 else rng.uniform(0, 0.12))
+                      for k in longjump.MUSCLES] for _ in range(400)])
+    rows[0] = row[0]
+    for nthread in (1, 2):
+        w, ds = median_time(lambda: twin.distances(rows, nthread), 3)
+        out[f"planar_400_random_jumps_{nthread}_threads"] = dict(wall_s=w, jumps_per_s=len(rows) / w)
+    onsets = [dict(zip(longjump.MUSCLES, r)) for r in rows[:64]]
+    w, dm = median_time(lambda: longjump.batch_distances(onsets, nthread=2), 1)
+    out["mujoco_rollout_64_random_jumps_2_threads"] = dict(wall_s=w, jumps_per_s=len(onsets) / w)
+    both = [(a, b) for a, b in zip(dm, ds[:64]) if a is not None and np.isfinite(b)]
+    out["planar_vs_mujoco_max_distance_difference_m"] = max(abs(a - b) for a, b in both)
+    return out
 
 
 def scipy_matched(ode):
@@ -145,15 +206,25 @@ def optimisation(quick):
     out = {}
     n = 300 if quick else 1500
     for workers in (1, 2):
+        t0 = time.perf_counter()
+        best, dist, res = longjump.optimize(method="cma", max_evaluations=n, progress=False, engine="planar",
+                                            max_workers=workers)
+        out[f"cma_{n}_evals_planar_{workers}_threads"] = dict(
+            wall_s=time.perf_counter() - t0, distance_m=dist, distances_m=res.distances, evaluations=res.n_evaluations,
+            onsets=best)
+    for workers in (1, 2):
         ex = "serial" if workers == 1 else "process"
         t0 = time.perf_counter()
         _, dist, res = longjump.optimize(method="cma", max_evaluations=n, progress=False, executor=ex, max_workers=2)
         out[f"cma_{n}_evals_{workers}_workers"] = dict(wall_s=time.perf_counter() - t0, distance_m=dist,
                                                        evaluations=res.n_evaluations)
     t0 = time.perf_counter()
-    _, dist, res = longjump.optimize(method="cma", max_evaluations=n, progress=False, executor="rollout", max_workers=2)
+    best, dist, res = longjump.optimize(method="cma", max_evaluations=n, progress=False, executor="rollout",
+                                        max_workers=2)
     out[f"cma_{n}_evals_rollout_2_threads"] = dict(wall_s=time.perf_counter() - t0, distance_m=dist,
-                                                   evaluations=res.n_evaluations)
+                                                   evaluations=res.n_evaluations, onsets=best)
+    planar = out[f"cma_{n}_evals_planar_2_threads"]
+    out["planar_and_mujoco_optimum_distance_difference_m"] = abs(planar["distance_m"] - dist)
     t0 = time.perf_counter()
     _, dist, res = longjump.optimize(method="nelder-mead", max_evaluations=400, progress=False)
     out["nelder_mead_400_evals"] = dict(wall_s=time.perf_counter() - t0, distance_m=dist)
@@ -217,6 +288,7 @@ def main():
            "date": time.strftime("%Y-%m-%d %H:%M")}
     res["us_per_step_rk4"] = step_costs(args.steps, 3 if args.quick else 5)
     res["jumps"], ode = jumps()
+    res["long_jump_engines"] = long_jump_engines(3 if args.quick else 5)
     res["scipy_solve_ivp_matched_1mm"] = scipy_matched(ode)
     res["opensim_4.6_squat_0.3s"] = opensim_figures()
     res["long_jump_optimisation"] = optimisation(args.quick)
@@ -231,6 +303,11 @@ def main():
         "leglab_matched_1mm": best_key,
         "hill_native_over_builtin": s["hill_native"] / s["builtin_muscle"],
         "hill_python_over_builtin": s["hill_python"] / s["builtin_muscle"],
+        "longjump_recorded_over_lean": res["jumps"]["longjump_recorded_dt0.2ms"]["over_lean"],
+        "longjump_lean_over_mujoco_floor": res["jumps"]["longjump_lean_dt0.2ms"]["wall_ms"]
+        / res["long_jump_engines"]["mujoco_floor_no_callbacks"]["wall_ms"],
+        "longjump_mujoco_lean_over_planar": res["jumps"]["longjump_lean_dt0.2ms"]["wall_ms"]
+        / res["long_jump_engines"]["planar_one_jump"]["wall_ms"],
         "opensim_1e-3_over_leglab_matched": res["opensim_4.6_squat_0.3s"].get("acc0.001", {}).get("wall_ms", np.nan)
         / best,
         "scipy_matched_over_leglab_matched": min(v["wall_ms"] for v in res["scipy_solve_ivp_matched_1mm"].values())
@@ -239,8 +316,10 @@ def main():
     text = json.dumps(res, indent=1, default=float)
     print(text)
     if args.out:
-        with open(args.out, "w") as fh:
+        tmp = f"{args.out}.{os.getpid()}.tmp"
+        with open(tmp, "w") as fh:  # atomically: an interrupted run leaves the previous results
             fh.write(text + "\n")
+        os.replace(tmp, args.out)
 
 
 if __name__ == "__main__":

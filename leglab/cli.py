@@ -235,16 +235,18 @@ def _optimize(args) -> int:
     try:
         best, distance, res = longjump.optimize(start, method=args.method, wobbling=args.wobbling,
                                                 max_evaluations=args.max_evaluations, progress=True,
-                                                out=args.out, seed=args.seed)
+                                                out=args.out, seed=args.seed, engine=args.engine)
     except ValueError as exc:
         raise RunError(str(exc)) from None
     out = {"distance_m": distance, "onsets": best, "n_evaluations": res.n_evaluations, "method": args.method,
-           "file": args.out, "on_bound": res.on_bound}
+           "file": args.out, "on_bound": res.on_bound, "engine": args.engine, "distances_m": res.distances}
     if args.json:
         print(json.dumps(_jsonable(out), sort_keys=True))
     else:
-        print(f"best distance {distance:.4f} m after {res.n_evaluations} simulations ({args.method}); "
+        print(f"best distance {distance:.4f} m after {res.n_evaluations} simulations ({args.method}, {args.engine}); "
               f"onsets written to {args.out}")
+        if args.engine == "planar":
+            print(f"  planar twin {res.distances['planar']:.6f} m, re-simulated in MuJoCo {res.distances['mujoco']:.6f} m")
         for m, v in best.items():
             print(f"  {m:4s} {'preactivation %.3f' % -v if v < 0 else 'switch at %.4f s' % v}")
         for line in res.on_bound:
@@ -521,6 +523,9 @@ def build_parser() -> argparse.ArgumentParser:
     op.add_argument("--start", help="onset file to start from (default: the thesis's reported optimum)")
     op.add_argument("--wobbling", action="store_true")
     op.add_argument("--seed", type=_number("--seed", 0, 2**31 - 2, integer=True), default=0)
+    op.add_argument("--engine", choices=["mujoco", "planar"], default="mujoco",
+                    help="simulate the search on MuJoCo or on the compiled planar twin (the optimum is then "
+                         "re-simulated in MuJoCo; default mujoco)")
     op.add_argument("--out", default="onsets.json", help="where to write the best onsets (JSON)")
     op.add_argument("--json", action="store_true")
     op.set_defaults(func=_optimize)

@@ -90,6 +90,16 @@ def test_optimize_writes_onsets_that_jump_accepts(tmp_path, capsys):
     assert again["distance_m"] == pytest.approx(res["distance_m"], abs=1e-9)
 
 
+def test_optimize_on_the_planar_twin_reports_both_engines(tmp_path, capsys):
+    out = tmp_path / "best.json"
+    assert cli.main(["optimize", "--method", "cma", "--max-evaluations", "12", "--engine", "planar", "--out", str(out),
+                     "--json"]) == 0
+    res = json.loads(capsys.readouterr().out)
+    assert res["engine"] == "planar" and res["distances_m"]["mujoco"] == res["distance_m"]
+    assert abs(res["distances_m"]["planar"] - res["distances_m"]["mujoco"]) < 1e-9
+    assert json.loads(out.read_text())["engine"] == "planar"
+
+
 def test_threeseg_tables_json(capsys):
     assert cli.main(["threeseg", "tables", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)

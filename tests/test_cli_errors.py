@@ -41,6 +41,7 @@ def _fails(capsys, argv, match, code=2):
     (["sweep", "simple", "--k-min", "5e4"], "must be increasing"),
     (["springmass", "simple", "--v0", "0"], "--v0 = 0.0 is out of range"),
     (["optimize", "--max-evaluations", "0"], "--max-evaluations = 0 is out of range"),
+    (["optimize", "--engine", "bullet"], "invalid choice: 'bullet'"),
     (["jump", "--out", "x.png"], "--out 'x.png' must end in .mp4"),
     (["jump", "--out", "x.avi"], "must end in .mp4"),
     (["jump", "--figure", "x.jpg"], "--figure 'x.jpg' must end in .png"),
