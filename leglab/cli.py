@@ -103,7 +103,7 @@ def _say(msg):
 
 def _squatjump(args) -> int:
     from . import render, squatjump
-    _outputs(**{"--out": (args.out, ".mp4"), "--figure": (args.figure, ".png")})
+    _outputs(**{"--out": (args.out, ".mp4"), "--figure": (args.figure, ".png"), **_table_outputs(args)})
     if args.out:
         _video_backend()
     kwargs = squatjump.reference_inputs(args.reference)
@@ -126,6 +126,7 @@ def _squatjump(args) -> int:
     if args.figure:
         summary["figure"] = render.grf_figure(result, args.figure, title="squat jump",
                                               peaks={"peak Fy": (result.peak_grf_y, result.peak_grf_y_time)})
+    summary.update(_write_tables(args, result))
     if args.json:
         print(json.dumps(summary, sort_keys=True))
     else:
@@ -140,11 +141,27 @@ def _squatjump(args) -> int:
         if result.scalars.get("limit_active_in_stance"):
             print("  warning: a joint reached its range limit before take-off (the joint stops carried load); the "
                   "jump is not a muscle-driven one")
-        for key in ("video", "figure"):
+        for key in ("video", "figure", "sto", "mot", "csv"):
             if summary[key]:
                 print(f"  {key:15s} {summary[key]}")
     return 0
 
+
+def _table_outputs(args) -> dict:
+    return {"--sto": (args.sto, ".sto"), "--mot": (args.mot, ".mot"), "--csv": (args.csv, ".csv")}
+
+
+def _write_tables(args, result) -> dict:
+    """Write the OpenSim Storage / motion / CSV tables asked for; {kind: path or None}."""
+    from . import export
+    out = {"sto": None, "mot": None, "csv": None}
+    if args.sto:
+        out["sto"] = str(export.write_storage(result, args.sto, "states"))
+    if args.mot:
+        out["mot"] = str(export.write_storage(result, args.mot, "motion"))
+    if args.csv:
+        out["csv"] = str(export.write_csv(result, args.csv))
+    return out
 
 
 def _jump(args) -> int:
@@ -152,7 +169,8 @@ def _jump(args) -> int:
     video = None if args.no_video else args.out
     figure = args.figure or (str(Path(args.out).with_suffix(".png")) if args.out else None)
     analysis_png = str(Path(figure).with_name(Path(figure).stem + "_analysis.png")) if figure else None
-    _outputs(**{"--out": (video, ".mp4"), "--figure": (figure, ".png"), "analysis figure": (analysis_png, ".png")})
+    _outputs(**{"--out": (video, ".mp4"), "--figure": (figure, ".png"), "analysis figure": (analysis_png, ".png"),
+                **_table_outputs(args)})
     if video:
         _video_backend()
         from .render import frame_times
@@ -199,6 +217,7 @@ def _jump(args) -> int:
                                               title=f"long jump take-off ({'wobbling' if args.wobbling else 'rigid'})")
         from . import figures
         summary["analysis_figure"] = figures.longjump_analysis_figure(result, analysis_png)
+    summary.update(_write_tables(args, result))
     if args.json:
         print(json.dumps(_jsonable(summary), sort_keys=True))
     else:
@@ -219,7 +238,7 @@ def _jump(args) -> int:
         print("  preactivation   " + (", ".join(f"{m} {n:.3f}" for m, n in pre.items()) or "none"))
         for line in on_bound:
             print(f"  warning: optimum on a bound: {line}")
-        for key in ("video", "figure", "analysis_figure"):
+        for key in ("video", "figure", "analysis_figure", "sto", "mot", "csv"):
             if summary[key]:
                 print(f"  {key:15s} {summary[key]}")
     return 0
@@ -479,6 +498,12 @@ def _video_options(p):
                    help=f"video frame rate, {FPS_RANGE[0]}-{FPS_RANGE[1]} (default 30)")
 
 
+def _table_options(p) -> None:
+    p.add_argument("--sto", help="write an OpenSim Storage file (.sto) of the joint angles, muscle states and GRF")
+    p.add_argument("--mot", help="write an OpenSim motion file (.mot) of the coordinates")
+    p.add_argument("--csv", help="write the same table as --sto as CSV (angles in rad)")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The ``leglab`` argument parser (every numeric option range-checked when parsed)."""
     from .params import HEEL_MODES, HEEL_PAD, TOUCHDOWN, TOUCHDOWN_VELOCITY_MODES, VARIANTS
@@ -499,6 +524,7 @@ def build_parser() -> argparse.ArgumentParser:
     sj.add_argument("--t-end", type=_number("--t-end", 0.0, 5.0, lo_open=True), default=0.6,
                     help="simulated time in s, (0, 5] (default 0.6)")
     _video_options(sj)
+    _table_options(sj)
     sj.set_defaults(func=_squatjump)
 
     lj = sub.add_parser("jump", help="thesis ch. V long jump: simulate, render mp4 and GRF figure, summarise")
@@ -515,6 +541,7 @@ def build_parser() -> argparse.ArgumentParser:
     _video_options(lj)
     lj.add_argument("--flight", type=_number("--flight", 0.0, 2.0), default=0.35,
                     help="seconds of flight shown in the video, 0-2 (default 0.35)")
+    _table_options(lj)
     lj.set_defaults(func=_jump)
 
     op = sub.add_parser("optimize", help="optimise the long jump's six switch times for distance")

@@ -80,6 +80,17 @@ class SimulationResult:
         }
         return _jsonable(out)
 
+    def to_sto(self, path, kind: str = "states"):
+        """Write an OpenSim Storage file (``kind="motion"``: the coordinates alone, for a ``.mot``); see
+        :mod:`leglab.export` for the columns.  Returns the path."""
+        from .export import write_storage
+        return write_storage(self, path, kind)
+
+    def to_csv(self, path):
+        """Write the Storage table as CSV (angles in rad).  Returns the path."""
+        from .export import write_csv
+        return write_csv(self, path)
+
     def save(self, path) -> None:
         """All arrays and the summary in one ``.npz`` (written atomically)."""
         arrays = {"t": self.t, "grf": self.grf, "com": self.com, "com_velocity": self.com_velocity}

@@ -1,0 +1,96 @@
+"""OpenSim Storage / motion and CSV export: written, read back (OpenSim's reader when installed, else leglab's
+parser of the format), columns and values checked against the result."""
+import json
+import os
+
+import numpy as np
+import pytest
+
+from leglab import cli, export, longjump, squatjump
+
+
+@pytest.fixture(scope="module")
+def jump():
+    return longjump.simulate()
+
+
+def _check_states(result, header, labels, data, degrees=True):
+    assert header["version"] == "1" and header["inDegrees"] == ("yes" if degrees else "no")
+    assert int(header["nRows"]) == len(result.t) and int(header["nColumns"]) == len(labels)
+    assert labels[0] == "time" and np.array_equal(data[:, 0], result.t)
+    for j, name in enumerate(result.joint_names):
+        col = data[:, labels.index(name)]
+        assert np.allclose(col, np.degrees(result.joint_angles[:, j]) if degrees else result.joint_angles[:, j],
+                           rtol=1e-15, atol=1e-12)
+    for m in result.muscles:
+        assert np.array_equal(data[:, labels.index(f"{m}/tendon_force")], result.fse[m])
+        assert np.array_equal(data[:, labels.index(f"{m}/fiber_length")], result.lce[m])
+        assert np.array_equal(data[:, labels.index(f"{m}/activation")], result.q[m])
+        assert np.array_equal(data[:, labels.index(f"{m}/excitation")], result.stim[m])
+    assert np.array_equal(data[:, labels.index("ground_force_vy")], result.grf[:, 1])
+    assert np.array_equal(data[:, labels.index("com_y")], result.com[:, 1])
+
+
+def test_long_jump_storage_motion_and_csv_read_back(jump, tmp_path):
+    sto = jump.to_sto(tmp_path / "jump.sto")
+    header, labels, data = export.read_storage(sto)
+    _check_states(jump, header, labels, data)
+    assert labels[1:7] == ["ball", "ankle", "knee", "hip", "ball_tx", "ball_ty"]
+    assert np.array_equal(data[:, labels.index("ball_tx")], jump.extra["ball"][:, 0])
+    # the knee column is the joint angle, 180 deg minus the thesis's inner knee angle at touch-down
+    assert data[0, labels.index("knee")] == pytest.approx(180.0 - jump.inputs["touchdown"]["knee_deg"], abs=1e-9)
+    mot = jump.to_sto(tmp_path / "jump.mot", kind="motion")
+    h2, l2, d2 = export.read_storage(mot)
+    assert l2 == labels[:7] and np.array_equal(d2, data[:, :7])
+    csv = jump.to_csv(tmp_path / "jump.csv")
+    lines = csv.read_text().splitlines()
+    assert lines[0].split(",") == labels
+    table = np.loadtxt(csv, delimiter=",", skiprows=1)
+    assert table.shape == data.shape
+    assert np.allclose(table[:, 2], jump.joint_angles[:, 1], rtol=0, atol=0)  # CSV keeps rad
+    assert sorted(os.listdir(tmp_path)) == ["jump.csv", "jump.mot", "jump.sto"]  # no temporaries left
+
+
+def test_squat_jump_storage(tmp_path):
+    r = squatjump.simulate(**squatjump.reference_inputs("casius2013"), t_end=0.3)
+    header, labels, data = export.read_storage(r.to_sto(tmp_path / "squat.sto"))
+    _check_states(r, header, labels, data)
+    assert "ball_tx" not in labels
+
+
+def test_opensim_reads_the_file(jump, tmp_path):
+    osim = pytest.importorskip("opensim")
+    path = jump.to_sto(tmp_path / "jump.sto")
+    table = osim.TimeSeriesTable(str(path))
+    assert table.getNumRows() == len(jump.t)
+    assert list(table.getColumnLabels())[:4] == ["ball", "ankle", "knee", "hip"]
+
+
+def test_reader_rejects_a_table_that_contradicts_its_header(jump, tmp_path):
+    path = jump.to_sto(tmp_path / "jump.sto", kind="motion")
+    text = path.read_text().replace(f"nRows={len(jump.t)}", f"nRows={len(jump.t) + 1}")
+    path.write_text(text)
+    with pytest.raises(ValueError, match=r"header nRows=\d+ but the table has \d+"):
+        export.read_storage(path)
+    (tmp_path / "bad.sto").write_text("no header\n1 2\n")
+    with pytest.raises(ValueError, match="has no 'endheader' line"):
+        export.read_storage(tmp_path / "bad.sto")
+
+
+def test_bad_suffix_and_kind(jump, tmp_path):
+    with pytest.raises(ValueError, match=r"must end in \.sto or \.mot"):
+        export.write_storage(jump, tmp_path / "x.txt")
+    with pytest.raises(ValueError, match=r"kind = 'forces' is unknown"):
+        export.write_storage(jump, tmp_path / "x.sto", kind="forces")
+    assert os.listdir(tmp_path) == []
+
+
+def test_cli_writes_tables(tmp_path, capsys):
+    sto, mot, csv = tmp_path / "j.sto", tmp_path / "j.mot", tmp_path / "j.csv"
+    assert cli.main(["jump", "--no-video", "--sto", str(sto), "--mot", str(mot), "--csv", str(csv), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["sto"] == str(sto) and out["mot"] == str(mot) and out["csv"] == str(csv)
+    header, labels, data = export.read_storage(sto)
+    assert int(header["nRows"]) == data.shape[0] > 100
+    assert cli.main(["jump", "--no-video", "--sto", str(tmp_path / "j.txt")]) == 2
+    assert "--sto" in capsys.readouterr().err
