@@ -122,7 +122,8 @@ def _squatjump(args) -> int:
     summary["figure"] = None
     if args.out:
         model = squatjump.build_model(kwargs["variant"], kwargs["segments"])
-        summary["video"] = render.render_video(model, result, args.out, speed=args.speed, fps=args.fps, progress=True)
+        summary["video"] = render.render_video(model, result, args.out, speed=args.speed, fps=args.fps, progress=True,
+                                               muscles=not args.no_muscles, color_by=args.color_by, panel=args.panel)
     if args.figure:
         summary["figure"] = render.grf_figure(result, args.figure, title="squat jump",
                                               peaks={"peak Fy": (result.peak_grf_y, result.peak_grf_y_time)})
@@ -208,7 +209,8 @@ def _jump(args) -> int:
         model = longjump.build_model(wobbling=args.wobbling, heel=heel)
         ball = model.site("ball").id
         summary["video"] = render.render_video(model, result, video, speed=args.speed, fps=args.fps,
-                                               grf_point=lambda m, d: d.site_xpos[ball].copy(), progress=True)
+                                               grf_point=lambda m, d: d.site_xpos[ball].copy(), progress=True,
+                                               muscles=not args.no_muscles, color_by=args.color_by, panel=args.panel)
     if figure:
         peaks = {"passive": (stats["passive_peak_N"], stats["passive_peak_time_s"]),
                  "active": (stats["active_peak_N"], stats["active_peak_time_s"])}
@@ -496,6 +498,11 @@ def _video_options(p):
                    help=f"video playback speed, 1 = real time, {SPEED_RANGE[0]}-{SPEED_RANGE[1]} (default 0.25)")
     p.add_argument("--fps", type=_number("--fps", *FPS_RANGE, integer=True), default=30,
                    help=f"video frame rate, {FPS_RANGE[0]}-{FPS_RANGE[1]} (default 30)")
+    p.add_argument("--color-by", choices=["activation", "force"], default="activation",
+                   help="colour the muscles by their active state q or by F_SE / F_MAX (default activation)")
+    p.add_argument("--no-muscles", action="store_true", help="do not draw the muscles")
+    p.add_argument("--panel", action="store_true", help="put the GRF curve, drawn up to the current frame, beside "
+                                                         "the video")
 
 
 def _table_options(p) -> None:

@@ -67,18 +67,172 @@ def _add_arrow(scene, start, vec, rgba, scale):
     scene.ngeom += 1
 
 
+# Where each MTC is drawn: points (segment, x along the segment from its proximal joint's origin body frame, z normal
+# to it, + = posterior) in the segment frames of the MJCF models.  For display only: the mechanics use the VSB
+# length-angle relations (VSB §3), which have no path.  Origins and insertions follow the anatomy the VSB MTCs stand
+# for (e.g. SOL: posterior shank -> calcaneus; VAS: anterior thigh -> over the patella -> tibial tuberosity).
+MUSCLE_PATHS = {
+    "SOL": (("shank", 0.30, 0.035), ("shank", 0.08, 0.05), ("foot", 0.18, 0.06)),
+    "GAS": (("thigh", 0.05, 0.035), ("shank", 0.40, 0.06), ("shank", 0.10, 0.055), ("foot", 0.18, 0.06)),
+    "VAS": (("thigh", 0.28, -0.045), ("thigh", 0.03, -0.06), ("shank", 0.41, -0.035)),
+    "RF": (("hat", 0.06, -0.07), ("thigh", 0.30, -0.06), ("thigh", 0.03, -0.07), ("shank", 0.40, -0.04)),
+    "GLM": (("hat", 0.10, 0.09), ("hat", 0.0, 0.08), ("thigh", 0.40, 0.045)),
+    "HAM": (("hat", -0.01, 0.07), ("thigh", 0.25, 0.07), ("shank", 0.40, 0.04)),
+}
+COLOR_MODES = ("activation", "force")
+_REST = np.array([0.55, 0.62, 0.80])   # muscle colour at zero activation / force
+_FULL = np.array([0.92, 0.08, 0.08])   # at full activation / F_MAX
+_MUSCLE_Y = -0.07                      # drawn in front of the bones, towards the side camera
+PANEL_FRACTION = 0.6                   # width of the --panel GRF plot relative to the video
+
+
+def muscle_color(level: float) -> np.ndarray:
+    """RGBA of a muscle at ``level`` in [0, 1] (activation, or F_SE / F_MAX), grey-blue to red."""
+    x = float(np.clip(level, 0.0, 1.0))
+    return np.array([*(_REST + x * (_FULL - _REST)), 1.0], np.float32)
+
+
+def _muscle_levels(model, result, k, color_by):
+    """{muscle: level in [0, 1]} at sample k: active state q, or F_SE / F_MAX."""
+    import mujoco
+    from .muscle import P_FMAX
+    out = {}
+    for m in result.muscles:
+        if color_by == "activation":
+            out[m] = float(result.q[m][k])
+        else:
+            f_max = model.actuator_user[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, m)][P_FMAX]
+            out[m] = float(result.fse[m][k] / f_max)
+    return out
+
+
+def _segment_bodies(model):
+    """Body ids of foot, shank, thigh and trunk segment (``hat`` in the squat jumper, ``hatl`` in the long jumper)."""
+    import mujoco
+    ids = {}
+    for seg, names in (("foot", ("foot",)), ("shank", ("shank",)), ("thigh", ("thigh",)), ("hat", ("hat", "hatl"))):
+        for n in names:
+            i = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, n)
+            if i >= 0:
+                ids[seg] = i
+                break
+    return ids
+
+
+def _add_muscles(scene, data, bodies, levels):
+    """Draw each MTC as capsules along its display path, coloured by its level."""
+    import mujoco
+    for m, level in levels.items():
+        path = MUSCLE_PATHS.get(m)
+        if path is None or any(seg not in bodies for seg, _, _ in path):
+            continue
+        pts = []
+        for seg, x, z in path:
+            b = bodies[seg]
+            p = data.xpos[b] + data.xmat[b].reshape(3, 3) @ np.array([x, 0.0, z])
+            p[1] = _MUSCLE_Y
+            pts.append(p)
+        rgba = muscle_color(level)
+        for a, b in zip(pts[:-1], pts[1:]):
+            if scene.ngeom >= scene.maxgeom:
+                return
+            g = scene.geoms[scene.ngeom]
+            mujoco.mjv_initGeom(g, mujoco.mjtGeom.mjGEOM_CAPSULE, np.zeros(3), np.zeros(3), np.zeros(9), rgba)
+            mujoco.mjv_connector(g, mujoco.mjtGeom.mjGEOM_CAPSULE, 0.011, a, b)
+            scene.ngeom += 1
+
+
+def _readout(img, result, k, levels, color_by):
+    """Time, GRF and per-muscle level written onto the frame (top left)."""
+    from PIL import Image, ImageDraw
+    im = Image.fromarray(img)
+    dr = ImageDraw.Draw(im)
+    f = result.grf[k]
+    dr.text((8, 6), f"t = {result.t[k] * 1e3:6.1f} ms   Fx = {f[0] / 1e3:+5.2f} kN   Fy = {f[1] / 1e3:5.2f} kN",
+            fill=(0, 0, 0))
+    label = "q" if color_by == "activation" else "F/Fmax"
+    for i, (m, level) in enumerate(levels.items()):
+        col = tuple(int(255 * c) for c in muscle_color(level)[:3])
+        y = 22 + 12 * i
+        dr.rectangle((8, y + 2, 16, y + 10), fill=col)
+        dr.text((20, y), f"{m:4s} {label} {level:4.2f}", fill=(0, 0, 0))
+    return np.asarray(im)
+
+
+class _Panel:
+    """The GRF curves up to the current frame, drawn beside the video (``panel=True``)."""
+
+    def __init__(self, result, width, height):
+        self.w, self.h = width, height
+        self.t = result.t
+        self.f = result.grf
+        self.x0, self.x1, self.y0, self.y1 = 46, width - 10, 24, height - 30
+        lo = min(0.0, float(np.nanmin(self.f)))
+        hi = max(1.0, float(np.nanmax(self.f)))
+        self.lo, self.hi = lo, hi + 0.05 * (hi - lo)
+
+    def _xy(self, t, v):
+        tx = self.x0 + (self.x1 - self.x0) * t / max(self.t[-1], 1e-9)
+        ty = self.y1 - (self.y1 - self.y0) * (v - self.lo) / (self.hi - self.lo)
+        return float(tx), float(ty)
+
+    def draw(self, k):
+        from PIL import Image, ImageDraw
+        im = Image.new("RGB", (self.w, self.h), (255, 255, 255))
+        dr = ImageDraw.Draw(im)
+        dr.rectangle((self.x0, self.y0, self.x1, self.y1), outline=(120, 120, 120))
+        dr.line([self._xy(0.0, 0.0), self._xy(self.t[-1], 0.0)], fill=(180, 180, 180))
+        for comp, col, name in ((1, (31, 119, 180), "Fy"), (0, (255, 127, 14), "Fx")):
+            pts = [self._xy(t, v) for t, v in zip(self.t[:k + 1], self.f[:k + 1, comp])]
+            if len(pts) > 1:
+                dr.line(pts, fill=col, width=2)
+        x, _ = self._xy(self.t[k], 0.0)
+        dr.line([(x, self.y0), (x, self.y1)], fill=(200, 0, 0))
+        dr.text((self.x0, 6), "ground reaction force (N): Fy blue, Fx orange", fill=(0, 0, 0))
+        dr.text((self.x0, self.y1 + 8), f"0 ... {self.t[-1] * 1e3:.0f} ms", fill=(0, 0, 0))
+        dr.text((4, self.y0), f"{self.hi:.0f}", fill=(0, 0, 0))
+        dr.text((4, self.y1 - 10), f"{self.lo:.0f}", fill=(0, 0, 0))
+        return np.asarray(im)
+
+
 def render_video(model, result: SimulationResult, path, *, fps: int = 30, speed: float = 0.25,
                  width: int = 640, height: int = 480, camera: str = "follow", grf_scale: float = 8e-4,
-                 grf_point=None, distance: float = 4.0, progress: bool = False) -> str:
+                 grf_point=None, distance: float = 4.0, progress: bool = False, muscles: bool = True,
+                 color_by: str = "activation", panel: bool = False) -> str:
     """Replay ``result.extra['qpos']`` in ``model`` and write an H.264 mp4 (atomically).
 
     ``speed`` < 1 is slow motion.  ``camera="follow"`` is a side view that follows the COM horizontally;
     any other value names a camera of the model.  The GRF is drawn as a red arrow from ``grf_point`` (the
     contact point, a function of the frame's data; default the model's root body origin), ``grf_scale`` m per N.
-    ``progress`` shows a progress bar (frames, then the encoding) on stderr.
+    ``muscles``: draw each MTC along its display path (:data:`MUSCLE_PATHS`), coloured by ``color_by``
+    (``"activation"``: the active state q; ``"force"``: F_SE / F_MAX) from grey-blue (0) to red (1), with a
+    read-out of time, GRF and each muscle's level.  ``panel``: the GRF curves up to the current frame beside the
+    video.  ``progress`` shows a progress bar (frames, then the encoding) on stderr.
     """
-    import mujoco
     path = check_writable(path)
+    frames = render_frames(model, result, fps=fps, speed=speed, width=width, height=height, camera=camera,
+                           grf_scale=grf_scale, grf_point=grf_point, distance=distance, progress=progress,
+                           muscles=muscles, color_by=color_by, panel=panel)
+    from . import interrupts
+    interrupts.checkpoint()
+    import sys
+    media = _ffmpeg()
+    if progress:
+        print(f"encoding {len(frames)} frames to {path} ...", file=sys.stderr, flush=True)
+    with atomic_path(path, suffix=".mp4") as tmp:
+        media.write_video(str(tmp), frames, fps=fps)
+    return str(path)
+
+
+def render_frames(model, result: SimulationResult, *, fps: int = 30, speed: float = 0.25, width: int = 640,
+                  height: int = 480, camera: str = "follow", grf_scale: float = 8e-4, grf_point=None,
+                  distance: float = 4.0, progress: bool = False, muscles: bool = True, color_by: str = "activation",
+                  panel: bool = False, samples=None) -> list:
+    """The frames of :func:`render_video` as (height, width [+ panel], 3) uint8 arrays (``samples``: sample
+    indices to draw instead of the frame times)."""
+    import mujoco
+    from .validate import choice
+    choice("color_by", color_by, COLOR_MODES)
     qpos_traj = result.extra.get("qpos")
     if qpos_traj is None:
         raise ValueError("result has no recorded qpos; simulate with leglab to render a video")
@@ -86,8 +240,13 @@ def render_video(model, result: SimulationResult, path, *, fps: int = 30, speed:
         raise ValueError(f"video size {width}x{height} is out of range; expected 16..{model.vis.global_.offwidth} x "
                          f"16..{model.vis.global_.offheight}")
     data = mujoco.MjData(model)
-    times = frame_times(float(result.t[-1]), fps, speed)
-    idx = np.clip(np.searchsorted(result.t, times), 0, result.t.size - 1)
+    if samples is None:
+        times = frame_times(float(result.t[-1]), fps, speed)
+        idx = np.clip(np.searchsorted(result.t, times), 0, result.t.size - 1)
+    else:
+        idx = np.asarray(samples, int)
+    bodies = _segment_bodies(model) if muscles else {}
+    side = _Panel(result, 2 * int(PANEL_FRACTION * width / 2), height) if panel else None
     frames = []
     from tqdm import tqdm
     import sys
@@ -105,24 +264,24 @@ def render_video(model, result: SimulationResult, path, *, fps: int = 30, speed:
             for k in idx:
                 interrupts.checkpoint()  # a Ctrl-C / SIGTERM that arrived during the last frame stops here
                 with interrupts.deferred():
-                    frames.append(_frame(model, data, renderer, result, qpos_traj, k, cam, camera, grf_point,
-                                         grf_scale))
+                    levels = _muscle_levels(model, result, k, color_by) if muscles else {}
+                    img = _frame(model, data, renderer, result, qpos_traj, k, cam, camera, grf_point, grf_scale,
+                                 bodies, levels)
+                    if muscles:
+                        img = _readout(img, result, k, levels, color_by)
+                    if side is not None:
+                        img = np.concatenate([img, side.draw(k)], axis=1)
+                    frames.append(img)
                 bar.update(1)
     finally:
         with interrupts.deferred():
             renderer.close()
-    interrupts.checkpoint()
-
-    media = _ffmpeg()
-    if progress:
-        print(f"encoding {len(frames)} frames to {path} ...", file=sys.stderr, flush=True)
-    with atomic_path(path, suffix=".mp4") as tmp:
-        media.write_video(str(tmp), frames, fps=fps)
-    return str(path)
+    return frames
 
 
-def _frame(model, data, renderer, result, qpos_traj, k, cam, camera, grf_point, grf_scale):
-    """One video frame: the recorded state k with the GRF arrow."""
+def _frame(model, data, renderer, result, qpos_traj, k, cam, camera, grf_point, grf_scale, bodies=None,
+           levels=None):
+    """One video frame: the recorded state k with the GRF arrow and the coloured muscles."""
     import mujoco
     data.qpos[:] = qpos_traj[k]
     mujoco.mj_kinematics(model, data)
@@ -135,6 +294,8 @@ def _frame(model, data, renderer, result, qpos_traj, k, cam, camera, grf_point, 
     start[1] -= 0.12  # in front of the leg: the GRF points almost along the shank and would hide in it
     f = result.grf[k]
     _add_arrow(renderer.scene, start, (f[0], 0.0, f[1]), (0.9, 0.1, 0.1, 1.0), grf_scale)
+    if levels:
+        _add_muscles(renderer.scene, data, bodies, levels)
     return renderer.render().copy()
 
 

@@ -1,0 +1,86 @@
+"""Muscles in the video: each MTC drawn along its display path and coloured by its activation or force."""
+import copy
+
+import imageio_ffmpeg
+import numpy as np
+import pytest
+
+from leglab import longjump, render, squatjump
+
+
+@pytest.fixture(scope="module")
+def jump():
+    result = longjump.simulate()
+    return longjump.build_model(), result
+
+
+def _with(result, key, muscle, value):
+    r = copy.copy(result)
+    trace = dict(getattr(result, key))
+    trace[muscle] = np.full_like(trace[muscle], value)
+    setattr(r, key, trace)
+    return r
+
+
+def _redness(a, b):
+    """Mean (R - B) of frame a over the pixels where a and b differ, and how many differ."""
+    diff = np.abs(a.astype(int) - b.astype(int)).sum(axis=2) > 60
+    return float((a[diff, 0].astype(int) - a[diff, 2].astype(int)).mean()), int(diff.sum())
+
+
+def _read(path):
+    gen = imageio_ffmpeg.read_frames(str(path))
+    meta = next(gen)
+    w, h = meta["size"]
+    return [np.frombuffer(f, np.uint8).reshape(h, w, 3) for f in gen]
+
+
+def test_a_muscles_colour_follows_its_activation(jump, tmp_path):
+    model, result = jump
+    k = int(np.searchsorted(result.t, 0.04))
+    low, high = _with(result, "q", "VAS", 0.0), _with(result, "q", "VAS", 1.0)
+    f_low = render.render_frames(model, low, samples=[k])[0]
+    f_high = render.render_frames(model, high, samples=[k])[0]
+    red_high, n = _redness(f_high, f_low)
+    red_low, _ = _redness(f_low, f_high)
+    assert n > 200                      # the VAS capsules (and its read-out swatch) changed colour
+    assert red_high > 100 and red_low < 0   # red when active, grey-blue at rest
+    # the same after H.264 encoding and reading the video back
+    paths = []
+    for name, r in (("low", low), ("high", high)):
+        paths.append(render.render_video(model, r, tmp_path / f"{name}.mp4", fps=30, speed=0.5))
+    v_low, v_high = _read(paths[0]), _read(paths[1])
+    assert len(v_low) == len(v_high) > 3
+    red_high, n = _redness(v_high[1], v_low[1])
+    red_low, _ = _redness(v_low[1], v_high[1])
+    assert n > 200 and red_high > 80 and red_low < 0
+
+
+def test_colour_by_force_and_the_panel(jump):
+    model, result = jump
+    k = int(np.searchsorted(result.t, 0.04))
+    f_max = float(model.actuator_user[model.actuator("GLM").id][0])
+    low, high = _with(result, "fse", "GLM", 0.0), _with(result, "fse", "GLM", f_max)
+    a = render.render_frames(model, high, samples=[k], color_by="force")[0]
+    b = render.render_frames(model, low, samples=[k], color_by="force")[0]
+    red, n = _redness(a, b)
+    assert n > 100 and red > 100
+    plain = render.render_frames(model, result, samples=[k], width=640, height=480)[0]
+    panel = render.render_frames(model, result, samples=[k], width=640, height=480, panel=True)[0]
+    assert plain.shape == (480, 640, 3) and panel.shape[0] == 480 and panel.shape[1] > 640
+    side = panel[:, 640:]
+    blue = (side[:, :, 2] > 150) & (side[:, :, 0] < 80)  # the F_y curve drawn so far
+    assert blue.sum() > 20
+    with pytest.raises(ValueError, match="color_by = 'colour' is unknown"):
+        render.render_frames(model, result, samples=[k], color_by="colour")
+
+
+def test_squat_jump_video_draws_its_muscles():
+    kw = squatjump.reference_inputs("casius2013")
+    result = squatjump.simulate(**kw, t_end=0.2)
+    model = squatjump.build_model(kw["variant"], kw["segments"])
+    k = len(result.t) // 2
+    with_m = render.render_frames(model, result, samples=[k])[0]
+    without = render.render_frames(model, result, samples=[k], muscles=False)[0]
+    _, n = _redness(with_m, without)
+    assert n > 500
