@@ -275,6 +275,24 @@ def _optimize(args) -> int:
     return 0
 
 
+def _reproduce(args) -> int:
+    from . import reproduce
+    try:
+        sections = reproduce.check_sections(args.only)
+        out = reproduce.check_folder(args.out)
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
+    _say(f"reproducing {', '.join(sections)}{' (quick grids)' if args.quick else ''} into {out}/ ...")
+    card = reproduce.run(out, sections, quick=args.quick, progress=True)
+    if args.json:
+        print(json.dumps(card["counts"], sort_keys=True))
+    else:
+        c = card["counts"]
+        print(f"report {out / 'index.md'} (and index.html, scorecard.json): {c['reproduced']} reproduced, "
+              f"{c['close']} close, {c['not reproduced']} not reproduced, {c['not comparable']} not comparable")
+    return 0
+
+
 def _design(text):
     from .threeseg import LegDesign
     try:
@@ -563,6 +581,14 @@ def build_parser() -> argparse.ArgumentParser:
     op.add_argument("--out", default="onsets.json", help="where to write the best onsets (JSON)")
     op.add_argument("--json", action="store_true")
     op.set_defaults(func=_optimize)
+
+    rp = sub.add_parser("reproduce", help="every thesis table and figure beside leglab's, with a scorecard")
+    rp.add_argument("--out", default="report", help="report folder (default report/; replaced when complete)")
+    rp.add_argument("--quick", action="store_true", help="coarse grids (about a minute)")
+    rp.add_argument("--only", nargs="+", metavar="SECTION",
+                    help="run only these sections: vsb ch2 ch3 ch4 ch5 (default all)")
+    rp.add_argument("--json", action="store_true", help="print the verdict counts as JSON")
+    rp.set_defaults(func=_reproduce)
 
     ts = sub.add_parser("threeseg", help="thesis ch. III three-segment spring leg: tables, bifurcations, maps, hop")
     ts.add_argument("what", choices=["tables", "bifurcation", "map", "workrange", "asymmetric", "hop"])

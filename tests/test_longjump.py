@@ -125,38 +125,20 @@ def test_without_the_cone_the_ball_law_is_leglab_0_1(jump):
     assert np.max(np.abs(r.grf[st, 0]) / np.maximum(r.grf[st, 1], 1e-9)) > params.BALL_CONTACT["mu"]
 
 
-# Thesis ch. V targets for the default (rigid) model (issue "grounded in human data"); each miss is documented
-# in docs/results.md with its number and reason, and kept here as a strict xfail so that a fix shows.
+# Thesis ch. V targets for the default (rigid) model (issue "grounded in human data"), defined once in
+# leglab.reproduce (its scorecard shows them); each miss carries its documented reason there and in docs/results.md,
+# and is kept here as a strict xfail so that a fix shows.
 def _targets():
+    from leglab.reproduce import LONGJUMP_TARGETS
     miss = pytest.mark.xfail(strict=True, reason="documented miss (docs/results.md, long jump)")
-    return [
-        pytest.param("distance_m", 5.42, 6.02, id="distance 5.72 +- 0.3 m"),
-        pytest.param("contact_time_s", 0.090, 0.160, id="contact 90-160 ms", marks=miss),
-        pytest.param("passive_peak_N", 4000.0, 8000.0, id="passive peak 4-8 kN", marks=miss),
-        pytest.param("passive_peak_time_s", 0.0, 0.040, id="passive peak within 40 ms"),
-        pytest.param("active_peak_N", 2500.0, 4500.0, id="active peak 2.5-4.5 kN", marks=miss),
-        pytest.param("k_act_N_per_m", 14240.0, 21360.0, id="k_ACT 17.8 kN/m +- 20 %", marks=miss),
-        pytest.param("stv", 0.0, 0.20, id="STV <= 20 %", marks=miss),
-        pytest.param("knee_flexion_deg", 20.0, 30.0, id="knee flexion 25 +- 5 deg", marks=miss),
-        pytest.param("ankle_flexion_deg", 25.0, 35.0, id="ankle flexion 30 +- 5 deg", marks=miss),
-        pytest.param("passive_fx_fy_ratio", 0.0, 0.6, id="|F_X|/F_Y <= 0.6 at the passive peak"),
-        pytest.param("heel_loaded_in_passive_phase", 0.5, 1.5, id="heel loaded in the passive phase"),
-        pytest.param("sol_peak_N", 5950.0, 8050.0, id="SOL peak 7 kN +- 15 %"),
-        pytest.param("vas_peak_N", 5950.0, 8050.0, id="VAS peak 7 kN +- 15 %"),
-        pytest.param("sol_peak_rel", 0.35, 0.60, id="SOL peak at 0.35-0.6 t_C"),
-        pytest.param("vas_peak_rel", 0.35, 0.60, id="VAS peak at 0.35-0.6 t_C"),
-    ]
+    return [pytest.param(key, lo, hi, id=f"{label} {thesis}", marks=miss if reason else ())
+            for key, lo, hi, label, thesis, reason in LONGJUMP_TARGETS]
 
 
 @pytest.fixture(scope="module")
 def target_values(jump):
-    s = analysis.summary(jump)
-    heel = analysis.heel_load_interval(jump)
-    mp = s["muscle_peaks"]
-    return {**s, "distance_m": jump.distance, "passive_fx_fy_ratio": analysis.passive_fx_fy_ratio(jump),
-            "heel_loaded_in_passive_phase": float(heel is not None and heel[0] < 0.040),
-            "sol_peak_N": mp["SOL"]["force_N"], "vas_peak_N": mp["VAS"]["force_N"],
-            "sol_peak_rel": mp["SOL"]["time_rel"], "vas_peak_rel": mp["VAS"]["time_rel"]}
+    from leglab.reproduce import longjump_target_values
+    return longjump_target_values(jump)
 
 
 @pytest.mark.parametrize("key,lo,hi", _targets())
