@@ -193,3 +193,114 @@ def longjump_analysis_figure(result, path):
     fig.suptitle(f"long jump: {result.distance:.2f} m, contact {t_c * 1e3:.0f} ms")
     fig.tight_layout()
     return _save(fig, path)
+
+
+def twoseg_fig5(path, alphas=np.arange(55.0, 81.0, 2.5), speeds=np.arange(5.0, 12.1, 1.0)):
+    """Ch. IV Fig. 5: distance, take-off / touch-down energy and take-off angle over angle of attack x speed.
+    Returns the grids (3, n_speeds, n_alphas) and the best angle per speed."""
+    from . import twoseg as tw
+    plt = _plt()
+    grid = np.full((3, len(speeds), len(alphas)), np.nan)
+    for i, v in enumerate(speeds):
+        for j, a in enumerate(alphas):
+            r = tw.simulate(alpha0_deg=a, v0x=v, v0y=0.0, rtol=1e-8, atol=1e-10)
+            if r.distance is not None:
+                grid[:, i, j] = (r.distance, 100 * r.energy_ratio, r.takeoff_angle_deg)
+    fig, ax = plt.subplots(1, 3, figsize=(14, 4.2), dpi=110)
+    for k, (label, fmt) in enumerate((("jump distance (m)", "%.1f"), ("take-off / touch-down energy (%)", "%.0f"),
+                                      ("take-off angle (deg)", "%.0f"))):
+        c = ax[k].contour(alphas, speeds, grid[k], levels=10, cmap="viridis")
+        ax[k].clabel(c, fmt=fmt, fontsize=7)
+        ax[k].set_xlabel("angle of attack (deg)"), ax[k].set_ylabel("approach speed (m/s)"), ax[k].set_title(label)
+    best = np.asarray(alphas)[np.nanargmax(grid[0], axis=1)]
+    ax[0].plot(best, speeds, "k+", ms=10)
+    fig.suptitle("two-segment leg, ch. IV Fig. 5")
+    fig.tight_layout()
+    _save(fig, path)
+    return grid, best
+
+
+def twoseg_fig6(path, alphas=np.arange(55.0, 81.0, 2.5), designs=None):
+    """Ch. IV Fig. 6: distance over angle of attack x muscle design (m_MTC, R_A, R_l).  Returns {name: (values,
+    best angle per value, best distance per value)}."""
+    from . import twoseg as tw
+    plt = _plt()
+    designs = designs or (("m_mtc", np.array([2.0, 3.0, 4.0, 6.0, 8.0]), "m_MTC (kg)"),
+                          ("area_ratio", np.array([30.0, 60.0, 100.0, 140.0]), "R_A"),
+                          ("fibre_ratio", np.array([0.05, 0.1, 0.16, 0.25]), "R_l"))
+    out = {}
+    fig, ax = plt.subplots(1, len(designs), figsize=(14, 4.2), dpi=110)
+    for k, (name, values, label) in enumerate(designs):
+        g = np.array([[tw.simulate(alpha0_deg=a, v0y=0.0, rtol=1e-8, atol=1e-10, **{name: v}).distance or np.nan
+                       for a in alphas] for v in values])
+        c = ax[k].contour(alphas, values, g, levels=10, cmap="viridis")
+        ax[k].clabel(c, fmt="%.1f", fontsize=7)
+        best = np.asarray(alphas)[np.nanargmax(g, axis=1)]
+        ax[k].plot(best, values, "k+", ms=10)
+        ax[k].set_xlabel("angle of attack (deg)"), ax[k].set_ylabel(label)
+        out[name] = (values, best, np.nanmax(g, axis=1))
+    fig.suptitle("two-segment leg, ch. IV Fig. 6: jump distance (m)")
+    fig.tight_layout()
+    _save(fig, path)
+    return out
+
+
+def threeseg_fig3(path, ratios=(1.25, 1.5, 2.0, 2.5, 3.0)):
+    """Ch. III Fig. 3A, B: the h1 = 0 (ankle on the leg axis) and h3 = 0 (knee on the leg axis) lines in
+    (phi12, phi23) for several segment length ratios (Eq. 12a, b)."""
+    from . import threeseg as ts
+    plt = _plt()
+    p12 = np.radians(np.linspace(1.0, 179.0, 179))
+    fig, ax = plt.subplots(1, 2, figsize=(10, 4.4), dpi=110)
+    for k in ratios:
+        # h3 = 0 for lambda2/lambda1 = k (Eq. 12b); h1 = 0 for lambda2/lambda3 = k is the same curve with the roles
+        # of phi12 and phi23 swapped (Eq. 12a)
+        h3 = ts.h_zero_lines(ts.LegDesign.from_ratio(1.0, k, k), p12)[1]
+        ax[0].plot(np.degrees(h3), np.degrees(p12), label=f"λ2/λ3 = {k:g}")
+        ax[1].plot(np.degrees(p12), np.degrees(h3), label=f"λ2/λ1 = {k:g}")
+    for a, name in zip(ax, ("A: h1 = 0 (ankle on the leg axis)", "B: h3 = 0 (knee on the leg axis)")):
+        a.set_xlim(0, 180), a.set_ylim(0, 180), a.set_xlabel("ankle angle φ12 (deg)")
+        a.set_ylabel("knee angle φ23 (deg)"), a.set_title(name, fontsize=9), a.legend(fontsize=7)
+    fig.suptitle("ch. III Fig. 3 (the minimum of h3 = 0 is Tab. 1's φ23,Crit)")
+    fig.tight_layout()
+    _save(fig, path)
+
+
+def threeseg_fig5(path, lambda2s=(0.3, 0.4, 0.45), nus=(1.0, 2.0)):
+    """Ch. III Fig. 5: the nominal angle phi0 at which a symmetric bifurcation lies at phi_B (Eq. A10)."""
+    from . import threeseg as ts
+    plt = _plt()
+    pb = np.linspace(0.5, 179.5, 719)
+    fig, ax = plt.subplots(1, len(nus), figsize=(5 * len(nus), 4.2), dpi=110)
+    for a, nu in zip(np.atleast_1d(ax), nus):
+        for l2 in lambda2s:
+            p0 = ts.nominal_angle_at_bifurcation(pb, l2, nu)
+            p0 = np.where((p0 > 0) & (p0 < 180), p0, np.nan)
+            a.plot(pb, p0, label=f"λ2 = {l2:g}")
+        a.plot([0, 180], [0, 180], color="0.7", lw=0.8)
+        a.set_xlim(0, 180), a.set_ylim(0, 180), a.set_xlabel("bifurcation angle φB (deg)")
+        a.set_ylabel("nominal angle φ0 (deg)"), a.set_title(f"ν = {nu:g}"), a.legend(fontsize=7)
+    fig.suptitle("ch. III Fig. 5: φ0(φB), symmetric loading (Eq. A10)")
+    fig.tight_layout()
+    _save(fig, path)
+
+
+def threeseg_fig7(path, nus=np.linspace(0.1, 3.0, 30)):
+    """Ch. III Fig. 7A, B: lambda2,Crit(nu) (Eq. A13) and the critical nominal and bifurcation angles (Tab. 2)."""
+    from . import threeseg as ts
+    plt = _plt()
+    def crit(nu):
+        try:
+            return ts.critical_nominal_angle(float(nu))
+        except ValueError:  # no type II bifurcation (cos phi_B,Crit outside [-1, 1], nu near 3)
+            return (np.nan, np.nan, np.nan)
+    rows = np.array([crit(nu) for nu in nus])
+    fig, ax = plt.subplots(1, 2, figsize=(10, 4.2), dpi=110)
+    ax[0].plot(nus, rows[:, 0])
+    ax[0].set_xlabel("ν"), ax[0].set_ylabel("λ2,Crit"), ax[0].set_title("A: critical middle-segment length")
+    ax[1].plot(nus, rows[:, 2], label="φ0,Crit")
+    ax[1].plot(nus, rows[:, 1], label="φB,Crit")
+    ax[1].set_xlabel("ν"), ax[1].set_ylabel("angle (deg)"), ax[1].set_title("B: critical angles"), ax[1].legend()
+    fig.suptitle("ch. III Fig. 7: type II bifurcation (Tab. 2 values on these curves)")
+    fig.tight_layout()
+    _save(fig, path)

@@ -110,6 +110,18 @@ def _ch2(out: Path, quick: bool, sec: Section):
     leng = sm.sweep("lengthening", alpha0_deg=alphas, k=ks, v0=8.2, executor=ex)
     sm.save_sweep(leng, png_path=out / "ch2_fig5_lengthening.png")
     sec.figures.append(("ch2_fig5_lengthening.png", "Fig. 5 D–F (spring-mass model with leg lengthening)"))
+    m = 4 if quick else 12
+    two = sm.sweep("twomass", alpha0_deg=np.linspace(40, 80, m), k=np.linspace(5e3, 40e3, m), v0=8.2, executor=ex)
+    sm.save_sweep(two, png_path=out / "ch2_fig5_twomass.png")
+    sec.figures.append(("ch2_fig5_twomass.png", "Fig. 5 G–I (two-mass model with the wobbling mass)"))
+    simple_r = sm.simulate("simple")
+    _grf_plot(simple_r, out / "ch2_fig4b_simple.png", "simple spring-mass model, Tab. 1 stiffness (ch. II Fig. 4B)",
+              bands={"passive 4–8 kN (exp.)": (4000, 8000)})
+    sec.figures.append(("ch2_fig4b_simple.png", "Fig. 4B: GRF of the simple spring-mass model: no passive peak"))
+    from .analysis import grf_peaks
+    passive, _ = grf_peaks(simple_r.t, simple_r.grf[:, 1], simple_r.contact_time)
+    sec.claims.append(Claim("Fig. 4B: the simple spring-mass model has no passive peak (1 = none)", "none",
+                            float(passive.value is None), 0.5, 1.5, "", "ch. II Fig. 4B"))
     r = sm.simulate("twomass")
     _grf_plot(r, out / "ch2_fig6a_twomass.png", "two-mass model, Tab. 1 means (ch. II Fig. 6A/8)",
               bands={"passive 4–8 kN (exp.)": (4000, 8000), "active 2.5–4.5 kN": (2500, 4500)})
@@ -156,6 +168,13 @@ def _ch3(out: Path, quick: bool, sec: Section):
                        Claim(f"Tab. 2: φ0,Crit for ν = {nu:g}", f"{p0}°", c[2], *_band(p0, abs_=0.1), "°",
                              "ch. III Tab. 2")]
     sec.tables.append(("Tab. 2: type II bifurcation", "\n".join(rows)))
+    figures.threeseg_fig3(out / "ch3_fig3_hlines.png")
+    sec.figures.append(("ch3_fig3_hlines.png", "Fig. 3A, B: the h1 = 0 and h3 = 0 lines for several segment ratios"))
+    figures.threeseg_fig5(out / "ch3_fig5_phi0_phib.png")
+    sec.figures.append(("ch3_fig5_phi0_phib.png", "Fig. 5: nominal angle against bifurcation angle, symmetric loading"))
+    figures.threeseg_fig7(out / "ch3_fig7_critical.png")
+    sec.figures.append(("ch3_fig7_critical.png", "Fig. 7A, B: λ2,Crit(ν) and the critical nominal and bifurcation "
+                                                 "angles"))
     design = ts.HUMAN
     springs = [ts.Springs(math.radians(a), math.radians(b), design.r_lambda, 1.0)
                for a, b in ((130.0, 140.0), (140.0, 140.0), (140.0, 130.0))]
@@ -206,6 +225,18 @@ def _ch4(out: Path, quick: bool, sec: Section):
         d = tw.simulate(v0y=-0.4, **kw).distance
         sec.claims.append(Claim(f"sensitivity of the distance to {label}", thesis, 100 * (d / base - 1), lo, hi, "%",
                                 "ch. IV Results (sensitivity)"))
+    a5 = np.arange(55.0, 81.0, 12.5 if quick else 2.5)
+    figures.twoseg_fig5(out / "ch4_fig5.png", alphas=a5, speeds=np.arange(5.0, 12.1, 3.5 if quick else 1.0))
+    sec.figures.append(("ch4_fig5.png", "Fig. 5: distance, energy ratio and take-off angle over angle of attack and "
+                                        "approach speed"))
+    designs = None if not quick else (("m_mtc", np.array([2.0, 8.0]), "m_MTC (kg)"),
+                                      ("area_ratio", np.array([30.0, 140.0]), "R_A"),
+                                      ("fibre_ratio", np.array([0.05, 0.25]), "R_l"))
+    f6 = figures.twoseg_fig6(out / "ch4_fig6.png", alphas=a5, designs=designs)
+    sec.figures.append(("ch4_fig6.png", "Fig. 6: distance over angle of attack and muscle design (m_MTC, R_A, R_l)"))
+    values, best_a, best_d = f6["fibre_ratio"]
+    sec.claims.append(Claim("Fig. 6C: distance with short fibres (R_l = 0.05)", "~9 m", float(best_d[0]),
+                            *_band(9.0, abs_=0.5), "m", "ch. IV Fig. 6C"))
     speeds = (6.0, 9.0, 12.0) if quick else (6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 12.0)
     alphas = np.arange(58.0, 78.1, 4.0 if quick else 1.0)
     best = []
@@ -238,6 +269,16 @@ def _ch5(out: Path, quick: bool, sec: Section):
     _grf_plot(w, out / "ch5_fig8_wobbling.png", "long jump with wobbling masses (own optimum)",
               bands={"passive 4–8 kN": (4000, 8000), "active 2.5–4.5 kN": (2500, 4500)}, t_max=w.contact_time)
     sec.figures.append(("ch5_fig8_wobbling.png", "Fig. 8: GRF with wobbling masses (leglab's extension)"))
+    ratio, drift = vas_sensitivity(r, out / "ch5_fig7_vas_sensitivity.png")
+    sec.figures.append(("ch5_fig7_vas_sensitivity.png", "Fig. 7: sensitivity of the VAS force pattern to ℓ_CE,OPT, "
+                                                         "width, q(t), N_ECC, curvature and v_MAX (recorded ℓ_CE(t), "
+                                                         "q(t) of the optimum)"))
+    sec.claims.append(Claim("Fig. 7: the peak VAS force depends more on ℓ_CE,OPT, width, q and N_ECC than on G and "
+                            "v_MAX (smallest change of the first four / largest of the last two, ±10 %)",
+                            "yes (A–D vs E–F)", ratio, 1.0, 1e9, "", "ch. V Fig. 7"))
+    sec.claims.append(Claim("Fig. 7 check: the recomputed VAS force matches the simulated F_SE − F_PE (largest "
+                            "difference / F_MAX)", "(consistency)", drift, 0.0, 0.02, "", "leglab",
+                            "the CE velocity is differentiated from the sampled ℓ_CE(t)"))
     rows = ["| MTC | F_MAX (N) | ℓ_CE,opt (m) | ℓ_SE,0 (m) |", "|---|---|---|---|"]
     rows += [f"| {m} | {f:.0f} | {lo:.3f} | {ls:.3f} |" for m, (f, lo, ls) in params.THESIS_MUSCLE_TABLE.items()]
     sec.tables.append(("Tab. 1: specific muscle parameters (as used; one leg)", "\n".join(rows)))
@@ -249,6 +290,57 @@ def _ch5(out: Path, quick: bool, sec: Section):
         v = values[key]
         sec.claims.append(Claim(label, thesis, None if v is None else v * scale, lo * scale, hi * scale, unit,
                                 "ch. V Results", reason, absent="not reproduced"))
+
+
+def vas_sensitivity(result, path):
+    """Ch. V Fig. 7: the VAS CE force recomputed from the recorded ℓ_CE(t), q(t) of a jump with one parameter
+    changed by ±10 % (ℓ_CE,OPT, width, q, N_ECC = VSB's f_asym, curvature = a_rel, v_MAX = b_rel; VSB §5).
+
+    Returns (the smallest relative peak-force change of ℓ_CE,OPT, width, q, N_ECC divided by the largest of curvature
+    and v_MAX; the largest difference between the recomputed baseline and the simulated F_SE - F_PE, over F_MAX).
+    """
+    from dataclasses import replace
+    from . import longjump, params
+    from .muscle import ce_force
+    const = longjump.muscle_set().constants
+    f_max, l_opt, _ = params.THESIS_MUSCLE_TABLE["VAS"]
+    st = result.t <= result.contact_time
+    t, lce = result.t[st], result.lce["VAS"][st]
+    q = np.clip(result.q["VAS"][st], 1e-6, 1.0)
+    v = np.gradient(lce, t)
+
+    def force(c=const, lo=l_opt, qq=q):
+        return f_max * np.maximum(ce_force(v / lo, np.clip(qq, 1e-6, 1.0), lce / lo, c), 0.0)
+    base = force()
+    fpe = result.extra["f_pe"]["VAS"][st]
+    drift = float(np.max(np.abs(base - (result.fse["VAS"][st] - fpe))) / f_max)
+    cases = {"ℓ_CE,OPT": lambda k: force(lo=l_opt * k), "width": lambda k: force(c=replace(const, width=const.width * k)),
+             "q(t)": lambda k: force(qq=q * k), "N_ECC": lambda k: force(c=replace(const, f_asym=const.f_asym * k)),
+             "curvature G": lambda k: force(c=replace(const, a_rel=const.a_rel * k)),
+             "v_MAX": lambda k: force(c=replace(const, b_rel=const.b_rel * k))}
+    plt = _plt()
+    fig, axes = plt.subplots(2, 3, figsize=(12, 6), dpi=100, sharex=True, sharey=True)
+    change = {}
+    for ax, (name, fn) in zip(axes.ravel(), cases.items()):
+        ax.plot(t * 1e3, base / 1e3, "k", label="optimum")
+        peaks = []
+        for k, style in ((0.9, "--"), (1.1, ":")):
+            f = fn(k)
+            peaks.append(abs(f.max() / base.max() - 1.0))
+            ax.plot(t * 1e3, f / 1e3, style, label=f"× {k:g}")
+        change[name] = max(peaks)
+        ax.set_title(f"{name}: peak ±{100 * change[name]:.1f} %", fontsize=9)
+        ax.legend(fontsize=7)
+    for ax in axes[1]:
+        ax.set_xlabel("time (ms)")
+    for ax in axes[:, 0]:
+        ax.set_ylabel("VAS CE force (kN)")
+    fig.suptitle("ch. V Fig. 7: VAS force sensitivity (thesis: peak set by A–D, descent by E–F)")
+    fig.tight_layout()
+    _save(fig, path)
+    first = min(change[k] for k in ("ℓ_CE,OPT", "width", "q(t)", "N_ECC"))
+    last = max(change[k] for k in ("curvature G", "v_MAX"))
+    return float(first / last) if last > 0 else math.inf, drift
 
 
 # Thesis ch. V targets for the default (rigid) long jumper: key, band, label, thesis value, documented reason for

@@ -23,43 +23,11 @@ def figures(outdir, out):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    files = {}
-    alphas = np.arange(55.0, 81.0, 2.5)
-    speeds = np.arange(5.0, 12.1, 1.0)
-    grid = np.full((3, speeds.size, alphas.size), np.nan)
-    for i, v in enumerate(speeds):
-        for j, a in enumerate(alphas):
-            r = tw.simulate(alpha0_deg=a, v0x=v, v0y=0.0, rtol=1e-8, atol=1e-10)
-            if r.distance is not None:
-                grid[:, i, j] = (r.distance, 100 * r.energy_ratio, r.takeoff_angle_deg)
-    fig, ax = plt.subplots(1, 3, figsize=(14, 4.2), dpi=110)
-    for k, (label, fmt) in enumerate((("jump distance (m)", "%.1f"), ("take-off / touch-down energy (%)", "%.0f"),
-                                      ("take-off angle (deg)", "%.0f"))):
-        c = ax[k].contour(alphas, speeds, grid[k], levels=10, cmap="viridis")
-        ax[k].clabel(c, fmt=fmt, fontsize=7)
-        ax[k].set_xlabel("angle of attack (deg)"), ax[k].set_ylabel("approach speed (m/s)"), ax[k].set_title(label)
-    best = alphas[np.nanargmax(grid[0], axis=1)]
-    ax[0].plot(best, speeds, "k+", ms=10)
-    fig.suptitle("two-segment leg, ch. IV Fig. 5")
-    fig.tight_layout()
-    files["fig5"] = os.path.join(outdir, "fig5.png")
-    fig.savefig(files["fig5"])
-    plt.close(fig)
-    fig, ax = plt.subplots(1, 3, figsize=(14, 4.2), dpi=110)
-    for k, (name, values, label) in enumerate((("m_mtc", np.array([2.0, 3.0, 4.0, 6.0, 8.0]), "m_MTC (kg)"),
-                                               ("area_ratio", np.array([30.0, 60.0, 100.0, 140.0]), "R_A"),
-                                               ("fibre_ratio", np.array([0.05, 0.1, 0.16, 0.25]), "R_l"))):
-        g = np.array([[tw.simulate(alpha0_deg=a, v0y=0.0, rtol=1e-8, atol=1e-10, **{name: v}).distance or np.nan
-                       for a in alphas] for v in values])
-        c = ax[k].contour(alphas, values, g, levels=10, cmap="viridis")
-        ax[k].clabel(c, fmt="%.1f", fontsize=7)
-        ax[k].plot(alphas[np.nanargmax(g, axis=1)], values, "k+", ms=10)
-        ax[k].set_xlabel("angle of attack (deg)"), ax[k].set_ylabel(label)
-    fig.suptitle("two-segment leg, ch. IV Fig. 6: jump distance (m)")
-    fig.tight_layout()
-    files["fig6"] = os.path.join(outdir, "fig6.png")
-    fig.savefig(files["fig6"])
-    plt.close(fig)
+
+    from leglab import figures as lf
+    files = {"fig5": os.path.join(outdir, "fig5.png"), "fig6": os.path.join(outdir, "fig6.png")}
+    lf.twoseg_fig5(files["fig5"])
+    lf.twoseg_fig6(files["fig6"])
     fig, ax = plt.subplots(figsize=(5, 4), dpi=110)
     rows = out["optimal_alpha_vs_speed"]
     ax.plot([r["v0"] for r in rows], [r["alpha_opt_deg"] for r in rows], "o-", label="two-segment leg")
