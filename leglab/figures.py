@@ -304,3 +304,40 @@ def threeseg_fig7(path, nus=np.linspace(0.1, 3.0, 30)):
     fig.suptitle("ch. III Fig. 7: type II bifurcation (Tab. 2 values on these curves)")
     fig.tight_layout()
     _save(fig, path)
+
+
+def threeseg_fig6_8(path, n: int = 60):
+    """Ch. III Figs. 6 and 8: over (lambda2, nu), the bifurcation angles of the extremes of phi0(phi_B)
+    (cos phi_B,Extr = A +- sqrt(B), Eq. A12) with their nominal angles, and the region where a type II bifurcation
+    exists (the upper extreme and its nominal angle within [0, 180 deg]), with lambda2,Crit(nu) (Eq. A13).
+    Returns the type II mask (n_nu, n_lambda2) and the grids."""
+    from . import threeseg as ts
+    plt = _plt()
+    l2s = np.linspace(0.02, 0.5, n, endpoint=False)
+    nus = np.linspace(0.05, 3.95, n)
+    pb = np.full((2, n, n), np.nan)
+    p0 = np.full((2, n, n), np.nan)
+    for i, nu in enumerate(nus):
+        for j, l2 in enumerate(l2s):
+            _, _, ext = ts.bifurcation_extremes(float(l2), float(nu))
+            for k, e in enumerate(ext):
+                if e is not None:
+                    pb[k, i, j] = e
+                    p0[k, i, j] = float(ts.nominal_angle_at_bifurcation(e, float(l2), float(nu)))
+    type2 = np.isfinite(pb[1]) & (p0[1] > 0) & (p0[1] < 180)
+    fig, ax = plt.subplots(1, 3, figsize=(15, 4.4), dpi=100)
+    for a, data, title in ((ax[0], np.where(type2, p0[1], np.nan), "Fig. 6B: φ0 at the upper extreme (deg)"),
+                           (ax[1], np.where(type2, pb[1], np.nan), "Fig. 6D: φB,Extr of the upper extreme (deg)")):
+        im = a.pcolormesh(l2s, nus, data, shading="auto", cmap="viridis")
+        fig.colorbar(im, ax=a)
+        a.set_title(title, fontsize=9)
+    ax[2].pcolormesh(l2s, nus, type2.astype(float), shading="auto", cmap="Greys", vmin=0, vmax=2)
+    ax[2].set_title("Fig. 8: type II bifurcation exists (grey); type I for every λ2 < 1/2", fontsize=9)
+    crit_nu = nus[nus < 4.0]
+    for a in ax:
+        a.plot([ts.lambda2_crit(float(v)) for v in crit_nu], crit_nu, "r", lw=1, label="λ2,Crit(ν)")
+        a.set_xlabel("λ2"), a.set_ylabel("ν")
+    ax[2].legend(fontsize=7)
+    fig.tight_layout()
+    _save(fig, path)
+    return type2, l2s, nus

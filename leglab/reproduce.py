@@ -172,6 +172,16 @@ def _ch3(out: Path, quick: bool, sec: Section):
     sec.figures.append(("ch3_fig3_hlines.png", "Fig. 3A, B: the h1 = 0 and h3 = 0 lines for several segment ratios"))
     figures.threeseg_fig5(out / "ch3_fig5_phi0_phib.png")
     sec.figures.append(("ch3_fig5_phi0_phib.png", "Fig. 5: nominal angle against bifurcation angle, symmetric loading"))
+    type2, l2s, nus = figures.threeseg_fig6_8(out / "ch3_figs6_8_regions.png", n=30 if quick else 80)
+    sec.figures.append(("ch3_figs6_8_regions.png", "Figs. 6, 8: extremes of φ0(φB) over (λ2, ν) and the region of "
+                                                   "type II bifurcations"))
+    # the type II region starts at lambda2,Crit(nu) (Eq. A13): its left edge per nu row, in grid cells
+    step = l2s[1] - l2s[0]
+    gaps = [abs(l2s[np.flatnonzero(row)[0]] - ts.lambda2_crit(float(nu))) / step
+            for row, nu in zip(type2, nus) if row.any()]
+    sec.claims.append(Claim("Fig. 8: the type II region begins at λ2,Crit(ν) (largest gap over the ν rows, in grid "
+                            "cells of λ2)", "boundary λ2,Crit(ν)", float(max(gaps)) if gaps else None, 0.0, 1.0, "",
+                            "ch. III Fig. 8, Eq. A13"))
     figures.threeseg_fig7(out / "ch3_fig7_critical.png")
     sec.figures.append(("ch3_fig7_critical.png", "Fig. 7A, B: λ2,Crit(ν) and the critical nominal and bifurcation "
                                                  "angles"))
