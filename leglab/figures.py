@@ -1,6 +1,8 @@
 """Figures of the analytic models (thesis ch. II-IV); PNG, written atomically.  No physics here."""
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .io import atomic_path
@@ -341,3 +343,54 @@ def threeseg_fig6_8(path, n: int = 60):
     fig.tight_layout()
     _save(fig, path)
     return type2, l2s, nus
+
+
+def threeseg_fig4(path, n: int = 60):
+    """Ch. III Fig. 4A: segment-length designs (lambda1, lambda2, lambda3), lambda1 + lambda2 + lambda3 = 1, as points
+    of a triangle, coloured by the critical knee angle phi23,Crit (Tab. 1; defined where lambda2 >= lambda1) with the
+    equal (1:1:1) and the human-like (2:5:5) designs marked."""
+    from . import threeseg as ts
+    plt = _plt()
+    xs, ys, cs = [], [], []
+    for i in range(1, n):
+        for j in range(1, n - i):
+            l1, l2 = i / n, j / n
+            l3 = 1.0 - l1 - l2
+            if l3 <= 0:
+                continue
+            # barycentric -> plane: lambda1 at (0, 0), lambda3 at (1, 0), lambda2 at (0.5, sqrt(3)/2)
+            xs.append(l3 + 0.5 * l2)
+            ys.append(math.sqrt(3) / 2 * l2)
+            cs.append(ts.knee_critical_angle(l2 / l1)[0] if l2 >= l1 else np.nan)
+    fig, ax = plt.subplots(figsize=(6, 5.2), dpi=110)
+    sc = ax.scatter(xs, ys, c=cs, s=12, cmap="viridis", vmin=90, vmax=180)
+    fig.colorbar(sc, ax=ax, label="φ23,Crit (deg); blank: λ2 < λ1, no focus-free limit")
+    for (l1, l2, l3), name in (((1 / 3, 1 / 3, 1 / 3), "1:1:1"), ((2 / 12, 5 / 12, 5 / 12), "2:5:5 (human)")):
+        x, y = l3 + 0.5 * l2, math.sqrt(3) / 2 * l2
+        ax.plot(x, y, "r*", ms=12)
+        ax.annotate(name, (x, y), textcoords="offset points", xytext=(6, 4), color="r")
+    ax.plot([0, 1, 0.5, 0], [0, 0, math.sqrt(3) / 2, 0], "k", lw=0.8)
+    ax.text(-0.04, -0.05, "λ1 = 1"), ax.text(0.96, -0.05, "λ3 = 1"), ax.text(0.46, math.sqrt(3) / 2 + 0.03, "λ2 = 1")
+    ax.set_aspect("equal"), ax.axis("off")
+    ax.set_title("ch. III Fig. 4A: segment-length design triangle", fontsize=10)
+    fig.tight_layout()
+    _save(fig, path)
+
+
+def threeseg_fig10b(path, phi0_deg: float = 170.0, lambda2: float = 0.42, nus=np.linspace(1.0, 2.6, 33)):
+    """Ch. III Fig. 10B analogue: the symmetric working range at nominal angle ``phi0_deg`` against the exponent nu.
+    Returns (nus, dlambda) and the nu of the largest increase (where the range extends)."""
+    from . import threeseg as ts
+    plt = _plt()
+    rows = np.array([ts.symmetric_working_range(phi0_deg, lambda2, float(nu)) for nu in nus])
+    jump = int(np.argmax(np.diff(rows[:, 1])))
+    nu_crit = float(0.5 * (nus[jump] + nus[jump + 1]))
+    fig, ax = plt.subplots(figsize=(6, 4), dpi=110)
+    ax.plot(nus, rows[:, 1], "o-", ms=3, label="Δλ (translational)")
+    ax.axvline(nu_crit, color="C3", ls="--", label=f"largest increase at ν = {nu_crit:.2f}")
+    ax.axvline(1.7, color="0.5", ls=":", label="thesis: ν ≈ 1.7")
+    ax.set_xlabel("ν"), ax.set_ylabel("working range Δλ"), ax.legend(fontsize=8)
+    ax.set_title(f"ch. III Fig. 10B analogue: φ0 = {phi0_deg:g}°, λ2 = {lambda2:g}, symmetric loading", fontsize=9)
+    fig.tight_layout()
+    _save(fig, path)
+    return nus, rows[:, 1], nu_crit

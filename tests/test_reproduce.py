@@ -29,6 +29,7 @@ def test_quick_report_has_every_figure_and_a_consistent_scorecard(report):
     md = (report / "index.md").read_text()
     assert f"{card['counts']['reproduced']} reproduced" in md and "![" in md
     assert "<table>" in (report / "index.html").read_text()
+    assert (report / "scorecard.md").read_text().startswith("# Scorecard")
     claims = {c["claim"]: c for s in card["sections"].values() for c in s["claims"]}
     assert claims["Tab. 2: φ0,Crit for ν = 2"]["verdict"] == "reproduced"
     assert claims["jump distance"]["verdict"] == "reproduced"
