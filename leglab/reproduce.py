@@ -267,9 +267,21 @@ def _ch4(out: Path, quick: bool, sec: Section):
     for v in speeds:
         d = [tw.simulate(alpha0_deg=a, v0x=v, v0y=0.0, rtol=1e-8, atol=1e-10).distance or np.nan for a in alphas]
         best.append(float(alphas[int(np.nanargmax(d))]))
+    from . import springmass as sm
+    sm_alphas = np.arange(20.0, 80.1, 4.0 if quick else 1.0)
+    best_sm = []
+    for v in speeds:  # the thesis's spring-mass comparison: leg stiffness 16 kN/m (ch. IV Fig. 7)
+        d = [sm.simulate("simple", k=16e3, alpha0_deg=a, v0=v).distance or np.nan for a in sm_alphas]
+        best_sm.append(float(sm_alphas[int(np.nanargmax(d))]))
     _xy_plot(speeds, best, out / "ch4_fig7_alpha_opt.png", "approach speed (m/s)", "optimal angle of attack (deg)",
-             "ch. IV Fig. 7: optimal angle of attack (thesis: 65–70°, insensitive above 6 m/s)", band=(65, 70))
-    sec.figures.append(("ch4_fig7_alpha_opt.png", "Fig. 7 (two-segment curve): optimal angle of attack against speed"))
+             "ch. IV Fig. 7: optimal angle of attack (thesis two-segment: 65–70°, insensitive above 6 m/s)",
+             band=(65, 70), extra=(best_sm, "spring-mass model, k = 16 kN/m"))
+    sec.figures.append(("ch4_fig7_alpha_opt.png", "Fig. 7: optimal angle of attack against speed, two-segment leg and "
+                                                  "spring-mass model (16 kN/m)"))
+    sec.claims.append(Claim("Fig. 7: the spring-mass model's optimal angle of attack depends more on speed than the "
+                            "two-segment leg's (change over 6–12 m/s, spring-mass minus two-segment)",
+                            "constant stiffness: not robust; the muscle adapts (ch. IV Discussion)",
+                            abs(best_sm[-1] - best_sm[0]) - abs(best[-1] - best[0]), 5.0, 1e9, "°", "ch. IV Fig. 7"))
     sec.claims.append(Claim("Fig. 7: optimal angle of attack, 6–12 m/s (mean)", "65–70°", float(np.mean(best)),
                             65.0, 70.0, "°", "ch. IV Fig. 7"))
 
@@ -285,14 +297,19 @@ def _ch5(out: Path, quick: bool, sec: Section):
                       title="long jump take-off, rigid model (thesis: passive 4–8 kN, active 2.5–4.5 kN)")
     sec.figures.append(("ch5_fig3_grf.png", "Figs. 2/3A: GRF of leglab's optimal long jump (rigid model)"))
     figures.longjump_analysis_figure(r, out / "ch5_fig3b_4_analysis.png")
-    sec.figures.append(("ch5_fig3b_4_analysis.png", "Figs. 3B, 4, 5: leg stiffness, the GRF split into muscle and "
-                                                    "no-muscle parts with M01, muscle forces"))
+    sec.figures.append(("ch5_fig3b_4_analysis.png", "Figs. 3A, 3B, 4, 5, 8: leg force against leg length, leg "
+                                                    "stiffness, the GRF split into muscle and no-muscle parts, muscle "
+                                                    "forces, ankle and knee rotational stiffness with R_C"))
+    rc = s.get("rc_active_range")
+    sec.claims.append(Claim("Fig. 8: R_C = c12/c23 during the active peak (0.3–0.9 t_C), its minimum", "well above 0.4",
+                            None if not rc else float(rc[0]), 0.4, 1e9, "", "ch. V Fig. 8"))
     _lengths_plot(r, out / "ch5_fig6_lengths.png")
     sec.figures.append(("ch5_fig6_lengths.png", "Fig. 6: CE and SE lengths of SOL and VAS during contact"))
     w = longjump.simulate(wobbling=True)
-    _grf_plot(w, out / "ch5_fig8_wobbling.png", "long jump with wobbling masses (own optimum)",
+    _grf_plot(w, out / "ch5_wobbling_grf.png", "long jump with wobbling masses (own optimum)",
               bands={"passive 4–8 kN": (4000, 8000), "active 2.5–4.5 kN": (2500, 4500)}, t_max=w.contact_time)
-    sec.figures.append(("ch5_fig8_wobbling.png", "Fig. 8: GRF with wobbling masses (leglab's extension)"))
+    sec.figures.append(("ch5_wobbling_grf.png", "Beyond the thesis: GRF of the long jumper with wobbling masses "
+                                                "(ch. V Discussion), its own optimum"))
     ratio, drift = vas_sensitivity(r, out / "ch5_fig7_vas_sensitivity.png")
     sec.figures.append(("ch5_fig7_vas_sensitivity.png", "Fig. 7: sensitivity of the VAS force pattern to ℓ_CE,OPT, "
                                                          "width, q(t), N_ECC, curvature and v_MAX (recorded ℓ_CE(t), "
@@ -432,10 +449,12 @@ def _grf_plot(r, path, title, bands=None, t_max=None):
     _save(fig, path)
 
 
-def _xy_plot(x, y, path, xlabel, ylabel, title, band=None):
+def _xy_plot(x, y, path, xlabel, ylabel, title, band=None, extra=None):
     plt = _plt()
     fig, ax = plt.subplots(figsize=(5.5, 4), dpi=110)
     ax.plot(x, y, "o-", label="leglab")
+    if extra is not None:
+        ax.plot(x, extra[0], "s--", label=f"leglab, {extra[1]}")
     if band:
         ax.axhspan(*band, color="C1", alpha=0.2, label="thesis")
     ax.set_xlabel(xlabel), ax.set_ylabel(ylabel), ax.set_title(title, fontsize=9), ax.legend()
