@@ -260,7 +260,8 @@ def _ch4(out: Path, quick: bool, sec: Section):
     sec.figures.append(("ch4_fig6.png", "Fig. 6: distance over angle of attack and muscle design (m_MTC, R_A, R_l)"))
     values, best_a, best_d = f6["fibre_ratio"]
     sec.claims.append(Claim("Fig. 6C: distance with short fibres (R_l = 0.05)", "~9 m", float(best_d[0]),
-                            *_band(9.0, abs_=0.5), "m", "ch. IV Fig. 6C"))
+                            *_band(9.0, abs_=0.5), "m", "ch. IV Fig. 6C",
+                            "the best angle of attack is searched on the grid (12.5° steps in --quick)"))
     speeds = (6.0, 9.0, 12.0) if quick else (6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 12.0)
     alphas = np.arange(58.0, 78.1, 4.0 if quick else 1.0)
     best = []
