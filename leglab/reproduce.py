@@ -386,7 +386,7 @@ def vas_sensitivity(result, path):
 
 
 # Thesis ch. V targets for the default (rigid) long jumper: key, band, label, thesis value, documented reason for
-# a miss (docs/results.md).  tests/test_longjump.py asserts them (misses as strict xfails).
+# a miss (docs/discussion.md).  tests/test_longjump.py asserts them (misses as strict xfails).
 LONGJUMP_TARGETS = (
     ("distance_m", 5.42, 6.02, "jump distance", "5.72 m", ""),
     ("contact_time_s", 0.090, 0.160, "contact time", "~115 ms (90–160 ms)",
@@ -398,7 +398,7 @@ LONGJUMP_TARGETS = (
     ("k_act_N_per_m", 14240.0, 21360.0, "active leg stiffness k_ACT", "17.8 kN/m",
      "stiff leg: the optimum's preactivations sit on their feasibility limits"),
     ("stv", 0.0, 0.20, "stiffness variation STV", "15.4 %",
-     "tendon-only SE (Tab. 1); with the aponeurosis compliance STV falls to 12.5 % (docs/results.md)"),
+     "tendon-only SE (Tab. 1); with the aponeurosis compliance STV falls to 12.5 % (docs/discussion.md)"),
     ("knee_flexion_deg", 20.0, 30.0, "knee flexion", "25°", "stiff leg (see k_ACT)"),
     ("ankle_flexion_deg", 25.0, 35.0, "ankle flexion", "30°", "stiff leg (see k_ACT)"),
     ("passive_fx_fy_ratio", 0.0, 0.6, "|F_X|/F_Y at the passive peak", "steeper than the two-mass model", ""),

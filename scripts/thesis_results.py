@@ -1,4 +1,4 @@
-"""leglab's headline numbers beside the thesis's (for docs/results.md and the issue notes).
+"""leglab's headline numbers beside the thesis's (for docs/discussion.md and the issue notes).
 
 Usage: python scripts/thesis_results.py [--out results.json]
 """

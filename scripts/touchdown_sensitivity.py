@@ -1,4 +1,4 @@
-"""Touch-down sensitivity table of the long jumper (docs/results.md): each touch-down angle +-5 deg and each
+"""Touch-down sensitivity table of the long jumper (docs/discussion.md): each touch-down angle +-5 deg and each
 angular velocity (least-kinetic-energy mode: the foot speed) x 0.5 / x 1.5, onsets re-optimised by CMA-ES.
 
 Usage: python scripts/touchdown_sensitivity.py [--velocities least_kinetic_energy|segments] [--heel fixation|pad]

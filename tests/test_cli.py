@@ -65,7 +65,7 @@ def test_jump_json_video_and_figure(tmp_path, capsys):
     assert out["heel_load_interval_s"] is None or 0 <= out["heel_load_interval_s"][0] <= out["heel_load_interval_s"][1]
     assert out["passive_fx_fy_ratio"] > 0 and 0.0 < out["foot_dy_m"] < 0.2
     assert len(out["rc_active"]) == 2 and out["rc_active"][0] <= out["rc_active"][1]
-    # leglab's stored optimum preactivates SOL right up to its feasibility limit (docs/results.md)
+    # leglab's stored optimum preactivates SOL right up to its feasibility limit (docs/discussion.md)
     assert any(line.startswith("SOL: N_PREACT") for line in out["optimum_on_bound"])
     frames, _ = imageio_ffmpeg.count_frames_and_secs(str(video))
     assert frames >= 6

@@ -126,11 +126,11 @@ def test_without_the_cone_the_ball_law_is_leglab_0_1(jump):
 
 
 # Thesis ch. V targets for the default (rigid) model (issue "grounded in human data"), defined once in
-# leglab.reproduce (its scorecard shows them); each miss carries its documented reason there and in docs/results.md,
+# leglab.reproduce (its scorecard shows them); each miss carries its documented reason there and in docs/discussion.md,
 # and is kept here as a strict xfail so that a fix shows.
 def _targets():
     from leglab.reproduce import LONGJUMP_TARGETS
-    miss = pytest.mark.xfail(strict=True, reason="documented miss (docs/results.md, long jump)")
+    miss = pytest.mark.xfail(strict=True, reason="documented miss (docs/discussion.md, long jump)")
     return [pytest.param(key, lo, hi, id=f"{label} {thesis}", marks=miss if reason else ())
             for key, lo, hi, label, thesis, reason in LONGJUMP_TARGETS]
 
@@ -149,7 +149,7 @@ def test_thesis_target(target_values, key, lo, hi):
 
 def test_preactivation_pattern_against_the_thesis(jump):
     """Thesis: VAS and SOL above GLM and RF, GAS and HAM off.  leglab's optimum: HAM and RF off, VAS highest;
-    GLM above SOL and GAS preactivated are documented misses (docs/results.md)."""
+    GLM above SOL and GAS preactivated are documented misses (docs/discussion.md)."""
     pre = jump.scalars["preactivation"]
     assert pre["HAM"] == 0.0 and pre["RF"] == 0.0
     assert pre["VAS"] == max(pre.values())
@@ -175,7 +175,7 @@ def test_wobbling_masses_move_and_soften_the_impact(jump, wobbly):
     assert 1e-3 < np.max(np.abs(soft)) < 0.05
     pj, pw = analysis.summary(jump), analysis.summary(wobbly)
     assert pw["passive_peak_N"] < pj["passive_peak_N"]
-    # the ball's own law (Eq. 1) sets the foot's displacement: the soft masses leave it within 1 mm (docs/results.md;
+    # the ball's own law (Eq. 1) sets the foot's displacement: the soft masses leave it within 1 mm (docs/discussion.md;
     # the thesis's hope that soft tissue explains the measured ~2 cm is not borne out by this model)
     depth_rigid = -np.min(jump.extra["ball"][:, 1])
     depth_soft = -np.min(wobbly.extra["ball"][:, 1])

@@ -77,7 +77,7 @@ def test_heel_pad_parameters_do_not_act_under_the_fixation():
 
 def test_leglab_0_1_long_jumper_is_still_available():
     """Fixation heel, unbounded ball law, least-kinetic-energy touch-down, isometric fibres: leglab 0.1's jump
-    with its stored onsets (5.352728 m, docs/results.md)."""
+    with its stored onsets (5.352728 m, docs/discussion.md)."""
     onsets = {"GAS": 0.9145910304286191, "GLM": -0.7503810401208111, "HAM": 0.9731489027151042,
               "RF": -0.7053867729919858, "SOL": -0.3944482264410546, "VAS": -0.6574747855522595}
     r = longjump.simulate(onsets, touchdown=params.TOUCHDOWN_LEGLAB_0_1, heel={"mode": "fixation"},
