@@ -444,7 +444,7 @@ def _derivative(x, stim, seg, soft, P, A1, A2, ball, heel, lim, limprm, invw, g)
     """dx/dt = (q', q'', act') at state x with stimulation ``stim`` (the right-hand side RK4 integrates)."""
     nx = x.shape[0]
     nv = (nx - NACT) // 2
-    M, f, L, qacc, dact, out, xs, F, wk, c4 = _workspace(nv, nx, soft.shape[0])
+    M, f, L, qacc, dact, out, xs, F, wk = _workspace(nv, nx, soft.shape[0])
     _rhs(x[:nv], x[nv:2 * nv], x[2 * nv:], stim, seg, soft, P, A1, A2, ball, heel, lim, limprm, invw, g, M, f, L,
          qacc, dact, out, wk)
     dx = np.empty(nx)
@@ -458,7 +458,7 @@ def _derivative(x, stim, seg, soft, P, A1, A2, ball, heel, lim, limprm, invw, g)
 def _step(x, stim, h, seg, soft, P, A1, A2, ball, heel, lim, limprm, invw, g, w):
     """One RK4 step of x = (q, v, act) in place, the stage layout of MuJoCo's mj_RungeKutta."""
     nv = (x.shape[0] - NACT) // 2
-    M, f, L, qacc, dact, out, xs, F, wk, c4 = w
+    M, f, L, qacc, dact, out, xs, F, wk = w
     aa = (0.5, 0.5, 1.0)
     bw = (1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0)
     n = x.shape[0]
@@ -503,7 +503,7 @@ def _channels(x, seg, soft, nv, out):
 @_jit
 def _workspace(nv, nx, nsoft):
     return (np.empty((nv, nv)), np.empty(nv), np.empty((nv, nv)), np.empty(nv), np.empty(NACT), np.empty(4),
-            np.empty(nx), np.empty((4, nx)), np.empty((NB + nsoft, 16)), np.empty(4))
+            np.empty(nx), np.empty((4, nx)), np.empty((NB + nsoft, 16)))
 
 
 @_jit
