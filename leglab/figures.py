@@ -297,12 +297,19 @@ def threeseg_fig7(path, nus=np.linspace(0.1, 3.0, 30)):
         except ValueError:  # no type II bifurcation (cos phi_B,Crit outside [-1, 1], nu near 3)
             return (np.nan, np.nan, np.nan)
     rows = np.array([crit(nu) for nu in nus])
-    fig, ax = plt.subplots(1, 2, figsize=(10, 4.2), dpi=110)
+    fig, ax = plt.subplots(1, 3, figsize=(15, 4.2), dpi=110)
     ax[0].plot(nus, rows[:, 0])
     ax[0].set_xlabel("ν"), ax[0].set_ylabel("λ2,Crit"), ax[0].set_title("A: critical middle-segment length")
     ax[1].plot(nus, rows[:, 2], label="φ0,Crit")
     ax[1].plot(nus, rows[:, 1], label="φB,Crit")
+    ax[1].plot(nus, rows[:, 2] - rows[:, 1], label="Δφ,Crit")
     ax[1].set_xlabel("ν"), ax[1].set_ylabel("angle (deg)"), ax[1].set_title("B: critical angles"), ax[1].legend()
+    lam0 = np.array([ts.symmetric_leg_length(p, l2) if np.isfinite(p) else np.nan for p, l2 in zip(rows[:, 2], rows[:, 0])])
+    lamb = np.array([ts.symmetric_leg_length(p, l2) if np.isfinite(p) else np.nan for p, l2 in zip(rows[:, 1], rows[:, 0])])
+    ax[2].plot(nus, lam0, label="λ0,Crit"), ax[2].plot(nus, lamb, label="λB,Crit")
+    ax[2].plot(nus, lam0 - lamb, label="Δλ,Crit")
+    ax[2].set_xlabel("ν"), ax[2].set_ylabel("relative leg length"), ax[2].set_title("C: critical lengths")
+    ax[2].legend()
     fig.suptitle("ch. III Fig. 7: type II bifurcation (Tab. 2 values on these curves)")
     fig.tight_layout()
     _save(fig, path)
@@ -327,16 +334,21 @@ def threeseg_fig6_8(path, n: int = 60):
                     pb[k, i, j] = e
                     p0[k, i, j] = float(ts.nominal_angle_at_bifurcation(e, float(l2), float(nu)))
     type2 = np.isfinite(pb[1]) & (p0[1] > 0) & (p0[1] < 180)
-    fig, ax = plt.subplots(1, 3, figsize=(15, 4.4), dpi=100)
-    for a, data, title in ((ax[0], np.where(type2, p0[1], np.nan), "Fig. 6B: φ0 at the upper extreme (deg)"),
-                           (ax[1], np.where(type2, pb[1], np.nan), "Fig. 6D: φB,Extr of the upper extreme (deg)")):
-        im = a.pcolormesh(l2s, nus, data, shading="auto", cmap="viridis")
+    fig, axes = plt.subplots(2, 3, figsize=(15, 8.4), dpi=100)
+    ax = axes.ravel()
+    panels = ((ax[0], p0[0], "Fig. 6A: φ0 at the extreme A + √B (deg)"),
+              (ax[1], np.where(type2, p0[1], np.nan), "Fig. 6B: φ0 at the upper extreme A − √B (deg)"),
+              (ax[3], pb[0], "Fig. 6C: φB,Extr of A + √B (deg)"),
+              (ax[4], np.where(type2, pb[1], np.nan), "Fig. 6D: φB,Extr of the upper extreme (deg)"))
+    for a, data, title in panels:
+        im = a.pcolormesh(l2s, nus, np.where((data > 0) & (data < 180), data, np.nan), shading="auto", cmap="viridis")
         fig.colorbar(im, ax=a)
         a.set_title(title, fontsize=9)
     ax[2].pcolormesh(l2s, nus, type2.astype(float), shading="auto", cmap="Greys", vmin=0, vmax=2)
     ax[2].set_title("Fig. 8: type II bifurcation exists (grey); type I for every λ2 < 1/2", fontsize=9)
+    ax[5].axis("off")
     crit_nu = nus[nus < 4.0]
-    for a in ax:
+    for a in ax[:5]:
         a.plot([ts.lambda2_crit(float(v)) for v in crit_nu], crit_nu, "r", lw=1, label="λ2,Crit(ν)")
         a.set_xlabel("λ2"), a.set_ylabel("ν")
     ax[2].legend(fontsize=7)

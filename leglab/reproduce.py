@@ -197,8 +197,8 @@ def _ch3(out: Path, quick: bool, sec: Section):
                             "leglab's value is the symmetric-loading working range of a λ2 = 0.42 leg; the thesis "
                             "follows the oblique (asymmetric) branch of its design, which leglab does not trace"))
     figures.threeseg_fig7(out / "ch3_fig7_critical.png")
-    sec.figures.append(("ch3_fig7_critical.png", "Fig. 7A, B: λ2,Crit(ν) and the critical nominal and bifurcation "
-                                                 "angles"))
+    sec.figures.append(("ch3_fig7_critical.png", "Fig. 7A–C: λ2,Crit(ν), the critical nominal and bifurcation angles "
+                                                 "and lengths with the working ranges Δφ,Crit and Δλ,Crit"))
     design = ts.HUMAN
     springs = [ts.Springs(math.radians(a), math.radians(b), design.r_lambda, 1.0)
                for a, b in ((130.0, 140.0), (140.0, 140.0), (140.0, 130.0))]
@@ -305,7 +305,7 @@ def _ch5(out: Path, quick: bool, sec: Section):
     sec.claims.append(Claim("Fig. 8: R_C = c12/c23 during the active peak (0.3–0.9 t_C), its minimum", "well above 0.4",
                             None if not rc else float(rc[0]), 0.4, 1e9, "", "ch. V Fig. 8"))
     _lengths_plot(r, out / "ch5_fig6_lengths.png")
-    sec.figures.append(("ch5_fig6_lengths.png", "Fig. 6: CE and SE lengths of SOL and VAS during contact"))
+    sec.figures.append(("ch5_fig6_lengths.png", "Fig. 6: CE and SE lengths of SOL, VAS, RF and GLM during contact"))
     w = longjump.simulate(wobbling=True)
     _grf_plot(w, out / "ch5_wobbling_grf.png", "long jump with wobbling masses (own optimum)",
               bands={"passive 4–8 kN": (4000, 8000), "active 2.5–4.5 kN": (2500, 4500)}, t_max=w.contact_time)
@@ -466,8 +466,8 @@ def _xy_plot(x, y, path, xlabel, ylabel, title, band=None, extra=None):
 def _lengths_plot(r, path):
     plt = _plt()
     st = r.t <= r.contact_time
-    fig, ax = plt.subplots(1, 2, figsize=(9, 3.8), dpi=110)
-    for a, m in zip(ax, ("SOL", "VAS")):
+    fig, ax = plt.subplots(1, 4, figsize=(16, 3.8), dpi=110)
+    for a, m in zip(ax, ("SOL", "VAS", "RF", "GLM")):
         a.plot(r.t[st] * 1e3, r.lce[m][st] * 100, label="CE")
         a.plot(r.t[st] * 1e3, r.lse[m][st] * 100, label="SE")
         a.set_title(f"{m} (ch. V Fig. 6)"), a.set_xlabel("time (ms)"), a.set_ylabel("length (cm)"), a.legend()
