@@ -406,3 +406,35 @@ def threeseg_fig10b(path, phi0_deg: float = 170.0, lambda2: float = 0.42, nus=np
     fig.tight_layout()
     _save(fig, path)
     return nus, rows[:, 1], nu_crit
+
+
+def threeseg_fig10a(path, lambda2: float = 0.42, nu: float = 2.0, phi0s=(130.0, 150.0, 170.0),
+                    lambda1s=np.linspace(0.12, 0.45, 12)):
+    """Ch. III Fig. 10A: the bifurcation of a symmetric nominal configuration found by the general (asymmetric)
+    solver (Q = 0, grad Q = 0, R_C free; Eqs. 6, A8) for legs of equal lambda2 and different R_lambda, against the
+    closed-form symmetric value (Eq. A10).  Returns the largest difference (deg) over designs and nominal angles."""
+    from . import threeseg as ts
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(6, 4.2), dpi=110)
+    worst = 0.0
+    for phi0 in phi0s:
+        pb_sym = ts.symmetric_bifurcation(phi0, lambda2, nu)
+        r_l, pb = [], []
+        for l1 in lambda1s:
+            d = ts.LegDesign(float(l1), lambda2, 1.0 - float(l1) - lambda2)
+            x = ts.solve_bifurcation(d, math.radians(phi0), math.radians(phi0), nu,
+                                     [math.radians(pb_sym), math.radians(pb_sym), d.r_lambda])
+            if x is None:
+                continue
+            r_l.append(d.r_lambda)
+            pb.append(math.degrees(0.5 * (x[0] + x[1])))
+            worst = max(worst, abs(math.degrees(x[0]) - pb_sym), abs(math.degrees(x[1]) - pb_sym),
+                        abs(x[2] - d.r_lambda) * 180.0)
+        ax.plot(r_l, pb, "o", label=f"φ0 = {phi0:g}°: general solver")
+        ax.axhline(pb_sym, color="0.6", lw=0.8)
+    ax.set_xscale("log"), ax.set_xlabel("R_λ (= R_C, stiffness equilibrium)"), ax.set_ylabel("φB (deg)")
+    ax.set_title(f"ch. III Fig. 10A: φB independent of R_λ (λ2 = {lambda2:g}, ν = {nu:g}); lines: Eq. A10", fontsize=9)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    _save(fig, path)
+    return worst

@@ -189,6 +189,12 @@ def _ch3(out: Path, quick: bool, sec: Section):
                             "ch. III Fig. 8, Eq. A13"))
     figures.threeseg_fig4(out / "ch3_fig4_designs.png", n=30 if quick else 60)
     sec.figures.append(("ch3_fig4_designs.png", "Fig. 4A: the segment-length design triangle, coloured by φ23,Crit"))
+    worst = figures.threeseg_fig10a(out / "ch3_fig10a_rlambda.png", lambda1s=np.linspace(0.12, 0.45, 4 if quick else 12))
+    sec.figures.append(("ch3_fig10a_rlambda.png", "Fig. 10A: the bifurcation angle does not depend on R_λ under "
+                                                  "stiffness equilibrium (general solver vs Eq. A10)"))
+    sec.claims.append(Claim("Fig. 10A: with R_C = R_λ the bifurcation angle is independent of R_λ (largest "
+                            "difference of the general solver from Eq. A10 over designs and φ0)", "independent",
+                            worst, 0.0, 0.01, "°", "ch. III Fig. 10A"))
     _, _, nu_crit = figures.threeseg_fig10b(out / "ch3_fig10b_nu.png",
                                             nus=np.linspace(1.0, 2.6, 17 if quick else 65))
     sec.figures.append(("ch3_fig10b_nu.png", "Fig. 10B analogue: working range at φ0 = 170° against ν"))
@@ -274,11 +280,21 @@ def _ch4(out: Path, quick: bool, sec: Section):
     for v in speeds:  # the thesis's spring-mass comparison: leg stiffness 16 kN/m (ch. IV Fig. 7)
         d = [sm.simulate("simple", k=16e3, alpha0_deg=a, v0=v).distance or np.nan for a in sm_alphas]
         best_sm.append(float(sm_alphas[int(np.nanargmax(d))]))
+    best_fl = []
+    for v in speeds:  # the same leg with an extensor force-length relation, l_opt = 1.4 l_f (ch. IV Fig. 7, x)
+        d = [tw.simulate(alpha0_deg=a, v0x=v, v0y=0.0, rtol=1e-8, atol=1e-10, fl_opt_ratio=1.4).distance or np.nan
+             for a in alphas]
+        best_fl.append(float(alphas[int(np.nanargmax(d))]))
     _xy_plot(speeds, best, out / "ch4_fig7_alpha_opt.png", "approach speed (m/s)", "optimal angle of attack (deg)",
              "ch. IV Fig. 7: optimal angle of attack (thesis two-segment: 65–70°, insensitive above 6 m/s)",
-             band=(65, 70), extra=(best_sm, "spring-mass model, k = 16 kN/m"))
-    sec.figures.append(("ch4_fig7_alpha_opt.png", "Fig. 7: optimal angle of attack against speed, two-segment leg and "
-                                                  "spring-mass model (16 kN/m)"))
+             band=(65, 70), extra=(best_sm, "spring-mass model, k = 16 kN/m"),
+             extra2=(best_fl, "with force-length, l_opt = 1.4 l_f"))
+    sec.figures.append(("ch4_fig7_alpha_opt.png", "Fig. 7: optimal angle of attack against speed: two-segment leg, "
+                                                  "spring-mass model (16 kN/m), and the leg with a force-length "
+                                                  "relation (ℓ_opt = 1.4 ℓ_f)"))
+    sec.claims.append(Claim("Fig. 7: a force-length relation (ℓ_opt = 1.4 ℓ_f) increases the speed dependency of the "
+                            "optimal angle (change over 6–12 m/s, with minus without)", "slightly increased",
+                            abs(best_fl[-1] - best_fl[0]) - abs(best[-1] - best[0]), 1.0, 1e9, "°", "ch. IV Discussion"))
     sec.claims.append(Claim("Fig. 7: the spring-mass model's optimal angle of attack depends more on speed than the "
                             "two-segment leg's (change over 6–12 m/s, spring-mass minus two-segment)",
                             "constant stiffness: not robust; the muscle adapts (ch. IV Discussion)",
@@ -450,12 +466,13 @@ def _grf_plot(r, path, title, bands=None, t_max=None):
     _save(fig, path)
 
 
-def _xy_plot(x, y, path, xlabel, ylabel, title, band=None, extra=None):
+def _xy_plot(x, y, path, xlabel, ylabel, title, band=None, extra=None, extra2=None):
     plt = _plt()
     fig, ax = plt.subplots(figsize=(5.5, 4), dpi=110)
     ax.plot(x, y, "o-", label="leglab")
-    if extra is not None:
-        ax.plot(x, extra[0], "s--", label=f"leglab, {extra[1]}")
+    for e, style in ((extra, "s--"), (extra2, "x:")):
+        if e is not None:
+            ax.plot(x, e[0], style, label=f"leglab, {e[1]}")
     if band:
         ax.axhspan(*band, color="C1", alpha=0.2, label="thesis")
     ax.set_xlabel(xlabel), ax.set_ylabel(ylabel), ax.set_title(title, fontsize=9), ax.legend()

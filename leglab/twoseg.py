@@ -52,6 +52,10 @@ class TwoSegLeg:
     modulus_c3: float = 1.5e9        # Pa, Appendix 2
     eps_c_se: float = 0.035
     eps_c_pe: float = 0.1
+    # force-length extension of ch. IV Fig. 7 (x): optimal CE length l_opt = fl_opt_ratio * l_f; 0 = none (ch. IV's
+    # muscle).  Its shape is the VSB parabola with fl_width (VSB §5A; the thesis gives none: choice)
+    fl_opt_ratio: float = 0.0
+    fl_width: float = 0.56
 
     def __post_init__(self):
         from .validate import number
@@ -73,6 +77,9 @@ class TwoSegLeg:
         number("area_ratio", self.area_ratio, 1.0, None, lo_open=True)
         number("n_ecc", self.n_ecc, 1.0, None, lo_open=True)
         number("pe_area_fraction", self.pe_area_fraction, 0.0, 1.0)
+        if self.fl_opt_ratio != 0.0:
+            number("fl_opt_ratio", self.fl_opt_ratio, 0.5, 3.0)  # l_opt / l_f; 0 switches the force-length off
+        number("fl_width", self.fl_width, 0.1, 2.0)
 
     # Appendix 4 and Eq. A3
     @property
@@ -128,7 +135,10 @@ class _Leg:
         length = math.hypot(x, y)
         phi = self.knee(length)
         _, f_se, f_pe = self.forces(phi, l_ce)
-        v_ce = mus._k_ce_velocity_ch4((f_se - f_pe) / self.f_max, self.v_max, self.p.curvature_g, self.p.n_ecc)
+        f_iso = self.f_max
+        if self.p.fl_opt_ratio > 0.0:  # isometric force at this CE length (ch. IV Fig. 7 extension)
+            f_iso *= mus._k_force_length(l_ce / (self.p.fl_opt_ratio * self.l_f), self.p.fl_width)
+        v_ce = mus._k_ce_velocity_ch4((f_se - f_pe) / f_iso, self.v_max, self.p.curvature_g, self.p.n_ecc)
         d = self.l * math.cos(phi / 2.0)
         f_g = self.p.moment_arm * f_se / d if d > 0 else math.inf  # Eq. A5
         ax = f_g * x / length / self.p.mass

@@ -72,3 +72,16 @@ def test_singular_stretched_knee_is_reported():
 def test_bad_input(kwargs, match):
     with pytest.raises(ValueError, match=match):
         tw.simulate(**kwargs)
+
+
+def test_force_length_extension_of_fig7():
+    """ch. IV Fig. 7 (x): an extensor force-length relation (l_opt = 1.4 l_f) lowers the isometric force the fibres
+    start at (f_L(1/1.4) = 0.74 with the VSB width 0.56), so the jump is shorter; off (0) it is ch. IV's muscle."""
+    base = tw.simulate()
+    off = tw.simulate(fl_opt_ratio=0.0)
+    assert off.distance == base.distance
+    fl = tw.simulate(fl_opt_ratio=1.4)
+    assert fl.distance < base.distance - 0.3
+    assert float(mus.force_length(1 / 1.4, 0.56)) == pytest.approx(1 - ((1 / 1.4 - 1) / 0.56) ** 2)
+    with pytest.raises(ValueError, match=r"fl_opt_ratio = 0.2 is out of range"):
+        tw.simulate(fl_opt_ratio=0.2)
