@@ -238,3 +238,16 @@ def test_bad_engine_and_timestep():
         longjump.optimize(engine="fast", max_evaluations=2, progress=False)
     with pytest.raises(ValueError, match=r"timestep \(s\) = 0.002 is out of range"):
         planar.twin(timestep=0.002)
+
+
+@pytest.mark.parametrize("heel", [None, {"mode": "fixation"}])
+def test_twin_limit_constants_are_the_mjcf_models(heel):
+    """The twin keeps its own copy of the joint ranges and soft-limit parameters (it is built without MuJoCo):
+    they must be those of models/longjump (and the fixation's touch-down foot angle)."""
+    setup = longjump.LongJumpSetup(longjump.stored_optimum(), heel=heel)
+    m = longjump.build_model(heel=heel)
+    twin = planar.PlanarTwin(setup)
+    hinges = [m.joint(n).id for n in ("ball", "ankle", "knee", "hip")]
+    assert np.allclose(twin.lim, m.jnt_range[hinges], rtol=0, atol=1e-12)
+    assert np.allclose(twin.SOLREF, m.jnt_solref[hinges].T[:, 0]) and np.all(m.jnt_solref[hinges] == m.jnt_solref[hinges[0]])
+    assert np.allclose(twin.SOLIMP, m.jnt_solimp[hinges[0]]) and np.all(m.jnt_solimp[hinges] == m.jnt_solimp[hinges[0]])
