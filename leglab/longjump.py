@@ -781,7 +781,10 @@ class DistanceObjective:
             ds = self.twin().distances(rows, nthread)
             return [-1.0 if math.isnan(v) else float(v) for v in ds]
         onsets = [dict(zip(MUSCLES, x.tolist())) for x in rows]
-        ds = batch_distances(onsets, nthread=nthread, timestep=self.timestep, setup=self.setup)
+        try:
+            ds = batch_distances(onsets, nthread=nthread, timestep=self.timestep, setup=self.setup)
+        except engine.SimulationDiverged:  # one member diverged: score each alone (a diverged jump scores -1)
+            return [self(x) for x in rows]
         return [-1.0 if v is None else float(v) for v in ds]
 
     def __call__(self, x):
