@@ -940,6 +940,7 @@ def _rollout_distances(onsets_list, nthread, window, setup, timestep) -> list:
     datas = [mujoco.MjData(m) for _ in range(max(1, nthread))]
     feasible = [o for o, v in zip(onsets_list, valid) if v]
     pending = list(range(len(trajs)))
+    alone = []
     d = runs.data
     first = max(3, int(round(window / dt)))
     windows = sorted({min(n_max, int(first * 1.5 ** i)) for i in range(12)})  # growing, up to t_max
@@ -962,12 +963,12 @@ def _rollout_distances(onsets_list, nthread, window, setup, timestep) -> list:
                 if idx.size == 0 or not np.all(np.isfinite(traj)):
                     if nstep < n_max and np.all(np.isfinite(traj)):
                         still.append(b)
-                    else:  # no take-off within t_max, or diverged: the recorded run says which
-                        out[b] = single(feasible[b])
+                    else:  # no take-off within t_max, or diverged: the recorded run says which (below)
+                        alone.append(b)
                     continue
                 k = int(idx[0])
                 if k < 3:
-                    out[b] = single(feasible[b])
+                    alone.append(b)
                     continue
                 samples = []
                 for j in (k - 2, k - 1):
@@ -979,5 +980,7 @@ def _rollout_distances(onsets_list, nthread, window, setup, timestep) -> list:
                 com, vel, ball = (samples[0][i] + w * (samples[1][i] - samples[0][i]) for i in range(3))
                 out[b] = jump_distance(com[0] - ball[0], com[1], vel[0], vel[1], -m.opt.gravity[2])
         pending = still
+    for b in alone:  # outside the callbacks: a recorded run compiles its own model
+        out[b] = single(feasible[b])
     it = iter(out)
     return [next(it) if v else None for v in valid]

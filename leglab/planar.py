@@ -683,6 +683,10 @@ class PlanarTwin:
         self.setup = setup
         dt = lj.DEFAULT_TIMESTEP if timestep is None else number("timestep (s)", timestep, 0.0, 1e-3, lo_open=True)
         self.timestep = float(dt)
+        if dt > lj.STABLE_TIMESTEP:
+            import warnings
+            warnings.warn(f"timestep = {dt} s is near RK4's stability limit for the long jumper (docs/accuracy.md); "
+                          f"results may be wrong", RuntimeWarning, stacklevel=2)
         seg = params.ONE_LEG_SEGMENTS
         segs = np.array([seg.length, seg.com, seg.mass, seg.inertia], float).T.copy()
         soft = []

@@ -210,8 +210,10 @@ def test_twin_reports_divergence_like_mujoco():
         run = longjump.LongJumpRun(setup, 9e-4)
     with pytest.raises(engine.SimulationDiverged, match=r"t = 0\.007200 s: qvel of joint ball_x") as mj:
         run.run()
+    with pytest.warns(RuntimeWarning, match="stability limit"):
+        twin = planar.PlanarTwin(setup, 9e-4)
     with pytest.raises(engine.SimulationDiverged, match=r"t = 0\.007200 s: qvel of joint ball_x") as tw:
-        planar.PlanarTwin(setup, 9e-4).simulate(setup.onsets)
+        twin.simulate(setup.onsets)
     assert "planar twin" in str(tw.value) and "nan" in str(mj.value)
 
 
@@ -251,3 +253,11 @@ def test_twin_limit_constants_are_the_mjcf_models(heel):
     assert np.allclose(twin.lim, m.jnt_range[hinges], rtol=0, atol=1e-12)
     assert np.allclose(twin.SOLREF, m.jnt_solref[hinges].T[:, 0]) and np.all(m.jnt_solref[hinges] == m.jnt_solref[hinges[0]])
     assert np.allclose(twin.SOLIMP, m.jnt_solimp[hinges[0]]) and np.all(m.jnt_solimp[hinges] == m.jnt_solimp[hinges[0]])
+
+
+def test_a_diverging_population_scores_minus_one_on_both_engines():
+    x = np.array([longjump.stored_optimum()[k] for k in MUSCLES])
+    for eng in planar.ENGINES:
+        with pytest.warns(RuntimeWarning):
+            obj = longjump.DistanceObjective(ball_law={"v_unit": 1e-4}, timestep=9e-4, engine=eng)
+            assert obj.batch([x, x], nthread=2) == [-1.0, -1.0] == [obj(x), obj(x)]
