@@ -1,4 +1,5 @@
-"""Figures of the analytic models (thesis ch. II-IV); PNG, written atomically.  No physics here."""
+"""Figures of the analytic models (thesis ch. II-IV); PNG, written atomically.  No force laws here: the functions
+call the models (some run the study they draw, e.g. the ch. IV grids) and plot what those return."""
 from __future__ import annotations
 
 import math

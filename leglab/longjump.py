@@ -516,7 +516,8 @@ class LongJumpRun:
         self.q_td = dict(zip(MUSCLES, rows[:, 3].tolist()))
 
     def _ctrl_table(self) -> np.ndarray:
-        """(n_max + 1, nu) controls of every step, the same values as :meth:`_ctrl` (vectorised)."""
+        """(n_max + 1, nu) controls of every step: step-mean STIM, preactivated muscles on from touch-down, the
+        others switching 0 -> 1 at their onset (the switch enters as the step's mean, so it is not rounded to the grid)."""
         m, s = self.model, self.setup
         dt = m.opt.timestep
         n = int(round((s.t_max + s.flight) / dt)) + 1
@@ -541,8 +542,7 @@ class LongJumpRun:
         numeric = m.numeric_data
 
         def fy_of(d_):
-            return passive.ball_force_y(lay, d_.qpos, d_.qvel, numeric) + passive.heel_force(lay, d_.qpos, d_.qvel,
-                                                                                           numeric)[0]
+            return passive.grf_y(lay, d_.qpos, d_.qvel, numeric)
         breaks = [int(o // dt) for o in self.onsets if o > 0] + [int(o // dt) + 1 for o in self.onsets if o > 0]
         spec = engine._STATE
         hist = np.empty((2, mujoco.mj_stateSize(m, spec)))
@@ -567,14 +567,22 @@ class LongJumpRun:
                 if res.contact_time is None:
                     return None
                 return res.contact_time, res.takeoff_com, res.takeoff_velocity, res.takeoff_ball
-            samples = []
-            fys = []
-            for i, jj in ((0, j - 2), (1, j - 1)):
-                mujoco.mj_setState(m, d, hist[i], spec)
-                engine.forward_at(m, d, jj * dt, ctrl[jj])
-                fys.append(fy_of(d))
-                samples.append((jj * dt, d.subtree_com[self.root, [0, 2]].copy(),
-                                d.subtree_linvel[self.root, [0, 2]].copy(), d.qpos[self.ball_q].copy()))
+            return self._crossing(hist, spec, j, ctrl)
+
+    def _crossing(self, states, spec, k, ctrl):
+        """(t, COM, COM velocity, ball) where F_Y reaches zero, extrapolated from the two samples before sample k
+        (their ``states`` in ``spec``), as the recorder does (:meth:`Recorder.zero_crossing`).  Callers hold the
+        callbacks."""
+        m, d = self.model, self.data
+        dt = m.opt.timestep
+        lay = engine.layout(m)
+        samples, fys = [], []
+        for state, j in zip(states, (k - 2, k - 1)):
+            mujoco.mj_setState(m, d, state, spec)
+            engine.forward_at(m, d, j * dt, ctrl[j])
+            fys.append(passive.grf_y(lay, d.qpos, d.qvel, m.numeric_data))
+            samples.append((j * dt, d.subtree_com[self.root, [0, 2]].copy(),
+                            d.subtree_linvel[self.root, [0, 2]].copy(), d.qpos[self.ball_q].copy()))
         w = crossing_weight(fys[0], fys[1])
         return tuple(samples[0][i] + w * (samples[1][i] - samples[0][i]) for i in range(4))
 
@@ -585,16 +593,6 @@ class LongJumpRun:
             return None
         _, com, vel, ball = to
         return jump_distance(com[0] - ball[0], com[1], vel[0], vel[1], -self.model.opt.gravity[2])
-
-    def _ctrl(self, t0, dt):
-        ctrl = np.zeros(self.model.nu)
-        ctrl[self.act_ids] = self.stim(t0, dt)
-        return ctrl
-
-    def stim(self, t0, dt):
-        """Step-mean STIM: preactivated muscles are on from touch-down, others switch 0 -> 1 at their onset."""
-        frac = np.clip((t0 + dt - self.onsets) / dt, 0.0, 1.0)
-        return np.where(self.onsets < 0, 1.0, frac)
 
     def run(self, fast: bool = False) -> SimulationResult:
         """Simulate; ``fast`` steps in C until just before take-off and records only from there (the same
@@ -608,7 +606,7 @@ class LongJumpRun:
         qpos, qvel, act = np.empty((n_buf, m.nq)), np.empty((n_buf, m.nv)), np.empty((n_buf, m.na))
         com, com_vel = np.empty((n_buf, 2)), np.empty((n_buf, 2))
         lengths, qfrc_heel = np.empty((n_buf, m.nu)), np.empty(n_buf)
-        ball_dof = self.dof[0]
+        foot_dof = self.dof[0]  # the foot-angle hinge: the heel fixation's constraint force acts there
         root = self.root
         k_t_stop = None
         k_start = 0
@@ -631,10 +629,8 @@ class LongJumpRun:
                 i += 1
                 qpos[i], qvel[i], act[i] = d.qpos, d.qvel, d.act
                 com[i], com_vel[i] = d.subtree_com[root, 0:3:2], d.subtree_linvel[root, 0:3:2]
-                lengths[i], qfrc_heel[i] = d.actuator_length, d.qfrc_constraint[ball_dof]
-                if k_t_stop is None and t > _MIN_CONTACT and (
-                        passive.ball_force_y(lay, d.qpos, d.qvel, numeric)
-                        + passive.heel_force(lay, d.qpos, d.qvel, numeric)[0]) <= 0.0:
+                lengths[i], qfrc_heel[i] = d.actuator_length, d.qfrc_constraint[foot_dof]
+                if k_t_stop is None and t > _MIN_CONTACT and passive.grf_y(lay, d.qpos, d.qvel, numeric) <= 0.0:
                     k_t_stop = k, t + s.flight
                 if (k_t_stop is not None and t >= k_t_stop[1] - 1e-12) or k == n_max:
                     break
@@ -941,7 +937,6 @@ def _rollout_distances(onsets_list, nthread, window, setup, timestep) -> list:
     feasible = [o for o, v in zip(onsets_list, valid) if v]
     pending = list(range(len(trajs)))
     alone = []
-    d = runs.data
     first = max(3, int(round(window / dt)))
     windows = sorted({min(n_max, int(first * 1.5 ** i)) for i in range(12)})  # growing, up to t_max
     for nstep in windows:
@@ -970,14 +965,7 @@ def _rollout_distances(onsets_list, nthread, window, setup, timestep) -> list:
                 if k < 3:
                     alone.append(b)
                     continue
-                samples = []
-                for j in (k - 2, k - 1):
-                    mujoco.mj_setState(m, d, traj[j], spec)
-                    _eng.forward_at(m, d, j * dt, controls[b][j])
-                    samples.append((d.subtree_com[runs.root, [0, 2]].copy(),
-                                    d.subtree_linvel[runs.root, [0, 2]].copy(), d.qpos[runs.ball_q].copy()))
-                w = crossing_weight(fy[k - 2], fy[k - 1])
-                com, vel, ball = (samples[0][i] + w * (samples[1][i] - samples[0][i]) for i in range(3))
+                _, com, vel, ball = runs._crossing(traj[k - 2:k], spec, k, controls[b])
                 out[b] = jump_distance(com[0] - ball[0], com[1], vel[0], vel[1], -m.opt.gravity[2])
         pending = still
     for b in alone:  # outside the callbacks: a recorded run compiles its own model

@@ -172,11 +172,17 @@ def apply_laws(lay, qpos, qvel, act, qfrc, numeric):
 
 
 @njit(cache=True)
+def grf_y(lay, qpos, qvel, numeric):
+    """Vertical GRF (ball F_Y + heel pad) at one state; take-off is where it reaches zero."""
+    return ball_force_y(lay, qpos, qvel, numeric) + heel_force(lay, qpos, qvel, numeric)[0]
+
+
+@njit(cache=True)
 def grf_y_series(lay, qpos, qvel, numeric):
-    """Vertical GRF (ball F_Y + heel pad) for each row of (n, nq) qpos and (n, nv) qvel (recorded trajectories)."""
+    """:func:`grf_y` for each row of (n, nq) qpos and (n, nv) qvel (recorded trajectories)."""
     out = np.empty(qpos.shape[0])
     for k in range(qpos.shape[0]):
-        out[k] = ball_force_y(lay, qpos[k], qvel[k], numeric) + heel_force(lay, qpos[k], qvel[k], numeric)[0]
+        out[k] = grf_y(lay, qpos[k], qvel[k], numeric)
     return out
 
 

@@ -401,6 +401,22 @@ def _mtc_length(i, q, P, A1, A2):
 
 
 @_jit
+def _contact(q, v, act, ball, heel):
+    """(F_X, F_Y of the ball, anchor rate, F_H of the heel pad, its lever x_H): the ball of the foot (thesis ch. V
+    Eq. 1, friction-limited; the anchor is act[12]) and leglab's heel pad, a vertical force at the heel point."""
+    anchor = act[2 * NMUS]
+    fx, fy = contact.ball_contact_force(q[0] - anchor, v[0], q[1], v[1], ball[0], ball[1], ball[2], ball[3],
+                                        ball[4], ball[5])
+    fx, rate = contact.ball_friction_force(fx, fy, q[0], anchor, v[0], q[1], ball[0], ball[4], ball[5], ball[6])
+    fh, x_h = 0.0, 0.0
+    if heel[0] != 0.0:
+        phi = q[2] + heel[5]
+        x_h = heel[4] * math.cos(phi)
+        fh = contact.heel_pad_force(-heel[4] * math.sin(phi), -x_h * v[2], heel[1], heel[2], heel[3])
+    return fx, fy, rate, fh, x_h
+
+
+@_jit
 def _rhs(q, v, act, stim, seg, soft, P, A1, A2, ball, heel, lim, limprm, invw, g, M, f, L, qacc, dact, out, wk):
     """q'' into ``qacc`` and act' into ``dact``; ``out`` gets (F_X, F_Y ball, F_H heel, x_H)."""
     nv = q.shape[0]
@@ -412,18 +428,8 @@ def _rhs(q, v, act, stim, seg, soft, P, A1, A2, ball, heel, lim, limprm, invw, g
         dact[2 * i], dact[2 * i + 1] = dg, dl
         for j in range(4):
             f[2 + j] -= fse * (A1[i, j] + 2.0 * A2[i, j] * q[2 + j])
-    # ball of the foot (thesis ch. V Eq. 1, friction-limited; the anchor is act[12])
-    anchor = act[2 * NMUS]
-    fx, fy = contact.ball_contact_force(q[0] - anchor, v[0], q[1], v[1], ball[0], ball[1], ball[2], ball[3],
-                                        ball[4], ball[5])
-    fx, rate = contact.ball_friction_force(fx, fy, q[0], anchor, v[0], q[1], ball[0], ball[4], ball[5], ball[6])
+    fx, fy, rate, fh, x_h = _contact(q, v, act, ball, heel)
     dact[2 * NMUS] = rate
-    # heel pad (leglab): a vertical force at the heel point, lever x_H behind the ball
-    fh, x_h = 0.0, 0.0
-    if heel[0] != 0.0:
-        phi = q[2] + heel[5]
-        x_h = heel[4] * math.cos(phi)
-        fh = contact.heel_pad_force(-heel[4] * math.sin(phi), -x_h * v[2], heel[1], heel[2], heel[3])
     f[0] += fx
     f[1] += fy + fh
     f[2] += x_h * fh
@@ -481,16 +487,8 @@ def _step(x, stim, h, seg, soft, P, A1, A2, ball, heel, lim, limprm, invw, g, w)
 @_jit
 def _grf(x, ball, heel, nv):
     """(F_X, F_Y) on the foot at state x: the friction-limited ball plus the heel pad's vertical force."""
-    q, v, act = x[:nv], x[nv:2 * nv], x[2 * nv:]
-    anchor = act[2 * NMUS]
-    fx, fy = contact.ball_contact_force(q[0] - anchor, v[0], q[1], v[1], ball[0], ball[1], ball[2], ball[3],
-                                        ball[4], ball[5])
-    fx, _ = contact.ball_friction_force(fx, fy, q[0], anchor, v[0], q[1], ball[0], ball[4], ball[5], ball[6])
-    if heel[0] != 0.0:
-        phi = q[2] + heel[5]
-        x_h = heel[4] * math.cos(phi)
-        fy += contact.heel_pad_force(-heel[4] * math.sin(phi), -x_h * v[2], heel[1], heel[2], heel[3])
-    return fx, fy
+    fx, fy, _, fh, _ = _contact(x[:nv], x[nv:2 * nv], x[2 * nv:], ball, heel)
+    return fx, fy + fh
 
 
 @_jit

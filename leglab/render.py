@@ -300,8 +300,9 @@ def _frame(model, data, renderer, result, qpos_traj, k, cam, camera, grf_point, 
 
 
 def grf_figure(result: SimulationResult, path, *, title: str = "", peaks: dict | None = None,
-               t_max: float | None = None) -> str:
-    """PNG of Fx and Fy against time, with named peaks {label: (value N, time s)} marked (atomic)."""
+               t_max: float | None = None, bands: dict | None = None) -> str:
+    """PNG of Fx and Fy against time, with named peaks {label: (value N, time s)} marked and named force ranges
+    {label: (low N, high N)} shaded (e.g. the thesis's stated peak ranges), written atomically."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -316,11 +317,13 @@ def grf_figure(result: SimulationResult, path, *, title: str = "", peaks: dict |
         ax.plot(t * 1e3, val, "o", color="k")
         ax.annotate(f"{label}: {val:.0f} N @ {t * 1e3:.1f} ms", (t * 1e3, val), textcoords="offset points",
                     xytext=(6, 6), fontsize=8)
+    for i, (label, (lo, hi)) in enumerate((bands or {}).items()):
+        ax.axhspan(lo, hi, color=f"C{i + 2}", alpha=0.15, label=f"thesis: {label}")
     ax.axhline(0.0, color="0.6", lw=0.8)
     ax.set_xlabel("time (ms)")
     ax.set_ylabel("ground reaction force (N)")
     ax.set_title(title or result.model)
-    ax.legend(loc="upper right")
+    ax.legend(loc="upper right", fontsize=7 if bands else None)
     fig.tight_layout()
     with atomic_path(path, suffix=".png") as tmp:
         fig.savefig(tmp, format="png")

@@ -99,6 +99,7 @@ def _vsb(out: Path, quick: bool, sec: Section):
 
 
 def _ch2(out: Path, quick: bool, sec: Section):
+    from . import render
     from . import springmass as sm
     n = 8 if quick else 36
     alphas, ks = np.linspace(30, 85, n), np.linspace(4e3, 40e3, n)
@@ -115,21 +116,21 @@ def _ch2(out: Path, quick: bool, sec: Section):
     sm.save_sweep(two, png_path=out / "ch2_fig5_twomass.png")
     sec.figures.append(("ch2_fig5_twomass.png", "Fig. 5 G–I (two-mass model with the wobbling mass)"))
     simple_r = sm.simulate("simple")
-    _grf_plot(simple_r, out / "ch2_fig4b_simple.png", "simple spring-mass model, Tab. 1 stiffness (ch. II Fig. 4B)",
-              bands={"passive 4–8 kN (exp.)": (4000, 8000)})
+    render.grf_figure(simple_r, out / "ch2_fig4b_simple.png", title="simple spring-mass model, Tab. 1 stiffness "
+                      "(ch. II Fig. 4B)", bands={"passive 4–8 kN (exp.)": (4000, 8000)})
     sec.figures.append(("ch2_fig4b_simple.png", "Fig. 4B: GRF of the simple spring-mass model: no passive peak"))
     from .analysis import grf_peaks
     passive, _ = grf_peaks(simple_r.t, simple_r.grf[:, 1], simple_r.contact_time)
     sec.claims.append(Claim("Fig. 4B: the simple spring-mass model has no passive peak (1 = none)", "none",
                             float(passive.value is None), 0.5, 1.5, "", "ch. II Fig. 4B"))
     lr = sm.simulate("lengthening")
-    _grf_plot(lr, out / "ch2_fig6a_lengthening.png", "spring-mass model with leg lengthening (ch. II Fig. 6A)",
-              bands={"passive 4–8 kN (exp.)": (4000, 8000)})
+    render.grf_figure(lr, out / "ch2_fig6a_lengthening.png", title="spring-mass model with leg lengthening "
+                      "(ch. II Fig. 6A)", bands={"passive 4–8 kN (exp.)": (4000, 8000)})
     sec.figures.append(("ch2_fig6a_lengthening.png", "Fig. 6A: GRF of the spring-mass model with leg lengthening "
                                                      "(no passive peak)"))
     r = sm.simulate("twomass")
-    _grf_plot(r, out / "ch2_fig8a_twomass.png", "two-mass model, Tab. 1 means (ch. II Fig. 8A)",
-              bands={"passive 4–8 kN (exp.)": (4000, 8000), "active 2.5–4.5 kN": (2500, 4500)})
+    render.grf_figure(r, out / "ch2_fig8a_twomass.png", title="two-mass model, Tab. 1 means (ch. II Fig. 8A)",
+                      bands={"passive 4–8 kN (exp.)": (4000, 8000), "active 2.5–4.5 kN": (2500, 4500)})
     sec.figures.append(("ch2_fig8a_twomass.png", "Fig. 8A: GRF of the two-mass model with the Tab. 1 mean values"))
     sec.claims += [
         Claim("simple model: minimal stiffness for the optimum (99 % of the sweep maximum)", "about 10 kN/m",
@@ -323,8 +324,9 @@ def _ch5(out: Path, quick: bool, sec: Section):
     _lengths_plot(r, out / "ch5_fig6_lengths.png")
     sec.figures.append(("ch5_fig6_lengths.png", "Fig. 6: CE and SE lengths of SOL, VAS, RF and GLM during contact"))
     w = longjump.simulate(wobbling=True)
-    _grf_plot(w, out / "ch5_wobbling_grf.png", "long jump with wobbling masses (own optimum)",
-              bands={"passive 4–8 kN": (4000, 8000), "active 2.5–4.5 kN": (2500, 4500)}, t_max=w.contact_time)
+    render.grf_figure(w, out / "ch5_wobbling_grf.png", title="long jump with wobbling masses (own optimum)",
+                      bands={"passive 4–8 kN": (4000, 8000), "active 2.5–4.5 kN": (2500, 4500)},
+                      t_max=w.contact_time)
     sec.figures.append(("ch5_wobbling_grf.png", "Beyond the thesis: GRF of the long jumper with wobbling masses "
                                                 "(ch. V Discussion), its own optimum"))
     ratio, drift = vas_sensitivity(r, out / "ch5_fig7_vas_sensitivity.png")
@@ -451,19 +453,6 @@ def _save(fig, path):
     with atomic_path(path, suffix=".png") as tmp:
         fig.savefig(tmp, format="png")
     _plt().close(fig)
-
-
-def _grf_plot(r, path, title, bands=None, t_max=None):
-    plt = _plt()
-    fig, ax = plt.subplots(figsize=(7, 4), dpi=110)
-    sel = np.ones(r.t.size, bool) if t_max is None else r.t <= t_max
-    ax.plot(r.t[sel] * 1e3, r.grf[sel, 1] / 1e3, label="$F_y$ leglab")
-    ax.plot(r.t[sel] * 1e3, r.grf[sel, 0] / 1e3, label="$F_x$ leglab")
-    for i, (label, (lo, hi)) in enumerate((bands or {}).items()):
-        ax.axhspan(lo / 1e3, hi / 1e3, color=f"C{i + 2}", alpha=0.15, label=f"thesis: {label}")
-    ax.set_xlabel("time (ms)"), ax.set_ylabel("GRF (kN)"), ax.set_title(title), ax.legend(fontsize=7)
-    fig.tight_layout()
-    _save(fig, path)
 
 
 def _xy_plot(x, y, path, xlabel, ylabel, title, band=None, extra=None, extra2=None):

@@ -38,10 +38,8 @@ def classify(twin: planar.PlanarTwin, onsets: dict) -> dict:
     """Peak heel-pad force (N), whether a joint left its range, and the distance of one jump on the twin."""
     r = twin.simulate(onsets)
     q = r.states[:, :twin.nv]
-    phi = q[:, 2] + twin.heel[5]
-    depth = -twin.heel[4] * np.sin(phi)
-    rate = twin.heel[4] * np.cos(phi) * -1.0 * r.states[:, twin.nv + 2]
-    heel = np.where(depth > 0, twin.heel[1] * (1 + rate / twin.heel[3]) * np.clip(depth, 0, None) ** twin.heel[2], 0.0)
+    heel = np.array([planar._contact(x[:twin.nv], x[twin.nv:2 * twin.nv], x[2 * twin.nv:], twin.ball, twin.heel)[3]
+                     for x in r.states])  # the heel pad's force, by the kernel the jump used
     outside = [lj.JOINTS[j] for j in range(4) if np.any(q[:, 2 + j] < twin.lim[j, 0]) or
                np.any(q[:, 2 + j] > twin.lim[j, 1])]
     fy = r.grf[:, 1]
