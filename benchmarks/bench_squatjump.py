@@ -12,7 +12,9 @@ import time
 import mujoco
 import numpy as np
 
-from leglab import engine, mjcf, params, squatjump
+from leglab.sim import engine, mjcf
+from leglab.physics import params
+from leglab.jumpers import squatjump
 
 
 def builtin_muscle_model(timestep):

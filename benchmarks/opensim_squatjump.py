@@ -10,7 +10,7 @@ import time
 
 import numpy as np
 
-from leglab import params
+from leglab.physics import params
 
 PATHS = {  # body: (x, y) in the segment frame, from shared/docs/opensim_speed.md §3.2
     "SOL": [("shank", 0.2702, -0.0196), ("foot", 0.2063, 0.0316)],
@@ -26,6 +26,8 @@ LIMITS = {"toe": (0.0, 2.7, 3000.0, 0.0), "ankle": (-2.2, -0.1, 100.0, 20.0), "k
 
 def build(onsets=None):
     import opensim as osim
+    # OpenSim writes opensim.log into the working directory by default; keep the log out of the checkout
+    osim.Logger.removeFileSink()
     seg = params.SEGMENT_SETS[1]
     model = osim.Model()
     model.setGravity(osim.Vec3(0, -params.GRAVITY, 0))

@@ -18,7 +18,10 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(__file__))
 from bench_squatjump import builtin_muscle_model, time_steps  # noqa: E402
 
-from leglab import engine, longjump, reference, springmass, squatjump  # noqa: E402
+from leglab.sim import engine  # noqa: E402
+from leglab.jumpers import longjump, squatjump
+from leglab.twins import squatjump_ode as reference
+from leglab.analytic import springmass
 
 REF = squatjump.reference_inputs("casius2013")
 
@@ -116,7 +119,7 @@ def jumps():
 
 def long_jump_engines(repeats=5):
     """The long jump on MuJoCo (lean path, its floor) and on the planar twin, side by side."""
-    from leglab import planar
+    from leglab.twins import planar
     out = {}
     setup = longjump.LongJumpSetup(longjump.stored_optimum())
     run = longjump.LongJumpRun(setup)

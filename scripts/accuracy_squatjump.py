@@ -6,7 +6,8 @@ import time
 
 import mujoco
 
-from leglab import reference, squatjump
+from leglab.twins import squatjump_ode as reference
+from leglab.jumpers import squatjump
 
 
 def main():

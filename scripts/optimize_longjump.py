@@ -6,7 +6,8 @@ Usage: python scripts/optimize_longjump.py [--cma-evals 1500] [--nm-evals 600] [
 import argparse
 import time
 
-from leglab import longjump, params
+from leglab.jumpers import longjump
+from leglab.physics import params
 
 
 def main():

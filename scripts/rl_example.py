@@ -1,13 +1,15 @@
 """leglab through dm_control: a random policy and a bang-bang policy that replays the stored optimal onsets.
 
-The bang-bang return equals ``leglab.longjump.simulate`` for the same onsets.  Also times one episode
+The bang-bang return equals ``leglab.jumpers.longjump.simulate`` for the same onsets.  Also times one episode
 and one environment step of each task.  Usage: python scripts/rl_example.py
 """
 import time
 
 import numpy as np
 
-from leglab import longjump, params, squatjump, tasks
+from leglab.jumpers import longjump, squatjump
+from leglab.physics import params
+from leglab import tasks
 
 
 def run(env, policy):

@@ -9,7 +9,7 @@ from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
-from leglab import springmass as sm
+from leglab.analytic import springmass as sm
 
 
 def main():

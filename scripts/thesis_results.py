@@ -7,9 +7,12 @@ import json
 
 import numpy as np
 
-from leglab import analysis, longjump, params, reference, squatjump
-from leglab import threeseg as ts
-from leglab.chain import Chain
+from leglab.studies import analysis
+from leglab.jumpers import longjump, squatjump
+from leglab.physics import params
+from leglab.twins import squatjump_ode as reference
+from leglab.analytic import threeseg as ts
+from leglab.twins.chain import Chain
 
 
 def squat():

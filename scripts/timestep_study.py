@@ -9,8 +9,10 @@ import time
 
 import numpy as np
 
-from leglab import io, longjump, planar
-from leglab import timestep_study as ts
+from leglab.util import io
+from leglab.jumpers import longjump
+from leglab.twins import planar
+from leglab.studies import timestep as ts
 
 
 def main():

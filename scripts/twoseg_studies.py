@@ -8,7 +8,7 @@ import os
 
 import numpy as np
 
-from leglab import twoseg as tw
+from leglab.analytic import twoseg as tw
 
 
 def best_alpha(alphas, **kw):
@@ -24,7 +24,7 @@ def figures(outdir, out):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from leglab import figures as lf
+    from leglab.outputs import figures as lf
     files = {"fig5": os.path.join(outdir, "fig5.png"), "fig6": os.path.join(outdir, "fig6.png")}
     lf.twoseg_fig5(files["fig5"])
     lf.twoseg_fig6(files["fig6"])

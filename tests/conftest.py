@@ -4,7 +4,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 
 import pytest  # noqa: E402
 
-from leglab import engine  # noqa: E402
+from leglab.sim import engine  # noqa: E402
 
 
 @pytest.fixture(autouse=True)

@@ -114,7 +114,7 @@ def test_springmass_sweep_fit_twoseg(tmp_path, capsys):
     assert cli.main(["sweep", "simple", "--n", "5", "--json", "--png", str(tmp_path / "s.png"),
                      "--npz", str(tmp_path / "s.npz")]) == 0
     assert json.loads(capsys.readouterr().out)["optimum"]["distance"] > 5
-    from leglab import springmass
+    from leglab.analytic import springmass
     r = springmass.simulate("twomass")
     csv = tmp_path / "grf.csv"
     csv.write_text("t,Fx,Fy\n" + "\n".join(f"{t},{fx},{fy}" for t, (fx, fy) in zip(r.t[::4], r.grf[::4])))
@@ -131,7 +131,8 @@ def test_springmass_sweep_fit_twoseg(tmp_path, capsys):
 
 def test_installed_package_finds_all_its_data(tmp_path):
     """From outside the checkout: models, the stored optimum and the task scenes come from the package."""
-    code = ("import leglab, numpy as np; from leglab import longjump, tasks, mjcf; "
+    code = ("import leglab, numpy as np; from leglab import tasks; from leglab.jumpers import longjump; "
+            "from leglab.sim import mjcf; "
             "print(mjcf.model_dir()); print(longjump.stored_optimum()['VAS']); "
             "env = tasks.load('longjump', 'max_distance'); env.reset(); print(env.step(np.ones(6)).reward)")
     res = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, check=True,

@@ -121,7 +121,7 @@ def test_signals_stop_cleanly_and_leave_previous_output(tmp_path, sig, code):
 
 
 def test_stale_temporary_file_of_a_killed_writer_is_removed_by_the_next_write(tmp_path):
-    from leglab import io
+    from leglab.util import io
     target = tmp_path / "r.json"
     dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True)
     stale = tmp_path / f".r.json.{int(dead.stdout)}.abc123.json"

@@ -1,7 +1,7 @@
 """Ball contact (thesis ch. V Eq. 1) and visco-elastic coupling (ch. II Eqs. 6, 9) force laws."""
 import pytest
 
-from leglab import contact, params
+from leglab.physics import contact, params
 
 BC = params.BALL_CONTACT
 ARGS = (BC["d_x"], BC["d_y"], BC["exponent"], BC["v_unit"], BC["x_exponent"], BC["x_tau"])

@@ -6,7 +6,9 @@ import os
 import numpy as np
 import pytest
 
-from leglab import cli, export, longjump, squatjump
+from leglab import cli
+from leglab.outputs import export
+from leglab.jumpers import longjump, squatjump
 
 
 @pytest.fixture(scope="module")

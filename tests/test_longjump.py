@@ -6,8 +6,11 @@ import mujoco
 import numpy as np
 import pytest
 
-from leglab import analysis, engine, longjump, params
-from leglab.chain import Chain
+from leglab.studies import analysis
+from leglab.sim import engine
+from leglab.jumpers import longjump
+from leglab.physics import params
+from leglab.twins.chain import Chain
 
 
 @pytest.fixture(scope="module")
@@ -105,7 +108,7 @@ def test_heel_and_ball_contact_behave(jump, onsets, heel):
 
 def test_friction_cone_holds_at_every_step(jump):
     """|F_X| <= mu F_Y,ball at every recorded step, and the cone binds during the impact (the ball slips)."""
-    from leglab import contact
+    from leglab.physics import contact
     r = jump
     st = r.t <= r.contact_time
     bc = params.BALL_CONTACT
@@ -126,10 +129,10 @@ def test_without_the_cone_the_ball_law_is_leglab_0_1(jump):
 
 
 # Thesis ch. V targets for the default (rigid) model (issue "grounded in human data"), defined once in
-# leglab.reproduce (its scorecard shows them); each miss carries its documented reason there and in docs/discussion.md,
+# leglab.studies.reproduce (its scorecard shows them); each miss carries its documented reason there and in docs/discussion.md,
 # and is kept here as a strict xfail so that a fix shows.
 def _targets():
-    from leglab.reproduce import LONGJUMP_TARGETS
+    from leglab.studies.reproduce import LONGJUMP_TARGETS
     miss = pytest.mark.xfail(strict=True, reason="documented miss (docs/discussion.md, long jump)")
     return [pytest.param(key, lo, hi, id=f"{label} {thesis}", marks=miss if reason else ())
             for key, lo, hi, label, thesis, reason in LONGJUMP_TARGETS]
@@ -137,7 +140,7 @@ def _targets():
 
 @pytest.fixture(scope="module")
 def target_values(jump):
-    from leglab.reproduce import longjump_target_values
+    from leglab.studies.reproduce import longjump_target_values
     return longjump_target_values(jump)
 
 

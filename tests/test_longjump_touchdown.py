@@ -5,10 +5,12 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from leglab import analysis, longjump, params
-from leglab.chain import Chain
-from leglab.optimize import maximize, on_bounds
-from leglab.touchdown_study import sensitivity
+from leglab.studies import analysis
+from leglab.jumpers import longjump
+from leglab.physics import params
+from leglab.twins.chain import Chain
+from leglab.optimization.search import maximize, on_bounds
+from leglab.studies.touchdown import sensitivity
 
 PAD = {"mode": "pad"}
 SEGMENTS = replace(params.TOUCHDOWN, velocities="segments")
@@ -153,7 +155,7 @@ def test_bad_touchdown_and_contact_input(kwargs, match):
 
 
 def test_aponeurosis_option_scales_every_se_and_is_validated():
-    from leglab import muscle as mus
+    from leglab.physics import muscle as mus
     import mujoco
     base, apo = longjump.build_model(), longjump.build_model(se_compliance=params.APONEUROSIS_COMPLIANCE)
     for name in params.MUSCLES:
@@ -167,7 +169,7 @@ def test_aponeurosis_option_scales_every_se_and_is_validated():
 
 
 def test_a_diverging_heel_law_stops_with_time_and_variable():
-    from leglab import engine
+    from leglab.sim import engine
     with pytest.raises(engine.SimulationDiverged, match=r"diverged at t = 0\.0\d+ s: qvel of joint ball"):
         longjump.simulate(heel={"d": 1e13}, timestep=1e-3)  # a far too stiff pad for RK4 at 1 ms
 

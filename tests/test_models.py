@@ -5,8 +5,10 @@ import mujoco
 import numpy as np
 import pytest
 
-from leglab import engine, mjcf, params, squatjump
-from leglab import mtc_geometry as geo
+from leglab.sim import engine, mjcf
+from leglab.physics import params
+from leglab.jumpers import squatjump
+from leglab.physics import mtc_geometry as geo
 
 SCENES = sorted(mjcf.SCENE_FILES)
 

@@ -2,8 +2,8 @@
 import numpy as np
 import pytest
 
-from leglab import muscle as mus
-from leglab import params
+from leglab.physics import muscle as mus
+from leglab.physics import params
 
 VARIANTS = [params.VARIANTS[v] for v in ("vansoest1993", "casius2013")]
 IDS = ["1993", "2003"]

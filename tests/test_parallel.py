@@ -5,8 +5,9 @@ from concurrent.futures import ProcessPoolExecutor
 import numpy as np
 import pytest
 
-from leglab import longjump, springmass
-from leglab.parallel import executor_context, pmap
+from leglab.jumpers import longjump
+from leglab.analytic import springmass
+from leglab.util.parallel import executor_context, pmap
 
 GRID = dict(alpha0_deg=np.linspace(45, 70, 4), k=np.linspace(1e4, 3e4, 3))
 
@@ -24,7 +25,7 @@ def test_executor_context_choices():
 def test_cma_is_immune_to_other_use_of_numpys_global_rng():
     """CMA-ES samples from its own stream: draws elsewhere in the process (here inside the objective, as a
     noisy objective or another library's thread would) change nothing, and the caller's RNG is left alone."""
-    from leglab.optimize import maximize
+    from leglab.optimization.search import maximize
 
     def bowl(x):
         return -float(np.sum((np.asarray(x) - 0.3) ** 2))
@@ -83,7 +84,7 @@ def test_batched_rollout_gives_the_same_distances_and_optimum():
 
 @pytest.mark.parametrize("method,budget", [("cma", 3), ("cma", 20), ("nelder-mead", 5), ("nelder-mead", 13)])
 def test_optimiser_never_exceeds_its_budget(method, budget):
-    from leglab.optimize import maximize
+    from leglab.optimization.search import maximize
     calls = []
 
     def f(x):

@@ -1,4 +1,4 @@
-"""The compiled planar twin (leglab.planar) against the MJCF long jumper, and the lean MuJoCo paths.
+"""The compiled planar twin (leglab.twins.planar) against the MJCF long jumper, and the lean MuJoCo paths.
 
 The twin's equations of motion are written without MuJoCo; agreement with MuJoCo is the independent check of
 both.  Tolerances are far tighter than the issue's (1 mm, one step, 1 %): the two integrate the same equations
@@ -10,9 +10,12 @@ import mujoco
 import numpy as np
 import pytest
 
-from leglab import engine, fibres, longjump, planar
-from leglab import timestep_study as ts
-from leglab.longjump import MUSCLES
+from leglab.sim import engine
+from leglab.physics import fibres
+from leglab.jumpers import longjump
+from leglab.twins import planar
+from leglab.studies import timestep as ts
+from leglab.jumpers.longjump import MUSCLES
 
 RNG_SEED = 7
 
@@ -100,7 +103,7 @@ def _compare(setup, onsets, dt=None):
 
 
 def longjump_peaks(res):
-    from leglab import analysis
+    from leglab.studies import analysis
     return analysis.grf_peaks(res.t, res.grf[:, 1], res.contact_time, passive_until=analysis.PASSIVE_PEAK_UNTIL)
 
 

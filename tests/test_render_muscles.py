@@ -5,7 +5,8 @@ import imageio_ffmpeg
 import numpy as np
 import pytest
 
-from leglab import longjump, render, squatjump
+from leglab.jumpers import longjump, squatjump
+from leglab.outputs import render
 
 
 @pytest.fixture(scope="module")

@@ -4,7 +4,8 @@ import os
 
 import pytest
 
-from leglab import cli, reproduce
+from leglab import cli
+from leglab.studies import reproduce
 
 
 @pytest.fixture(scope="module")

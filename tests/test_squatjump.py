@@ -4,7 +4,10 @@ import json
 import numpy as np
 import pytest
 
-from leglab import engine, params, reference, squatjump
+from leglab.sim import engine
+from leglab.physics import params
+from leglab.twins import squatjump_ode as reference
+from leglab.jumpers import squatjump
 
 REF = squatjump.reference_inputs("casius2013")
 WONG = squatjump.reference_inputs("wong2016")

@@ -5,7 +5,10 @@ import numpy as np
 import pytest
 from dm_env import test_utils
 
-from leglab import engine, longjump, params, tasks
+from leglab.sim import engine
+from leglab.jumpers import longjump
+from leglab.physics import params
+from leglab import tasks
 
 
 def _make_case(domain, task):

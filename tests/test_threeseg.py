@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from leglab import threeseg as ts
+from leglab.analytic import threeseg as ts
 
 TAB1 = [(1.0, 90.0, 0.0), (1.25, 126.9, 36.9), (1.5, 138.2, 48.1), (2.0, 150.0, 58.8), (2.5, 156.4, 65.1),
         (3.0, 160.5, 70.1), (10.0, 174.3, 81.2)]

@@ -2,8 +2,8 @@
 import numpy as np
 import pytest
 
-from leglab import muscle as mus
-from leglab import twoseg as tw
+from leglab.physics import muscle as mus
+from leglab.analytic import twoseg as tw
 
 
 def test_ch4_force_velocity_law():

@@ -12,7 +12,7 @@ import os
 # dm_control picks its rendering backend when it is first imported: headless EGL unless the user chose one
 os.environ.setdefault("MUJOCO_GL", "egl")
 
-from . import longjump, squatjump  # noqa: E402
+from leglab.tasks import longjump, squatjump  # noqa: E402
 
 _DOMAINS = {name: module for name, module in (("longjump", longjump), ("squatjump", squatjump))
             if hasattr(module, "SUITE")}

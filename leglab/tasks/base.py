@@ -15,7 +15,8 @@ from dm_control.suite import base
 
 from pathlib import Path
 
-from .. import engine, mjcf, params
+from leglab.sim import engine, mjcf
+from leglab.physics import params
 
 MUSCLES = params.MUSCLES
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 import gymnasium
 from shimmy import DmControlCompatibilityV0
 
-from . import load
+from leglab.tasks import load
 
 IDS = {"leglab/LongJump-v0": ("longjump", "max_distance"), "leglab/SquatJump-v0": ("squatjump", "max_height")}
 

@@ -1,7 +1,7 @@
 """Domain ``longjump``: the thesis ch. V take-off, from touch-down to take-off.
 
 Model: ``longjump.xml`` beside this file (the task scene, which includes ``models/longjump/longjump.xml``),
-compiled by :func:`leglab.longjump.build_model` (no second copy of the model).
+compiled by :func:`leglab.jumpers.longjump.build_model` (no second copy of the model).
 Task ``max_distance``: reward = jump distance (ch. IV Eq. A10, from the ball at take-off) at the step in
 which take-off happens, 0 before, so the return is the distance.  Episodes end at take-off or after
 ``_DEFAULT_TIME_LIMIT``.
@@ -12,9 +12,9 @@ import numpy as np
 from dm_control.rl import control
 from dm_control.utils import containers
 
-from .. import longjump as lj
-from .. import params
-from .base import MUSCLES, LeglabPhysics, MuscleTask, task_spec
+from leglab.jumpers import longjump as lj
+from leglab.physics import params
+from leglab.tasks.base import MUSCLES, LeglabPhysics, MuscleTask, task_spec
 
 _CONTROL_TIMESTEP = 0.001  # s (5 physics steps of 0.2 ms)
 _DEFAULT_TIME_LIMIT = 0.4   # s; contact lasts about 0.12 s

@@ -1,7 +1,7 @@
 """Domain ``squatjump``: the Van Soest & Bobbert squat jump from the static squat to take-off.
 
 Model: ``squatjump.xml`` beside this file (the task scene, which includes ``models/squatjump/squatjump.xml``),
-compiled by :func:`leglab.squatjump.build_model`.
+compiled by :func:`leglab.jumpers.squatjump.build_model`.
 Task ``max_height``: reward = apex height y + v_y^2 / (2 g) of the COM (VSB §8) at the step in which
 take-off happens, 0 before.  The start is the Casius reference static state (VSB §9).
 """
@@ -11,9 +11,9 @@ import numpy as np
 from dm_control.rl import control
 from dm_control.utils import containers
 
-from .. import params
-from .. import squatjump as sj
-from .base import MUSCLES, LeglabPhysics, MuscleTask, task_spec
+from leglab.physics import params
+from leglab.jumpers import squatjump as sj
+from leglab.tasks.base import MUSCLES, LeglabPhysics, MuscleTask, task_spec
 
 _CONTROL_TIMESTEP = 0.001  # s (2 physics steps of 0.5 ms)
 _DEFAULT_TIME_LIMIT = 0.6

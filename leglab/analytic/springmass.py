@@ -1,0 +1,427 @@
+"""Thesis ch. II: spring-mass models of the long-jump take-off (scipy integration).
+
+* ``"simple"``: point mass on a linear leg spring (Eq. 5).
+* ``"lengthening"``: the rest length grows with the leg angle, l(alpha) = r0 + eps (alpha - alpha0) (Eq. 2;
+  eps in m/deg as in Tab. 1).
+* ``"twomass"``: body mass m1 gliding on a massless rod pinned at the contact point, with the leg spring;
+  a distal mass m2 fixed to the rod at r2 = lambda r0 through the visco-elastic coupling of Eqs. 6, 7, 9
+  in radial (dq) and tangential (ds) direction (Eqs. 8a-d, integrated exactly; see docs/provenance.md D3).
+
+Leg angle alpha: angle of the leg (contact point -> body) to the ground behind it, the angle of attack at
+touch-down; it grows during contact.  Jump distance: ch. IV Eq. A10 from the contact point.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from leglab.studies import analysis
+from leglab.physics import contact
+from leglab.physics.params import GRAVITY
+from leglab.results import SimulationResult
+
+MODELS = ("simple", "lengthening", "twomass")
+
+
+@dataclass(frozen=True)
+class TwoMass:
+    """Two-mass parameters, defaults: ch. II Tab. 1 model means (c = d x 1 m/s and nu = 3: choices)."""
+
+    mu: float = 0.269              # m2 / m1
+    lam: float = 0.252             # r2 / r1 at touch-down
+    log10_d: float = 7.45          # coupling damping constant
+    c_over_d: float = 1.0          # m/s
+    nu: float = 3.0                # coupling exponent (ch. II: 2.5-4.5)
+    v2: float = 5.31               # m/s, initial speed of the swing mass
+    alpha_v2_deg: float = 32.7     # its direction below horizontal
+
+    @property
+    def d(self):
+        return 10.0 ** self.log10_d
+
+    @property
+    def c(self):
+        return self.d * self.c_over_d
+
+
+TAB1 = {"k": 14.6e3, "eps": 3.36e-3, "twomass": TwoMass()}  # ch. II Tab. 1 model values
+
+
+def _check(name, value, low, high=None, low_open=True):
+    from leglab.util.validate import number
+    number(name, value, low, high, lo_open=low_open, hi_open=True)
+
+
+def _validate(model, k, alpha0_deg, v0, v0y, mass, leg_length, eps, tm):
+    if model not in MODELS:
+        raise ValueError(f"model = {model!r} is unknown; expected one of {list(MODELS)}")
+    _check("k", k, 0.0, 1e7)  # N/m; the thesis's sweeps reach 40 kN/m, a leg is never as stiff as 10 MN/m
+    _check("alpha0_deg", alpha0_deg, 0.0, 90.0)
+    _check("v0", v0, 0.0, 50.0)  # forward run-up: v0 <= 0 has no jump (Eq. A10 would give a negative distance)
+    _check("v0y", v0y, -20.0, 20.0)
+    _check("mass", mass, 1.0, 1000.0, low_open=False)  # kg; below 1 kg the stiff ODE crawls (fuzz suite)
+    _check("leg_length", leg_length, 0.1, 10.0, low_open=False)
+    _check("eps", eps, -0.05, 0.05)  # m/deg; Tab. 1: 3.36e-3 +- 1.44e-3 (1 m/deg gave a -1361 m "jump")
+    if model == "twomass":
+        _check("mu", tm.mu, 0.0)
+        _check("lam", tm.lam, 0.0, 1.0)
+        _check("nu", tm.nu, 0.0)
+        _check("v2", tm.v2, 0.0, 50.0, low_open=False)
+
+
+def rest_length(alpha_deg, alpha0_deg, r0, eps):
+    """Relaxed leg length l(alpha) = r0 + eps (alpha - alpha0) (Eq. 2, eps in m/deg)."""
+    return r0 + eps * (np.asarray(alpha_deg) - alpha0_deg)
+
+
+def simulate(model: str = "simple", *, k: float = TAB1["k"], alpha0_deg: float = 61.0, v0: float = 8.2,
+             v0y: float = 0.0, mass: float = 75.0, leg_length: float = 1.19, eps: float | None = None,
+             twomass: TwoMass | None = None, rtol: float = 1e-10, atol: float = 1e-12, t_max: float = 1.0,
+             n_samples: int = 600) -> SimulationResult:
+    """Simulate one contact of a ch. II model; ``eps`` defaults to Tab. 1 (3.36e-3 m/deg) for
+    ``"lengthening"`` and ``"twomass"`` and is 0 for ``"simple"``."""
+    tm = twomass or TAB1["twomass"]
+    if eps is None:
+        eps = 0.0 if model == "simple" else TAB1["eps"]
+    _validate(model, k, alpha0_deg, v0, v0y, mass, leg_length, eps, tm)
+    if model == "twomass":
+        return _simulate_twomass(k, alpha0_deg, v0, v0y, mass, leg_length, eps, tm, rtol, atol, t_max, n_samples)
+    return _simulate_point(model, k, alpha0_deg, v0, v0y, mass, leg_length, eps, rtol, atol, t_max, n_samples)
+
+
+def _leg_angle_deg(x, y):
+    return math.degrees(math.atan2(y, -x))
+
+
+def _simulate_point(model, k, alpha0_deg, v0, v0y, m, r0, eps, rtol, atol, t_max, n):
+    a0 = math.radians(alpha0_deg)
+    y0 = np.array([-r0 * math.cos(a0), r0 * math.sin(a0), v0, v0y])
+
+    def force(s):
+        x, y = s[0], s[1]
+        r = math.hypot(x, y)
+        ell = rest_length(_leg_angle_deg(x, y), alpha0_deg, r0, eps)
+        f = k * (ell - r)  # Eq. 5 with the (lengthening) rest length of Eq. 2
+        return (f * x / r, f * y / r), f
+
+    def rhs(t, s):
+        (fx, fy), _ = force(s)
+        return [s[2], s[3], fx / m, fy / m - GRAVITY]
+
+    def liftoff(t, s):
+        return force(s)[1] if t > 1e-4 else 1.0
+    liftoff.terminal, liftoff.direction = True, -1
+
+    def fall(t, s):
+        return s[1] - 0.05 * r0
+    fall.terminal = True
+    sol = solve_ivp(rhs, (0, t_max), y0, rtol=rtol, atol=atol, events=(liftoff, fall), dense_output=True)
+    return _point_result(model, sol, force, m, dict(k=k, alpha0_deg=alpha0_deg, v0=v0, v0y=v0y, mass=m,
+                                                    leg_length=r0, eps=eps), n)
+
+
+def _point_result(model, sol, force, m, inputs, n):
+    took_off = sol.t_events[0].size > 0
+    t_end = float(sol.t[-1])
+    t = np.linspace(0.0, t_end, n)
+    s = sol.sol(t)
+    grf = np.array([force(s[:, i])[0] for i in range(n)])
+    com, vel = s[:2].T, s[2:4].T
+    scalars = _takeoff_scalars(took_off, t_end, com[-1], vel[-1])
+    r = np.hypot(*com.T)
+    ell = np.array([rest_length(_leg_angle_deg(*c), inputs["alpha0_deg"], inputs["leg_length"], inputs["eps"])
+                    for c in com])
+    scalars["max_leg_shortening"] = float(np.max(ell - r))
+    scalars["peak_force"] = float(np.max(np.hypot(*grf.T)))
+    return SimulationResult(model=f"springmass/{model}", t=t, grf=grf, com=com, com_velocity=vel,
+                            scalars=scalars, inputs=inputs, extra={"leg_length": r, "rest_length": ell})
+
+
+def _takeoff_scalars(took_off, t_end, com, vel):
+    if not took_off:
+        return dict(contact_time=None, distance=None, takeoff_angle_deg=None, takeoff_velocity=None, takeoff_com=None)
+    dist = vel[0] / GRAVITY * (vel[1] + math.sqrt(vel[1] ** 2 + 2 * GRAVITY * com[1])) + com[0]  # Eq. A10
+    return dict(contact_time=t_end, distance=float(dist), takeoff_angle_deg=math.degrees(math.atan2(vel[1], vel[0])),
+                takeoff_velocity=vel, takeoff_com=com)
+
+
+# ---- two-mass model -----------------------------------------------------------------------------
+def _simulate_twomass(k, alpha0_deg, v0, v0y, m, r0, eps, tm, rtol, atol, t_max, n):
+    m1 = m / (1.0 + tm.mu)
+    m2 = m - m1
+    r2 = tm.lam * r0
+    g = GRAVITY
+    # rod angle theta from +x (CCW); the leg angle to the ground behind is alpha = pi - theta
+    th0 = math.pi - math.radians(alpha0_deg)
+    er = np.array([math.cos(th0), math.sin(th0)])
+    et = np.array([-math.sin(th0), math.cos(th0)])
+    v1 = np.array([v0, v0y])
+    a2 = math.radians(tm.alpha_v2_deg)
+    v2 = tm.v2 * np.array([math.cos(a2), -math.sin(a2)])
+    dth = float(v1 @ et) / r0
+    state0 = np.array([r0, th0, 0.0, 0.0, float(v1 @ er), dth, float(v2 @ er), float(v2 @ et) - dth * r2])
+
+    def parts(s):
+        r1, th, dq, ds, dr1, w, ddq, dds = s
+        alpha_deg = 180.0 - math.degrees(th)
+        f_leg = k * (rest_length(alpha_deg, alpha0_deg, r0, eps) - r1)
+        fq = contact.coupling_force(dq, ddq, tm.c, tm.d, tm.nu)
+        fs = contact.coupling_force(ds, dds, tm.c, tm.d, tm.nu)
+        return f_leg, fq, fs
+
+    def rhs(t, s):
+        r1, th, dq, ds, dr1, w, ddq, dds = s
+        f_leg, fq, fs = parts(s)
+        a = r2 + dq
+        # Eq. 8b: the coupling acts on the rod at m2's position (a, ds) in the rod frame
+        dw = -(a * fs - ds * fq) / (m1 * r1 * r1) - (2 * dr1 * w + g * math.cos(th)) / r1
+        ddr1 = w * w * r1 + f_leg / m1 - g * math.sin(th)                                  # Eq. 8a
+        dddq = ds * dw + a * w * w + 2 * dds * w + fq / m2 - g * math.sin(th)              # Eq. 8c, exact
+        ddds = -a * dw + ds * w * w - 2 * ddq * w + fs / m2 - g * math.cos(th)             # Eq. 8d, exact
+        return [dr1, w, ddq, dds, ddr1, dw, dddq, ddds]
+
+    def kin(s):
+        r1, th, dq, ds, dr1, w, ddq, dds = s
+        er = np.array([math.cos(th), math.sin(th)])
+        et = np.array([-math.sin(th), math.cos(th)])
+        p1, p2 = r1 * er, (r2 + dq) * er + ds * et
+        v1 = dr1 * er + r1 * w * et
+        v2 = ddq * er + dds * et + w * ((r2 + dq) * et - ds * er)
+        return p1, p2, v1, v2
+
+    def grf(t, s):
+        d = rhs(t, s)
+        r1, th, dq, ds, dr1, w, ddq, dds = s
+        _, fq, fs = parts(s)
+        er = np.array([math.cos(th), math.sin(th)])
+        et = np.array([-math.sin(th), math.cos(th)])
+        acc1 = (d[4] - r1 * w * w) * er + (r1 * d[5] + 2 * dr1 * w) * et
+        acc2 = (fq / m2 - g * math.sin(th)) * er + (fs / m2 - g * math.cos(th)) * et
+        return m1 * acc1 + m2 * acc2 + np.array([0.0, m * g])
+
+    def liftoff(t, s):
+        return parts(s)[0] if t > 1e-4 else 1.0
+    liftoff.terminal, liftoff.direction = True, -1
+
+    sol = solve_ivp(rhs, (0, t_max), state0, rtol=rtol, atol=atol, events=liftoff, dense_output=True)
+    took_off = sol.t_events[0].size > 0
+    t_end = float(sol.t[-1])
+    t = np.linspace(0.0, t_end, n)
+    S = sol.sol(t)
+    force = np.array([grf(t[i], S[:, i]) for i in range(n)])
+    pos, vel, p1s, p2s = [], [], [], []
+    for i in range(n):
+        p1, p2, v1_, v2_ = kin(S[:, i])
+        pos.append((m1 * p1 + m2 * p2) / m), vel.append((m1 * v1_ + m2 * v2_) / m)
+        p1s.append(p1), p2s.append(p2)
+    com, cvel = np.array(pos), np.array(vel)
+    scalars = _takeoff_scalars(took_off, t_end, com[-1], cvel[-1])
+    r1 = S[0]
+    ell = rest_length(180.0 - np.degrees(S[1]), alpha0_deg, r0, eps)
+    scalars["max_leg_shortening"] = float(np.max(ell - r1))
+    scalars["peak_force"] = float(np.max(np.hypot(*force.T)))
+    res = SimulationResult(model="springmass/twomass", t=t, grf=force, com=com, com_velocity=cvel, scalars=scalars,
+                           inputs=dict(k=k, alpha0_deg=alpha0_deg, v0=v0, v0y=v0y, mass=m, leg_length=r0, eps=eps,
+                                       twomass=asdict(tm)),
+                           extra={"m1": np.array(p1s), "m2": np.array(p2s), "dq": S[2], "ds": S[3], "r1": r1,
+                                  "rest_length": ell})
+    if took_off:
+        passive, active = analysis.grf_peaks(t, force[:, 1], t_end)
+        scalars.update(passive_peak=passive.value, passive_peak_time=passive.time, active_peak=active.value,
+                       active_peak_time=active.time, passive_momentum_share=passive_momentum_share(res))
+    return res
+
+
+def passive_momentum_share(result: SimulationResult) -> float | None:
+    """Share of the vertical impulse delivered before the minimum between passive and active peak."""
+    t, fy = result.t, result.grf[:, 1]
+    t_c = result.scalars.get("contact_time")
+    passive, active = analysis.grf_peaks(t, fy, t_c)
+    if passive.time is None:
+        return None
+    sel = (t >= passive.time) & (t <= active.time)
+    t_min = t[sel][np.argmin(fy[sel])]
+    early = t <= t_min
+    return float(np.trapezoid(fy[early], t[early]) / np.trapezoid(fy, t))
+
+
+# ---- parameter studies ----------------------------------------------------------------------------
+def _sweep_point(args):
+    model, k, alpha, fixed = args
+    try:
+        r = simulate(model, k=k, alpha0_deg=alpha, **fixed)
+    except ValueError:
+        return (math.nan, math.nan, math.nan)
+    if r.distance is None:
+        return (math.nan, r.max_leg_shortening, math.nan)
+    active = r.scalars.get("active_peak") if model == "twomass" else r.peak_force
+    return (r.distance, r.max_leg_shortening, math.nan if active is None else active)
+
+
+def sweep(model: str = "simple", *, alpha0_deg=np.linspace(45, 80, 36), k=np.linspace(5e3, 40e3, 36),
+          executor="process", max_workers=None, progress: bool = False, **fixed) -> dict:
+    """Grids (len(k), len(alpha0)) of jump distance, maximal leg shortening and maximal active force
+    (Fig. 5 A-I) with the optimum marked.  ``executor``: see :mod:`leglab.util.parallel` (default a process pool)."""
+    from leglab.util.parallel import executor_context
+    alpha0_deg, k = np.asarray(alpha0_deg, float), np.asarray(k, float)
+    jobs = [(model, float(kk), float(a), fixed) for kk in k for a in alpha0_deg]
+    with executor_context(executor, max_workers) as ex:
+        if ex is None:
+            it = map(_sweep_point, jobs)
+        else:
+            try:
+                it = ex.map(_sweep_point, jobs, chunksize=max(1, len(jobs) // 64))
+            except TypeError:
+                it = ex.map(_sweep_point, jobs)
+        if progress:
+            from tqdm import tqdm
+            it = tqdm(it, total=len(jobs), desc=f"sweep {model}", unit="sim")
+        vals = np.array(list(it)).reshape(k.size, alpha0_deg.size, 3)
+    dist = vals[..., 0]
+    i, j = np.unravel_index(np.nanargmax(dist), dist.shape)
+    best_per_k = np.nanmax(dist, axis=1)
+    ok = best_per_k >= 0.99 * dist[i, j]
+    return dict(model=model, alpha0_deg=alpha0_deg, k=k, distance=dist, max_leg_shortening=vals[..., 1],
+                max_active_force=vals[..., 2], optimum=dict(k=float(k[i]), alpha0_deg=float(alpha0_deg[j]),
+                                                            distance=float(dist[i, j])),
+                minimal_stiffness=float(k[np.argmax(ok)]), best_alpha_per_k=alpha0_deg[np.nanargmax(dist, axis=1)])
+
+
+def save_sweep(sweep_result: dict, npz_path=None, png_path=None) -> dict:
+    """Write the grids as NPZ and the three contour maps (Fig. 5) as PNG (both atomic)."""
+    from leglab.util.io import atomic_path
+    out = {}
+    if npz_path:
+        with atomic_path(npz_path, suffix=".npz") as tmp, open(tmp, "wb") as fh:
+            np.savez(fh, **{k: v for k, v in sweep_result.items() if isinstance(v, np.ndarray)})
+        out["npz"] = str(npz_path)
+    if png_path:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        s = sweep_result
+        fig, axes = plt.subplots(1, 3, figsize=(14, 4.2), dpi=110)
+        for ax, key, label, fmt in zip(axes, ("distance", "max_leg_shortening", "max_active_force"),
+                                       ("jump distance (m)", "max. leg shortening (m)", "max. active force (N)"),
+                                       ("%.2f", "%.2f", "%.0f")):
+            c = ax.contour(s["alpha0_deg"], s["k"] / 1e3, s[key], levels=12, cmap="viridis")
+            ax.clabel(c, fmt=fmt, fontsize=7)
+            ax.plot(s["optimum"]["alpha0_deg"], s["optimum"]["k"] / 1e3, "k+", ms=12, mew=2)
+            ax.set_xlabel("angle of attack (deg)"), ax.set_ylabel("leg stiffness (kN/m)"), ax.set_title(label)
+        fig.suptitle(f"{s['model']}: optimum {s['optimum']['distance']:.2f} m at {s['optimum']['alpha0_deg']:.1f} deg, "
+                     f"{s['optimum']['k'] / 1e3:.1f} kN/m")
+        fig.tight_layout()
+        with atomic_path(png_path, suffix=".png") as tmp:
+            fig.savefig(tmp, format="png")
+        plt.close(fig)
+        out["png"] = str(png_path)
+    return out
+
+
+FIT_PARAMETERS = ("k", "eps", "mu", "lam", "log10_d", "v2", "alpha_v2_deg")
+
+
+class _FitResidual:
+    """Picklable residual of :func:`fit` (so the Jacobian columns can run on an executor)."""
+
+    def __init__(self, t, fx, fy, start, names, scale, kw, rtol):
+        self.t, self.fx, self.fy, self.start, self.names, self.scale, self.kw, self.rtol = \
+            t, fx, fy, start, names, scale, kw, rtol
+
+    def params(self, x):
+        p = dict(self.start)
+        p.update({n: float(v * s) for n, v, s in zip(self.names, x, self.scale)})
+        return p
+
+    def __call__(self, x):
+        p = self.params(x)
+        tm = TwoMass(mu=p["mu"], lam=p["lam"], log10_d=p["log10_d"], c_over_d=p["c_over_d"], nu=p["nu"], v2=p["v2"],
+                     alpha_v2_deg=p["alpha_v2_deg"])
+        try:
+            r = simulate("twomass", k=p["k"], eps=p["eps"], twomass=tm, rtol=self.rtol, atol=1e-9, n_samples=400,
+                         **self.kw)
+        except (ValueError, RuntimeError):
+            return np.full(2 * self.t.size, 1e4)
+        mx = np.interp(self.t, r.t, r.grf[:, 0], right=0.0)
+        my = np.interp(self.t, r.t, r.grf[:, 1], right=0.0)
+        return np.concatenate([mx - self.fx, my - self.fy])
+
+
+def fit(t, fx, fy, *, mass: float, v0: float, alpha0_deg: float, v0y: float = 0.0, leg_length: float = 1.19,
+        initial: dict | None = None, fit_parameters=FIT_PARAMETERS, max_nfev: int = 200, rtol: float = 1e-7,
+        executor="process", max_workers=None) -> dict:
+    """Least-squares fit of the two-mass model's GRF to a measured (t, Fx, Fy) (ch. II Numerical methods).
+
+    Mass, touch-down velocity, leg length and angle of attack are given; ``fit_parameters`` (default all of
+    k, eps, mu, lam, log10_d, v2, alpha_v2_deg) start from ``initial`` (default Tab. 1).  ``executor``
+    evaluates the finite-difference Jacobian columns in parallel (:mod:`leglab.util.parallel`).  Returns the
+    fitted values, the RMS residual (N), whether it converged and the optimiser's message.
+    """
+    from scipy.optimize import least_squares
+    t, fx, fy = (np.asarray(a, float) for a in (t, fx, fy))
+    if not (t.ndim == fx.ndim == fy.ndim == 1 and t.size == fx.size == fy.size):
+        raise ValueError(f"t, fx, fy must be 1-D with equal lengths (got {t.shape}, {fx.shape}, {fy.shape})")
+    if t.size < 10 or not np.all(np.isfinite(np.concatenate([t, fx, fy]))) or np.any(np.diff(t) <= 0):
+        raise ValueError("t, fx, fy need at least 10 finite samples with strictly increasing t")
+    unknown = sorted(set(fit_parameters) - set(FIT_PARAMETERS))
+    if unknown:
+        raise ValueError(f"fit_parameters {unknown} unknown; allowed {list(FIT_PARAMETERS)}")
+    tm0 = TAB1["twomass"]
+    start = {"k": TAB1["k"], "eps": TAB1["eps"], **asdict(tm0), **(initial or {})}
+    bounds = {"k": (2e3, 1e5), "eps": (-5e-3, 1.5e-2), "mu": (0.02, 1.0), "lam": (0.05, 0.8), "log10_d": (5.0, 9.5),
+              "v2": (0.0, 15.0), "alpha_v2_deg": (-30.0, 80.0)}
+    names = list(fit_parameters)
+    scale = np.array([max(abs(start[n]), 1e-3) for n in names])
+
+    residual = _FitResidual(t, fx, fy, start, names, scale,
+                            dict(alpha0_deg=alpha0_deg, v0=v0, v0y=v0y, mass=mass, leg_length=leg_length), rtol)
+    unpack = residual.params
+
+    lo = np.array([bounds[n][0] for n in names]) / scale
+    hi = np.array([bounds[n][1] for n in names]) / scale
+    x0 = np.clip(np.array([start[n] for n in names]) / scale, lo, hi)
+    from leglab.util.parallel import executor_context, pmap
+    with executor_context(executor, max_workers) as ex:
+        def jac(x, f0=None):
+            h = 1e-4 * np.maximum(np.abs(x), 1.0)
+            cols = pmap(residual, [x + hh * e for hh, e in zip(h, np.eye(x.size))], ex)
+            f0 = residual(x) if f0 is None else f0
+            return np.column_stack([(c - f0) / hh for c, hh in zip(cols, h)])
+        res = least_squares(residual, x0, bounds=(lo, hi), max_nfev=max_nfev, x_scale="jac",
+                            jac=lambda x: jac(x))
+    fitted = {n: unpack(res.x)[n] for n in names}
+    rms = float(np.sqrt(np.mean(res.fun ** 2)))
+    return dict(parameters=fitted, rms_residual_N=rms, converged=bool(res.success), message=str(res.message),
+                n_evaluations=int(res.nfev))
+
+
+def read_force_csv(path):
+    """(t, fx, fy) from a CSV with a header naming the columns t, Fx, Fy (any case; extra columns ignored)."""
+    import csv
+    with open(path, newline="") as fh:
+        rows = list(csv.reader(fh))
+    if not rows:
+        raise ValueError(f"{path}: empty file")
+    header = [h.strip().lower() for h in rows[0]]
+    need = ["t", "fx", "fy"]
+    missing = [c for c in need if c not in header]
+    if missing:
+        raise ValueError(f"{path}: missing column(s) {missing}; the header must name t, Fx, Fy (got {rows[0]})")
+    idx = [header.index(c) for c in need]
+    data = []
+    for n, row in enumerate(rows[1:], start=2):
+        if not row:
+            continue
+        if len(row) < len(header):
+            raise ValueError(f"{path}: line {n} has {len(row)} values; expected {len(header)}")
+        try:
+            data.append([float(row[i]) for i in idx])
+        except ValueError:
+            raise ValueError(f"{path}: line {n} has a non-numeric value: {row}") from None
+    arr = np.array(data)
+    if arr.shape[0] < 10:
+        raise ValueError(f"{path}: {arr.shape[0]} data rows; at least 10 are needed")
+    return arr[:, 0], arr[:, 1], arr[:, 2]

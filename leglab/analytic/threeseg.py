@@ -1,0 +1,561 @@
+"""Thesis ch. III: the three-segment spring leg (foot, shank, thigh with rotational springs).
+
+Inner joint angles: ankle phi12 = phi2 + pi - phi1, knee phi23 = phi2 + pi - phi3 (ch. III Fig. 1); all
+angles in rad inside, degrees only where a name says ``_deg``.  Segment design (lambda1, lambda2, lambda3)
+are lengths relative to the maximal leg length (sum 1).
+
+* geometry: leg length (Eq. 3), joint distances h1, h3 to the leg axis, h = 0 lines (Eq. 12a,b)
+* torques: M12 = c12 (phi12_0 - phi12)^nu, M23 = -c23 (phi23_0 - phi23)^nu (Eq. 8a,b), optional biarticular
+  spring M13 = c13 dphi13 (Fig. 2D) and external ball torque M01
+* equilibrium: Q function (Eq. 6), leg force (Eq. 7), shortening paths from the nominal configuration
+* bifurcations: gradient (Eq. A8), symmetric closed forms (Eqs. A9-A13), numeric asymmetric solver
+* working range: symmetric (Figs. 5, 9) and asymmetric (Fig. 11) maps
+* forward dynamics of the three-segment spring-mass model (Eq. 1, Appendix 3)
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import brentq, fsolve, minimize_scalar
+
+from leglab.physics.params import GRAVITY
+from leglab.results import SimulationResult
+
+
+# ---- designs and springs ------------------------------------------------------------------------
+@dataclass(frozen=True)
+class LegDesign:
+    """Relative segment lengths (foot, shank, thigh); must be positive and sum to 1."""
+
+    lambda1: float = 0.2
+    lambda2: float = 0.4
+    lambda3: float = 0.4
+
+    def __post_init__(self):
+        lams = (self.lambda1, self.lambda2, self.lambda3)
+        for name, v in zip(("lambda1", "lambda2", "lambda3"), lams):
+            if not (math.isfinite(v) and v > 0):
+                raise ValueError(f"{name} = {v!r} is out of range; segment fractions must be > 0")
+        if abs(sum(lams) - 1.0) > 1e-9:
+            raise ValueError(f"segment fractions sum to {sum(lams)!r}; expected lambda1 + lambda2 + lambda3 = 1")
+
+    @classmethod
+    def from_ratio(cls, foot, shank, thigh):
+        """Design from segment length ratios foot:shank:thigh (each a finite number > 0, e.g. 2:5:5)."""
+        from leglab.util.validate import number
+        foot, shank, thigh = (number(f"{n} ratio", v, 0.0, 1e6, lo_open=True)
+                              for n, v in (("foot", foot), ("shank", shank), ("thigh", thigh)))
+        s = foot + shank + thigh
+        return cls(foot / s, shank / s, thigh / s)
+
+    @property
+    def lengths(self):
+        return np.array([self.lambda1, self.lambda2, self.lambda3])
+
+    @property
+    def r_lambda(self):
+        return self.lambda1 / self.lambda3
+
+
+HUMAN = LegDesign.from_ratio(2, 5, 5)   # ch. III: human-like 2:5:5
+EQUAL = LegDesign.from_ratio(1, 1, 1)
+
+
+@dataclass(frozen=True)
+class Springs:
+    """Rotational springs (Eq. 8a,b): nominal angles (rad), stiffness ratio R_C = c12/c23 (c23 = 1), exponent nu.
+
+    ``c13`` (relative to c23) adds the biarticular spring M13 = c13 dphi13, dphi13 = dphi12 - dphi23
+    (Fig. 2D: extends the ankle, flexes the knee); ``m01`` is a constant external torque at the ball.
+    """
+
+    phi12_0: float
+    phi23_0: float
+    r_c: float = 0.4
+    nu: float = 1.0
+    c13: float = 0.0
+    m01: float = 0.0
+    c23: float = 1.0
+
+    def __post_init__(self):
+        for name, v in (("phi12_0", self.phi12_0), ("phi23_0", self.phi23_0)):
+            if not (math.isfinite(v) and 0.0 < v < math.pi):
+                raise ValueError(f"{name} = {math.degrees(v):.4g} deg is out of range; nominal angles must lie in "
+                                 f"(0, 180) deg")
+        if not (math.isfinite(self.nu) and self.nu > 0):
+            raise ValueError(f"nu = {self.nu!r} is out of range; the torque exponent must be > 0")
+        if not (math.isfinite(self.r_c) and self.r_c > 0):
+            raise ValueError(f"r_c = {self.r_c!r} is out of range; the stiffness ratio must be > 0")
+        if not (math.isfinite(self.c13) and self.c13 >= 0):
+            raise ValueError(f"c13 = {self.c13!r} is out of range; expected >= 0")
+
+    @classmethod
+    def symmetric(cls, design: LegDesign, phi0_deg: float, nu: float = 1.0, **kw):
+        """Equal nominal angles with the stiffness equilibrium R_C = R_lambda (Eqs. 10, 11)."""
+        p = math.radians(phi0_deg)
+        return cls(p, p, design.r_lambda, nu, **kw)
+
+    @property
+    def c12(self):
+        return self.r_c * self.c23
+
+    def torques(self, phi12, phi23):
+        """(M12, M23) (Eq. 8a,b, plus the biarticular spring); flexion beyond nominal only (phi < phi0)."""
+        d12 = np.maximum(self.phi12_0 - np.asarray(phi12, float), 0.0)
+        d23 = np.maximum(self.phi23_0 - np.asarray(phi23, float), 0.0)
+        m12 = self.c12 * d12 ** self.nu
+        m23 = -self.c23 * d23 ** self.nu
+        if self.c13:
+            m13 = self.c13 * self.c23 * ((self.phi12_0 - phi12) - (self.phi23_0 - phi23))
+            m12, m23 = m12 + m13, m23 + m13
+        return m12, m23
+
+    def torque_derivatives(self, phi12, phi23):
+        """(dM12/dphi12, dM23/dphi23)."""
+        d12 = np.maximum(self.phi12_0 - np.asarray(phi12, float), 0.0)
+        d23 = np.maximum(self.phi23_0 - np.asarray(phi23, float), 0.0)
+        g12 = -self.nu * self.c12 * d12 ** (self.nu - 1) if self.nu != 1 else -self.c12 * np.ones_like(d12)
+        g23 = self.nu * self.c23 * d23 ** (self.nu - 1) if self.nu != 1 else self.c23 * np.ones_like(d23)
+        if self.c13:
+            g12, g23 = g12 - self.c13 * self.c23, g23 + self.c13 * self.c23
+        return g12, g23
+
+    def energy(self, phi12, phi23):
+        """Elastic energy of the springs (J per unit c23)."""
+        d12 = np.maximum(self.phi12_0 - np.asarray(phi12, float), 0.0)
+        d23 = np.maximum(self.phi23_0 - np.asarray(phi23, float), 0.0)
+        e = self.c12 * d12 ** (self.nu + 1) / (self.nu + 1) + self.c23 * d23 ** (self.nu + 1) / (self.nu + 1)
+        if self.c13:
+            e = e + 0.5 * self.c13 * self.c23 * ((self.phi12_0 - phi12) - (self.phi23_0 - phi23)) ** 2
+        return e
+
+
+# ---- geometry -----------------------------------------------------------------------------------
+def leg_length(design: LegDesign, phi12, phi23):
+    """Relative leg length r / l_max (Eq. 3)."""
+    l1, l2, l3 = design.lengths
+    p12, p23 = np.asarray(phi12, float), np.asarray(phi23, float)
+    return np.sqrt(l1 ** 2 + l2 ** 2 + l3 ** 2 - 2 * l1 * l2 * np.cos(p12) - 2 * l2 * l3 * np.cos(p23)
+                   + 2 * l1 * l3 * np.cos(p12 - p23))
+
+
+def segment_vectors(design: LegDesign, phi12, phi23, phi2=0.0):
+    """Vectors of foot, shank, thigh (3, 2) from the ball upwards for inner angles phi12, phi23."""
+    l1, l2, l3 = design.lengths
+    phi1 = phi2 + math.pi - phi12
+    phi3 = phi2 + math.pi - phi23
+    return np.array([[l * math.cos(p), l * math.sin(p)] for l, p in ((l1, phi1), (l2, phi2), (l3, phi3))])
+
+
+def _cross(a, b):
+    return a[0] * b[1] - a[1] * b[0]
+
+
+def joint_distances(design: LegDesign, phi12, phi23):
+    """(h1, h3): signed distances of ankle and knee to the leg axis, h_i = (l_i x r_hat)_z (Eqs. 4a,b)."""
+    v = segment_vectors(design, phi12, phi23)
+    r = v.sum(axis=0)
+    rh = r / np.hypot(*r)
+    return _cross(v[0], rh), _cross(v[2], rh)
+
+
+def h_zero_lines(design: LegDesign, phi12):
+    """phi23 on the h1 = 0 (Eq. 12a, solved for phi23) and h3 = 0 (Eq. 12b) lines for given phi12 (rad)."""
+    p12 = np.asarray(phi12, float)
+    k3 = design.lambda2 / design.lambda3
+    k1 = design.lambda2 / design.lambda1
+    # Eq. 12b: tan phi23 = sin phi12 / (cos phi12 - lambda2/lambda1)
+    h3 = np.arctan2(np.sin(p12), np.cos(p12) - k1) % (2 * np.pi)
+    # Eq. 12a: tan phi12 = sin phi23 / (cos phi23 - lambda2/lambda3): the same curve with roles swapped
+    h1 = np.full_like(p12, np.nan)
+    with np.errstate(invalid="ignore"):
+        for i, a in enumerate(np.atleast_1d(p12)):
+            f = lambda p23: math.sin(p23) * math.cos(a) - math.sin(a) * (math.cos(p23) - k3)  # noqa: E731
+            grid = np.linspace(1e-6, math.pi - 1e-6, 721)
+            vals = np.array([f(g) for g in grid])
+            idx = np.flatnonzero(np.sign(vals[:-1]) * np.sign(vals[1:]) < 0)
+            if idx.size:
+                np.atleast_1d(h1)[i] = brentq(f, grid[idx[0]], grid[idx[0] + 1])
+    return h1, h3
+
+
+def knee_critical_angle(lambda2_over_lambda1: float):
+    """(phi23_Crit, phi12_Ref) in degrees: the minimum of the h3 = 0 line (Tab. 1).
+
+    From Eq. 12b the line is the angle of a unit circle around (-k, 0) seen from the origin, k = lambda2/lambda1;
+    its minimum is the tangent: phi23_Crit = 180 deg - asin(1/k), at cos phi12_Ref = 1/k (k >= 1).
+    """
+    from leglab.util.validate import number
+    k = number("lambda2_over_lambda1", lambda2_over_lambda1)  # type and finiteness; the range below
+    if not (math.isfinite(k) and k >= 1.0):
+        raise ValueError(f"lambda2_over_lambda1 = {k!r} is out of range; the h3 = 0 line has a minimum in (0, 180) "
+                         f"deg only for lambda2/lambda1 >= 1")
+    return 180.0 - math.degrees(math.asin(1.0 / k)), math.degrees(math.acos(1.0 / k))
+
+
+# ---- equilibrium --------------------------------------------------------------------------------
+def q_function(design: LegDesign, springs: Springs, phi12, phi23):
+    """Q(phi12, phi23) of Eq. 6 (torque equilibrium with M01 = 0 is Q = 0)."""
+    l1, l2, l3 = design.lengths
+    m12, m23 = springs.torques(phi12, phi23)
+    return m12 / l1 * np.sin(phi23) + (m12 - m23) / l2 * np.sin(phi12 - phi23) + m23 / l3 * np.sin(phi12)
+
+
+def q_gradient(design: LegDesign, springs: Springs, phi12, phi23):
+    """(dQ/dphi12, dQ/dphi23) of the normalised Q (Eq. A8a,b; Q~ = lambda1 lambda3 Q)."""
+    l1, l2, l3 = design.lengths
+    m12, m23 = springs.torques(phi12, phi23)
+    g12, g23 = springs.torque_derivatives(phi12, phi23)
+    if springs.c13:  # the biarticular spring makes M23 depend on phi12 and M12 on phi23
+        c = springs.c13 * springs.c23
+        dm23_12, dm12_23 = -c, c
+    else:
+        dm23_12 = dm12_23 = 0.0
+    s, co = np.sin, np.cos
+    d = phi12 - phi23
+    dq12 = (l1 * co(phi12) * m23 + l3 * s(phi23) * g12 + l1 * l3 / l2 * (g12 * s(d) + (m12 - m23) * co(d))
+            + l1 * s(phi12) * dm23_12 - l1 * l3 / l2 * dm23_12 * s(d))
+    dq23 = (l3 * co(phi23) * m12 + l1 * s(phi12) * g23 - l1 * l3 / l2 * (g23 * s(d) + (m12 - m23) * co(d))
+            + l3 * s(phi23) * dm12_23 + l1 * l3 / l2 * dm12_23 * s(d))
+    return dq12, dq23
+
+
+def leg_force(design: LegDesign, springs: Springs, phi12, phi23):
+    """Leg force F_leg (along the leg, positive = compression) from Eq. 7 (per unit c23 / l_max).
+
+    The thesis prints the denominator's middle term as -2 l2 cos(phi12) sin(phi23); deriving Eq. 7 from
+    Eqs. 4a,b (with r h1 = l1 (l3 sin(phi12-phi23) - l2 sin phi12), r h3 = -l3 (l1 sin(phi12-phi23) + l2 sin phi23))
+    gives +2 l2 sin(phi12) sin(phi23); leglab uses the derived term (docs/provenance.md, deviation D2).
+    """
+    l1, l2, l3 = design.lengths
+    m12, m23 = springs.torques(phi12, phi23)
+    p12, p23 = phi12, phi23
+    num = leg_length(design, p12, p23) * (m12 / l1 * np.sin(p23) + (m12 + m23) / l2 * np.sin(p12 - p23)
+                                          - m23 / l3 * np.sin(p12))
+    den = (l1 * (np.cos(p23) - np.cos(2 * p12 - p23)) + 2 * l2 * np.sin(p12) * np.sin(p23)
+           + l3 * (np.cos(p12) - np.cos(p12 - 2 * p23)) - 2 * l1 * l3 / l2 * np.sin(p12 - p23) ** 2)
+    return num / den
+
+
+def leg_force_from_torques(design: LegDesign, springs: Springs, phi12, phi23):
+    """F_leg = -M12 / h1 (Eq. 4a), or M23 / h3 (Eq. 4b) where h1 is small; sign as :func:`leg_force`."""
+    h1, h3 = joint_distances(design, phi12, phi23)
+    m12, m23 = springs.torques(phi12, phi23)
+    return -m12 / h1 if abs(h1) > abs(h3) else m23 / h3
+
+
+def general_equilibrium(design: LegDesign, springs: Springs, phi12, phi23):
+    """Leg force vector and residual of the static torque equilibrium with a ball torque M01 (Eq. 2a-c).
+
+    The three torque equations are linear in F; F is their least-squares solution (two of them are
+    degenerate on the symmetric axis, where foot and thigh are parallel).  Returns (F in the frame of
+    :func:`segment_vectors`, residuals of Eqs. 2a-c); the residuals vanish at an equilibrium.
+    """
+    v = segment_vectors(design, phi12, phi23)
+    m12, m23 = springs.torques(phi12, phi23)
+    a = np.array([[-vi[1], vi[0]] for vi in v])  # (l x F)_z = l_x F_y - l_y F_x
+    rhs = np.array([springs.m01 - m12, m12 - m23, m23])
+    f = np.linalg.lstsq(a, rhs, rcond=None)[0]
+    return f, rhs - a @ f
+
+
+def solve_configuration(design: LegDesign, springs: Springs, length, guess):
+    """(phi12, phi23) with Q = 0 and leg length ``length`` near ``guess``; None if Newton fails."""
+    def eqs(x):
+        return [q_function(design, springs, x[0], x[1]), leg_length(design, x[0], x[1]) - length]
+    x, info, _, _ = fsolve(eqs, guess, full_output=True, xtol=1e-12)
+    if not np.all(np.isfinite(x)) or np.max(np.abs(info["fvec"])) > 1e-10:
+        return None  # judged by the residual: fsolve's flag also complains when it cannot improve further
+    return x
+
+
+@dataclass
+class ShorteningPath:
+    """Equilibrium configurations (Q = 0) from the nominal configuration towards shorter legs."""
+
+    length: np.ndarray
+    phi12: np.ndarray
+    phi23: np.ndarray
+    force: np.ndarray
+    ended_at_bifurcation: bool
+    note: str = ""
+
+
+def shortening_path(design: LegDesign, springs: Springs, *, step=0.002, min_length=0.05,
+                    max_steps=2000) -> ShorteningPath:
+    """Trace Q = 0 from (phi12_0, phi23_0) by continuation in leg length (first step along the local slope).
+
+    Stops at a bifurcation (grad Q reverses between two steps, i.e. passes through zero: the saddle of
+    Appendix 4), when a joint crosses its nominal angle or full flexion, or at ``min_length``.
+    """
+    p = np.array([springs.phi12_0, springs.phi23_0])
+    lam0 = float(leg_length(design, *p))
+    # direction of first flexion: solve the linearised equilibrium for a small flexion along the Q = 0 curve
+    eps = 1e-4
+    best = None
+    for ratio in np.linspace(0.02, 50.0, 400):
+        t = np.array([ratio, 1.0]) / math.hypot(ratio, 1.0)
+        q = q_function(design, springs, *(p - eps * t))
+        if best is None or abs(q) < best[0]:
+            best = (abs(q), t)
+    path_l, path_12, path_23, path_f = [lam0], [p[0]], [p[1]], [0.0]
+    x = p - eps * best[1]
+    g0 = None
+    note, bif = "reached min_length", False
+    lam = float(leg_length(design, *x))
+    for _ in range(max_steps):
+        lam -= step
+        if lam < min_length:
+            break
+        guess = x + (x - np.array([path_12[-1], path_23[-1]])) if len(path_12) > 1 else x
+        y = solve_configuration(design, springs, lam, guess)
+        if y is None:
+            note, bif = "continuation failed (bifurcation or fold)", True
+            break
+        if y[0] >= springs.phi12_0 or y[1] >= springs.phi23_0 or y[0] <= 0 or y[1] <= 0:
+            note = "a joint left its flexion range"
+            break
+        grad = np.array(q_gradient(design, springs, *y))
+        if g0 is not None and float(grad @ g0) < 0.0:
+            # grad Q reversed between two steps: the path crossed the saddle (bifurcation); interpolate it
+            w = np.linalg.norm(g0) / (np.linalg.norm(g0) + np.linalg.norm(grad))
+            xb = x + w * (y - x)
+            lam_b = float(leg_length(design, *xb))
+            path_l.append(lam_b), path_12.append(xb[0]), path_23.append(xb[1])
+            path_f.append(float(leg_force(design, springs, *xb)))
+            note, bif = "bifurcation (grad Q = 0)", True
+            break
+        g0 = grad
+        if abs(y[0] - x[0]) + abs(y[1] - x[1]) > 0.3:
+            note, bif = "jumped to another branch (bifurcation passed)", True
+            break
+        path_l.append(lam), path_12.append(y[0]), path_23.append(y[1])
+        path_f.append(float(leg_force(design, springs, *y)))
+        x = y
+    return ShorteningPath(np.array(path_l), np.array(path_12), np.array(path_23), np.array(path_f), bif, note)
+
+
+# ---- bifurcations: symmetric closed forms (Appendix 4) ------------------------------------------
+def _big_lambda(lambda2):
+    if not 0.0 < lambda2 < 1.0:
+        raise ValueError(f"lambda2 = {lambda2!r} is out of range; expected 0 < lambda2 < 1")
+    return (1.0 - lambda2) / lambda2
+
+
+def nominal_angle_at_bifurcation(phi_b_deg, lambda2: float, nu: float):
+    """phi0(phi_B) in degrees (Eq. A10): the symmetric nominal angle whose bifurcation lies at phi_B."""
+    if not nu > 0:
+        raise ValueError(f"nu = {nu!r} is out of range; expected nu > 0")
+    big = _big_lambda(lambda2)
+    pb = np.radians(np.asarray(phi_b_deg, float))
+    with np.errstate(divide="ignore"):
+        return np.degrees(nu * np.sin(pb) / (big - np.cos(pb)) + pb)
+
+
+def lambda2_crit(nu: float) -> float:
+    """lambda2,Crit(nu) = 1 / (1 + sqrt(1 / (1 - nu/4))) (Eq. A13); defined for 0 < nu < 4."""
+    if not 0.0 < nu < 4.0:
+        raise ValueError(f"nu = {nu!r} is out of range; Eq. A13 needs 0 < nu < 4")
+    return 1.0 / (1.0 + math.sqrt(1.0 / (1.0 - nu / 4.0)))
+
+
+def bifurcation_extremes(lambda2: float, nu: float):
+    """cos(phi_B,Extr) = A +/- sqrt(B) (Eq. A12) as (A, B, [phi_B,Extr in deg for + and - where in [-1, 1]])."""
+    big = _big_lambda(lambda2)
+    a = big * (2.0 - nu) / 2.0
+    b = (big ** 2 * nu * (nu - 4.0) + 4.0 * nu) / 4.0
+    out = []
+    if b >= 0:
+        for sign in (1.0, -1.0):
+            c = a + sign * math.sqrt(b)
+            out.append(math.degrees(math.acos(c)) if -1.0 <= c <= 1.0 else None)
+    else:
+        out = [None, None]
+    return a, b, out
+
+
+def critical_nominal_angle(nu: float):
+    """(lambda2_Crit, phi_B,Crit, phi_0,Crit) in degrees at lambda2 = lambda2,Crit (Tab. 2)."""
+    from leglab.util.validate import number
+    nu = number("nu", nu, 0.1, 10.0)  # Tab. 2: 0.5-2.5; below 0.1 the bifurcation search underflows
+    l2 = lambda2_crit(nu)
+    a, _, _ = bifurcation_extremes(l2, nu)
+    pb = math.degrees(math.acos(a))
+    return l2, pb, float(nominal_angle_at_bifurcation(pb, l2, nu))
+
+
+def symmetric_bifurcation(phi0_deg: float, lambda2: float, nu: float):
+    """Largest phi_B < phi0 (deg) with phi0(phi_B) = phi0 (Eq. A10): the first bifurcation met when flexing
+    symmetrically from phi0; None if there is none (then the leg can flex fully symmetrically)."""
+    if not 0.0 < phi0_deg < 180.0:
+        raise ValueError(f"phi0_deg = {phi0_deg!r} is out of range; expected (0, 180)")
+    grid = np.linspace(phi0_deg - 1e-9, 1e-6, 4000)
+    f = nominal_angle_at_bifurcation(grid, lambda2, nu) - phi0_deg
+    f[~np.isfinite(f)] = np.nan
+    for i in range(grid.size - 1):
+        if np.isfinite(f[i]) and np.isfinite(f[i + 1]) and f[i] * f[i + 1] <= 0 and abs(f[i] - f[i + 1]) < 90:
+            return float(brentq(lambda x: float(nominal_angle_at_bifurcation(x, lambda2, nu)) - phi0_deg,
+                                grid[i + 1], grid[i], xtol=1e-12))
+    return None
+
+
+def symmetric_leg_length(phi_deg, lambda2: float):
+    """Relative leg length with phi12 = phi23 = phi (independent of R_lambda)."""
+    p = np.radians(np.asarray(phi_deg, float))
+    return np.sqrt((1 - lambda2) ** 2 + lambda2 ** 2 - 2 * lambda2 * (1 - lambda2) * np.cos(p))
+
+
+def symmetric_working_range(phi0_deg, lambda2: float, nu: float):
+    """(angular working range dphi in deg, translational dlambda) for symmetric loading (Figs. 5, 9)."""
+    pb = symmetric_bifurcation(phi0_deg, lambda2, nu)
+    pb = 0.0 if pb is None else pb
+    return phi0_deg - pb, float(symmetric_leg_length(phi0_deg, lambda2) - symmetric_leg_length(pb, lambda2))
+
+
+def maximal_working_range(lambda2: float, nu: float, kind: str = "translational"):
+    """(phi0_MAX in deg, maximal working range) over symmetric nominal angles (Fig. 9)."""
+    idx = {"angular": 0, "translational": 1}
+    if kind not in idx:
+        raise ValueError(f"kind = {kind!r}; expected 'angular' or 'translational'")
+    grid = np.linspace(5.0, 179.5, 350)
+    vals = np.array([symmetric_working_range(p, lambda2, nu)[idx[kind]] for p in grid])
+    k = int(np.argmax(vals))
+    lo, hi = grid[max(k - 1, 0)], grid[min(k + 1, grid.size - 1)]
+    res = minimize_scalar(lambda p: -symmetric_working_range(p, lambda2, nu)[idx[kind]], bounds=(lo, hi),
+                          method="bounded", options={"xatol": 1e-6})
+    best = (res.x, -res.fun) if -res.fun >= vals[k] else (grid[k], vals[k])
+    return float(best[0]), float(best[1])
+
+
+# ---- bifurcations: general (asymmetric) case, numerically ---------------------------------------
+def solve_bifurcation(design: LegDesign, phi12_0, phi23_0, nu, guess):
+    """(phi12_B, phi23_B, R_C) with Q = 0 and grad Q = 0 (Eqs. 6, A8) near ``guess``; None if not converged."""
+    def eqs(x):
+        s = Springs(phi12_0, phi23_0, r_c=max(x[2], 1e-9), nu=nu)
+        g = q_gradient(design, s, x[0], x[1])
+        return [q_function(design, s, x[0], x[1]) * design.lambda1 * design.lambda3, g[0], g[1]]
+    try:
+        x, info, _, _ = fsolve(eqs, guess, full_output=True, xtol=1e-12)
+    except ValueError:
+        return None
+    if not np.all(np.isfinite(x)) or np.max(np.abs(info["fvec"])) > 1e-10 or x[2] <= 0:
+        return None
+    if not (0 < x[0] < phi12_0 and 0 < x[1] < phi23_0):
+        return None
+    return x
+
+
+def asymmetric_working_range(design: LegDesign, phi12_0_deg, phi23_0_deg, nu, n_guess=6):
+    """Largest translational working range over the bifurcations of a nominal configuration (Fig. 11).
+
+    Returns dict(dlambda, r_c, phi12_b_deg, phi23_b_deg, r_dphi, alpha_dphi_deg) or None when no bifurcation
+    with flexion in both joints exists.
+    """
+    p12, p23 = math.radians(phi12_0_deg), math.radians(phi23_0_deg)
+    lam0 = float(leg_length(design, p12, p23))
+    best = None
+    for f in np.linspace(0.15, 0.9, n_guess):
+        for rc in (0.3 * design.r_lambda, design.r_lambda, 2.5 * design.r_lambda):
+            x = solve_bifurcation(design, p12, p23, nu, [f * p12, f * p23, rc])
+            if x is None:
+                continue
+            dl = lam0 - float(leg_length(design, x[0], x[1]))
+            if dl > 0 and (best is None or dl > best["dlambda"]):
+                r = (p12 - x[0]) / (p23 - x[1])
+                best = dict(dlambda=dl, r_c=float(x[2]), phi12_b_deg=math.degrees(x[0]), phi23_b_deg=math.degrees(x[1]),
+                            r_dphi=float(r), alpha_dphi_deg=math.degrees(math.atan(1.0 / r)))
+    return best
+
+
+def working_range_map(design: LegDesign, nu, phi12_deg, phi23_deg, progress=False):
+    """Fig. 11 maps: arrays (len(phi23), len(phi12)) of dlambda, R_C and alpha_dphi (NaN where none)."""
+    out = {k: np.full((len(phi23_deg), len(phi12_deg)), np.nan) for k in ("dlambda", "r_c", "alpha_dphi_deg")}
+    it = [(i, j) for i in range(len(phi23_deg)) for j in range(len(phi12_deg))]
+    if progress:
+        from tqdm import tqdm
+        it = tqdm(it, desc="Fig. 11 map", unit="config")
+    for i, j in it:
+        res = asymmetric_working_range(design, phi12_deg[j], phi23_deg[i], nu)
+        if res:
+            for k in out:
+                out[k][i, j] = res[k]
+    return out
+
+
+# ---- forward dynamics (Eq. 1, Appendix 3) -------------------------------------------------------
+@dataclass
+class HopSetup:
+    design: LegDesign = HUMAN
+    springs: Springs = field(default_factory=lambda: Springs.symmetric(HUMAN, 150.0, nu=2.0))
+    leg_max: float = 1.0      # l_max (m)
+    mass: float = 80.0        # kg
+    c23: float = 2000.0       # N m / rad^nu
+    v0: tuple = (0.0, -1.0)   # touch-down velocity (m/s)
+    alpha0_deg: float = 90.0  # leg angle to the ground at touch-down
+
+
+def simulate(setup: HopSetup = HopSetup(), *, dt=1e-4, t_max=1.0) -> SimulationResult:
+    """Point mass on the massless three-segment leg: m r'' = F_leg + m g with the static torque equilibrium
+    solved at every step (Eq. 1, Eqs. A7b-e, M01 = 0).  RK4 at fixed ``dt``; contact ends when F_leg = 0."""
+    s = setup
+    if s.mass <= 0 or s.leg_max <= 0 or s.c23 <= 0:
+        raise ValueError(f"mass, leg_max and c23 must be > 0 (got {s.mass}, {s.leg_max}, {s.c23})")
+    if not 0 < s.alpha0_deg <= 90:
+        raise ValueError(f"alpha0_deg = {s.alpha0_deg!r} is out of range; expected (0, 90]")
+    springs = s.springs
+    lam0 = float(leg_length(s.design, springs.phi12_0, springs.phi23_0))
+    a0 = math.radians(s.alpha0_deg)
+    pos = np.array([-lam0 * s.leg_max * math.cos(a0), lam0 * s.leg_max * math.sin(a0)])
+    vel = np.asarray(s.v0, float)
+    config = np.array([springs.phi12_0, springs.phi23_0])
+    scale = s.c23 / s.leg_max  # forces from the unit-c23, unit-length model
+
+    def force(p, guess):
+        r = math.hypot(*p)
+        lam = r / s.leg_max
+        if lam >= lam0:
+            return np.zeros(2), guess, 0.0
+        y = solve_configuration(s.design, springs, lam, guess)
+        if y is None:
+            raise RuntimeError(f"no torque equilibrium at leg length {lam:.4f} l_max (bifurcation passed); "
+                               f"the zigzag configuration was lost")
+        f = float(leg_force(s.design, springs, *y)) * scale
+        return f * p / r, y, f
+
+    ts, ps, vs, fs, cf = [0.0], [pos.copy()], [vel.copy()], [np.zeros(2)], [config.copy()]
+    t = 0.0
+    contact = True
+    first = True
+    while t < t_max:
+        def acc(p, v):
+            nonlocal config
+            f, _, _ = force(p, config)
+            return f / s.mass + np.array([0.0, -GRAVITY])
+        k1v = acc(pos, vel)
+        k1x = vel
+        k2v = acc(pos + 0.5 * dt * k1x, vel + 0.5 * dt * k1v)
+        k2x = vel + 0.5 * dt * k1v
+        k3v = acc(pos + 0.5 * dt * k2x, vel + 0.5 * dt * k2v)
+        k3x = vel + 0.5 * dt * k2v
+        k4v = acc(pos + dt * k3x, vel + dt * k3v)
+        k4x = vel + dt * k3v
+        pos = pos + dt / 6 * (k1x + 2 * k2x + 2 * k3x + k4x)
+        vel = vel + dt / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
+        t += dt
+        f, config, fmag = force(pos, config)
+        ts.append(t), ps.append(pos.copy()), vs.append(vel.copy()), fs.append(f), cf.append(config.copy())
+        if not first and fmag <= 0.0:
+            contact = False
+            break
+        first = False
+    ts, ps, vs, fs, cf = map(np.array, (ts, ps, vs, fs, cf))
+    energy = 0.5 * s.mass * (vs ** 2).sum(1) + s.mass * GRAVITY * ps[:, 1] + s.c23 * springs.energy(cf[:, 0], cf[:, 1])
+    return SimulationResult(
+        model="threeseg", t=ts, grf=fs, com=ps, com_velocity=vs, joint_names=("ankle", "knee"), joint_angles=cf,
+        scalars=dict(contact_time=float(ts[-1]) if not contact else None, takeoff_velocity=vs[-1],
+                     max_leg_shortening=float(lam0 * s.leg_max - np.min(np.hypot(*ps.T))),
+                     peak_force=float(np.max(np.hypot(*fs.T)))),
+        inputs=dict(design=s.design.__dict__, springs=s.springs.__dict__, mass=s.mass, c23=s.c23, v0=list(s.v0),
+                    alpha0_deg=s.alpha0_deg), extra={"energy": energy})

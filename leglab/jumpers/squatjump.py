@@ -1,0 +1,287 @@
+"""The Van Soest & Bobbert squat jump in MuJoCo (VSB §1-§9): simulate, static start, optimise.
+
+The toe is a hinge to the ground that holds while the vertical reaction pushes (a unilateral
+MuJoCo limit on the toe's vertical slide) and lets go when it would pull (VSB §8); a joint equality
+stops the toe sliding until take-off.  Apex height h = y_COM(TO) + v_y(TO)^2 / (2 g) (VSB §8).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+from leglab.sim import engine, mjcf
+from leglab.physics import params
+from leglab.physics import muscle as mus
+from leglab.physics import mtc_geometry as geo
+from leglab.twins.chain import Chain
+from leglab.sim.recording import Recorder, mtc_result
+from leglab.results import SimulationResult
+from leglab.physics.stimulation import check_levels, check_onsets, stim_at, stim_step_average
+
+MODEL = "squatjump"
+MUSCLES = params.MUSCLES
+JOINTS = params.JOINTS
+DEFAULT_TIMESTEP = 5e-4  # s, RK4; chosen by measured accuracy against the scipy reference (docs/accuracy.md)
+RECORD_JOINTS = ("toe", "ankle", "knee", "hip")
+
+
+def _check_choice(name, value, allowed):
+    try:
+        known = value in allowed and not isinstance(value, bool)
+    except TypeError:  # unhashable (a list, a dict): not a name of anything
+        known = False
+    if not known:
+        raise ValueError(f"{name} = {value!r} is unknown; expected one of {list(allowed)}")
+
+
+def muscle_set(variant: str = "casius2013") -> mjcf.MuscleSet:
+    _check_choice("variant", variant, params.VARIANTS)
+    return mjcf.MuscleSet(table=dict(params.MUSCLE_TABLE), constants=params.VARIANTS[variant],
+                            geometry=dict(params.MTC_GEOMETRY))
+
+
+def build_model(variant: str = "casius2013", segments: int = 1, *, timestep: float | None = None,
+                spec: mujoco.MjSpec | None = None) -> mujoco.MjModel:
+    """Compile the squat jumper (or a ``spec`` that includes it) with a published variant and segment set."""
+    _check_choice("segments", segments, params.SEGMENT_SETS)
+    model = mjcf.load(MODEL, params.SEGMENT_SETS[segments], muscle_set(variant), spec=spec)
+    timestep = DEFAULT_TIMESTEP if timestep is None else timestep
+    if not (math.isfinite(timestep) and 0 < timestep <= 2e-3):
+        raise ValueError(f"timestep = {timestep!r} s is out of range; expected 0 < timestep <= 0.002")
+    model.opt.timestep = timestep
+    return model
+
+
+def static_equilibrium(variant: str = "casius2013", segments: int = 1, posture: str = "A",
+                       biarticular_force: float = params.STATIC_BIARTICULAR_FORCE):
+    """STIM0 and l_CE/l_opt that hold ``posture`` still (VSB §7).
+
+    The biarticular MTCs (GAS, RF, HAM) carry ``biarticular_force`` (N); SOL, VAS and GLM then
+    balance the gravity moments at ankle, knee and hip.  Each CE is isometric: F_CE = q f_L F_MAX.
+    """
+    _check_choice("variant", variant, params.VARIANTS)
+    _check_choice("segments", segments, params.SEGMENT_SETS)
+    _check_choice("posture", posture, params.POSTURES)
+    if not (math.isfinite(biarticular_force) and biarticular_force >= 0):
+        raise ValueError(f"biarticular_force = {biarticular_force!r} N; expected a finite force >= 0")
+    const = params.VARIANTS[variant]
+    theta = np.asarray(params.POSTURES[posture])
+    q_grav = Chain(params.SEGMENT_SETS[segments]).joint_gravity_torques(theta)
+    coeffs = geo.coefficient_arrays(params.MTC_GEOMETRY, MUSCLES)
+    r = geo.moment_arms(coeffs, theta)
+    i = {m: k for k, m in enumerate(MUSCLES)}
+    j = {n: k for k, n in enumerate(JOINTS)}
+    force = dict(GAS=biarticular_force, RF=biarticular_force, HAM=biarticular_force)
+    # sum_m F_m r_mj = Q_grav,j at each joint (T_j = -sum F r balances gravity)
+    force["SOL"] = (q_grav[j["ankle"]] - force["GAS"] * r[i["GAS"], j["ankle"]]) / r[i["SOL"], j["ankle"]]
+    force["VAS"] = (q_grav[j["knee"]] - sum(force[m] * r[i[m], j["knee"]] for m in ("GAS", "RF", "HAM"))) \
+        / r[i["VAS"], j["knee"]]
+    force["GLM"] = (q_grav[j["hip"]] - sum(force[m] * r[i[m], j["hip"]] for m in ("RF", "HAM"))) / r[i["GLM"], j["hip"]]
+    l_mtc = geo.lengths(coeffs, theta)
+    stim0, lce0 = {}, {}
+    for m in MUSCLES:
+        f_max, l_opt, l_se0 = params.MUSCLE_TABLE[m]
+        f = force[m]
+        if f < 0:
+            raise ValueError(f"posture {posture!r} needs a pushing force in {m} ({f:.1f} N); no static start exists")
+        l_se = l_se0 * (1.0 + const.se_strain * math.sqrt(f / f_max))
+        l_rel = (l_mtc[i[m]] - l_se) / l_opt
+        f_ce = f - float(mus.pe_force(l_rel, l_opt, f_max, const.width, const.pe_slack, const.pe_stress))
+        q = f_ce / (f_max * float(mus.force_length(l_rel, const.width)))
+        if not const.q0 <= q < 1.0:
+            raise ValueError(f"static start of {m}: active state {q:.4f} needed, outside [{const.q0}, 1)")
+        stim0[m] = float(mus.gamma_from_active_state(q, l_rel, const))
+        lce0[m] = float(l_rel)
+    return stim0, lce0
+
+
+@dataclass
+class JumpSetup:
+    """Validated inputs of one squat jump."""
+
+    onsets: dict
+    variant: str = "casius2013"
+    segments: int = 1
+    posture: str = "A"
+    stim0: dict = field(default_factory=dict)
+    lce0: dict = field(default_factory=dict)
+    t_end: float = 0.6
+
+    @classmethod
+    def make(cls, onsets, variant="casius2013", segments=1, posture="A", stim0=None, lce0=None, t_end=0.6):
+        _check_choice("variant", variant, params.VARIANTS)
+        _check_choice("segments", segments, params.SEGMENT_SETS)
+        _check_choice("posture", posture, params.POSTURES)
+        from leglab.util.validate import number
+        number("t_end (s)", t_end, 0.0, 5.0, lo_open=True)
+        onsets = check_onsets(onsets, MUSCLES)
+        if stim0 is None or lce0 is None:
+            eq_stim, eq_lce = static_equilibrium(variant, segments, posture)
+            stim0 = eq_stim if stim0 is None else stim0
+            lce0 = eq_lce if lce0 is None else lce0
+        stim0 = check_levels(stim0, MUSCLES, "stim0", low=0.0, high=1.0)
+        lce0 = check_levels(lce0, MUSCLES, "lce0", low=0.0, high=params.VARIANTS[variant].hatze_k, low_open=True)
+        return cls(onsets, variant, segments, posture, stim0, lce0, float(t_end))
+
+    def as_dict(self):
+        return dict(onsets=self.onsets, variant=self.variant, segments=self.segments, posture=self.posture,
+                    stim0=self.stim0, lce0=self.lce0, t_end=self.t_end)
+
+
+class SquatJumpRun:
+    """MuJoCo model + data of one squat jump, stepped under leglab's callbacks."""
+
+    def __init__(self, setup: JumpSetup, timestep: float | None = None, model: mujoco.MjModel | None = None):
+        self.setup = setup
+        self.model = model if model is not None else build_model(setup.variant, setup.segments, timestep=timestep)
+        m = self.model
+        self.data = mujoco.MjData(m)
+        self.qadr = mjcf.joint_qpos(m, RECORD_JOINTS)
+        self.dof_x, self.dof_z = mjcf.joint_dof(m, ("toe_x", "toe_z"))
+        self.root = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "foot")
+        self.eq_toe = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_EQUALITY, "toe_fixed_x")
+        self.act_ids = np.array([mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, n) for n in MUSCLES])
+        self.onsets = np.array([setup.onsets[n] for n in MUSCLES])
+        self.stim0 = np.array([setup.stim0[n] for n in MUSCLES])
+        self.reset()
+
+    def reset(self):
+        m, d, s = self.model, self.data, self.setup
+        mujoco.mj_resetData(m, d)
+        toe_z = mjcf.joint_qpos(m, ("toe_z",))[0]
+        # the limit is active for dist < margin and holds dist = margin (world z = 0): start just inside
+        d.qpos[toe_z] = m.jnt_margin[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "toe_z")] * (1 - 1e-6)
+        d.qpos[self.qadr] = params.POSTURES[s.posture]
+        for n, aid in zip(MUSCLES, self.act_ids):
+            adr = m.actuator_actadr[aid]
+            d.act[adr] = s.stim0[n]
+            d.act[adr + 1] = s.lce0[n] * m.actuator_user[aid, mus.P_LOPT]
+        d.eq_active[self.eq_toe] = 1
+
+    def _ctrl(self, t, dt):
+        ctrl = np.zeros(self.model.nu)
+        ctrl[self.act_ids] = stim_step_average(t, dt, self.onsets, self.stim0)
+        return ctrl
+
+    def grf(self):
+        """Ground reaction force (Fx, Fy) on the body, from the toe constraint (data after mj_forward)."""
+        d = self.data
+        return np.array([d.qfrc_constraint[self.dof_x], d.qfrc_constraint[self.dof_z]])
+
+    def run(self, stop_at_takeoff: bool = False, fast: bool = False) -> SimulationResult:
+        """Simulate; ``fast`` (with ``stop_at_takeoff``) steps in C until just before take-off and records
+        only from there (same take-off values, bit for bit; traces cover the last steps only)."""
+        m, d, setup = self.model, self.data, self.setup
+        dt = m.opt.timestep
+        n_max = int(round(setup.t_end / dt))
+        rec = Recorder(n_max + 1)
+        takeoff = None
+        k_start = 0
+        with engine.hill_callbacks():
+            if fast and stop_at_takeoff:
+                toe_z = mjcf.joint_qpos(m, ("toe_z",))[0]
+                margin = m.jnt_margin[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "toe_z")]
+                breaks = [int(o // dt) for o in self.onsets] + [int(o // dt) + 1 for o in self.onsets]
+                k_start = engine.fast_forward(
+                    m, d, 0, n_max, breaks, lambda k: self._ctrl(k * dt, dt),
+                    lambda m_, d_: d_.qpos[toe_z] > margin)  # the toe left its unilateral ground limit
+            for k in range(k_start, n_max + 1):
+                t = k * dt
+                engine.forward_at(m, d, t, self._ctrl(t, dt))
+                rec.add(t=t, grf=self.grf() if takeoff is None else np.zeros(2),
+                        com=d.subtree_com[self.root, [0, 2]], com_velocity=d.subtree_linvel[self.root, [0, 2]],
+                        joint_angles=d.qpos[self.qadr], stim=stim_at(t, self.onsets, self.stim0),
+                        mtc=engine.mtc_state(m, d)[:, self.act_ids], qpos=d.qpos)
+                if takeoff is None and k > k_start and rec["grf"][-1, 1] <= 0.0:
+                    takeoff = rec.zero_crossing("grf", 1, "t", "com", "com_velocity")
+                    d.eq_active[self.eq_toe] = 0
+                    if stop_at_takeoff:
+                        break
+                if k == n_max:
+                    break
+                engine.advance(m, d)
+        return self._result(rec, takeoff)
+
+    def _result(self, rec: Recorder, takeoff) -> SimulationResult:
+        g = -self.model.opt.gravity[2]
+        scalars = {"takeoff_time": None, "takeoff_com": None, "takeoff_velocity": None, "apex_height": None}
+        if takeoff is not None:
+            t_to, com_to, vel_to = takeoff
+            scalars.update(takeoff_time=float(t_to), takeoff_com=com_to, takeoff_velocity=vel_to,
+                           apex_height=float(com_to[1] + max(vel_to[1], 0.0) ** 2 / (2 * g)))
+        t, fy = rec["t"], rec["grf"][:, 1]
+        k = int(np.argmax(fy))
+        scalars.update(peak_grf_y=float(fy[k]), peak_grf_y_time=float(t[k]),
+                       body_weight=float(g * mujoco.mj_getTotalmass(self.model)), timestep=self.model.opt.timestep,
+                       limit_active_in_stance=_limits_hit(rec["joint_angles"], self.model, self.qadr, takeoff))
+        return mtc_result(MODEL, rec, scalars, self.setup.as_dict(), RECORD_JOINTS)
+
+
+def _limits_hit(angles, model, qadr, takeoff):
+    """Names of joints whose range limit was reached before take-off (the reference model has none)."""
+    t_end = np.inf if takeoff is None else takeoff[0]
+    hit = []
+    n = angles.shape[0]
+    dt = model.opt.timestep
+    stance = np.arange(n) * dt <= t_end
+    for c, name in enumerate(RECORD_JOINTS):
+        jid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, name)
+        lo, hi = model.jnt_range[jid]
+        a = angles[stance, c]
+        if np.any(a <= lo) or np.any(a >= hi):
+            hit.append(name)
+    return hit
+
+
+def simulate(onsets, *, variant: str = "casius2013", segments: int = 1, posture: str = "A", stim0=None,
+             lce0=None, t_end: float = 0.6, timestep: float | None = None,
+             stop_at_takeoff: bool = False) -> SimulationResult:
+    """Simulate a squat jump from a static start.
+
+    ``onsets``: muscle -> switch time (s) at which STIM steps from STIM0 to 1 (all six of SOL, GAS, VAS,
+    RF, GLM, HAM).  ``variant``: published parameter variant (VSB §6).  ``segments``: VSB segment set 1 or
+    2.  ``posture``: initial posture "A" or "B" (VSB §2d).  ``stim0`` / ``lce0``: initial STIM and
+    l_CE / l_CE,opt per muscle; default the static equilibrium (:func:`static_equilibrium`).
+    Simulates until ``t_end`` (flight included) or, with ``stop_at_takeoff``, until take-off.
+    """
+    setup = JumpSetup.make(onsets, variant, segments, posture, stim0, lce0, t_end)
+    return SquatJumpRun(setup, timestep).run(stop_at_takeoff)
+
+
+def reference_inputs(name: str = "casius2013") -> dict:
+    """Keyword arguments of :func:`simulate` for a published reference jump (VSB §9)."""
+    _check_choice("reference", name, params.REFERENCE_INPUTS)
+    ref = params.REFERENCE_INPUTS[name]
+    return dict(onsets=dict(ref.onsets), variant=ref.variant, segments=ref.segments, posture=ref.posture,
+                stim0=dict(ref.stim0), lce0=dict(ref.lce0_rel))
+
+
+def optimize(onsets0=None, *, variant: str = "casius2013", segments: int = 1, posture: str = "A", stim0=None,
+             lce0=None, method: str = "nelder-mead", max_evaluations: int = 300, progress: bool = True,
+             timestep: float | None = None):
+    """Switch times that maximise the apex height (Nelder-Mead, as the thesis did).
+
+    Starts from ``onsets0`` (default: the Casius reference switch times).  Switch times are searched
+    as |x| so they stay >= 0.  Returns ``(onsets, apex_height, OptimizationResult)``.
+    """
+    from leglab.optimization.search import maximize
+    if onsets0 is None:
+        onsets0 = params.REFERENCE_INPUTS["casius2013"].onsets
+    setup = JumpSetup.make(onsets0, variant, segments, posture, stim0, lce0, t_end=0.6)
+    run = SquatJumpRun(setup, timestep)
+
+    def apex(x):
+        run.setup.onsets = dict(zip(MUSCLES, np.abs(x)))
+        run.onsets = np.abs(np.asarray(x, float))
+        run.reset()
+        h = run.run(stop_at_takeoff=True, fast=True).apex_height
+        return -1.0 if h is None else h
+
+    x0 = np.array([setup.onsets[m] for m in MUSCLES])
+    res = maximize(apex, x0, method=method, max_evaluations=max_evaluations, initial_step=0.02, progress=progress,
+                   desc="squat jump onsets")
+    best = dict(zip(MUSCLES, np.abs(res.x).tolist()))
+    return best, res.value, res

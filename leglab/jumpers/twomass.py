@@ -1,0 +1,96 @@
+"""The ch. II two-mass model in MuJoCo (``models/twomass``), the same force laws as :mod:`leglab.analytic.springmass`.
+
+Generalised coordinates are those of Eqs. 8a-d (rod angle, r1, dq, ds); the pin at the contact point is a
+pair of joint equalities whose constraint forces are the GRF.  Leg spring (Eq. 2, 5) and coupling
+(Eqs. 6, 9, :func:`leglab.physics.contact.coupling_force`) are applied in ``mjcb_passive``.
+"""
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+
+from leglab.sim import engine, mjcf, passive
+from leglab.results import SimulationResult
+from leglab.analytic.springmass import TAB1, TwoMass, _takeoff_scalars, _validate, passive_momentum_share
+
+
+def build_model(*, k=TAB1["k"], alpha0_deg=61.0, mass=75.0, leg_length=1.19, eps=TAB1["eps"],
+                twomass: TwoMass | None = None, timestep=1e-4) -> mujoco.MjModel:
+    tm = twomass or TAB1["twomass"]
+    _validate("twomass", k, alpha0_deg, 1.0, 0.0, mass, leg_length, eps, tm)  # velocities: set by simulate()
+    spec = mujoco.MjSpec.from_file(str(mjcf.scene_path("twomass")))
+    m1 = mass / (1.0 + tm.mu)
+    spec.body("m1").mass = m1
+    spec.body("m2").mass = mass - m1
+    spec.body("m2").pos = [tm.lam * leg_length, 0.0, 0.0]
+    spec.geom("rod").fromto = [0, 0, 0, leg_length, 0, 0]
+    model = mjcf.compile_spec(spec)
+    nid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_NUMERIC, "twomass")
+    adr = model.numeric_adr[nid]
+    model.numeric_data[adr:adr + 7] = (k, leg_length, eps, alpha0_deg, tm.c, tm.d, tm.nu)
+    model.opt.timestep = timestep
+    engine.write_layout(model, passive.KIND_TWOMASS, _passive_section(model))
+    return model
+
+
+def _passive_section(m):
+    q = lambda n: int(m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n)])  # noqa: E731
+    v = lambda n: int(m.jnt_dofadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n)])  # noqa: E731
+    nid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_NUMERIC, "twomass")
+    return [q("rod"), q("r1"), v("r1"), q("dq"), v("dq"), q("ds"), v("ds"), m.numeric_adr[nid]]
+
+
+def simulate(*, k=TAB1["k"], alpha0_deg=61.0, v0=8.2, v0y=0.0, mass=75.0, leg_length=1.19, eps=TAB1["eps"],
+             twomass: TwoMass | None = None, timestep=1e-4, t_max=0.5) -> SimulationResult:
+    """Stance of the two-mass model in MuJoCo (RK4); same inputs and result fields as springmass.simulate."""
+    tm = twomass or TAB1["twomass"]
+    m = build_model(k=k, alpha0_deg=alpha0_deg, mass=mass, leg_length=leg_length, eps=eps, twomass=tm,
+                    timestep=timestep)
+    d = mujoco.MjData(m)
+    lay = _passive_section(m)
+    r0, r2 = leg_length, tm.lam * leg_length
+    th0 = math.pi - math.radians(alpha0_deg)
+    er, et = np.array([math.cos(th0), math.sin(th0)]), np.array([-math.sin(th0), math.cos(th0)])
+    v1 = np.array([v0, v0y])
+    a2 = math.radians(tm.alpha_v2_deg)
+    v2 = tm.v2 * np.array([math.cos(a2), -math.sin(a2)])
+    w = float(v1 @ et) / r0
+    d.qpos[lay[0]], d.qpos[lay[1]] = th0, r0
+    d.qvel[m.jnt_dofadr[m.joint("rod").id]] = w
+    d.qvel[lay[2]] = float(v1 @ er)
+    d.qvel[lay[4]], d.qvel[lay[6]] = float(v2 @ er), float(v2 @ et) - w * r2
+    dofs = [m.jnt_dofadr[m.joint(n).id] for n in ("contact_x", "contact_z")]
+    n_max = int(round(t_max / timestep))
+    ts, grf, com, vel, legf = [], [], [], [], []
+    with engine.hill_callbacks():
+        for kstep in range(n_max + 1):
+            mujoco.mj_forward(m, d)
+            engine.check_state(m, d)
+            mujoco.mj_subtreeVel(m, d)
+            f_leg = float(passive.twomass_leg_force(engine.layout(m), d.qpos, m.numeric_data))
+            ts.append(d.time), legf.append(f_leg)
+            grf.append(d.qfrc_constraint[dofs].copy())
+            com.append(d.subtree_com[1, [0, 2]].copy()), vel.append(d.subtree_linvel[1, [0, 2]].copy())
+            if kstep > 0 and f_leg <= 0.0:
+                break
+            engine.advance(m, d)
+    ts, grf, com, vel, legf = map(np.array, (ts, grf, com, vel, legf))
+    took_off = legf[-1] <= 0.0
+    if took_off:  # the leg-spring force crosses zero between the last two samples: interpolate
+        w_ = legf[-2] / (legf[-2] - legf[-1])
+        t_to = ts[-2] + w_ * (ts[-1] - ts[-2])
+        c_to, v_to = com[-2] + w_ * (com[-1] - com[-2]), vel[-2] + w_ * (vel[-1] - vel[-2])
+        ts[-1], com[-1], vel[-1], grf[-1] = t_to, c_to, v_to, 0.0
+    scalars = _takeoff_scalars(took_off, float(ts[-1]), com[-1], vel[-1])
+    scalars["peak_force"] = float(np.max(np.hypot(*grf.T)))
+    res = SimulationResult(model="springmass/twomass (MuJoCo)", t=ts, grf=grf, com=com, com_velocity=vel,
+                           scalars=scalars, inputs=dict(k=k, alpha0_deg=alpha0_deg, v0=v0, v0y=v0y, mass=mass,
+                                                        leg_length=leg_length, eps=eps, timestep=timestep))
+    if took_off:
+        from leglab.studies import analysis
+        p_peak, a_peak = analysis.grf_peaks(ts, grf[:, 1], float(ts[-1]))
+        scalars.update(passive_peak=p_peak.value, passive_peak_time=p_peak.time, active_peak=a_peak.value,
+                       active_peak_time=a_peak.time, passive_momentum_share=passive_momentum_share(res))
+    return res

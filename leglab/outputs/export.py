@@ -1,0 +1,131 @@
+"""A result as OpenSim Storage (``.sto``), motion (``.mot``) or CSV table, and a reader of the Storage format.
+
+OpenSim's text Storage format (its ``STOFileAdapter`` / legacy ``Storage``): a header of lines, ``key=value`` pairs
+among them (``version=1``, ``nRows``, ``nColumns`` counting the time column, ``inDegrees``), closed by
+``endheader``; then one tab-separated line of column labels starting with ``time`` and one line per sample.
+``.mot`` files are the same format holding the model's coordinates (angles in degrees when ``inDegrees=yes``).
+
+Columns (SI units; angles in degrees, as ``inDegrees=yes`` states): the joint angles under the model's joint
+names, the root's translation where the model has one (``ball_tx``, ``ball_ty`` for the long jumper's ball), the
+whole-body COM (``com_x``, ``com_y``), per muscle ``<m>/excitation`` (STIM), ``<m>/activation`` (Hatze active
+state q), ``<m>/fiber_length`` (l_CE, m), ``<m>/tendon_force`` (F_SE, N), and the ground reaction force
+``ground_force_vx``, ``ground_force_vy`` (N; OpenSim's external-load naming).  Names with a slash follow
+OpenSim 4's state-variable paths so the columns map onto an OpenSim model's muscles.
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from leglab.util.io import atomic_path
+
+KINDS = ("states", "motion")
+
+
+def table(result, kind: str = "states"):
+    """(labels, data (n, len(labels)), angular column mask) of ``result`` for a Storage file of ``kind``.
+
+    ``"motion"``: time, the coordinates (joint angles, root translation); ``"states"``: also COM, muscle and
+    GRF columns.  Angles stay in rad here; :func:`write_storage` converts them.
+    """
+    if kind not in KINDS:
+        raise ValueError(f"kind = {kind!r} is unknown; expected one of {list(KINDS)}")
+    cols, labels, angular = [np.asarray(result.t, float)], ["time"], [False]
+    if result.joint_angles is not None:
+        for j, name in enumerate(result.joint_names):
+            cols.append(result.joint_angles[:, j])
+            labels.append(name)
+            angular.append(True)
+    ball = result.extra.get("ball")
+    if ball is not None:
+        cols += [ball[:, 0], ball[:, 1]]
+        labels += ["ball_tx", "ball_ty"]
+        angular += [False, False]
+    if kind == "states":
+        cols += [result.com[:, 0], result.com[:, 1]]
+        labels += ["com_x", "com_y"]
+        angular += [False, False]
+        for m in result.muscles:
+            for key, what in (("stim", "excitation"), ("q", "activation"), ("lce", "fiber_length"),
+                              ("fse", "tendon_force")):
+                cols.append(getattr(result, key)[m])
+                labels.append(f"{m}/{what}")
+                angular.append(False)
+        cols += [result.grf[:, 0], result.grf[:, 1]]
+        labels += ["ground_force_vx", "ground_force_vy"]
+        angular += [False, False]
+    return labels, np.column_stack(cols), np.array(angular)
+
+
+def _check_suffix(path: Path, suffixes) -> None:
+    if path.suffix.lower() not in suffixes:
+        raise ValueError(f"output file {str(path)!r} must end in {' or '.join(suffixes)}")
+
+
+def write_storage(result, path, kind: str = "states", in_degrees: bool = True) -> Path:
+    """Write ``result`` as an OpenSim Storage file (``.sto``, or ``.mot`` for ``kind="motion"``), atomically."""
+    path = Path(path)
+    _check_suffix(path, (".sto", ".mot"))
+    labels, data, angular = table(result, kind)
+    if in_degrees:
+        data = data.copy()
+        data[:, angular] = np.degrees(data[:, angular])
+    name = f"leglab {result.model} {'coordinates' if kind == 'motion' else 'states'}"
+    header = [name, "version=1", f"nRows={data.shape[0]}", f"nColumns={data.shape[1]}",
+              f"inDegrees={'yes' if in_degrees else 'no'}", "",
+              "Units are S.I. units (second, meters, Newtons, ...)",
+              f"Angles are in {'degrees' if in_degrees else 'radians'}.", "", "endheader"]
+    lines = header + ["\t".join(labels)] + ["\t".join(_fmt(v) for v in row) for row in data]
+    with atomic_path(path, suffix=path.suffix) as tmp:
+        Path(tmp).write_text("\n".join(lines) + "\n")
+    return path
+
+
+def write_csv(result, path, in_degrees: bool = False) -> Path:
+    """Write the states table as CSV (one header line of labels; angles in rad unless ``in_degrees``)."""
+    path = Path(path)
+    _check_suffix(path, (".csv",))
+    labels, data, angular = table(result, "states")
+    if in_degrees:
+        data = data.copy()
+        data[:, angular] = np.degrees(data[:, angular])
+        labels = [f"{lab}_deg" if a else lab for lab, a in zip(labels, angular)]
+    lines = [",".join(labels)] + [",".join(_fmt(v) for v in row) for row in data]
+    with atomic_path(path, suffix=".csv") as tmp:
+        Path(tmp).write_text("\n".join(lines) + "\n")
+    return path
+
+
+def _fmt(v: float) -> str:
+    return repr(float(v)) if math.isfinite(v) else "nan"
+
+
+def read_storage(path):
+    """(header dict, labels, data array) of an OpenSim Storage / motion file (this module's or OpenSim's).
+
+    Reads ``key=value`` header lines up to ``endheader`` (also the legacy ``datarows N`` / ``datacolumns N``), then
+    the label line and the rows; raises ValueError naming the file when the table does not match its header.
+    """
+    path = Path(path)
+    text = path.read_text().splitlines()
+    header, i = {}, 0
+    while i < len(text) and text[i].strip() != "endheader":
+        line = text[i].strip()
+        if "=" in line:
+            k, v = line.split("=", 1)
+            header[k.strip()] = v.strip()
+        elif line.split(" ")[0] in ("datarows", "datacolumns") and len(line.split()) == 2:
+            header[{"datarows": "nRows", "datacolumns": "nColumns"}[line.split()[0]]] = line.split()[1]
+        i += 1
+    if i == len(text):
+        raise ValueError(f"storage file {str(path)!r} has no 'endheader' line")
+    rest = [ln for ln in text[i + 1:] if ln.strip()]
+    labels = rest[0].split("\t") if "\t" in rest[0] else rest[0].split()
+    data = np.array([[float(x) for x in (ln.split("\t") if "\t" in ln else ln.split())] for ln in rest[1:]])
+    data = data.reshape(-1, len(labels))
+    for key, n in (("nRows", data.shape[0]), ("nColumns", data.shape[1])):
+        if key in header and int(header[key]) != n:
+            raise ValueError(f"storage file {str(path)!r}: header {key}={header[key]} but the table has {n}")
+    return header, labels, data

@@ -1,0 +1,442 @@
+"""Figures of the analytic models (thesis ch. II-IV); PNG, written atomically.  No force laws here: the functions
+call the models (some run the study they draw, e.g. the ch. IV grids) and plot what those return."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from leglab.util.io import atomic_path
+
+
+def _plt():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def _save(fig, path):
+    plt = _plt()
+    with atomic_path(path, suffix=".png") as tmp:
+        fig.savefig(tmp, format="png")
+    plt.close(fig)
+    return str(path)
+
+
+def threeseg_configuration_map(design, springs_list, path, title=""):
+    """Fig. 2 style: Q = 0 contours in (phi12, phi23), lines of constant leg length, h = 0 lines and the
+    shortening paths from each nominal configuration (bifurcations marked)."""
+    from leglab.analytic import threeseg as ts
+    plt = _plt()
+    g = np.radians(np.linspace(1, 179, 300))
+    p12, p23 = np.meshgrid(g, g)
+    fig, ax = plt.subplots(figsize=(6, 6), dpi=110)
+    lam = ts.leg_length(design, p12, p23)
+    cs = ax.contour(np.degrees(p12), np.degrees(p23), lam, levels=np.arange(0.2, 1.0, 0.1), colors="0.75",
+                    linewidths=0.7)
+    ax.clabel(cs, fmt="%.1f", fontsize=7)
+    h1, h3 = ts.h_zero_lines(design, g)
+    ax.plot(np.degrees(g), np.degrees(h1), "k--", lw=1.2, label="$h_1 = 0$")
+    ax.plot(np.degrees(g), np.degrees(h3), "k:", lw=1.4, label="$h_3 = 0$")
+    for s in springs_list:
+        q = ts.q_function(design, s, p12, p23)
+        ax.contour(np.degrees(p12), np.degrees(p23), q, levels=[0.0], colors="k", linewidths=0.5)
+        sp = ts.shortening_path(design, s, step=0.003)
+        ax.plot(np.degrees(sp.phi12), np.degrees(sp.phi23), "b-", lw=1.6)
+        ax.plot(np.degrees(s.phi12_0), np.degrees(s.phi23_0), "bo", ms=4)
+        if sp.ended_at_bifurcation:
+            ax.plot(np.degrees(sp.phi12[-1]), np.degrees(sp.phi23[-1]), "r*", ms=9)
+    ax.plot([0, 180], [0, 180], color="0.5", lw=0.6)
+    ax.set_xlim(0, 180), ax.set_ylim(0, 180)
+    ax.set_xlabel(r"ankle angle $\varphi_{12}$ (deg)"), ax.set_ylabel(r"knee angle $\varphi_{23}$ (deg)")
+    ax.set_title(title or "torque equilibrium Q = 0")
+    ax.legend(loc="lower right", fontsize=8)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def threeseg_working_range_curves(lambda2_grid, nus, path, progress=False):
+    """Fig. 9: maximal angular and translational working range and their nominal angles against lambda2."""
+    import sys
+
+    from tqdm import tqdm
+
+    from leglab.analytic import threeseg as ts
+    plt = _plt()
+    fig, axes = plt.subplots(2, 2, figsize=(9, 7), dpi=110, sharex=True)
+    data = {}
+    bar = tqdm(total=len(nus) * len(lambda2_grid), desc="working range", unit="case", file=sys.stderr,
+               disable=not progress, leave=False)
+    for nu in nus:
+        rows = {k: [] for k in ("phi0_ang", "dphi", "phi0_tr", "dlam")}
+        for l2 in lambda2_grid:
+            bar.update(1)
+            a = ts.maximal_working_range(l2, nu, "angular")
+            t = ts.maximal_working_range(l2, nu, "translational")
+            rows["phi0_ang"].append(a[0]), rows["dphi"].append(a[1])
+            rows["phi0_tr"].append(t[0]), rows["dlam"].append(t[1])
+        data[nu] = rows
+        axes[0, 0].plot(lambda2_grid, rows["phi0_ang"], label=f"nu = {nu:g}")
+        axes[0, 1].plot(lambda2_grid, rows["phi0_tr"])
+        axes[1, 0].plot(lambda2_grid, rows["dphi"])
+        axes[1, 1].plot(lambda2_grid, rows["dlam"])
+    axes[0, 0].set_ylabel(r"$\varphi_{0,MAX}$ (deg), angular"), axes[0, 1].set_ylabel(r"$\varphi_{0,MAX}$ (deg), translational")
+    axes[1, 0].set_ylabel(r"$\Delta\varphi_{MAX}$ (deg)"), axes[1, 1].set_ylabel(r"$\Delta\lambda_{MAX}$")
+    for ax in axes[1]:
+        ax.set_xlabel(r"$\lambda_2$")
+    bar.close()
+    axes[0, 0].legend(fontsize=8)
+    fig.tight_layout()
+    _save(fig, path)
+    return data
+
+
+def threeseg_asymmetric_maps(phi12_deg, phi23_deg, maps, path, title=""):
+    """Fig. 11: maximal translational working range, R_C and the flexion angle alpha_dphi over nominal angles."""
+    plt = _plt()
+    fig, axes = plt.subplots(1, 3, figsize=(14, 4.4), dpi=110)
+    for ax, key, label in zip(axes, ("dlambda", "r_c", "alpha_dphi_deg"),
+                              (r"$\Delta\lambda$", r"$R_C$", r"$\alpha_{\Delta\varphi}$ (deg)")):
+        c = ax.contourf(phi12_deg, phi23_deg, maps[key], levels=14, cmap="viridis")
+        fig.colorbar(c, ax=ax, label=label)
+        ax.set_xlabel(r"$\varphi^0_{12}$ (deg)"), ax.set_ylabel(r"$\varphi^0_{23}$ (deg)")
+        ax.plot([phi12_deg[0], phi12_deg[-1]], [phi12_deg[0], phi12_deg[-1]], color="w", lw=0.6)
+    i, j = np.unravel_index(np.nanargmax(maps["dlambda"]), maps["dlambda"].shape)
+    axes[0].plot(phi12_deg[j], phi23_deg[i], "r+", ms=12)
+    fig.suptitle(title)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def twoseg_figures(result, path):
+    """Ch. IV Figs. 2-4 in one PNG: GRF and MTC force, CE and SE strain, work loops, power."""
+    from leglab.analytic import twoseg
+    plt = _plt()
+    e = result.extra
+    t = result.t * 1e3
+    loops = twoseg.work_loops(result)
+    fig, ax = plt.subplots(2, 2, figsize=(10, 7), dpi=110)
+    ax[0, 0].plot(t, e["f_g"] / 1e3, label="GRF $F_G$")
+    ax[0, 0].plot(t, result.fse["knee_extensor"] / 1e3, label="MTC force")
+    ax[0, 0].set_ylabel("force (kN)"), ax[0, 0].legend(fontsize=8), ax[0, 0].set_title("Fig. 2A")
+    ax[0, 1].plot(t, 100 * e["ce_strain"], label="CE")
+    ax[0, 1].plot(t, 100 * e["se_strain"], label="SE")
+    ax[0, 1].set_ylabel("strain (%)"), ax[0, 1].legend(fontsize=8), ax[0, 1].set_title("Fig. 2B")
+    l_mtc, l_ce, l_se = e["l_mtc"], result.lce["knee_extensor"], result.lse["knee_extensor"]
+    for label, x, f in (("MTC", l_mtc - l_mtc[0], result.fse["knee_extensor"]), ("CE", l_ce - l_ce[0], e["f_ce"]),
+                        ("SE", l_se - l_se[0], result.fse["knee_extensor"]), ("PE", l_ce - l_ce[0], e["f_pe"])):
+        ax[1, 0].plot(1e3 * x, f / 1e3, label=label)
+    leg = e["leg_length"]
+    ax2 = ax[1, 0].twiny()
+    ax2.plot(1e3 * (leg[0] - leg), e["f_g"] / 1e3, "k--", lw=1, label="leg (top axis)")
+    ax2.set_xlabel("leg shortening (mm)")
+    ax[1, 0].set_xlabel("length change (mm)"), ax[1, 0].set_ylabel("force (kN)"), ax[1, 0].legend(fontsize=8)
+    ax[1, 0].set_title("Fig. 3 work loops", fontsize=9)
+    for k, p in loops["power"].items():
+        ax[1, 1].plot(t, p / 1e3, label=f"{k} ({loops['work'][k]:.0f} J)")
+    ax[1, 1].set_xlabel("time (ms)"), ax[1, 1].set_ylabel("power (kW)"), ax[1, 1].legend(fontsize=7)
+    ax[1, 1].set_title("Fig. 4 power (+ = absorbed)")
+    for a in (ax[0, 0], ax[0, 1]):
+        a.set_xlabel("time (ms)")
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def longjump_analysis_figure(result, path):
+    """Ch. V Figs. 3, 5, 8 and 4: leg force-length, k_LEG(t), muscle forces, joint stiffness and R_C, the
+    'muscle' / 'no muscle' split of F_Y and the heel's moment M01 with the interval in which the heel is loaded."""
+    from leglab.studies import analysis
+    from leglab.physics import params
+    from leglab.twins.chain import Chain
+    plt = _plt()
+    mask, t_c = analysis.contact_phase(result)
+    t = result.t[mask] * 1e3
+    fig, ax = plt.subplots(3, 2, figsize=(10, 10), dpi=110)
+    tk, k, short = analysis.leg_stiffness(result)
+    ax[0, 0].plot(1e3 * short, np.hypot(*result.grf[mask].T) / 1e3)
+    ax[0, 0].set_xlabel("leg shortening l0 - l (mm)"), ax[0, 0].set_ylabel("|GRF| (kN)"), ax[0, 0].set_title("Fig. 3A")
+    ax[0, 1].plot(tk * 1e3, k / 1e3)
+    k_act, stv = analysis.active_stiffness(result)
+    if k_act:
+        ax[0, 1].axhline(k_act / 1e3, color="k", lw=0.8)
+        ax[0, 1].set_title(f"Fig. 3B: k_ACT {k_act / 1e3:.1f} kN/m, STV {100 * stv:.1f} %")
+    ax[0, 1].set_ylim(0, max(60, 2.5 * (k_act or 20e3) / 1e3))
+    ax[0, 1].set_xlabel("time (ms)"), ax[0, 1].set_ylabel("k_LEG (kN/m)")
+    for m, f in result.fse.items():
+        ax[1, 0].plot(t, f[mask] / 1e3, label=m)
+    ax[1, 0].set_xlabel("time (ms)"), ax[1, 0].set_ylabel("F_SE (kN)"), ax[1, 0].legend(fontsize=7, ncol=2)
+    ax[1, 0].set_title("Fig. 5")
+    tj, c = analysis.joint_stiffness(result)
+    _, rc = analysis.stiffness_ratio(result)
+    deg = np.pi / 180
+    ax[1, 1].plot(tj * 1e3, c[:, 0] * deg, label="c12 (ankle)")
+    ax[1, 1].plot(tj * 1e3, c[:, 1] * deg, label="c23 (knee)")
+    ax[1, 1].set_ylim(0, 60), ax[1, 1].set_ylabel("N m / deg"), ax[1, 1].set_xlabel("time (ms)")
+    r = ax[1, 1].twinx()
+    r.plot(tj * 1e3, rc, "k:", label="R_C")
+    r.set_ylim(0, 2), r.set_ylabel("R_C")
+    ax[1, 1].legend(fontsize=7, loc="upper left"), ax[1, 1].set_title("Fig. 8")
+    if not result.inputs.get("wobbling"):  # the inverse dynamics of Fig. 4 is the rigid chain's
+        td, f_mus, f_pas = analysis.force_decomposition(result, Chain(params.ONE_LEG_SEGMENTS))
+        ax[2, 0].plot(t, result.grf[mask, 1] / 1e3, "k", lw=1.2, label="F_Y (model)")
+        ax[2, 0].plot(td * 1e3, f_mus / 1e3, label="'muscle' (M01 = 0, ball at rest)")
+        ax[2, 0].plot(td * 1e3, f_pas / 1e3, label="'no muscle' (M12 = M23 = M34 = 0)")
+        ax[2, 0].legend(fontsize=7), ax[2, 0].set_title("Fig. 4")
+    else:
+        ax[2, 0].text(0.5, 0.5, "Fig. 4: rigid model only", ha="center", va="center", transform=ax[2, 0].transAxes)
+    ax[2, 0].set_xlabel("time (ms)"), ax[2, 0].set_ylabel("F_Y (kN)")
+    ax[2, 1].plot(t, result.extra["ball_torque"][mask], "C3")
+    heel = analysis.heel_load_interval(result)
+    if heel is not None:
+        ax[2, 1].axvspan(heel[0] * 1e3, heel[1] * 1e3, color="C3", alpha=0.12, lw=0)
+        ax[2, 1].set_title(f"heel moment M01: loaded {heel[0] * 1e3:.0f}-{heel[1] * 1e3:.0f} ms")
+    else:
+        ax[2, 1].set_title("heel moment M01: never loaded")
+    ax[2, 1].set_xlabel("time (ms)"), ax[2, 1].set_ylabel("M01 (N m)")
+    fig.suptitle(f"long jump: {result.distance:.2f} m, contact {t_c * 1e3:.0f} ms")
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def twoseg_fig5(path, alphas=np.arange(55.0, 81.0, 2.5), speeds=np.arange(5.0, 12.1, 1.0)):
+    """Ch. IV Fig. 5: distance, take-off / touch-down energy and take-off angle over angle of attack x speed.
+    Returns the grids (3, n_speeds, n_alphas) and the best angle per speed."""
+    from leglab.analytic import twoseg as tw
+    plt = _plt()
+    grid = np.full((3, len(speeds), len(alphas)), np.nan)
+    for i, v in enumerate(speeds):
+        for j, a in enumerate(alphas):
+            r = tw.simulate(alpha0_deg=a, v0x=v, v0y=0.0, rtol=1e-8, atol=1e-10)
+            if r.distance is not None:
+                grid[:, i, j] = (r.distance, 100 * r.energy_ratio, r.takeoff_angle_deg)
+    fig, ax = plt.subplots(1, 3, figsize=(14, 4.2), dpi=110)
+    for k, (label, fmt) in enumerate((("jump distance (m)", "%.1f"), ("take-off / touch-down energy (%)", "%.0f"),
+                                      ("take-off angle (deg)", "%.0f"))):
+        c = ax[k].contour(alphas, speeds, grid[k], levels=10, cmap="viridis")
+        ax[k].clabel(c, fmt=fmt, fontsize=7)
+        ax[k].set_xlabel("angle of attack (deg)"), ax[k].set_ylabel("approach speed (m/s)"), ax[k].set_title(label)
+    best = np.asarray(alphas)[np.nanargmax(grid[0], axis=1)]
+    ax[0].plot(best, speeds, "k+", ms=10)
+    fig.suptitle("two-segment leg, ch. IV Fig. 5")
+    fig.tight_layout()
+    _save(fig, path)
+    return grid, best
+
+
+def twoseg_fig6(path, alphas=np.arange(55.0, 81.0, 2.5), designs=None):
+    """Ch. IV Fig. 6: distance over angle of attack x muscle design (m_MTC, R_A, R_l).  Returns {name: (values,
+    best angle per value, best distance per value)}."""
+    from leglab.analytic import twoseg as tw
+    plt = _plt()
+    designs = designs or (("m_mtc", np.array([2.0, 3.0, 4.0, 6.0, 8.0]), "m_MTC (kg)"),
+                          ("area_ratio", np.array([30.0, 60.0, 100.0, 140.0]), "R_A"),
+                          ("fibre_ratio", np.array([0.05, 0.1, 0.16, 0.25]), "R_l"))
+    out = {}
+    fig, ax = plt.subplots(1, len(designs), figsize=(14, 4.2), dpi=110)
+    for k, (name, values, label) in enumerate(designs):
+        g = np.array([[tw.simulate(alpha0_deg=a, v0y=0.0, rtol=1e-8, atol=1e-10, **{name: v}).distance or np.nan
+                       for a in alphas] for v in values])
+        c = ax[k].contour(alphas, values, g, levels=10, cmap="viridis")
+        ax[k].clabel(c, fmt="%.1f", fontsize=7)
+        best = np.asarray(alphas)[np.nanargmax(g, axis=1)]
+        ax[k].plot(best, values, "k+", ms=10)
+        ax[k].set_xlabel("angle of attack (deg)"), ax[k].set_ylabel(label)
+        out[name] = (values, best, np.nanmax(g, axis=1))
+    fig.suptitle("two-segment leg, ch. IV Fig. 6: jump distance (m)")
+    fig.tight_layout()
+    _save(fig, path)
+    return out
+
+
+def threeseg_fig3(path, ratios=(1.25, 1.5, 2.0, 2.5, 3.0)):
+    """Ch. III Fig. 3A, B: the h1 = 0 (ankle on the leg axis) and h3 = 0 (knee on the leg axis) lines in
+    (phi12, phi23) for several segment length ratios (Eq. 12a, b)."""
+    from leglab.analytic import threeseg as ts
+    plt = _plt()
+    p12 = np.radians(np.linspace(1.0, 179.0, 179))
+    fig, ax = plt.subplots(1, 2, figsize=(10, 4.4), dpi=110)
+    for k in ratios:
+        # h3 = 0 for lambda2/lambda1 = k (Eq. 12b); h1 = 0 for lambda2/lambda3 = k is the same curve with the roles
+        # of phi12 and phi23 swapped (Eq. 12a)
+        h3 = ts.h_zero_lines(ts.LegDesign.from_ratio(1.0, k, k), p12)[1]
+        ax[0].plot(np.degrees(h3), np.degrees(p12), label=f"λ2/λ3 = {k:g}")
+        ax[1].plot(np.degrees(p12), np.degrees(h3), label=f"λ2/λ1 = {k:g}")
+    for a, name in zip(ax, ("A: h1 = 0 (ankle on the leg axis)", "B: h3 = 0 (knee on the leg axis)")):
+        a.set_xlim(0, 180), a.set_ylim(0, 180), a.set_xlabel("ankle angle φ12 (deg)")
+        a.set_ylabel("knee angle φ23 (deg)"), a.set_title(name, fontsize=9), a.legend(fontsize=7)
+    fig.suptitle("ch. III Fig. 3 (the minimum of h3 = 0 is Tab. 1's φ23,Crit)")
+    fig.tight_layout()
+    _save(fig, path)
+
+
+def threeseg_fig5(path, lambda2s=(0.3, 0.4, 0.45), nus=(1.0, 2.0)):
+    """Ch. III Fig. 5: the nominal angle phi0 at which a symmetric bifurcation lies at phi_B (Eq. A10)."""
+    from leglab.analytic import threeseg as ts
+    plt = _plt()
+    pb = np.linspace(0.5, 179.5, 719)
+    fig, ax = plt.subplots(1, len(nus), figsize=(5 * len(nus), 4.2), dpi=110)
+    for a, nu in zip(np.atleast_1d(ax), nus):
+        for l2 in lambda2s:
+            p0 = ts.nominal_angle_at_bifurcation(pb, l2, nu)
+            p0 = np.where((p0 > 0) & (p0 < 180), p0, np.nan)
+            a.plot(pb, p0, label=f"λ2 = {l2:g}")
+        a.plot([0, 180], [0, 180], color="0.7", lw=0.8)
+        a.set_xlim(0, 180), a.set_ylim(0, 180), a.set_xlabel("bifurcation angle φB (deg)")
+        a.set_ylabel("nominal angle φ0 (deg)"), a.set_title(f"ν = {nu:g}"), a.legend(fontsize=7)
+    fig.suptitle("ch. III Fig. 5: φ0(φB), symmetric loading (Eq. A10)")
+    fig.tight_layout()
+    _save(fig, path)
+
+
+def threeseg_fig7(path, nus=np.linspace(0.1, 3.0, 30)):
+    """Ch. III Fig. 7A, B: lambda2,Crit(nu) (Eq. A13) and the critical nominal and bifurcation angles (Tab. 2)."""
+    from leglab.analytic import threeseg as ts
+    plt = _plt()
+    def crit(nu):
+        try:
+            return ts.critical_nominal_angle(float(nu))
+        except ValueError:  # no type II bifurcation (cos phi_B,Crit outside [-1, 1], nu near 3)
+            return (np.nan, np.nan, np.nan)
+    rows = np.array([crit(nu) for nu in nus])
+    fig, ax = plt.subplots(1, 3, figsize=(15, 4.2), dpi=110)
+    ax[0].plot(nus, rows[:, 0])
+    ax[0].set_xlabel("ν"), ax[0].set_ylabel("λ2,Crit"), ax[0].set_title("A: critical middle-segment length")
+    ax[1].plot(nus, rows[:, 2], label="φ0,Crit")
+    ax[1].plot(nus, rows[:, 1], label="φB,Crit")
+    ax[1].plot(nus, rows[:, 2] - rows[:, 1], label="Δφ,Crit")
+    ax[1].set_xlabel("ν"), ax[1].set_ylabel("angle (deg)"), ax[1].set_title("B: critical angles"), ax[1].legend()
+    lam0 = np.array([ts.symmetric_leg_length(p, l2) if np.isfinite(p) else np.nan for p, l2 in zip(rows[:, 2], rows[:, 0])])
+    lamb = np.array([ts.symmetric_leg_length(p, l2) if np.isfinite(p) else np.nan for p, l2 in zip(rows[:, 1], rows[:, 0])])
+    ax[2].plot(nus, lam0, label="λ0,Crit"), ax[2].plot(nus, lamb, label="λB,Crit")
+    ax[2].plot(nus, lam0 - lamb, label="Δλ,Crit")
+    ax[2].set_xlabel("ν"), ax[2].set_ylabel("relative leg length"), ax[2].set_title("C: critical lengths")
+    ax[2].legend()
+    fig.suptitle("ch. III Fig. 7: type II bifurcation (Tab. 2 values on these curves)")
+    fig.tight_layout()
+    _save(fig, path)
+
+
+def threeseg_fig6_8(path, n: int = 60):
+    """Ch. III Figs. 6 and 8: over (lambda2, nu), the bifurcation angles of the extremes of phi0(phi_B)
+    (cos phi_B,Extr = A +- sqrt(B), Eq. A12) with their nominal angles, and the region where a type II bifurcation
+    exists (the upper extreme and its nominal angle within [0, 180 deg]), with lambda2,Crit(nu) (Eq. A13).
+    Returns the type II mask (n_nu, n_lambda2) and the grids."""
+    from leglab.analytic import threeseg as ts
+    plt = _plt()
+    l2s = np.linspace(0.02, 0.5, n, endpoint=False)
+    nus = np.linspace(0.05, 3.95, n)
+    pb = np.full((2, n, n), np.nan)
+    p0 = np.full((2, n, n), np.nan)
+    for i, nu in enumerate(nus):
+        for j, l2 in enumerate(l2s):
+            _, _, ext = ts.bifurcation_extremes(float(l2), float(nu))
+            for k, e in enumerate(ext):
+                if e is not None:
+                    pb[k, i, j] = e
+                    p0[k, i, j] = float(ts.nominal_angle_at_bifurcation(e, float(l2), float(nu)))
+    type2 = np.isfinite(pb[1]) & (p0[1] > 0) & (p0[1] < 180)
+    fig, axes = plt.subplots(2, 3, figsize=(15, 8.4), dpi=100)
+    ax = axes.ravel()
+    panels = ((ax[0], p0[0], "Fig. 6A: φ0 at the extreme A + √B (deg)"),
+              (ax[1], np.where(type2, p0[1], np.nan), "Fig. 6B: φ0 at the upper extreme A − √B (deg)"),
+              (ax[3], pb[0], "Fig. 6C: φB,Extr of A + √B (deg)"),
+              (ax[4], np.where(type2, pb[1], np.nan), "Fig. 6D: φB,Extr of the upper extreme (deg)"))
+    for a, data, title in panels:
+        im = a.pcolormesh(l2s, nus, np.where((data > 0) & (data < 180), data, np.nan), shading="auto", cmap="viridis")
+        fig.colorbar(im, ax=a)
+        a.set_title(title, fontsize=9)
+    ax[2].pcolormesh(l2s, nus, type2.astype(float), shading="auto", cmap="Greys", vmin=0, vmax=2)
+    ax[2].set_title("Fig. 8: type II bifurcation exists (grey); type I for every λ2 < 1/2", fontsize=9)
+    ax[5].axis("off")
+    crit_nu = nus[nus < 4.0]
+    for a in ax[:5]:
+        a.plot([ts.lambda2_crit(float(v)) for v in crit_nu], crit_nu, "r", lw=1, label="λ2,Crit(ν)")
+        a.set_xlabel("λ2"), a.set_ylabel("ν")
+    ax[2].legend(fontsize=7)
+    fig.tight_layout()
+    _save(fig, path)
+    return type2, l2s, nus
+
+
+def threeseg_fig4(path, n: int = 60):
+    """Ch. III Fig. 4A: segment-length designs (lambda1, lambda2, lambda3), lambda1 + lambda2 + lambda3 = 1, as points
+    of a triangle, coloured by the critical knee angle phi23,Crit (Tab. 1; defined where lambda2 >= lambda1) with the
+    equal (1:1:1) and the human-like (2:5:5) designs marked."""
+    from leglab.analytic import threeseg as ts
+    plt = _plt()
+    xs, ys, cs = [], [], []
+    for i in range(1, n):
+        for j in range(1, n - i):
+            l1, l2 = i / n, j / n
+            l3 = 1.0 - l1 - l2
+            if l3 <= 0:
+                continue
+            # barycentric -> plane: lambda1 at (0, 0), lambda3 at (1, 0), lambda2 at (0.5, sqrt(3)/2)
+            xs.append(l3 + 0.5 * l2)
+            ys.append(math.sqrt(3) / 2 * l2)
+            cs.append(ts.knee_critical_angle(l2 / l1)[0] if l2 >= l1 else np.nan)
+    fig, ax = plt.subplots(figsize=(6, 5.2), dpi=110)
+    sc = ax.scatter(xs, ys, c=cs, s=12, cmap="viridis", vmin=90, vmax=180)
+    fig.colorbar(sc, ax=ax, label="φ23,Crit (deg); blank: λ2 < λ1, no focus-free limit")
+    for (l1, l2, l3), name in (((1 / 3, 1 / 3, 1 / 3), "1:1:1"), ((2 / 12, 5 / 12, 5 / 12), "2:5:5 (human)")):
+        x, y = l3 + 0.5 * l2, math.sqrt(3) / 2 * l2
+        ax.plot(x, y, "r*", ms=12)
+        ax.annotate(name, (x, y), textcoords="offset points", xytext=(6, 4), color="r")
+    ax.plot([0, 1, 0.5, 0], [0, 0, math.sqrt(3) / 2, 0], "k", lw=0.8)
+    ax.text(-0.04, -0.05, "λ1 = 1"), ax.text(0.96, -0.05, "λ3 = 1"), ax.text(0.46, math.sqrt(3) / 2 + 0.03, "λ2 = 1")
+    ax.set_aspect("equal"), ax.axis("off")
+    ax.set_title("ch. III Fig. 4A: segment-length design triangle", fontsize=10)
+    fig.tight_layout()
+    _save(fig, path)
+
+
+def threeseg_fig10b(path, phi0_deg: float = 170.0, lambda2: float = 0.42, nus=np.linspace(1.0, 2.6, 33)):
+    """Ch. III Fig. 10B analogue: the symmetric working range at nominal angle ``phi0_deg`` against the exponent nu.
+    Returns (nus, dlambda) and the nu of the largest increase (where the range extends)."""
+    from leglab.analytic import threeseg as ts
+    plt = _plt()
+    rows = np.array([ts.symmetric_working_range(phi0_deg, lambda2, float(nu)) for nu in nus])
+    jump = int(np.argmax(np.diff(rows[:, 1])))
+    nu_crit = float(0.5 * (nus[jump] + nus[jump + 1]))
+    fig, ax = plt.subplots(figsize=(6, 4), dpi=110)
+    ax.plot(nus, rows[:, 1], "o-", ms=3, label="Δλ (translational)")
+    ax.axvline(nu_crit, color="C3", ls="--", label=f"largest increase at ν = {nu_crit:.2f}")
+    ax.axvline(1.7, color="0.5", ls=":", label="thesis: ν ≈ 1.7")
+    ax.set_xlabel("ν"), ax.set_ylabel("working range Δλ"), ax.legend(fontsize=8)
+    ax.set_title(f"ch. III Fig. 10B analogue: φ0 = {phi0_deg:g}°, λ2 = {lambda2:g}, symmetric loading", fontsize=9)
+    fig.tight_layout()
+    _save(fig, path)
+    return nus, rows[:, 1], nu_crit
+
+
+def threeseg_fig10a(path, lambda2: float = 0.42, nu: float = 2.0, phi0s=(130.0, 150.0, 170.0),
+                    lambda1s=np.linspace(0.12, 0.45, 12)):
+    """Ch. III Fig. 10A: the bifurcation of a symmetric nominal configuration found by the general (asymmetric)
+    solver (Q = 0, grad Q = 0, R_C free; Eqs. 6, A8) for legs of equal lambda2 and different R_lambda, against the
+    closed-form symmetric value (Eq. A10).  Returns the largest difference (deg) over designs and nominal angles."""
+    from leglab.analytic import threeseg as ts
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(6, 4.2), dpi=110)
+    worst = 0.0
+    for phi0 in phi0s:
+        pb_sym = ts.symmetric_bifurcation(phi0, lambda2, nu)
+        r_l, pb = [], []
+        for l1 in lambda1s:
+            d = ts.LegDesign(float(l1), lambda2, 1.0 - float(l1) - lambda2)
+            x = ts.solve_bifurcation(d, math.radians(phi0), math.radians(phi0), nu,
+                                     [math.radians(pb_sym), math.radians(pb_sym), d.r_lambda])
+            if x is None:
+                continue
+            r_l.append(d.r_lambda)
+            pb.append(math.degrees(0.5 * (x[0] + x[1])))
+            worst = max(worst, abs(math.degrees(x[0]) - pb_sym), abs(math.degrees(x[1]) - pb_sym),
+                        abs(x[2] - d.r_lambda) * 180.0)
+        ax.plot(r_l, pb, "o", label=f"φ0 = {phi0:g}°: general solver")
+        ax.axhline(pb_sym, color="0.6", lw=0.8)
+    ax.set_xscale("log"), ax.set_xlabel("R_λ (= R_C, stiffness equilibrium)"), ax.set_ylabel("φB (deg)")
+    ax.set_title(f"ch. III Fig. 10A: φB independent of R_λ (λ2 = {lambda2:g}, ν = {nu:g}); lines: Eq. A10", fontsize=9)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    _save(fig, path)
+    return worst

@@ -1,0 +1,331 @@
+"""Off-screen video (EGL) and figures from a result.  No physics here: frames replay recorded states."""
+from __future__ import annotations
+
+import contextlib
+import os
+
+os.environ.setdefault("MUJOCO_GL", "egl")  # headless by default; set before any GL context exists
+
+import numpy as np  # noqa: E402
+
+from leglab.util.io import atomic_path, check_writable  # noqa: E402
+from leglab.results import SimulationResult  # noqa: E402
+
+
+def _ffmpeg():
+    import imageio_ffmpeg
+    import mediapy
+    mediapy.set_ffmpeg(imageio_ffmpeg.get_ffmpeg_exe())
+    return mediapy
+
+
+FPS_RANGE = (1, 240)
+SPEED_RANGE = (0.01, 10.0)   # playback speed, x real time
+MAX_FRAMES = 20_000         # ~10 min at 30 fps; beyond that a video of a 1 s jump is a mistyped option
+
+
+def check_video_options(fps, speed) -> tuple[int, float]:
+    """Validated (fps, speed) of a video (TypeError/ValueError naming the option and its range)."""
+    from leglab.util.validate import number
+    return (number("fps", fps, *FPS_RANGE, integer=True), number("speed", speed, *SPEED_RANGE))
+
+
+def frame_times(t_end: float, fps: int, speed: float) -> np.ndarray:
+    """Simulation times shown in a video of ``fps`` frames/s played at ``speed`` x real time."""
+    fps, speed = check_video_options(fps, speed)
+    n = max(int(np.floor(t_end / speed * fps)) + 1, 2)
+    if n > MAX_FRAMES:
+        raise ValueError(f"a video of {t_end:.3g} s at speed {speed:g} and {fps} fps needs {n} frames; at most "
+                         f"{MAX_FRAMES} are allowed (raise speed or lower fps)")
+    return np.linspace(0.0, t_end, n)
+
+
+def check_backend() -> None:
+    """Fail early, with one line naming MUJOCO_GL and what to try, if off-screen rendering does not work here."""
+    backend = os.environ.get("MUJOCO_GL", "egl")
+    try:
+        import mujoco
+        m = mujoco.MjModel.from_xml_string("<mujoco><worldbody><geom size='.1'/></worldbody></mujoco>")
+        with mujoco.Renderer(m, 32, 32) as r:
+            r.render()
+    except Exception as exc:  # noqa: BLE001 - any failure of the GL stack means: this backend does not work
+        first = (str(exc).strip().splitlines() or [type(exc).__name__])[0][:160]
+        raise RuntimeError(f"off-screen rendering with MUJOCO_GL={backend} failed ({type(exc).__name__}: {first}); "
+                           f"use MUJOCO_GL=egl (leglab's default, needs libEGL/Mesa) or MUJOCO_GL=osmesa with "
+                           f"OSMesa installed") from None
+
+
+def _add_arrow(scene, start, vec, rgba, scale):
+    import mujoco
+    if scene.ngeom >= scene.maxgeom or not np.all(np.isfinite(vec)) or np.linalg.norm(vec) < 1e-9:
+        return
+    g = scene.geoms[scene.ngeom]
+    mujoco.mjv_initGeom(g, mujoco.mjtGeom.mjGEOM_ARROW, np.zeros(3), np.zeros(3), np.zeros(9),
+                        np.asarray(rgba, np.float32))
+    end = np.asarray(start) + scale * np.asarray(vec)
+    mujoco.mjv_connector(g, mujoco.mjtGeom.mjGEOM_ARROW, 0.018, np.asarray(start, float), end)
+    scene.ngeom += 1
+
+
+# Where each MTC is drawn: points (segment, x along the segment from its proximal joint's origin body frame, z normal
+# to it, + = posterior) in the segment frames of the MJCF models.  For display only: the mechanics use the VSB
+# length-angle relations (VSB §3), which have no path.  Origins and insertions follow the anatomy the VSB MTCs stand
+# for (e.g. SOL: posterior shank -> calcaneus; VAS: anterior thigh -> over the patella -> tibial tuberosity).
+MUSCLE_PATHS = {
+    "SOL": (("shank", 0.30, 0.035), ("shank", 0.08, 0.05), ("foot", 0.18, 0.06)),
+    "GAS": (("thigh", 0.05, 0.035), ("shank", 0.40, 0.06), ("shank", 0.10, 0.055), ("foot", 0.18, 0.06)),
+    "VAS": (("thigh", 0.28, -0.045), ("thigh", 0.03, -0.06), ("shank", 0.41, -0.035)),
+    "RF": (("hat", 0.06, -0.07), ("thigh", 0.30, -0.06), ("thigh", 0.03, -0.07), ("shank", 0.40, -0.04)),
+    "GLM": (("hat", 0.10, 0.09), ("hat", 0.0, 0.08), ("thigh", 0.40, 0.045)),
+    "HAM": (("hat", -0.01, 0.07), ("thigh", 0.25, 0.07), ("shank", 0.40, 0.04)),
+}
+COLOR_MODES = ("activation", "force")
+_REST = np.array([0.55, 0.62, 0.80])   # muscle colour at zero activation / force
+_FULL = np.array([0.92, 0.08, 0.08])   # at full activation / F_MAX
+_MUSCLE_Y = -0.07                      # drawn in front of the bones, towards the side camera
+PANEL_FRACTION = 0.6                   # width of the --panel GRF plot relative to the video
+
+
+def muscle_color(level: float) -> np.ndarray:
+    """RGBA of a muscle at ``level`` in [0, 1] (activation, or F_SE / F_MAX), grey-blue to red."""
+    x = float(np.clip(level, 0.0, 1.0))
+    return np.array([*(_REST + x * (_FULL - _REST)), 1.0], np.float32)
+
+
+def _muscle_levels(model, result, k, color_by):
+    """{muscle: level in [0, 1]} at sample k: active state q, or F_SE / F_MAX."""
+    import mujoco
+    from leglab.physics.muscle import P_FMAX
+    out = {}
+    for m in result.muscles:
+        if color_by == "activation":
+            out[m] = float(result.q[m][k])
+        else:
+            f_max = model.actuator_user[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, m)][P_FMAX]
+            out[m] = float(result.fse[m][k] / f_max)
+    return out
+
+
+def _segment_bodies(model):
+    """Body ids of foot, shank, thigh and trunk segment (``hat`` in the squat jumper, ``hatl`` in the long jumper)."""
+    import mujoco
+    ids = {}
+    for seg, names in (("foot", ("foot",)), ("shank", ("shank",)), ("thigh", ("thigh",)), ("hat", ("hat", "hatl"))):
+        for n in names:
+            i = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, n)
+            if i >= 0:
+                ids[seg] = i
+                break
+    return ids
+
+
+def _add_muscles(scene, data, bodies, levels):
+    """Draw each MTC as capsules along its display path, coloured by its level."""
+    import mujoco
+    for m, level in levels.items():
+        path = MUSCLE_PATHS.get(m)
+        if path is None or any(seg not in bodies for seg, _, _ in path):
+            continue
+        pts = []
+        for seg, x, z in path:
+            b = bodies[seg]
+            p = data.xpos[b] + data.xmat[b].reshape(3, 3) @ np.array([x, 0.0, z])
+            p[1] = _MUSCLE_Y
+            pts.append(p)
+        rgba = muscle_color(level)
+        for a, b in zip(pts[:-1], pts[1:]):
+            if scene.ngeom >= scene.maxgeom:
+                return
+            g = scene.geoms[scene.ngeom]
+            mujoco.mjv_initGeom(g, mujoco.mjtGeom.mjGEOM_CAPSULE, np.zeros(3), np.zeros(3), np.zeros(9), rgba)
+            mujoco.mjv_connector(g, mujoco.mjtGeom.mjGEOM_CAPSULE, 0.011, a, b)
+            scene.ngeom += 1
+
+
+def _readout(img, result, k, levels, color_by):
+    """Time, GRF and per-muscle level written onto the frame (top left)."""
+    from PIL import Image, ImageDraw
+    im = Image.fromarray(img)
+    dr = ImageDraw.Draw(im)
+    f = result.grf[k]
+    dr.text((8, 6), f"t = {result.t[k] * 1e3:6.1f} ms   Fx = {f[0] / 1e3:+5.2f} kN   Fy = {f[1] / 1e3:5.2f} kN",
+            fill=(0, 0, 0))
+    label = "q" if color_by == "activation" else "F/Fmax"
+    for i, (m, level) in enumerate(levels.items()):
+        col = tuple(int(255 * c) for c in muscle_color(level)[:3])
+        y = 22 + 12 * i
+        dr.rectangle((8, y + 2, 16, y + 10), fill=col)
+        dr.text((20, y), f"{m:4s} {label} {level:4.2f}", fill=(0, 0, 0))
+    return np.asarray(im)
+
+
+class _Panel:
+    """The GRF curves up to the current frame, drawn beside the video (``panel=True``)."""
+
+    def __init__(self, result, width, height):
+        self.w, self.h = width, height
+        self.t = result.t
+        self.f = result.grf
+        self.x0, self.x1, self.y0, self.y1 = 46, width - 10, 24, height - 30
+        lo = min(0.0, float(np.nanmin(self.f)))
+        hi = max(1.0, float(np.nanmax(self.f)))
+        self.lo, self.hi = lo, hi + 0.05 * (hi - lo)
+
+    def _xy(self, t, v):
+        tx = self.x0 + (self.x1 - self.x0) * t / max(self.t[-1], 1e-9)
+        ty = self.y1 - (self.y1 - self.y0) * (v - self.lo) / (self.hi - self.lo)
+        return float(tx), float(ty)
+
+    def draw(self, k):
+        from PIL import Image, ImageDraw
+        im = Image.new("RGB", (self.w, self.h), (255, 255, 255))
+        dr = ImageDraw.Draw(im)
+        dr.rectangle((self.x0, self.y0, self.x1, self.y1), outline=(120, 120, 120))
+        dr.line([self._xy(0.0, 0.0), self._xy(self.t[-1], 0.0)], fill=(180, 180, 180))
+        for comp, col, name in ((1, (31, 119, 180), "Fy"), (0, (255, 127, 14), "Fx")):
+            pts = [self._xy(t, v) for t, v in zip(self.t[:k + 1], self.f[:k + 1, comp])]
+            if len(pts) > 1:
+                dr.line(pts, fill=col, width=2)
+        x, _ = self._xy(self.t[k], 0.0)
+        dr.line([(x, self.y0), (x, self.y1)], fill=(200, 0, 0))
+        dr.text((self.x0, 6), "ground reaction force (N): Fy blue, Fx orange", fill=(0, 0, 0))
+        dr.text((self.x0, self.y1 + 8), f"0 ... {self.t[-1] * 1e3:.0f} ms", fill=(0, 0, 0))
+        dr.text((4, self.y0), f"{self.hi:.0f}", fill=(0, 0, 0))
+        dr.text((4, self.y1 - 10), f"{self.lo:.0f}", fill=(0, 0, 0))
+        return np.asarray(im)
+
+
+def render_video(model, result: SimulationResult, path, *, fps: int = 30, speed: float = 0.25,
+                 width: int = 640, height: int = 480, camera: str = "follow", grf_scale: float = 8e-4,
+                 grf_point=None, distance: float = 4.0, progress: bool = False, muscles: bool = True,
+                 color_by: str = "activation", panel: bool = False) -> str:
+    """Replay ``result.extra['qpos']`` in ``model`` and write an H.264 mp4 (atomically).
+
+    ``speed`` < 1 is slow motion.  ``camera="follow"`` is a side view that follows the COM horizontally;
+    any other value names a camera of the model.  The GRF is drawn as a red arrow from ``grf_point`` (the
+    contact point, a function of the frame's data; default the model's root body origin), ``grf_scale`` m per N.
+    ``muscles``: draw each MTC along its display path (:data:`MUSCLE_PATHS`), coloured by ``color_by``
+    (``"activation"``: the active state q; ``"force"``: F_SE / F_MAX) from grey-blue (0) to red (1), with a
+    read-out of time, GRF and each muscle's level.  ``panel``: the GRF curves up to the current frame beside the
+    video.  ``progress`` shows a progress bar (frames, then the encoding) on stderr.
+    """
+    path = check_writable(path)
+    frames = render_frames(model, result, fps=fps, speed=speed, width=width, height=height, camera=camera,
+                           grf_scale=grf_scale, grf_point=grf_point, distance=distance, progress=progress,
+                           muscles=muscles, color_by=color_by, panel=panel)
+    from leglab.util import interrupts
+    interrupts.checkpoint()
+    import sys
+    media = _ffmpeg()
+    if progress:
+        print(f"encoding {len(frames)} frames to {path} ...", file=sys.stderr, flush=True)
+    with atomic_path(path, suffix=".mp4") as tmp:
+        media.write_video(str(tmp), frames, fps=fps)
+    return str(path)
+
+
+def render_frames(model, result: SimulationResult, *, fps: int = 30, speed: float = 0.25, width: int = 640,
+                  height: int = 480, camera: str = "follow", grf_scale: float = 8e-4, grf_point=None,
+                  distance: float = 4.0, progress: bool = False, muscles: bool = True, color_by: str = "activation",
+                  panel: bool = False, samples=None) -> list:
+    """The frames of :func:`render_video` as (height, width [+ panel], 3) uint8 arrays (``samples``: sample
+    indices to draw instead of the frame times)."""
+    import mujoco
+    from leglab.util.validate import choice
+    choice("color_by", color_by, COLOR_MODES)
+    qpos_traj = result.extra.get("qpos")
+    if qpos_traj is None:
+        raise ValueError("result has no recorded qpos; simulate with leglab to render a video")
+    if not (16 <= width <= model.vis.global_.offwidth and 16 <= height <= model.vis.global_.offheight):
+        raise ValueError(f"video size {width}x{height} is out of range; expected 16..{model.vis.global_.offwidth} x "
+                         f"16..{model.vis.global_.offheight}")
+    data = mujoco.MjData(model)
+    if samples is None:
+        times = frame_times(float(result.t[-1]), fps, speed)
+        idx = np.clip(np.searchsorted(result.t, times), 0, result.t.size - 1)
+    else:
+        idx = np.asarray(samples, int)
+    bodies = _segment_bodies(model) if muscles else {}
+    side = _Panel(result, 2 * int(PANEL_FRACTION * width / 2), height) if panel else None
+    frames = []
+    from tqdm import tqdm
+    import sys
+    bar = tqdm(total=len(idx), desc="rendering", unit="frame", file=sys.stderr, disable=not progress, leave=False)
+    cam = camera
+    if camera == "follow":
+        cam = mujoco.MjvCamera()
+        cam.type = mujoco.mjtCamera.mjCAMERA_FREE
+        cam.distance, cam.azimuth, cam.elevation = distance, 90.0, -8.0
+    from leglab.util import interrupts
+    with interrupts.deferred():  # GL set-up, every frame and the tear-down run uninterrupted
+        renderer = mujoco.Renderer(model, height=height, width=width)
+    try:
+        with contextlib.closing(bar):
+            for k in idx:
+                interrupts.checkpoint()  # a Ctrl-C / SIGTERM that arrived during the last frame stops here
+                with interrupts.deferred():
+                    levels = _muscle_levels(model, result, k, color_by) if muscles else {}
+                    img = _frame(model, data, renderer, result, qpos_traj, k, cam, camera, grf_point, grf_scale,
+                                 bodies, levels)
+                    if muscles:
+                        img = _readout(img, result, k, levels, color_by)
+                    if side is not None:
+                        img = np.concatenate([img, side.draw(k)], axis=1)
+                    frames.append(img)
+                bar.update(1)
+    finally:
+        with interrupts.deferred():
+            renderer.close()
+    return frames
+
+
+def _frame(model, data, renderer, result, qpos_traj, k, cam, camera, grf_point, grf_scale, bodies=None,
+           levels=None):
+    """One video frame: the recorded state k with the GRF arrow and the coloured muscles."""
+    import mujoco
+    data.qpos[:] = qpos_traj[k]
+    mujoco.mj_kinematics(model, data)
+    mujoco.mj_comPos(model, data)
+    mujoco.mj_camlight(model, data)
+    if camera == "follow":
+        cam.lookat[:] = (data.subtree_com[1, 0], 0.0, 0.75)
+    renderer.update_scene(data, camera=cam)
+    start = data.xpos[1].copy() if grf_point is None else grf_point(model, data)
+    start[1] -= 0.12  # in front of the leg: the GRF points almost along the shank and would hide in it
+    f = result.grf[k]
+    _add_arrow(renderer.scene, start, (f[0], 0.0, f[1]), (0.9, 0.1, 0.1, 1.0), grf_scale)
+    if levels:
+        _add_muscles(renderer.scene, data, bodies, levels)
+    return renderer.render().copy()
+
+
+def grf_figure(result: SimulationResult, path, *, title: str = "", peaks: dict | None = None,
+               t_max: float | None = None, bands: dict | None = None) -> str:
+    """PNG of Fx and Fy against time, with named peaks {label: (value N, time s)} marked and named force ranges
+    {label: (low N, high N)} shaded (e.g. the thesis's stated peak ranges), written atomically."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    path = check_writable(path)
+    fig, ax = plt.subplots(figsize=(7, 4), dpi=120)
+    sel = np.ones(result.t.size, bool) if t_max is None else result.t <= t_max
+    ax.plot(result.t[sel] * 1e3, result.grf[sel, 1], label="$F_y$", color="tab:blue")
+    ax.plot(result.t[sel] * 1e3, result.grf[sel, 0], label="$F_x$", color="tab:orange")
+    for label, (val, t) in (peaks or {}).items():
+        if val is None or t is None:
+            continue
+        ax.plot(t * 1e3, val, "o", color="k")
+        ax.annotate(f"{label}: {val:.0f} N @ {t * 1e3:.1f} ms", (t * 1e3, val), textcoords="offset points",
+                    xytext=(6, 6), fontsize=8)
+    for i, (label, (lo, hi)) in enumerate((bands or {}).items()):
+        ax.axhspan(lo, hi, color=f"C{i + 2}", alpha=0.15, label=f"thesis: {label}")
+    ax.axhline(0.0, color="0.6", lw=0.8)
+    ax.set_xlabel("time (ms)")
+    ax.set_ylabel("ground reaction force (N)")
+    ax.set_title(title or result.model)
+    ax.legend(loc="upper right", fontsize=7 if bands else None)
+    fig.tight_layout()
+    with atomic_path(path, suffix=".png") as tmp:
+        fig.savefig(tmp, format="png")
+    plt.close(fig)
+    return str(path)

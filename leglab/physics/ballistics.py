@@ -1,0 +1,73 @@
+"""Take-off and flight: the formulas every jump model shares, in one place.
+
+Compiled (numba) so that the planar twin's jump loop uses the very same code as the Python models; called from
+Python they return the same bits as plain Python arithmetic (IEEE double, no fast-math).
+"""
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+
+@njit(cache=True)
+def jump_distance(x_e: float, y_e: float, vx: float, vy: float, g: float) -> float:
+    """Ballistic jump distance from the take-off point (thesis ch. IV Eq. A10).
+
+    Args:
+        x_e: horizontal COM position relative to the take-off point (m).
+        y_e: COM height at take-off (m), landing at height 0.
+        vx, vy: COM velocity at take-off (m/s), y up.
+        g: gravitational acceleration (m/s², positive).
+
+    Returns:
+        The horizontal distance (m) from the take-off point to where the COM reaches height 0.
+    """
+    return vx / g * (vy + math.sqrt(vy * vy + 2.0 * g * y_e)) + x_e
+
+
+@njit(cache=True)
+def apex_height(y: float, vy: float, g: float) -> float:
+    """Apex height of the COM after take-off, y + max(v_y, 0)^2 / (2 g) (VSB §8, squat jump objective).
+
+    Args:
+        y: COM height at take-off (m).
+        vy: vertical COM velocity at take-off (m/s); a falling COM keeps its height.
+        g: gravitational acceleration (m/s², positive).
+
+    Returns:
+        The apex height (m).
+    """
+    return y + max(vy, 0.0) ** 2 / (2 * g)
+
+
+@njit(cache=True)
+def crossing_weight(f0: float, f1: float) -> float:
+    """Take-off past a released contact: samples after ``f0`` at which the line through (0, f0), (1, f1) reaches
+    zero, in (1, 2].
+
+    Used where the sample after ``f1`` reads exactly 0 (a unilateral contact that let go, so the last sample
+    carries no slope); a non-falling pair puts the crossing at that sample.
+
+    Args:
+        f0, f1: the vertical force (N) at the two samples before the first zero sample.
+
+    Returns:
+        The crossing as a fraction of samples after the ``f0`` sample.
+    """
+    return min(1.0 + (f1 / (f0 - f1) if f0 > f1 else 1.0), 2.0)
+
+
+@njit(cache=True)
+def sign_change_weight(f0: float, f1: float) -> float:
+    """Take-off inside a sampled sign change: the fraction in [0, 1] of the step from ``f0 > 0`` to ``f1 <= 0`` at
+    which the line through both reaches zero (a force law that is negative past take-off, e.g. a leg spring).
+
+    Args:
+        f0: the last positive force (N).
+        f1: the first non-positive force (N).
+
+    Returns:
+        The crossing as a fraction of the step.
+    """
+    return f0 / (f0 - f1)

@@ -1,0 +1,376 @@
+"""MuJoCo glue: the Hill-MTC callbacks, installed only while a leglab model computes.
+
+MuJoCo callbacks are process-wide (``shared/docs/mujoco_notes.md`` §0, §2).  leglab installs
+``mjcb_act_dyn``, ``mjcb_act_bias`` and ``mjcb_passive`` only inside :func:`hill_callbacks` and
+removes them on exit, also after an exception, so other models compile and step unaffected.
+The callbacks read every parameter from the model they are called with (``actuator_user``), so
+one set of callbacks serves any number of leglab models with different parameters.
+
+Per MTC actuator (``dyntype="user"``, ``actdim=2``): ``act = [gamma_rel, l_CE]``, the callbacks write
+``act_dot`` (VSB §5-§6) and return the force ``-F_SE`` through the bias (the fixed tendon carries the
+linear moment arms a1; ``mjcb_passive`` adds the torque of the quadratic length-angle terms so the
+moment arm is the exact r(theta) = dl/dtheta of VSB §3).
+"""
+from __future__ import annotations
+
+import contextlib
+import math
+import os
+import warnings
+import weakref
+
+import mujoco
+import numpy as np
+from numba import njit
+
+from leglab.physics import muscle as mus
+from leglab.sim import passive
+
+_structures: "weakref.WeakKeyDictionary[mujoco.MjModel, _Structure]" = weakref.WeakKeyDictionary()
+
+
+class SimulationDiverged(RuntimeError):
+    """A state became NaN, infinite or left its physical range."""
+
+
+class _Structure:
+    """Index arrays of a compiled model (structure never changes after compile; parameters are read live)."""
+
+    def __init__(self, m: mujoco.MjModel):
+        nu = m.nu
+        self.is_mtc = np.zeros(nu, bool)
+        # the long jumper's friction anchor: a one-state user actuator without force (passive.ANCHOR)
+        self.is_anchor = np.array([m.actuator_dyntype[i] == mujoco.mjtDyn.mjDYN_USER and m.actuator_actnum[i] == 1
+                                   and mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, i) == passive.ANCHOR
+                                   for i in range(nu)], bool)
+        self.qadr = -np.ones((nu, mus.N_QUADRATIC), np.int64)
+        self.dof = -np.ones((nu, mus.N_QUADRATIC), np.int64)
+        for i in range(nu):
+            if m.actuator_dyntype[i] != mujoco.mjtDyn.mjDYN_USER or m.actuator_actnum[i] != 2:
+                continue
+            self.is_mtc[i] = True
+            if m.actuator_trntype[i] != mujoco.mjtTrn.mjTRN_TENDON:
+                raise ValueError(f"MTC actuator {i} must act on a fixed tendon")
+            tid = m.actuator_trnid[i, 0]
+            adr, num = m.tendon_adr[tid], m.tendon_num[tid]
+            if num > mus.N_QUADRATIC:
+                raise ValueError(f"tendon of MTC actuator {i} crosses {num} joints; at most {mus.N_QUADRATIC}")
+            for k in range(num):
+                if m.wrap_type[adr + k] != mujoco.mjtWrap.mjWRAP_JOINT:
+                    raise ValueError(f"tendon of MTC actuator {i} must be a fixed (joint) tendon")
+                jid = m.wrap_objid[adr + k]
+                self.qadr[i, k] = m.jnt_qposadr[jid]
+                self.dof[i, k] = m.jnt_dofadr[jid]
+        self.mtc_ids = np.flatnonzero(self.is_mtc)
+        self.actadr = m.actuator_actadr.astype(np.int64).copy()
+
+
+def structure(m: mujoco.MjModel) -> _Structure:
+    s = _structures.get(m)
+    if s is None:
+        s = _structures[m] = _Structure(m)
+    return s
+
+
+# ---- the Python callbacks -----------------------------------------------------------------------
+def _act_dyn(m, d, i):
+    lay = layout(m)
+    row = int(lay[4]) + passive.ROW * i
+    if lay[row] == passive.ROW_ANCHOR:
+        return passive.anchor_rate(lay, d.qpos, d.qvel, d.act, m.numeric_data)
+    if lay[row] != passive.ROW_MTC:
+        return 0.0
+    adr = int(lay[row + 1])
+    dg, dl = passive.mtc_dyn(lay, i, m.actuator_user[i], d.act, d.ctrl[i], d.actuator_length[i], d.qpos)
+    d.act_dot[adr] = dg      # with actdim > 1 MuJoCo ignores the return value
+    d.act_dot[adr + 1] = dl
+    return 0.0
+
+
+def _act_bias(m, d, i):
+    lay = layout(m)
+    if lay[int(lay[4]) + passive.ROW * i] != passive.ROW_MTC:
+        return 0.0
+    return passive.mtc_bias(lay, i, m.actuator_user[i], d.act, d.actuator_length[i], d.qpos)
+
+
+def _passive(m, d):
+    lay = layout(m)
+    if m.nu:
+        passive.quadratic_torques(lay, m.actuator_user.ravel(), m.nuser_actuator, d.act, d.actuator_length, d.qpos,
+                                  d.qfrc_passive)
+    passive.apply_laws(lay, d.qpos, d.qvel, d.act, d.qfrc_passive, m.numeric_data)
+
+
+_OURS = (_act_dyn, _act_bias, _passive)
+_GETTERS = (mujoco.get_mjcb_act_dyn, mujoco.get_mjcb_act_bias, mujoco.get_mjcb_passive)
+_SETTERS = (mujoco.set_mjcb_act_dyn, mujoco.set_mjcb_act_bias, mujoco.set_mjcb_passive)
+
+
+def layout(m: mujoco.MjModel) -> np.ndarray:
+    """The model's ``leglab_layout`` numeric (a view; see :mod:`leglab.sim.passive`)."""
+    return m.numeric_data[:passive.SIZE]
+
+
+def write_layout(m: mujoco.MjModel, kind: int = passive.KIND_NONE, section=()) -> None:
+    """Write index tables and the passive-law ``kind`` with its ``section`` into ``leglab_layout``.
+
+    Derived from the same structure the Python callbacks use, so both paths describe the model alike.
+    """
+    nid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_NUMERIC, "leglab_layout")
+    if nid != 0 or m.numeric_adr[0] != 0 or m.numeric_size[0] < passive.SIZE:
+        raise ValueError(f"the model needs <numeric name=\"leglab_layout\" size=\"{passive.SIZE}\"/> as its first numeric")
+    s = structure(m)
+    rows = []
+    for i in range(m.nu):
+        row_kind = passive.ROW_MTC if s.is_mtc[i] else passive.ROW_ANCHOR if s.is_anchor[i] else 0.0
+        rows += [row_kind, float(s.actadr[i]), *s.qadr[i].astype(float), *s.dof[i].astype(float)]
+    start = 8
+    sec = start + len(rows)
+    vec = [passive.VERSION, float(m.nu), float(m.nuser_actuator), float(kind), float(start), float(sec), 0.0, 0.0]
+    vec += rows + [float(x) for x in section]
+    if len(vec) > passive.SIZE:
+        raise ValueError(f"leglab_layout needs {len(vec)} values; the numeric holds {passive.SIZE}")
+    lay = m.numeric_data[:passive.SIZE]
+    lay[:] = 0.0
+    lay[:len(vec)] = vec
+
+
+def installed() -> bool:
+    return any(g() is not None for g in _GETTERS)
+
+
+def assert_no_callbacks() -> None:
+    """Raise if any act_dyn/act_bias/passive callback is installed (compiling would then fail)."""
+    current = [g() for g in _GETTERS]
+    if any(c is not None for c in current):
+        names = [s.__name__.replace("set_", "") for s, c in zip(_SETTERS, current) if c is not None]
+        raise RuntimeError(f"MuJoCo callbacks {names} are installed; compile models outside hill_callbacks()")
+
+
+BACKENDS = ("native", "python")
+#: default callback implementation; ``LEGLAB_BACKEND=python`` selects the pure-Python reference path
+BACKEND = os.environ.get("LEGLAB_BACKEND", "native")
+
+
+def _callback_set(backend: str):
+    if backend == "python":
+        return _OURS
+    if backend == "native":
+        from leglab.sim import native
+        return tuple(cb.ctypes for cb in native.callbacks())
+    raise ValueError(f"backend = {backend!r} is unknown; expected one of {list(BACKENDS)}")
+
+
+_warned = []
+
+
+def resolve_backend(backend: str | None = None) -> str:
+    """The backend to use: the argument, else :data:`BACKEND`; native falls back to Python if unavailable."""
+    backend = BACKEND if backend is None else backend
+    if backend not in BACKENDS:
+        raise ValueError(f"backend = {backend!r} is unknown; expected one of {list(BACKENDS)}")
+    if backend == "native":
+        from leglab.sim import native
+        if not native.available():
+            if not _warned:
+                warnings.warn("leglab: native callbacks unavailable here, using the Python callbacks", RuntimeWarning)
+                _warned.append(True)
+            return "python"
+    return backend
+
+
+@contextlib.contextmanager
+def hill_callbacks(backend: str | None = None):
+    """Install leglab's callbacks for the duration of the block, then remove them (also on error).
+
+    ``backend``: ``"native"`` (numba cfuncs, default) or ``"python"`` (the reference implementation); both
+    run the same kernels.  Nested use is allowed.  Raises if a foreign callback is installed.
+    """
+    ours = _callback_set(resolve_backend(backend))
+    current = tuple(g() for g in _GETTERS)
+    if all(c is o for c, o in zip(current, ours)):
+        yield
+        return
+    if any(c is not None for c in current):
+        raise RuntimeError("another MuJoCo act_dyn/act_bias/passive callback is installed; "
+                           "leglab will not replace it")
+    try:
+        for setter, cb in zip(_SETTERS, ours):
+            setter(cb)
+        yield
+    finally:
+        for setter in _SETTERS:
+            setter(None)
+
+
+# ---- stepping -----------------------------------------------------------------------------------
+def advance(m: mujoco.MjModel, d: mujoco.MjData) -> None:
+    """Integrate one step from a state on which ``mj_forward`` has just run (no repeated first stage)."""
+    integ = m.opt.integrator
+    if integ == mujoco.mjtIntegrator.mjINT_RK4:
+        mujoco.mj_RungeKutta(m, d, 4)
+    elif integ == mujoco.mjtIntegrator.mjINT_EULER:
+        mujoco.mj_Euler(m, d)
+    elif integ == mujoco.mjtIntegrator.mjINT_IMPLICITFAST:
+        mujoco.mj_implicit(m, d)
+    else:
+        raise ValueError(f"integrator {integ} is not supported by leglab's stepping; use RK4, Euler or implicitfast")
+
+
+_STATE = mujoco.mjtState.mjSTATE_INTEGRATION
+
+
+def forward_at(m: mujoco.MjModel, d: mujoco.MjData, t: float, ctrl) -> None:
+    """Set time and controls, run mj_forward, check the state and compute subtree velocities (for recording)."""
+    d.time = t
+    d.ctrl[:] = ctrl
+    mujoco.mj_forward(m, d)
+    check_state(m, d)
+    mujoco.mj_subtreeVel(m, d)
+
+
+def fast_forward(m: mujoco.MjModel, d: mujoco.MjData, k0: int, k_end: int, breaks, ctrl_at, ended, chunk: int = 8):
+    """Step in C (``mj_step(m, d, n)``) from step ``k0`` towards ``k_end`` until ``ended(m, d)``.
+
+    ``ctrl_at(k)`` gives the (constant) controls of the steps between the sorted step indices ``breaks``.
+    When ``ended`` becomes true the state is rewound to the start of the chunk before, so a step-by-step
+    pass can locate the event exactly; returns that step index (or ``k_end`` if nothing ended).
+    Same arithmetic as ``mj_forward`` + :func:`advance` per step; callers hold :func:`hill_callbacks`.
+    """
+    size = mujoco.mj_stateSize(m, _STATE)
+    prev, cur = np.empty(size), np.empty(size)
+    k, k_prev = k0, k0
+    mujoco.mj_getState(m, d, prev, _STATE)
+    bounds = [b for b in sorted(set(breaks)) if k0 < b < k_end] + [k_end]
+    while k < k_end:
+        nxt = min(k + chunk, next(b for b in bounds if b > k))
+        mujoco.mj_getState(m, d, cur, _STATE)
+        d.ctrl[:] = ctrl_at(k)
+        mujoco.mj_step(m, d, nxt - k)
+        check_state(m, d)
+        if ended(m, d):
+            mujoco.mj_setState(m, d, prev, _STATE)
+            return k_prev
+        prev, cur = cur, prev
+        k_prev, k = k, nxt
+    return k_end
+
+
+@njit(cache=True, nogil=True)
+def _first_bad(qvel, qpos, act, user, actadr, mtc_ids):
+    """0 if the state is fine; else 1 + index for qvel, 1 + nv + index for qpos, 1 + nv + nq + index for act,
+    -1 - i for the CE length of MTC actuator i outside (0, k) l_opt (the order of :func:`check_state`)."""
+    nv, nq = qvel.shape[0], qpos.shape[0]
+    for k in range(nv):
+        if not math.isfinite(qvel[k]):
+            return 1 + k
+    for k in range(nq):
+        if not math.isfinite(qpos[k]):
+            return 1 + nv + k
+    for k in range(act.shape[0]):
+        if not math.isfinite(act[k]):
+            return 1 + nv + nq + k
+    for i in mtc_ids:
+        p = user[i]
+        l_rel = act[actadr[i] + 1] / p[mus.P_LOPT]
+        if not 0.0 < l_rel < p[mus.P_HATZE_K]:
+            return -1 - i
+    return 0
+
+
+def check_state(m: mujoco.MjModel, d: mujoco.MjData, names=None) -> None:
+    """Raise :class:`SimulationDiverged` naming the first non-finite or unphysical state variable.
+
+    One compiled pass over the state (:func:`_first_bad`); the message is built only on failure.
+    """
+    s = structure(m)
+    if _first_bad(d.qvel, d.qpos, d.act, m.actuator_user, s.actadr, s.mtc_ids) == 0:
+        if d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number:
+            raise SimulationDiverged(f"simulation diverged at t = {d.time:.6f} s: MuJoCo reports a bad acceleration")
+        return
+    _raise_diverged(m, d)
+
+
+def _raise_diverged(m: mujoco.MjModel, d: mujoco.MjData) -> None:
+    # mechanical states first: a diverging contact or soft-tissue law shows there before it reaches the muscles
+    for label, arr in (("qvel", d.qvel), ("qpos", d.qpos), ("act", d.act)):
+        bad = np.flatnonzero(~np.isfinite(arr))
+        if bad.size:
+            raise SimulationDiverged(f"simulation diverged at t = {d.time:.6f} s: {_state_name(m, label, bad[0])} "
+                                     f"= {arr[bad[0]]}")
+    s = structure(m)
+    for i in s.mtc_ids:
+        adr = s.actadr[i]
+        p = m.actuator_user[i]
+        l_rel = d.act[adr + 1] / p[mus.P_LOPT]
+        if not 0.0 < l_rel < p[mus.P_HATZE_K]:
+            raise SimulationDiverged(f"simulation diverged at t = {d.time:.6f} s: CE length of "
+                                     f"{_actuator_name(m, i)} = {l_rel:.4g} l_opt (valid 0 < l_CE < "
+                                     f"{p[mus.P_HATZE_K]} l_opt)")
+    warn = d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number
+    if warn:
+        raise SimulationDiverged(f"simulation diverged at t = {d.time:.6f} s: MuJoCo reports a bad acceleration")
+
+
+def _actuator_name(m, i):
+    return mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, i) or f"actuator {i}"
+
+
+def _state_name(m, label, idx):
+    if label == "act":
+        for i in range(m.nu):
+            a = m.actuator_actadr[i]
+            if a <= idx < a + m.actuator_actnum[i]:
+                if m.actuator_actnum[i] == 1:
+                    return f"act[{idx}] ({_actuator_name(m, i)})"
+                return f"act[{idx}] ({'gamma' if idx == a else 'l_CE'} of {_actuator_name(m, i)})"
+    if label in ("qpos", "qvel"):
+        adr = m.jnt_qposadr if label == "qpos" else m.jnt_dofadr
+        for j in range(m.njnt):
+            if adr[j] == idx:
+                return f"{label} of joint {mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, j)}"
+    return f"{label}[{idx}]"
+
+
+@njit(cache=True)
+def _mtc_state(lay, user, act, actadr, lengths, qpos, ids, out):
+    for i in ids:
+        p = user[i]
+        adr = actadr[i]
+        l_mtc = passive.mtc_length(lay, i, p, lengths[i], qpos)
+        fse, fpe = mus.mtc_forces(p, l_mtc, act[adr + 1])
+        out[0, i] = l_mtc
+        out[1, i] = act[adr]
+        out[2, i] = mus.mtc_active_state(p, act[adr], act[adr + 1])
+        out[3, i] = act[adr + 1]
+        out[4, i] = fse
+        out[5, i] = fpe
+
+
+@njit(cache=True)
+def _mtc_series(lay, user, act, actadr, lengths, qpos, ids, out):
+    tmp = np.empty((6, out.shape[2]))
+    for k in range(act.shape[0]):
+        _mtc_state(lay, user, act[k], actadr, lengths[k], qpos[k], ids, tmp)
+        out[k] = tmp
+
+
+def mtc_state_series(m: mujoco.MjModel, act, actuator_length, qpos) -> np.ndarray:
+    """(n, 6, nu) :func:`mtc_state` of recorded rows of act, actuator_length and qpos (the same kernel)."""
+    s = structure(m)
+    out = np.full((act.shape[0], 6, m.nu), np.nan)
+    _mtc_series(layout(m), m.actuator_user, np.ascontiguousarray(act), s.actadr, np.ascontiguousarray(actuator_length),
+                np.ascontiguousarray(qpos), s.mtc_ids, out)
+    return out
+
+
+def mtc_state(m: mujoco.MjModel, d: mujoco.MjData) -> np.ndarray:
+    """(6, nu) array with rows l_MTC, gamma, q, l_CE, F_SE, F_PE per actuator (NaN for non-MTC actuators).
+
+    Call on data after ``mj_forward`` (it uses ``actuator_length``).
+    """
+    s = structure(m)
+    out = np.full((6, m.nu), np.nan)
+    _mtc_state(layout(m), m.actuator_user, d.act, s.actadr, d.actuator_length, d.qpos, s.mtc_ids, out)
+    return out

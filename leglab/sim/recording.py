@@ -1,0 +1,77 @@
+"""Preallocated time-series recording shared by the MuJoCo models."""
+from __future__ import annotations
+
+import numpy as np
+
+from leglab.physics.params import MUSCLES
+from leglab.results import SimulationResult
+
+
+class Recorder:
+    """Named channels of fixed shape, appended once per sample."""
+
+    def __init__(self, capacity: int):
+        self.capacity = capacity
+        self.n = 0
+        self._data: dict[str, np.ndarray] = {}
+
+    def add(self, **channels) -> None:
+        k = self.n
+        if k >= self.capacity:
+            raise IndexError("recorder is full")
+        for name, value in channels.items():
+            arr = self._data.get(name)
+            if arr is None:
+                value = np.asarray(value, float)
+                arr = self._data[name] = np.full((self.capacity,) + value.shape, np.nan)
+            arr[k] = value
+        self.n += 1
+
+    @classmethod
+    def from_arrays(cls, **channels) -> "Recorder":
+        """A full recorder holding ``channels`` (arrays sharing their first axis)."""
+        n = len(next(iter(channels.values())))
+        rec = cls(n)
+        rec._data = {k: np.asarray(v, float) for k, v in channels.items()}
+        rec.n = n
+        return rec
+
+    def __getitem__(self, name) -> np.ndarray:
+        return self._data[name][: self.n]
+
+    def zero_crossing(self, channel: str, component: int, *names):
+        """Values of ``names`` where ``channel[:, component]`` reaches zero after the last sample.
+
+        For a released unilateral contact the last sample reads exactly 0, not a negative force,
+        so the crossing is extrapolated linearly from the two samples before it (within one step).
+        """
+        k = self.n - 2  # last sample with a positive value
+        if k < 1:
+            return tuple(self[nm][-1] for nm in names)
+        f = self._data[channel]
+        f0, f1 = f[k - 1, component], f[k, component]
+        w = crossing_weight(f0, f1)
+        return tuple(self._data[nm][k - 1] + w * (self._data[nm][k] - self._data[nm][k - 1]) for nm in names)
+
+
+def crossing_weight(f0: float, f1: float) -> float:
+    """Samples after ``f0`` at which the line through (0, f0), (1, f1) reaches zero, in (1, 2].
+
+    Used where the sample after ``f1`` reads exactly 0 (a released contact); a non-falling pair
+    puts the crossing at that sample.
+    """
+    return min(1.0 + (f1 / (f0 - f1) if f0 > f1 else 1.0), 2.0)
+
+
+def mtc_result(model_name: str, rec: Recorder, scalars: dict, inputs: dict, joints, **fields) -> SimulationResult:
+    """Assemble a SimulationResult from a recorder with the channels of a Hill-MTC model."""
+    mtc = rec["mtc"]
+    trace = lambda row: {m: mtc[:, row, i].copy() for i, m in enumerate(MUSCLES)}  # noqa: E731
+    stim = rec["stim"]
+    return SimulationResult(
+        model=model_name, t=rec["t"].copy(), grf=rec["grf"].copy(), com=rec["com"].copy(),
+        com_velocity=rec["com_velocity"].copy(), joint_names=tuple(joints), joint_angles=rec["joint_angles"].copy(),
+        muscles=MUSCLES, stim={m: stim[:, i].copy() for i, m in enumerate(MUSCLES)},
+        q=trace(2), lce=trace(3), lse={m: mtc[:, 0, i] - mtc[:, 3, i] for i, m in enumerate(MUSCLES)},
+        fse=trace(4), scalars=scalars, inputs=inputs,
+        extra={"l_mtc": trace(0), "gamma": trace(1), "f_pe": trace(5), "qpos": rec["qpos"].copy()}, **fields)

@@ -1,0 +1,228 @@
+"""Analyses shared by all models (thesis ch. II and ch. V definitions).  No simulation here.
+
+Conventions: joint angles as inner angles (ankle phi12 = pi + theta_ankle, knee phi23 = pi - theta_knee,
+hip phi34 = pi + theta_hip, VSB joint angles theta); joint torques M_ij positive when they extend the
+joint; flexion Delta phi = phi0 - phi positive.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from leglab.results import SimulationResult
+
+
+@dataclass
+class Peak:
+    value: float | None
+    time: float | None
+
+
+def contact_phase(result: SimulationResult):
+    """Boolean mask of the samples in ground contact (t <= contact or take-off time)."""
+    t_c = result.scalars.get("contact_time") or result.scalars.get("takeoff_time")
+    if t_c is None:
+        raise ValueError("result has no take-off; contact-phase analyses need a completed stance")
+    return result.t <= t_c + 1e-12, float(t_c)
+
+
+def grf_peaks(t, fy, t_contact, passive_window=0.5, passive_until=None):
+    """Passive and active peaks of the vertical GRF (thesis ch. II, ch. V Results).
+
+    Passive: the first local maximum within ``passive_window`` * t_C, or, with ``passive_until`` (s), the
+    largest local maximum up to that time (thesis ch. V: "a first high force peak ... within the first
+    30 - 40 ms"; with a heel strike after the ball's impact the GRF has two early humps).  Active: the largest
+    value after the local minimum that follows it.  With a single hump the passive peak is None and the active
+    peak is the maximum; with ``passive_until``, a GRF that only decays after its passive peak has no active
+    peak (None).
+    """
+    t, fy = np.asarray(t), np.asarray(fy)
+    stance = t <= t_contact
+    t, fy = t[stance], fy[stance]
+    if fy.size < 5:
+        return Peak(None, None), Peak(None, None)
+    interior = np.flatnonzero((fy[1:-1] > fy[:-2]) & (fy[1:-1] >= fy[2:])) + 1
+    if passive_until is None:
+        early = interior[t[interior] <= passive_window * t_contact]
+    else:
+        early = interior[t[interior] <= passive_until]
+        early = early[np.argsort(-fy[early], kind="stable")]  # the largest first
+    k_max = int(np.argmax(fy))
+    if early.size == 0 or early[0] == k_max and not np.any(fy[k_max + 1:] > 0.0):
+        return Peak(None, None), Peak(float(fy[k_max]), float(t[k_max]))
+    kp = int(early[0])
+    minima = np.flatnonzero((fy[kp + 1:-1] < fy[kp:-2]) & (fy[kp + 1:-1] <= fy[kp + 2:])) + kp + 1
+    if minima.size == 0:
+        if passive_until is not None:
+            return Peak(float(fy[kp]), float(t[kp])), Peak(None, None)
+        return Peak(None, None), Peak(float(fy[k_max]), float(t[k_max]))
+    km = int(minima[0])
+    ka = km + int(np.argmax(fy[km:]))
+    return Peak(float(fy[kp]), float(t[kp])), Peak(float(fy[ka]), float(t[ka]))
+
+
+#: the long jumper's passive peak is searched up to this time after touch-down (thesis ch. V Results)
+PASSIVE_PEAK_UNTIL = 0.040
+
+
+def leg_length(result: SimulationResult) -> np.ndarray:
+    """Leg length l(t): distance of the ball (or toe) to the COM (thesis ch. II, ch. V)."""
+    ball = result.extra.get("ball")
+    base = np.zeros_like(result.com) if ball is None else ball
+    return np.hypot(*(result.com - base).T)
+
+
+def rest_length(t, length, t_contact):
+    """l0(t): rest length linear in time from the touch-down to the take-off length (ch. V, ch. II Eq. 2)."""
+    l_td = length[0]
+    l_to = np.interp(t_contact, t, length)
+    return l_td + (l_to - l_td) * np.clip(t / t_contact, 0.0, 1.0)
+
+
+def leg_stiffness(result: SimulationResult):
+    """(t, k_LEG(t) = |F_G| / (l0 - l), ch. V Eq. 2) over the contact phase."""
+    mask, t_c = contact_phase(result)
+    t = result.t[mask]
+    length = leg_length(result)[mask]
+    shortening = rest_length(t, length, t_c) - length
+    force = np.hypot(*result.grf[mask].T)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        k = np.where(shortening > 1e-6, force / shortening, np.nan)
+    return t, k, shortening
+
+
+def active_stiffness(result: SimulationResult, window=(0.3, 0.9)):
+    """k_ACT = mean k_LEG over 0.3-0.9 t_C and STV = SD / mean (ch. V Eq. 3)."""
+    _, t_c = contact_phase(result)
+    t, k, _ = leg_stiffness(result)
+    sel = (t >= window[0] * t_c) & (t <= window[1] * t_c) & np.isfinite(k)
+    if not np.any(sel):
+        return None, None
+    mean = float(np.mean(k[sel]))
+    return mean, float(np.std(k[sel]) / mean)
+
+
+def inner_angles(joint_angles) -> np.ndarray:
+    """(ankle phi12, knee phi23, hip phi34) in rad from VSB joint angles (toe/ball, ankle, knee, hip)."""
+    th = np.asarray(joint_angles)
+    return np.column_stack([np.pi + th[:, 1], np.pi - th[:, 2], np.pi + th[:, 3]])
+
+
+def extensor_torques(joint_torques) -> np.ndarray:
+    """(M12, M23, M34) extensor-positive from VSB generalised joint torques."""
+    tq = np.asarray(joint_torques)
+    return np.column_stack([tq[:, 1], -tq[:, 2], tq[:, 3]])
+
+
+def joint_stiffness(result: SimulationResult):
+    """(t, c_ij(t) = M_ij / (phi0_ij - phi_ij), ch. V Eq. 4) for ankle, knee, hip; phi0 linear in time
+    between the touch-down and take-off angles."""
+    mask, t_c = contact_phase(result)
+    t = result.t[mask]
+    phi = inner_angles(result.joint_angles[mask])
+    torque = extensor_torques(result.joint_torques[mask])
+    phi_to = np.array([np.interp(t_c, t, phi[:, j]) for j in range(3)])
+    phi0 = phi[0] + (phi_to - phi[0]) * np.clip(t / t_c, 0, 1)[:, None]
+    dphi = phi0 - phi
+    with np.errstate(divide="ignore", invalid="ignore"):
+        c = np.where(np.abs(dphi) > np.radians(0.5), torque / dphi, np.nan)
+    return t, c
+
+
+def stiffness_ratio(result: SimulationResult):
+    """(t, R_C(t) = c12 / c23, ch. V Eq. 5)."""
+    t, c = joint_stiffness(result)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return t, c[:, 0] / c[:, 1]
+
+
+def flexion(result: SimulationResult):
+    """Maximal ankle and knee flexion (deg) from touch-down during contact."""
+    mask, _ = contact_phase(result)
+    phi = np.degrees(inner_angles(result.joint_angles[mask]))
+    return float(phi[0, 0] - phi[:, 0].min()), float(phi[0, 1] - phi[:, 1].min())
+
+
+def muscle_peaks(result: SimulationResult):
+    """{muscle: (peak F_SE in N, time / t_C)} over the contact phase."""
+    mask, t_c = contact_phase(result)
+    out = {}
+    for m, f in result.fse.items():
+        k = int(np.argmax(f[mask]))
+        out[m] = (float(f[mask][k]), float(result.t[mask][k] / t_c))
+    return out
+
+
+def force_decomposition(result: SimulationResult, chain):
+    """Ch. V Fig. 4: vertical GRF recomputed from the simulated (phi, phi') with either
+    only the muscle torques (M01 = 0 and ball acceleration 0: 'muscle') or only the ball torque and the
+    ball acceleration (M12 = M23 = M34 = 0: 'no muscle').  Rigid model only.  Returns (t, F_muscle, F_no_muscle).
+    """
+    mask, _ = contact_phase(result)
+    t = result.t[mask]
+    theta = result.joint_angles[mask]
+    dtheta = result.extra["joint_velocities"][mask]
+    torques = result.joint_torques[mask]
+    ball_torque = result.extra["ball_torque"][mask]
+    acc = np.gradient(result.extra["ball_velocity"][mask], t, axis=0)
+    f_mus, f_pas = np.empty(t.size), np.empty(t.size)
+    for k in range(t.size):
+        phi, dphi = np.cumsum(theta[k]), np.cumsum(dtheta[k])
+        tq = torques[k].copy()
+        tq[0] = 0.0
+        dd = chain.accelerations(phi, dphi, tq)
+        f_mus[k] = chain.base_reaction(phi, dphi, dd)[1]
+        tp = np.array([ball_torque[k], 0.0, 0.0, 0.0])
+        dd = chain.accelerations(phi, dphi, tp, base_acc=acc[k])
+        f_pas[k] = chain.base_reaction(phi, dphi, dd, base_acc=acc[k])[1]
+    return t, f_mus, f_pas
+
+
+#: |M01| (N m) above which the heel counts as loaded (numerical noise of the fixation limit is far below)
+HEEL_LOAD_THRESHOLD = 1.0
+
+
+def heel_load_interval(result: SimulationResult, threshold: float = HEEL_LOAD_THRESHOLD):
+    """[first, last] time (s) in contact at which the heel carries load (M01 < -threshold), or None.
+
+    M01 is the heel's external moment about the ball (thesis ch. V Methods, Fig. 4), recorded as
+    ``result.extra["ball_torque"]`` by the long jumper.
+    """
+    mask, _ = contact_phase(result)
+    loaded = result.t[mask][result.extra["ball_torque"][mask] < -threshold]
+    return [float(loaded[0]), float(loaded[-1])] if loaded.size else None
+
+
+def passive_fx_fy_ratio(result: SimulationResult):
+    """|F_X| / F_Y at the passive peak (the GRF's direction during heel strike; ch. II Fig. 8B), or None."""
+    _, t_c = contact_phase(result)
+    passive, _ = grf_peaks(result.t, result.grf[:, 1], t_c, passive_until=PASSIVE_PEAK_UNTIL)
+    if passive.time is None:
+        return None
+    k = int(np.argmin(np.abs(result.t - passive.time)))
+    return float(abs(result.grf[k, 0]) / result.grf[k, 1])
+
+
+def foot_vertical_displacement(result: SimulationResult) -> float:
+    """Largest downward displacement (m) of the ball of the foot during contact (thesis ch. V: ~7 cm, rigid)."""
+    mask, _ = contact_phase(result)
+    return float(-np.min(result.extra["ball"][mask, 1]))
+
+
+def summary(result: SimulationResult) -> dict:
+    """Headline numbers of a stance (JSON-safe)."""
+    _, t_c = contact_phase(result)
+    until = PASSIVE_PEAK_UNTIL if result.model == "longjump" else None
+    passive, active = grf_peaks(result.t, result.grf[:, 1], t_c, passive_until=until)
+    k_act, stv = active_stiffness(result)
+    out = dict(contact_time_s=t_c, passive_peak_N=passive.value, passive_peak_time_s=passive.time,
+               active_peak_N=active.value, active_peak_time_s=active.time, k_act_N_per_m=k_act, stv=stv)
+    if result.joint_torques is not None:
+        ank, knee = flexion(result)
+        t, rc = stiffness_ratio(result)
+        act = (t >= 0.3 * t_c) & (t <= 0.9 * t_c) & np.isfinite(rc)
+        out.update(ankle_flexion_deg=ank, knee_flexion_deg=knee,
+                   rc_active_range=[float(np.nanmin(rc[act])), float(np.nanmax(rc[act]))] if np.any(act) else None,
+                   muscle_peaks={m: {"force_N": f, "time_rel": tr} for m, (f, tr) in muscle_peaks(result).items()})
+    return out

@@ -1,0 +1,104 @@
+"""How much the long jumper's conclusions depend on its touch-down state (issue: touch-down sensitivity).
+
+The touch-down kinematics are inputs the thesis took from measurements it does not print in full
+(ch. V Methods); this module varies each touch-down angle by +-``angle_step`` degrees and each angular
+velocity (or, in the least-kinetic-energy mode, the foot speed) by +-``rate_fraction``, re-optimises the
+onsets where asked, and reports the headline numbers of ch. V for each case.
+"""
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from leglab.studies import analysis
+from leglab.sim import engine
+from leglab.jumpers import longjump
+from leglab.physics import params
+
+ANGLE_FIELDS = ("alpha0_deg", "knee_deg", "trunk_deg")
+START_FRACTION = 0.97  # re-optimisations start with each preactivation at most this share of its limit
+RATE_FIELDS = {"segments": ("omega_foot", "omega_shank", "omega_thigh", "omega_trunk"),
+               "least_kinetic_energy": ("foot_speed",)}
+
+
+def jump_metrics(result) -> dict:
+    """Distance, contact time, k_ACT, STV, passive peak, heel load and joint flexion of one jump (SI units)."""
+    s = analysis.summary(result)
+    heel = analysis.heel_load_interval(result)
+    mask, _ = analysis.contact_phase(result)
+    return dict(distance_m=result.distance, contact_time_s=result.contact_time, k_act_N_per_m=s["k_act_N_per_m"],
+                stv=s["stv"], passive_peak_N=s["passive_peak_N"], passive_peak_time_s=s["passive_peak_time_s"],
+                active_peak_N=s["active_peak_N"], heel_load_interval_s=heel,
+                heel_moment_min_Nm=float(np.min(result.extra["ball_torque"][mask])),
+                knee_flexion_deg=s["knee_flexion_deg"], ankle_flexion_deg=s["ankle_flexion_deg"])
+
+
+def cases(touchdown: params.TouchDown, angle_step: float = 5.0, rate_fraction: float = 0.5) -> list:
+    """[(label, TouchDown)]: the base state, then each angle +-angle_step deg and each rate x (1 +- rate_fraction)."""
+    out = [("touch-down as given", touchdown)]
+    for f in ANGLE_FIELDS:
+        for sign in (-1, 1):
+            out.append((f"{f} {sign * angle_step:+g}", replace(touchdown, **{f: getattr(touchdown, f) + sign * angle_step})))
+    for f in RATE_FIELDS[touchdown.velocities]:
+        for sign in (-1, 1):
+            k = 1 + sign * rate_fraction
+            out.append((f"{f} x{k:g}", replace(touchdown, **{f: getattr(touchdown, f) * k})))
+    return out
+
+
+def sensitivity(touchdown: params.TouchDown | None = None, *, onsets: dict | None = None, reoptimize: bool = True,
+                max_evaluations: int = 300, angle_step: float = 5.0, rate_fraction: float = 0.5, heel: dict | None = None,
+                wobbling: bool = False, executor="process", progress: bool = False, only=None) -> list:
+    """Rows {case, onsets, metrics} of the touch-down sensitivity table.
+
+    Every case starts from ``onsets`` (default: the stored optimum); with ``reoptimize`` CMA-ES
+    (``max_evaluations`` simulations) re-optimises them for that touch-down state.  ``only`` restricts the
+    table to the labels it names (e.g. for a test).  A case whose posture is infeasible or whose jump fails
+    gets ``metrics = None`` and an ``error``.
+    """
+    td = touchdown or params.TOUCHDOWN
+    base = onsets or longjump.stored_optimum(wobbling)
+    rows = []
+    for label, case in cases(td, angle_step, rate_fraction):
+        if only is not None and label not in only:
+            continue
+        row = {"case": label, "touchdown": case.__dict__}
+        try:
+            longjump.make_touchdown(case)
+            best = base
+            if reoptimize:
+                # start inside the feasible region of this touch-down state: each preactivation at most 97 % of
+                # its limit (an optimum on the limit is infeasible for most neighbouring postures)
+                limits = longjump.preactivation_limits(longjump.LongJumpSetup(dict(base), wobbling, touchdown=case,
+                                                                              heel=heel))
+                start = {m: max(v, -START_FRACTION * limits[m]) for m, v in base.items()}
+                best, _, _ = longjump.optimize(start, method="cma", max_evaluations=max_evaluations, wobbling=wobbling,
+                                               touchdown=case, heel=heel, executor=executor, progress=progress)
+            r = longjump.simulate(best, touchdown=case, heel=heel, wobbling=wobbling)
+            if r.distance is None:
+                raise ValueError("no take-off within 0.4 s")
+            row.update(onsets=best, metrics=jump_metrics(r))
+        except (ValueError, engine.SimulationDiverged) as exc:
+            row.update(onsets=None, metrics=None, error=str(exc))
+        rows.append(row)
+    return rows
+
+
+def markdown_table(rows) -> str:
+    """The rows as a Markdown table (distance, t_C, k_ACT, STV, passive peak, heel load, knee/ankle flexion)."""
+    head = ("| case | distance (m) | t_C (ms) | k_ACT (kN/m) | STV (%) | passive peak (kN at ms) | heel loaded (ms), "
+            "min M01 (N m) | knee / ankle flexion (deg) |\n|---|---|---|---|---|---|---|---|")
+    lines = [head]
+    for r in rows:
+        m = r["metrics"]
+        if m is None:
+            lines.append(f"| {r['case']} | failed: {r.get('error', '')} | | | | | | |")
+            continue
+        pp = "none" if m["passive_peak_N"] is None else f"{m['passive_peak_N'] / 1e3:.2f} at {m['passive_peak_time_s'] * 1e3:.1f}"
+        heel = "never" if m["heel_load_interval_s"] is None else "{:.0f}-{:.0f}".format(*np.multiply(m["heel_load_interval_s"], 1e3))
+        k = "–" if m["k_act_N_per_m"] is None else f"{m['k_act_N_per_m'] / 1e3:.1f}"
+        stv = "–" if m["stv"] is None else f"{m['stv'] * 100:.1f}"
+        lines.append(f"| {r['case']} | {m['distance_m']:.3f} | {m['contact_time_s'] * 1e3:.1f} | {k} | {stv} | {pp} | "
+                     f"{heel}, {m['heel_moment_min_Nm']:.0f} | {m['knee_flexion_deg']:.1f} / {m['ankle_flexion_deg']:.1f} |")
+    return "\n".join(lines)

@@ -1,0 +1,126 @@
+"""The package's shape: no import cycle (imports inside functions included), layers import downwards only,
+and importing leglab changes nothing outside it."""
+import ast
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+PACKAGE = Path(__file__).resolve().parent.parent / "leglab"
+
+#: layers from the bottom; a module may import its own layer and those below it, never one above.
+#: ``tasks`` and ``cli`` sit on top (they use everything); ``results`` is the shared result types.
+LAYERS = [
+    {"leglab.util"},
+    {"leglab.physics"},
+    {"leglab.results", "leglab.sim"},
+    {"leglab.jumpers", "leglab.analytic", "leglab.twins"},
+    {"leglab.optimization"},
+    {"leglab.studies", "leglab.outputs"},
+    {"leglab.tasks", "leglab.cli", "leglab.__main__", "leglab"},
+]
+
+
+def _modules() -> dict:
+    out = {}
+    for path in PACKAGE.rglob("*.py"):
+        parts = path.relative_to(PACKAGE.parent).with_suffix("").parts
+        name = ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+        out[name] = path
+    return out
+
+
+def _imports(name: str, path: Path, modules: dict) -> set:
+    """leglab modules that ``name`` imports anywhere in its source (module level or inside functions)."""
+    is_pkg = path.name == "__init__.py"
+    package = name if is_pkg else name.rpartition(".")[0]
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Import):
+            found.update(a.name for a in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:
+                pkg = package.split(".")
+                pkg = pkg[: len(pkg) - (node.level - 1)]
+                base = ".".join(pkg) + (f".{base}" if base else "")
+            for alias in node.names:
+                found.add(f"{base}.{alias.name}" if f"{base}.{alias.name}" in modules else base)
+    return {m for m in found if m in modules and m != name}
+
+
+@pytest.fixture(scope="module")
+def graph():
+    modules = _modules()
+    return {name: _imports(name, path, modules) for name, path in modules.items()}
+
+
+def _cycles(graph):
+    """Strongly connected components with more than one module (Tarjan)."""
+    index, low, stack, on, out = {}, {}, [], set(), []
+
+    def visit(v):
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        on.add(v)
+        for w in graph[v]:
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                on.discard(w)
+                comp.append(w)
+                if w == v:
+                    break
+            if len(comp) > 1:
+                out.append(sorted(comp))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    return out
+
+
+def test_no_import_cycle(graph):
+    assert _cycles(graph) == []
+
+
+def test_the_cycle_finder_finds_a_cycle():
+    assert _cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c"]]
+
+
+def _layer(module):
+    for i, layer in enumerate(LAYERS):
+        if any(module == p or module.startswith(p + ".") for p in layer if p != "leglab") or module in layer:
+            return i
+    raise AssertionError(f"{module} is in no layer; add its subpackage to LAYERS")
+
+
+def test_layers_import_downwards_only(graph):
+    upward = sorted(f"{a} -> {b}" for a, deps in graph.items() for b in deps if _layer(b) > _layer(a))
+    assert upward == []
+
+
+def test_importing_leglab_changes_no_environment_variable():
+    code = ("import os, importlib, pkgutil; before = dict(os.environ); import leglab; "
+            "[importlib.import_module(m.name) for m in pkgutil.walk_packages(leglab.__path__, 'leglab.') "
+            "if not m.name.endswith(('__main__', '.gym'))]; "
+            "changed = sorted(k for k in set(before) | set(os.environ) if before.get(k) != os.environ.get(k)); "
+            "print(changed); assert not changed, changed")
+    env = {k: v for k, v in os.environ.items() if k not in ("MUJOCO_GL", "PYOPENGL_PLATFORM", "LEGLAB_BACKEND")}
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=300)
+    assert res.returncode == 0, res.stdout + res.stderr[-2000:]
+
+
+def test_version_comes_from_the_package_metadata():
+    import importlib.metadata
+
+    import leglab
+    assert leglab.__version__ == importlib.metadata.version("leglab")
