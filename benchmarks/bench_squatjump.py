@@ -75,7 +75,7 @@ def main():
     args = ap.parse_args()
     dt = squatjump.DEFAULT_TIMESTEP
     ref = squatjump.reference_inputs("casius2013")
-    setup = squatjump.JumpSetup.make(**ref)
+    setup = squatjump.SquatJumpSetup.make(**ref)
 
     hill = squatjump.SquatJumpRun(setup)
     builtin = builtin_muscle_model(dt)

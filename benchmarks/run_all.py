@@ -18,6 +18,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(__file__))
 from bench_squatjump import builtin_muscle_model, time_steps  # noqa: E402
 
+from leglab.optimization import longjump as longjump_opt
 from leglab.sim import engine  # noqa: E402
 from leglab.jumpers import longjump, squatjump
 from leglab.twins import squatjump_ode as reference
@@ -37,7 +38,7 @@ def median_time(fn, repeats=5):
 
 
 def step_costs(steps, repeats):
-    setup = squatjump.JumpSetup.make(**REF)
+    setup = squatjump.SquatJumpSetup.make(**REF)
     hill = squatjump.SquatJumpRun(setup)
     builtin = builtin_muscle_model(squatjump.DEFAULT_TIMESTEP)
     bdata = mujoco.MjData(builtin)
@@ -72,7 +73,7 @@ def jumps():
     out = {}
     ode = reference.simulate_reference(**REF, rtol=1e-11, atol=1e-13)
     for dt in (2e-3, 1.5e-3, 1e-3, 5e-4):
-        run = squatjump.SquatJumpRun(squatjump.JumpSetup.make(**REF), timestep=dt)
+        run = squatjump.SquatJumpRun(squatjump.SquatJumpSetup.make(**REF), timestep=dt)
 
         def fast(run=run):
             run.reset()
@@ -160,7 +161,7 @@ def long_jump_engines(repeats=5):
         w, ds = median_time(lambda: twin.distances(rows, nthread), 3)
         out[f"planar_400_random_jumps_{nthread}_threads"] = dict(wall_s=w, jumps_per_s=len(rows) / w)
     onsets = [dict(zip(longjump.MUSCLES, r)) for r in rows[:64]]
-    w, dm = median_time(lambda: longjump.batch_distances(onsets, nthread=2), 1)
+    w, dm = median_time(lambda: longjump_opt.batch_distances(onsets, nthread=2), 1)
     out["mujoco_rollout_64_random_jumps_2_threads"] = dict(wall_s=w, jumps_per_s=len(onsets) / w)
     both = [(a, b) for a, b in zip(dm, ds[:64]) if a is not None and np.isfinite(b)]
     out["planar_vs_mujoco_max_distance_difference_m"] = max(abs(a - b) for a, b in both)
@@ -210,26 +211,30 @@ def optimisation(quick):
     n = 300 if quick else 1500
     for workers in (1, 2):
         t0 = time.perf_counter()
-        best, dist, res = longjump.optimize(method="cma", max_evaluations=n, progress=False, engine="planar",
+        res = longjump_opt.optimize(method="cma", max_evaluations=n, progress=False, engine="planar",
                                             max_workers=workers)
+        best, dist = res.best, res.value
         out[f"cma_{n}_evals_planar_{workers}_threads"] = dict(
             wall_s=time.perf_counter() - t0, distance_m=dist, distances_m=res.distances, evaluations=res.n_evaluations,
             onsets=best)
     for workers in (1, 2):
         ex = "serial" if workers == 1 else "process"
         t0 = time.perf_counter()
-        _, dist, res = longjump.optimize(method="cma", max_evaluations=n, progress=False, executor=ex, max_workers=2)
+        res = longjump_opt.optimize(method="cma", max_evaluations=n, progress=False, executor=ex, max_workers=2)
+        _, dist = res.best, res.value
         out[f"cma_{n}_evals_{workers}_workers"] = dict(wall_s=time.perf_counter() - t0, distance_m=dist,
                                                        evaluations=res.n_evaluations)
     t0 = time.perf_counter()
-    best, dist, res = longjump.optimize(method="cma", max_evaluations=n, progress=False, executor="rollout",
+    res = longjump_opt.optimize(method="cma", max_evaluations=n, progress=False, executor="rollout",
                                         max_workers=2)
+    best, dist = res.best, res.value
     out[f"cma_{n}_evals_rollout_2_threads"] = dict(wall_s=time.perf_counter() - t0, distance_m=dist,
                                                    evaluations=res.n_evaluations, onsets=best)
     planar = out[f"cma_{n}_evals_planar_2_threads"]
     out["planar_and_mujoco_optimum_distance_difference_m"] = abs(planar["distance_m"] - dist)
     t0 = time.perf_counter()
-    _, dist, res = longjump.optimize(method="nelder-mead", max_evaluations=400, progress=False)
+    res = longjump_opt.optimize(method="nelder-mead", max_evaluations=400, progress=False)
+    _, dist = res.best, res.value
     out["nelder_mead_400_evals"] = dict(wall_s=time.perf_counter() - t0, distance_m=dist)
     return out
 
@@ -258,7 +263,7 @@ def dask_speedup():
     out = {}
     grid = dict(alpha0_deg=np.linspace(40, 80, 12), k=np.linspace(5e3, 40e3, 12))
     t0 = time.perf_counter()
-    a = longjump.optimize(method="cma", max_evaluations=400, progress=False, executor="serial")
+    a = longjump_opt.optimize(method="cma", max_evaluations=400, progress=False, executor="serial")
     out["cma_400_serial_s"] = time.perf_counter() - t0
     t0 = time.perf_counter()
     sw = springmass.sweep("twomass", executor="serial", **grid)
@@ -266,16 +271,16 @@ def dask_speedup():
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
                                   silence_logs=logging.ERROR) as cluster, distributed.Client(cluster) as client:
         ex = client.get_executor()
-        longjump.optimize(method="cma", max_evaluations=20, progress=False, executor=ex)  # warm-up
+        longjump_opt.optimize(method="cma", max_evaluations=20, progress=False, executor=ex)  # warm-up
         t0 = time.perf_counter()
-        b = longjump.optimize(method="cma", max_evaluations=400, progress=False, executor=ex)
+        b = longjump_opt.optimize(method="cma", max_evaluations=400, progress=False, executor=ex)
         out["cma_400_dask_2_workers_s"] = time.perf_counter() - t0
         t0 = time.perf_counter()
         sw2 = springmass.sweep("twomass", executor=ex, **grid)
         out["twomass_12x12_dask_2_workers_s"] = time.perf_counter() - t0
     out["cma_speedup"] = out["cma_400_serial_s"] / out["cma_400_dask_2_workers_s"]
     out["sweep_speedup"] = out["twomass_12x12_serial_s"] / out["twomass_12x12_dask_2_workers_s"]
-    out["identical_results"] = (a[0] == b[0] and a[1] == b[1]
+    out["identical_results"] = (a.best == b.best and a.value == b.value
                                 and bool(np.array_equal(sw["distance"], sw2["distance"], equal_nan=True)))
     return out
 

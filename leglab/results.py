@@ -1,38 +1,49 @@
-"""The one result object that every leglab model returns."""
+"""The result types: one dataclass per model family, every field named, typed and in SI units.
+
+Arrays share the time axis ``t`` (s).  ``grf`` is the ground reaction force on the body (Fx, Fy) in N, ``com`` /
+``com_velocity`` the whole-body COM (x, y) in m and m/s with y up, ``joint_angles`` in rad (columns
+``joint_names``).  Per-muscle traces are dicts muscle -> array: ``stim``, ``q`` (active state), ``lce`` and ``lse``
+(m), ``fse`` (N).  Take-off values are None where the model did not take off.  ``scalars`` lists a family's scalar
+outcomes (the fields named in its ``SCALARS``) as a dict, for tables and JSON.
+
+Outputs of a result (video, figures, OpenSim files) live in :mod:`leglab.outputs`; analysis in
+:mod:`leglab.studies.analysis`.
+"""
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 import numpy as np
 
 from leglab.util.io import atomic_path
 
 
-def _jsonable(x):
+def jsonable(x):
+    """``x`` with numpy arrays and scalars turned into lists and floats (NaN and infinity into None)."""
     if isinstance(x, dict):
-        return {str(k): _jsonable(v) for k, v in x.items()}
+        return {str(k): jsonable(v) for k, v in x.items()}
     if isinstance(x, (list, tuple)):
-        return [_jsonable(v) for v in x]
+        return [jsonable(v) for v in x]
     if isinstance(x, np.ndarray):
-        return _jsonable(x.tolist())
+        return jsonable(x.tolist())
     if isinstance(x, (np.floating, float)):
         return float(x) if np.isfinite(x) else None
     if isinstance(x, (np.integer,)):
         return int(x)
+    if isinstance(x, np.bool_):
+        return bool(x)
     return x
+
+
+def _dict():
+    return field(default_factory=dict)
 
 
 @dataclass
 class SimulationResult:
-    """Time series of one simulation plus its scalar outcomes.
-
-    Arrays share the time axis ``t`` (s).  ``grf`` is the ground reaction force on the body (Fx, Fy) in N,
-    ``com`` / ``com_velocity`` the whole-body COM (x, y) in m and m/s with y up, ``joint_angles`` in rad
-    (columns ``joint_names``).  Per-muscle traces are dicts name -> array: ``stim``, ``q`` (active
-    state), ``lce`` and ``lse`` (m), ``fse`` (N).  Scalar outcomes (``takeoff_time``, ``apex_height``,
-    ...) live in ``scalars``, model-specific traces (e.g. the long jumper's ``ball`` position) in ``extra``;
-    both are also readable as attributes.
-    """
+    """Time series of one simulation (the fields every model fills); families add their outcomes."""
 
     model: str
     t: np.ndarray
@@ -43,30 +54,37 @@ class SimulationResult:
     joint_angles: np.ndarray | None = None
     joint_torques: np.ndarray | None = None
     muscles: tuple = ()
-    stim: dict = field(default_factory=dict)
-    q: dict = field(default_factory=dict)
-    lce: dict = field(default_factory=dict)
-    lse: dict = field(default_factory=dict)
-    fse: dict = field(default_factory=dict)
-    scalars: dict = field(default_factory=dict)
-    inputs: dict = field(default_factory=dict)
-    extra: dict = field(default_factory=dict)
+    stim: dict = _dict()
+    q: dict = _dict()
+    lce: dict = _dict()
+    lse: dict = _dict()
+    fse: dict = _dict()
+    inputs: dict = _dict()
 
-    def __getattr__(self, name):
-        for store in ("scalars", "extra"):
-            values = self.__dict__.get(store, {})
-            if name in values:
-                return values[name]
-        raise AttributeError(f"{type(self).__name__!s} has no attribute {name!r}")
+    #: names of the family's scalar outcome fields
+    SCALARS: ClassVar[tuple] = ()
 
-    def peak(self, component: int = 1, t_max: float | None = None):
-        """(value, time) of the maximum GRF component (0 = Fx, 1 = Fy), optionally up to ``t_max``."""
+    @property
+    def scalars(self) -> dict:
+        """The scalar outcomes (fields in ``SCALARS``) as a new dict."""
+        return {name: getattr(self, name) for name in self.SCALARS}
+
+    def peak(self, component: int = 1, t_max: float | None = None) -> tuple[float, float]:
+        """Maximum of a GRF component.
+
+        Args:
+            component: 0 for Fx, 1 for Fy.
+            t_max: only samples up to this time (s) count; None for all.
+
+        Returns:
+            (value in N, time in s).
+        """
         mask = np.ones_like(self.t, bool) if t_max is None else self.t <= t_max
         idx = int(np.argmax(np.where(mask, self.grf[:, component], -np.inf)))
         return float(self.grf[idx, component]), float(self.t[idx])
 
     def to_dict(self) -> dict:
-        """JSON-safe summary: inputs, scalar outcomes, peak GRF and peak muscle forces."""
+        """JSON-safe summary: model, inputs, the scalar outcomes, peak vertical GRF and peak muscle forces."""
         fy, tfy = self.peak(1)
         # the squat jumper's scalars hold the same peak without units in the name: one key, with units
         scalars = {k: v for k, v in self.scalars.items() if k not in ("peak_grf_y", "peak_grf_y_time")}
@@ -78,27 +96,170 @@ class SimulationResult:
             "peak_grf_y_time_s": tfy,
             "peak_fse_N": {m: float(np.max(v)) for m, v in self.fse.items()},
         }
-        return _jsonable(out)
-
-    def to_sto(self, path, kind: str = "states"):
-        """Write an OpenSim Storage file (``kind="motion"``: the coordinates alone, for a ``.mot``); see
-        :mod:`leglab.outputs.export` for the columns.  Returns the path."""
-        from leglab.outputs.export import write_storage
-        return write_storage(self, path, kind)
-
-    def to_csv(self, path):
-        """Write the Storage table as CSV (angles in rad).  Returns the path."""
-        from leglab.outputs.export import write_csv
-        return write_csv(self, path)
+        return jsonable(out)
 
     def save(self, path) -> None:
-        """All arrays and the summary in one ``.npz`` (written atomically)."""
+        """Write every array and the :meth:`to_dict` summary (key ``summary``, a JSON string) to one ``.npz``,
+        atomically.
+
+        Args:
+            path: the ``.npz`` file to write.
+        """
         arrays = {"t": self.t, "grf": self.grf, "com": self.com, "com_velocity": self.com_velocity}
         if self.joint_angles is not None:
             arrays["joint_angles"] = self.joint_angles
         for key in ("stim", "q", "lce", "lse", "fse"):
             for m, v in getattr(self, key).items():
                 arrays[f"{key}_{m}"] = v
+        arrays["summary"] = np.array(json.dumps(self.to_dict(), sort_keys=True))
         with atomic_path(path, suffix=".npz") as tmp:
             with open(tmp, "wb") as fh:
                 np.savez(fh, **arrays)
+
+
+@dataclass
+class MuscleJumpResult(SimulationResult):
+    """A jump of a MuJoCo model with leglab's Hill MTCs (VSB §4-5): per-muscle MTC length ``l_mtc`` (m),
+    stimulation-side activation ``gamma`` and PE force ``f_pe`` (N); the raw ``qpos`` (for replay), the
+    ``timestep`` (s) and the ``body_weight`` (N)."""
+
+    l_mtc: dict = _dict()
+    gamma: dict = _dict()
+    f_pe: dict = _dict()
+    qpos: np.ndarray | None = None
+    timestep: float | None = None
+    body_weight: float | None = None
+
+
+@dataclass
+class SquatJumpResult(MuscleJumpResult):
+    """The VSB squat jump: take-off time (s), COM (m) and COM velocity (m/s) at take-off, apex height (m, VSB §8),
+    peak vertical GRF (N) and its time (s), and the joints whose range limit was reached before take-off."""
+
+    takeoff_time: float | None = None
+    takeoff_com: np.ndarray | None = None
+    takeoff_velocity: np.ndarray | None = None
+    apex_height: float | None = None
+    peak_grf_y: float | None = None
+    peak_grf_y_time: float | None = None
+    limit_active_in_stance: list = field(default_factory=list)
+
+    SCALARS: ClassVar[tuple] = ("takeoff_time", "takeoff_com", "takeoff_velocity", "apex_height", "peak_grf_y",
+                                "peak_grf_y_time", "body_weight", "timestep", "limit_active_in_stance")
+
+
+@dataclass
+class LongJumpResult(MuscleJumpResult):
+    """The ch. V long-jump take-off.
+
+    Outcomes: contact time (s), COM velocity (m/s), COM and ball position (m) at take-off, the jump distance from
+    the ball (m, ch. IV Eq. A10), take-off angle (deg) and speed (m/s), the preactivation N_PREACT per muscle and
+    the active state q at touch-down.  Traces: ball position (m) and velocity (m/s), the torque of the ground on
+    the foot about the ball M01 (N m; negative while the heel carries load) and the joint angular velocities
+    (rad/s).
+    """
+
+    contact_time: float | None = None
+    takeoff_velocity: np.ndarray | None = None
+    takeoff_com: np.ndarray | None = None
+    takeoff_ball: np.ndarray | None = None
+    distance: float | None = None
+    takeoff_angle_deg: float | None = None
+    takeoff_speed: float | None = None
+    preactivation: dict = _dict()
+    q_touchdown: dict = _dict()
+    ball: np.ndarray | None = None
+    ball_velocity: np.ndarray | None = None
+    ball_torque: np.ndarray | None = None
+    joint_velocities: np.ndarray | None = None
+
+    SCALARS: ClassVar[tuple] = ("contact_time", "takeoff_velocity", "takeoff_com", "takeoff_ball", "distance",
+                                "takeoff_angle_deg", "takeoff_speed", "timestep", "preactivation", "q_touchdown",
+                                "body_weight")
+
+
+@dataclass
+class SpringMassResult(SimulationResult):
+    """A ch. II spring-mass contact (simple, with leg lengthening, or the two-mass model).
+
+    Outcomes: contact time (s), distance (m, ch. IV Eq. A10), take-off angle (deg), COM velocity (m/s) and
+    position (m) at take-off, largest leg shortening against the rest length (m), peak leg force (N); for the
+    two-mass model also the passive and active vertical GRF peaks (N, s) and the impulse share before the
+    minimum between them.  Traces: leg length and rest length (m); two-mass: positions of m1 and m2 (m), the
+    coupling coordinates dq, ds (m) and the leg length r1 (m).
+    """
+
+    contact_time: float | None = None
+    distance: float | None = None
+    takeoff_angle_deg: float | None = None
+    takeoff_velocity: np.ndarray | None = None
+    takeoff_com: np.ndarray | None = None
+    max_leg_shortening: float | None = None
+    peak_force: float | None = None
+    passive_peak: float | None = None
+    passive_peak_time: float | None = None
+    active_peak: float | None = None
+    active_peak_time: float | None = None
+    passive_momentum_share: float | None = None
+    leg_length: np.ndarray | None = None
+    rest_length: np.ndarray | None = None
+    m1: np.ndarray | None = None
+    m2: np.ndarray | None = None
+    dq: np.ndarray | None = None
+    ds: np.ndarray | None = None
+    r1: np.ndarray | None = None
+
+    SCALARS: ClassVar[tuple] = ("contact_time", "distance", "takeoff_angle_deg", "takeoff_velocity", "takeoff_com",
+                                "max_leg_shortening", "peak_force", "passive_peak", "passive_peak_time",
+                                "active_peak", "active_peak_time", "passive_momentum_share")
+
+
+@dataclass
+class TwoSegResult(SimulationResult):
+    """The ch. IV two-segment leg with one knee extensor.
+
+    Outcomes: contact time (s), whether the knee reached the singular straight position, the muscle's F_MAX (N)
+    and v_MAX (m/s), distance (m, Eq. A10), take-off angle (deg) and velocity (m/s), energy lost (J) and kept
+    (ratio), the first (impact) peak of the leg force within 20 ms (N, s) and the peak leg force (N).  Traces: leg
+    length, MTC length (m); PE, CE and leg forces (N); CE velocity (m/s); CE and SE strain; mechanical energy (J).
+    """
+
+    contact_time: float | None = None
+    singular_knee: bool = False
+    f_max: float | None = None
+    v_max: float | None = None
+    distance: float | None = None
+    takeoff_angle_deg: float | None = None
+    takeoff_velocity: np.ndarray | None = None
+    energy_lost: float | None = None
+    energy_ratio: float | None = None
+    first_peak: float | None = None
+    first_peak_time: float | None = None
+    peak_force: float | None = None
+    leg_length: np.ndarray | None = None
+    l_mtc: np.ndarray | None = None
+    f_pe: np.ndarray | None = None
+    f_ce: np.ndarray | None = None
+    f_g: np.ndarray | None = None
+    v_ce: np.ndarray | None = None
+    ce_strain: np.ndarray | None = None
+    se_strain: np.ndarray | None = None
+    energy: np.ndarray | None = None
+
+    SCALARS: ClassVar[tuple] = ("contact_time", "singular_knee", "f_max", "v_max", "distance", "takeoff_angle_deg",
+                                "takeoff_velocity", "energy_lost", "energy_ratio", "first_peak", "first_peak_time",
+                                "peak_force")
+
+
+@dataclass
+class HopResult(SimulationResult):
+    """A ch. III three-segment spring-leg contact: contact time (s), take-off velocity (m/s), largest leg
+    shortening (m), peak leg force (N); trace: mechanical energy including the springs (J)."""
+
+    contact_time: float | None = None
+    takeoff_velocity: np.ndarray | None = None
+    max_leg_shortening: float | None = None
+    peak_force: float | None = None
+    energy: np.ndarray | None = None
+
+    SCALARS: ClassVar[tuple] = ("contact_time", "takeoff_velocity", "max_leg_shortening", "peak_force")

@@ -6,6 +6,7 @@ Usage: python scripts/optimize_longjump.py [--cma-evals 1500] [--nm-evals 600] [
 import argparse
 import time
 
+from leglab.optimization import longjump as longjump_opt
 from leglab.jumpers import longjump
 from leglab.physics import params
 
@@ -25,11 +26,13 @@ def main():
     args.out = args.out or str(longjump.optimum_file(args.wobbling))
     t0 = time.time()
     start = longjump.load_onsets(args.start) if args.start else dict(params.THESIS_OPTIMUM_ONSETS)
-    best, jd, res = longjump.optimize(start, method="cma", max_evaluations=args.cma_evals, wobbling=args.wobbling,
+    res = longjump_opt.optimize(start, method="cma", max_evaluations=args.cma_evals, wobbling=args.wobbling,
                                       progress=True, se_compliance=args.se_compliance)
+    best, jd = res.best, res.value
     print(f"CMA-ES: {jd:.4f} m after {res.n_evaluations} simulations")
-    best, jd2, res2 = longjump.optimize(best, method="nelder-mead", max_evaluations=args.nm_evals,
+    res2 = longjump_opt.optimize(best, method="nelder-mead", max_evaluations=args.nm_evals,
                                         wobbling=args.wobbling, progress=True, se_compliance=args.se_compliance)
+    best, jd2 = res2.best, res2.value
     print(f"Nelder-Mead polish: {jd2:.4f} m after {res2.n_evaluations} simulations")
     longjump.save_onsets(args.out, best, distance_m=jd2, method="cma+nelder-mead", on_bound=res2.on_bound,
                          n_evaluations=res.n_evaluations + res2.n_evaluations, wobbling=args.wobbling,

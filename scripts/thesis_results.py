@@ -7,6 +7,7 @@ import json
 
 import numpy as np
 
+from leglab.optimization import squatjump as squatjump_opt
 from leglab.studies import analysis
 from leglab.jumpers import longjump, squatjump
 from leglab.physics import params
@@ -25,7 +26,8 @@ def squat():
                          takeoff_vy_m_s=r.takeoff_velocity[1], apex_height_m=r.apex_height,
                          peak_grf_y_N=r.peak_grf_y, peak_grf_y_time_s=r.peak_grf_y_time, initial_grf_y_N=r.grf[0, 1],
                          scipy_takeoff_time_s=ode.takeoff_time, scipy_apex_m=ode.apex_height)
-    best, apex, res = squatjump.optimize(max_evaluations=300, progress=False)
+    res = squatjump_opt.optimize(max_evaluations=300, progress=False)
+    best, apex = res.best, res.value
     out["optimised"] = dict(apex_height_m=apex, onsets=best, evaluations=res.n_evaluations)
     return out
 
@@ -36,8 +38,8 @@ def longjump_numbers(wobbling):
     stance = r.t <= r.contact_time
     out = dict(distance_m=r.distance, takeoff_angle_deg=r.takeoff_angle_deg,
                takeoff_speed_m_s=r.takeoff_speed, preactivation=r.preactivation, **s,
-               foot_vertical_displacement_m=float(-np.min(r.extra["ball"][stance, 1])),
-               heel_loaded=bool(np.any(r.extra["ball_torque"][stance] < -10)))
+               foot_vertical_displacement_m=float(-np.min(r.ball[stance, 1])),
+               heel_loaded=bool(np.any(r.ball_torque[stance] < -10)))
     if not wobbling:
         t, fm, fp = analysis.force_decomposition(r, Chain(params.ONE_LEG_SEGMENTS))
         k = int(np.argmax(r.grf[:t.size, 1] * (t < 0.03)))

@@ -9,6 +9,7 @@ import time
 
 import numpy as np
 
+from leglab.optimization import longjump as longjump_opt
 from leglab.util import io
 from leglab.jumpers import longjump
 from leglab.twins import planar
@@ -34,7 +35,7 @@ def main():
           f"(default {longjump.DEFAULT_TIMESTEP * 1e3:g} ms)")
     # the chosen step in MuJoCo: the twin's numbers are the MJCF model's
     rows = [o for _, o in sets]
-    d_mj = longjump.batch_distances(rows, timestep=best)
+    d_mj = longjump_opt.batch_distances(rows, timestep=best)
     d_tw = planar.PlanarTwin(longjump.LongJumpSetup(rows[0]), best).distances(
         np.array([[o[m] for m in longjump.MUSCLES] for o in rows]))
     agree = max(abs(a - b) for a, b in zip(d_mj, d_tw))

@@ -82,8 +82,8 @@ def test_native_callbacks_are_removed_and_other_models_still_compile(backend):
 
 
 def test_two_models_with_different_parameters_do_not_disturb_each_other(backend):
-    setup_a = squatjump.JumpSetup.make(**REF)
-    setup_b = squatjump.JumpSetup.make(REF["onsets"], variant="vansoest1993", segments=2, posture="B")
+    setup_a = squatjump.SquatJumpSetup.make(**REF)
+    setup_b = squatjump.SquatJumpSetup.make(REF["onsets"], variant="vansoest1993", segments=2, posture="B")
     _, alone_a = _trajectory(squatjump.build_model("casius2013", 1), setup_a)
     _, alone_b = _trajectory(squatjump.build_model("vansoest1993", 2), setup_b)
     assert not np.allclose(alone_a[-1], alone_b[-1])
@@ -123,7 +123,7 @@ def test_callbacks_read_parameters_from_the_model(backend):
     m2.actuator_user[vas, 0] *= 2.0
     forces = []
     for m in (m1, m2):
-        run = squatjump.SquatJumpRun(squatjump.JumpSetup.make(**REF), model=m)
+        run = squatjump.SquatJumpRun(squatjump.SquatJumpSetup.make(**REF), model=m)
         with engine.hill_callbacks():
             mujoco.mj_forward(m, run.data)
         forces.append(run.data.actuator_force[vas])

@@ -38,7 +38,7 @@ def test_long_jump_storage_motion_and_csv_read_back(jump, tmp_path):
     header, labels, data = export.read_storage(sto)
     _check_states(jump, header, labels, data)
     assert labels[1:7] == ["ball", "ankle", "knee", "hip", "ball_tx", "ball_ty"]
-    assert np.array_equal(data[:, labels.index("ball_tx")], jump.extra["ball"][:, 0])
+    assert np.array_equal(data[:, labels.index("ball_tx")], jump.ball[:, 0])
     # the knee column is the joint angle, 180 deg minus the thesis's inner knee angle at touch-down
     assert data[0, labels.index("knee")] == pytest.approx(180.0 - jump.inputs["touchdown"]["knee_deg"], abs=1e-9)
     mot = jump.to_sto(tmp_path / "jump.mot", kind="motion")

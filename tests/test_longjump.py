@@ -91,8 +91,8 @@ def test_heel_and_ball_contact_behave(jump, onsets, heel):
     r = jump if onsets is None else longjump.simulate(onsets, heel=heel)
     stance = r.t <= r.contact_time
     assert np.all(r.grf[stance, 1] >= 0)
-    assert np.all(r.extra["ball_torque"] <= 1e-6)  # the heel only pushes: M01 <= 0
-    loaded = r.t[r.extra["ball_torque"] < -50]
+    assert np.all(r.ball_torque <= 1e-6)  # the heel only pushes: M01 <= 0
+    loaded = r.t[r.ball_torque < -50]
     assert loaded.size and 0.0 <= loaded[0] < 0.04  # the heel carries load in the passive phase
     foot = r.joint_angles[:, 0]
     if heel is not None:  # the thesis's fixation: the heel never sinks further (soft limit: < 0.2 deg)
@@ -101,8 +101,8 @@ def test_heel_and_ball_contact_behave(jump, onsets, heel):
         depth = -params.HEEL_PAD["lever"] * np.sin(foot + np.radians(params.SOLE_ANGLE_DEG))
         assert 0.003 < depth.max() < 0.025
     if onsets is None:  # leglab's optimum: the ball slips a few cm while the friction cone binds in the impact
-        assert np.max(np.abs(r.extra["ball"][stance, 0])) < 0.08
-    depth = -np.min(r.extra["ball"][stance, 1])
+        assert np.max(np.abs(r.ball[stance, 0])) < 0.08
+    depth = -np.min(r.ball[stance, 1])
     assert 0.04 < depth < 0.09  # thesis: predicted foot displacement ~7 cm with rigid segments
 
 
@@ -114,7 +114,7 @@ def test_friction_cone_holds_at_every_step(jump):
     bc = params.BALL_CONTACT
     fy_ball = np.array([contact.ball_contact_force(0.0, 0.0, dy, vy, bc["d_x"], bc["d_y"], bc["exponent"], bc["v_unit"],
                                                    bc["x_exponent"], bc["x_tau"])[1]
-                        for dy, vy in zip(r.extra["ball"][st, 1], r.extra["ball_velocity"][st, 1])])
+                        for dy, vy in zip(r.ball[st, 1], r.ball_velocity[st, 1])])
     fx = r.grf[st, 0]  # the heel pad pushes vertically only: the GRF's F_X is the ball's
     assert np.all(np.abs(fx) <= bc["mu"] * fy_ball * (1 + 1e-12) + 1e-9)
     binding = np.abs(fx) >= bc["mu"] * fy_ball * (1 - 1e-9)
@@ -153,7 +153,7 @@ def test_thesis_target(target_values, key, lo, hi):
 def test_preactivation_pattern_against_the_thesis(jump):
     """Thesis: VAS and SOL above GLM and RF, GAS and HAM off.  leglab's optimum: HAM and RF off, VAS highest;
     GLM above SOL and GAS preactivated are documented misses (docs/discussion.md)."""
-    pre = jump.scalars["preactivation"]
+    pre = jump.preactivation
     assert pre["HAM"] == 0.0 and pre["RF"] == 0.0
     assert pre["VAS"] == max(pre.values())
 
@@ -174,14 +174,14 @@ def test_grf_peaks_match_stored_reference(jump):
 
 
 def test_wobbling_masses_move_and_soften_the_impact(jump, wobbly):
-    soft = wobbly.extra["qpos"][:, -4:]  # shank_soft_x, _z, thigh_soft_x, _z
+    soft = wobbly.qpos[:, -4:]  # shank_soft_x, _z, thigh_soft_x, _z
     assert 1e-3 < np.max(np.abs(soft)) < 0.05
     pj, pw = analysis.summary(jump), analysis.summary(wobbly)
     assert pw["passive_peak_N"] < pj["passive_peak_N"]
     # the ball's own law (Eq. 1) sets the foot's displacement: the soft masses leave it within 1 mm (docs/discussion.md;
     # the thesis's hope that soft tissue explains the measured ~2 cm is not borne out by this model)
-    depth_rigid = -np.min(jump.extra["ball"][:, 1])
-    depth_soft = -np.min(wobbly.extra["ball"][:, 1])
+    depth_rigid = -np.min(jump.ball[:, 1])
+    depth_soft = -np.min(wobbly.ball[:, 1])
     assert abs(depth_soft - depth_rigid) < 1e-3
 
 

@@ -5,6 +5,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from leglab.optimization import longjump as longjump_opt
 from leglab.studies import analysis
 from leglab.jumpers import longjump
 from leglab.physics import params
@@ -45,7 +46,7 @@ def padded():
 
 def test_heel_pad_loads_in_the_passive_phase_and_releases_smoothly(padded):
     r = padded
-    m01 = r.extra["ball_torque"]
+    m01 = r.ball_torque
     assert np.all(m01 <= 0.0)  # the pad only pushes the heel up
     interval = analysis.heel_load_interval(r)
     assert interval is not None and interval[0] < 0.04 < interval[1]
@@ -66,8 +67,8 @@ def test_fixation_release_is_a_jump_the_pad_removes(padded):
     """With the thesis's fixation the heel moment snaps off in one step; with the pad it does not."""
     fix = longjump.simulate(LATE_SOL, heel={"mode": "fixation"})
     pad = padded
-    jump_fix = np.abs(np.diff(fix.extra["ball_torque"])).max() / np.abs(fix.extra["ball_torque"]).max()
-    jump_pad = np.abs(np.diff(pad.extra["ball_torque"])).max() / np.abs(pad.extra["ball_torque"]).max()
+    jump_fix = np.abs(np.diff(fix.ball_torque)).max() / np.abs(fix.ball_torque).max()
+    jump_pad = np.abs(np.diff(pad.ball_torque)).max() / np.abs(pad.ball_torque).max()
     assert jump_pad < 0.5 * jump_fix
 
 
@@ -108,11 +109,11 @@ def test_preactivation_limit_is_where_the_active_state_reaches_one():
         assert q == pytest.approx(1.0, abs=1e-3)
         with pytest.raises(ValueError, match="feasible is"):
             longjump.initial_muscle_state(run.model, run.data, {**on, m: -(limits[m] + 1e-3)})
-    report = longjump.optimum_bounds(on, limits, contact_time=0.12)
+    report = longjump_opt.optimum_bounds(on, limits, contact_time=0.12)
     assert any(r.startswith("SOL: N_PREACT") for r in report)
     assert not any(r.startswith("GAS") for r in report)  # off (switched after take-off): not a bound
     inside = {**on, "SOL": -(limits["SOL"] - 0.1)}
-    assert not any(r.startswith("SOL") for r in longjump.optimum_bounds(inside, limits, 0.12))
+    assert not any(r.startswith("SOL") for r in longjump_opt.optimum_bounds(inside, limits, 0.12))
 
 
 def test_sensitivity_function_on_one_case():

@@ -5,6 +5,7 @@ from concurrent.futures import ProcessPoolExecutor
 import numpy as np
 import pytest
 
+from leglab.optimization import longjump as longjump_opt
 from leglab.jumpers import longjump
 from leglab.analytic import springmass
 from leglab.util.parallel import executor_context, pmap
@@ -49,24 +50,24 @@ def test_sweep_and_cma_identical_on_a_process_pool():
     serial = springmass.sweep("simple", executor="serial", **GRID)
     with ProcessPoolExecutor(2) as pool:
         pooled = springmass.sweep("simple", executor=pool, **GRID)
-        a = longjump.optimize(method="cma", max_evaluations=24, progress=False, executor=pool)
-    b = longjump.optimize(method="cma", max_evaluations=24, progress=False, executor="serial")
+        a = longjump_opt.optimize(method="cma", max_evaluations=24, progress=False, executor=pool)
+    b = longjump_opt.optimize(method="cma", max_evaluations=24, progress=False, executor="serial")
     assert np.array_equal(serial["distance"], pooled["distance"])
-    assert a[1] == b[1] and a[0] == b[0]
+    assert a.value == b.value and a.best == b.best
 
 
 def test_dask_local_cluster_gives_identical_results():
     distributed = pytest.importorskip("distributed")
-    longjump.DistanceObjective()(np.zeros(6))  # warm numba's on-disk cache before workers load it
+    longjump_opt.DistanceObjective()(np.zeros(6))  # warm numba's on-disk cache before workers load it
     serial = springmass.sweep("lengthening", executor="serial", **GRID)
-    cma_serial = longjump.optimize(method="cma", max_evaluations=24, progress=False, executor="serial")
+    cma_serial = longjump_opt.optimize(method="cma", max_evaluations=24, progress=False, executor="serial")
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
                                   silence_logs=logging.ERROR) as cluster, distributed.Client(cluster) as client:
         ex = client.get_executor()
         dask_sweep = springmass.sweep("lengthening", executor=ex, **GRID)
-        cma_dask = longjump.optimize(method="cma", max_evaluations=24, progress=False, executor=ex)
+        cma_dask = longjump_opt.optimize(method="cma", max_evaluations=24, progress=False, executor=ex)
     assert np.array_equal(serial["distance"], dask_sweep["distance"])
-    assert cma_dask[1] == cma_serial[1] and cma_dask[0] == cma_serial[0]
+    assert cma_dask.value == cma_serial.value and cma_dask.best == cma_serial.best
 
 
 def test_batched_rollout_gives_the_same_distances_and_optimum():
@@ -74,12 +75,12 @@ def test_batched_rollout_gives_the_same_distances_and_optimum():
     rng = np.random.default_rng(1)
     xs = [np.where(base < 0, np.maximum(base + d, base), base + d) for d in rng.normal(0, 0.03, (6, 6))]
     xs.append(base - 0.3)  # infeasible preactivation: no jump
-    objective = longjump.DistanceObjective()
+    objective = longjump_opt.DistanceObjective()
     assert objective.batch(xs, nthread=2) == [objective(x) for x in xs]
     assert objective.batch(xs[-1:], nthread=2) == [-1.0]
-    a = longjump.optimize(method="cma", max_evaluations=24, progress=False, executor="rollout", max_workers=2)
-    b = longjump.optimize(method="cma", max_evaluations=24, progress=False, executor="serial")
-    assert a[1] == b[1] and a[0] == b[0]
+    a = longjump_opt.optimize(method="cma", max_evaluations=24, progress=False, executor="rollout", max_workers=2)
+    b = longjump_opt.optimize(method="cma", max_evaluations=24, progress=False, executor="serial")
+    assert a.value == b.value and a.best == b.best
 
 
 @pytest.mark.parametrize("method,budget", [("cma", 3), ("cma", 20), ("nelder-mead", 5), ("nelder-mead", 13)])

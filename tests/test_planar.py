@@ -10,6 +10,7 @@ import mujoco
 import numpy as np
 import pytest
 
+from leglab.optimization import longjump as longjump_opt
 from leglab.sim import engine
 from leglab.physics import fibres
 from leglab.jumpers import longjump
@@ -185,13 +186,15 @@ def test_cached_touchdown_and_lean_paths_are_bit_identical(study_sets):
         assert fresh == lean == again.distance
         run.reset()
         assert run.run(fast=True).distance == fresh
-    assert longjump.batch_distances(onsets, nthread=2) == recorded
+    assert longjump_opt.batch_distances(onsets, nthread=2) == recorded
 
 
 def test_optimiser_on_twin_and_on_mujoco_agree():
     kw = dict(method="cma", max_evaluations=40, progress=False, seed=3, max_workers=2)
-    best_t, d_t, res_t = longjump.optimize(engine="planar", **kw)
-    best_m, d_m, res_m = longjump.optimize(engine="mujoco", executor="rollout", **kw)
+    res_t = longjump_opt.optimize(engine="planar", **kw)
+    best_t, d_t = res_t.best, res_t.value
+    res_m = longjump_opt.optimize(engine="mujoco", executor="rollout", **kw)
+    best_m, d_m = res_m.best, res_m.value
     assert set(res_t.distances) == {"planar", "mujoco"}
     assert abs(res_t.distances["planar"] - res_t.distances["mujoco"]) < 1e-9
     assert abs(d_t - d_m) < 1e-3
@@ -235,12 +238,12 @@ def test_twin_infeasible_preactivation_message():
 ])
 def test_batch_bad_input(kw, match):
     with pytest.raises((ValueError, TypeError), match=match):
-        longjump.batch_distances([longjump.stored_optimum()], **kw)
+        longjump_opt.batch_distances([longjump.stored_optimum()], **kw)
 
 
 def test_bad_engine_and_timestep():
     with pytest.raises(ValueError, match="engine = 'fast' is unknown"):
-        longjump.optimize(engine="fast", max_evaluations=2, progress=False)
+        longjump_opt.optimize(engine="fast", max_evaluations=2, progress=False)
     with pytest.raises(ValueError, match=r"timestep \(s\) = 0.002 is out of range"):
         planar.twin(timestep=0.002)
 
@@ -262,5 +265,5 @@ def test_a_diverging_population_scores_minus_one_on_both_engines():
     x = np.array([longjump.stored_optimum()[k] for k in MUSCLES])
     for eng in planar.ENGINES:
         with pytest.warns(RuntimeWarning):
-            obj = longjump.DistanceObjective(ball_law={"v_unit": 1e-4}, timestep=9e-4, engine=eng)
+            obj = longjump_opt.DistanceObjective(ball_law={"v_unit": 1e-4}, timestep=9e-4, engine=eng)
             assert obj.batch([x, x], nthread=2) == [-1.0, -1.0] == [obj(x), obj(x)]

@@ -10,7 +10,7 @@ from leglab.jumpers import twomass as twomass_mujoco
 def test_simple_model_conserves_energy():
     r = sm.simulate("simple", k=15e3, alpha0_deg=61.0, v0=8.2)
     m, g = 75.0, params.GRAVITY
-    spring = 0.5 * 15e3 * (r.extra["rest_length"] - r.extra["leg_length"]) ** 2
+    spring = 0.5 * 15e3 * (r.rest_length - r.leg_length) ** 2
     e = 0.5 * m * (r.com_velocity ** 2).sum(1) + m * g * r.com[:, 1] + spring
     assert (e.max() - e.min()) / e[0] < 1e-8
     assert r.max_leg_shortening > 0 and r.contact_time > 0.05

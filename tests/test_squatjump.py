@@ -4,6 +4,7 @@ import json
 import numpy as np
 import pytest
 
+from leglab.optimization import squatjump as squatjump_opt
 from leglab.sim import engine
 from leglab.physics import params
 from leglab.twins import squatjump_ode as reference
@@ -151,15 +152,16 @@ def test_divergence_stops_with_message():
 def test_optimizer_improves_or_keeps_apex():
     onsets0 = {**REF["onsets"], "VAS": 0.05, "GLM": 0.06}
     base = squatjump.simulate(onsets0, stim0=REF["stim0"], lce0=REF["lce0"], stop_at_takeoff=True).apex_height
-    best, apex, res = squatjump.optimize(onsets0, stim0=REF["stim0"], lce0=REF["lce0"], max_evaluations=25,
+    res = squatjump_opt.optimize(onsets0, stim0=REF["stim0"], lce0=REF["lce0"], max_evaluations=25,
                                          progress=False)
+    best, apex = res.best, res.value
     assert res.n_evaluations == 25 and apex >= base
     again = squatjump.simulate(best, stim0=REF["stim0"], lce0=REF["lce0"], stop_at_takeoff=True).apex_height
     assert again == pytest.approx(apex, abs=1e-12)
 
 
 def test_fast_path_gives_identical_takeoff(casius):
-    run = squatjump.SquatJumpRun(squatjump.JumpSetup.make(**REF))
+    run = squatjump.SquatJumpRun(squatjump.SquatJumpSetup.make(**REF))
     fast = run.run(stop_at_takeoff=True, fast=True)
     assert fast.takeoff_time == casius.takeoff_time and fast.apex_height == casius.apex_height
     assert fast.t[0] > 0.1  # it recorded only the last steps

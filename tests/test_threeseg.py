@@ -108,7 +108,7 @@ def test_leg_force_is_minus_energy_gradient_along_the_path():
 
 def test_hop_conserves_energy():
     r = ts.simulate(ts.HopSetup(v0=(2.0, -1.0), alpha0_deg=75.0), dt=2e-4)
-    e = r.extra["energy"]
+    e = r.energy
     assert (e.max() - e.min()) / e[0] < 1e-7
     assert r.contact_time is not None and r.peak_force > 0
 

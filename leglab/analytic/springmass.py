@@ -18,10 +18,10 @@ from dataclasses import asdict, dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from leglab.studies import analysis
 from leglab.physics import contact
 from leglab.physics.params import GRAVITY
-from leglab.results import SimulationResult
+from leglab.physics.grf import grf_peaks
+from leglab.results import SimulationResult, SpringMassResult
 
 MODELS = ("simple", "lengthening", "twomass")
 
@@ -80,7 +80,7 @@ def rest_length(alpha_deg, alpha0_deg, r0, eps):
 def simulate(model: str = "simple", *, k: float = TAB1["k"], alpha0_deg: float = 61.0, v0: float = 8.2,
              v0y: float = 0.0, mass: float = 75.0, leg_length: float = 1.19, eps: float | None = None,
              twomass: TwoMass | None = None, rtol: float = 1e-10, atol: float = 1e-12, t_max: float = 1.0,
-             n_samples: int = 600) -> SimulationResult:
+             n_samples: int = 600) -> SpringMassResult:
     """Simulate one contact of a ch. II model; ``eps`` defaults to Tab. 1 (3.36e-3 m/deg) for
     ``"lengthening"`` and ``"twomass"`` and is 0 for ``"simple"``."""
     tm = twomass or TAB1["twomass"]
@@ -136,8 +136,8 @@ def _point_result(model, sol, force, m, inputs, n):
                     for c in com])
     scalars["max_leg_shortening"] = float(np.max(ell - r))
     scalars["peak_force"] = float(np.max(np.hypot(*grf.T)))
-    return SimulationResult(model=f"springmass/{model}", t=t, grf=grf, com=com, com_velocity=vel,
-                            scalars=scalars, inputs=inputs, extra={"leg_length": r, "rest_length": ell})
+    return SpringMassResult(model=f"springmass/{model}", t=t, grf=grf, com=com, com_velocity=vel, inputs=inputs,
+                            leg_length=r, rest_length=ell, **scalars)
 
 
 def _takeoff_scalars(took_off, t_end, com, vel):
@@ -223,23 +223,23 @@ def _simulate_twomass(k, alpha0_deg, v0, v0y, m, r0, eps, tm, rtol, atol, t_max,
     ell = rest_length(180.0 - np.degrees(S[1]), alpha0_deg, r0, eps)
     scalars["max_leg_shortening"] = float(np.max(ell - r1))
     scalars["peak_force"] = float(np.max(np.hypot(*force.T)))
-    res = SimulationResult(model="springmass/twomass", t=t, grf=force, com=com, com_velocity=cvel, scalars=scalars,
+    res = SpringMassResult(model="springmass/twomass", t=t, grf=force, com=com, com_velocity=cvel,
                            inputs=dict(k=k, alpha0_deg=alpha0_deg, v0=v0, v0y=v0y, mass=m, leg_length=r0, eps=eps,
                                        twomass=asdict(tm)),
-                           extra={"m1": np.array(p1s), "m2": np.array(p2s), "dq": S[2], "ds": S[3], "r1": r1,
-                                  "rest_length": ell})
+                           m1=np.array(p1s), m2=np.array(p2s), dq=S[2], ds=S[3], r1=r1, rest_length=ell, **scalars)
     if took_off:
-        passive, active = analysis.grf_peaks(t, force[:, 1], t_end)
-        scalars.update(passive_peak=passive.value, passive_peak_time=passive.time, active_peak=active.value,
-                       active_peak_time=active.time, passive_momentum_share=passive_momentum_share(res))
+        passive, active = grf_peaks(t, force[:, 1], t_end)
+        res.passive_peak, res.passive_peak_time = passive.value, passive.time
+        res.active_peak, res.active_peak_time = active.value, active.time
+        res.passive_momentum_share = passive_momentum_share(res)
     return res
 
 
 def passive_momentum_share(result: SimulationResult) -> float | None:
     """Share of the vertical impulse delivered before the minimum between passive and active peak."""
     t, fy = result.t, result.grf[:, 1]
-    t_c = result.scalars.get("contact_time")
-    passive, active = analysis.grf_peaks(t, fy, t_c)
+    t_c = result.contact_time
+    passive, active = grf_peaks(t, fy, t_c)
     if passive.time is None:
         return None
     sel = (t >= passive.time) & (t <= active.time)
@@ -257,7 +257,7 @@ def _sweep_point(args):
         return (math.nan, math.nan, math.nan)
     if r.distance is None:
         return (math.nan, r.max_leg_shortening, math.nan)
-    active = r.scalars.get("active_peak") if model == "twomass" else r.peak_force
+    active = r.active_peak if model == "twomass" else r.peak_force
     return (r.distance, r.max_leg_shortening, math.nan if active is None else active)
 
 

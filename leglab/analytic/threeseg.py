@@ -21,7 +21,7 @@ import numpy as np
 from scipy.optimize import brentq, fsolve, minimize_scalar
 
 from leglab.physics.params import GRAVITY
-from leglab.results import SimulationResult
+from leglab.results import HopResult
 
 
 # ---- designs and springs ------------------------------------------------------------------------
@@ -496,7 +496,7 @@ class HopSetup:
     alpha0_deg: float = 90.0  # leg angle to the ground at touch-down
 
 
-def simulate(setup: HopSetup = HopSetup(), *, dt=1e-4, t_max=1.0) -> SimulationResult:
+def simulate(setup: HopSetup = HopSetup(), *, dt=1e-4, t_max=1.0) -> HopResult:
     """Point mass on the massless three-segment leg: m r'' = F_leg + m g with the static torque equilibrium
     solved at every step (Eq. 1, Eqs. A7b-e, M01 = 0).  RK4 at fixed ``dt``; contact ends when F_leg = 0."""
     s = setup
@@ -552,10 +552,9 @@ def simulate(setup: HopSetup = HopSetup(), *, dt=1e-4, t_max=1.0) -> SimulationR
         first = False
     ts, ps, vs, fs, cf = map(np.array, (ts, ps, vs, fs, cf))
     energy = 0.5 * s.mass * (vs ** 2).sum(1) + s.mass * GRAVITY * ps[:, 1] + s.c23 * springs.energy(cf[:, 0], cf[:, 1])
-    return SimulationResult(
+    return HopResult(
         model="threeseg", t=ts, grf=fs, com=ps, com_velocity=vs, joint_names=("ankle", "knee"), joint_angles=cf,
-        scalars=dict(contact_time=float(ts[-1]) if not contact else None, takeoff_velocity=vs[-1],
-                     max_leg_shortening=float(lam0 * s.leg_max - np.min(np.hypot(*ps.T))),
-                     peak_force=float(np.max(np.hypot(*fs.T)))),
+        contact_time=float(ts[-1]) if not contact else None, takeoff_velocity=vs[-1],
+        max_leg_shortening=float(lam0 * s.leg_max - np.min(np.hypot(*ps.T))), peak_force=float(np.max(np.hypot(*fs.T))),
         inputs=dict(design=s.design.__dict__, springs=s.springs.__dict__, mass=s.mass, c23=s.c23, v0=list(s.v0),
-                    alpha0_deg=s.alpha0_deg), extra={"energy": energy})
+                    alpha0_deg=s.alpha0_deg), energy=energy)

@@ -19,7 +19,7 @@ from scipy.integrate import solve_ivp
 
 from leglab.physics import muscle as mus
 from leglab.physics.params import GRAVITY
-from leglab.results import SimulationResult
+from leglab.results import TwoSegResult
 
 DEFAULT_MOMENT_ARM = 0.0421  # m; calibrated to the Fig. 2 example (6.3 m), scripts/twoseg_studies.py
 
@@ -146,7 +146,7 @@ class _Leg:
         return [vx, vy, ax, ay, v_ce]
 
 
-def simulate(params: TwoSegLeg | None = None, *, rtol=1e-10, atol=1e-12, n_samples=800, **overrides) -> SimulationResult:
+def simulate(params: TwoSegLeg | None = None, *, rtol=1e-10, atol=1e-12, n_samples=800, **overrides) -> TwoSegResult:
     """One take-off of the two-segment leg; keyword overrides are fields of :class:`TwoSegLeg`."""
     p = replace(params or TwoSegLeg(), **overrides)
     leg = _Leg(p)
@@ -201,23 +201,21 @@ def simulate(params: TwoSegLeg | None = None, *, rtol=1e-10, atol=1e-12, n_sampl
     scalars["peak_force"] = float(np.max(rows[:, 6]))
     l_f, l_t = leg.l_f, leg.l_t
     lse = rows[:, 2] - rows[:, 3]
-    return SimulationResult(
+    return TwoSegResult(
         model="twoseg", t=t, grf=grf, com=com, com_velocity=vel, joint_names=("knee",), joint_angles=rows[:, 1:2],
         lce={"knee_extensor": rows[:, 3]}, lse={"knee_extensor": lse}, fse={"knee_extensor": rows[:, 4]},
-        muscles=("knee_extensor",), scalars=scalars, inputs=asdict(p),
-        extra=dict(leg_length=rows[:, 0], l_mtc=rows[:, 2], f_pe=rows[:, 5], f_ce=rows[:, 4] - rows[:, 5],
-                   f_g=rows[:, 6], v_ce=rows[:, 7], ce_strain=(rows[:, 3] - l_f) / l_f, se_strain=(lse - l_t) / l_t,
-                   energy=energy))
+        muscles=("knee_extensor",), inputs=asdict(p), leg_length=rows[:, 0], l_mtc=rows[:, 2], f_pe=rows[:, 5],
+        f_ce=rows[:, 4] - rows[:, 5], f_g=rows[:, 6], v_ce=rows[:, 7], ce_strain=(rows[:, 3] - l_f) / l_f,
+        se_strain=(lse - l_t) / l_t, energy=energy, **scalars)
 
 
-def work_loops(result: SimulationResult) -> dict:
+def work_loops(result: TwoSegResult) -> dict:
     """Work (J) of MTC, CE, SE, PE (positive = done on the element) and of the leg, and their power traces (Fig. 3, 4)."""
-    e = result.extra
     t = result.t
-    f_se, f_pe, f_ce = result.fse["knee_extensor"], e["f_pe"], e["f_ce"]
-    l_mtc, l_ce, l_se = e["l_mtc"], result.lce["knee_extensor"], result.lse["knee_extensor"]
+    f_se, f_pe, f_ce = result.fse["knee_extensor"], result.f_pe, result.f_ce
+    l_mtc, l_ce, l_se = result.l_mtc, result.lce["knee_extensor"], result.lse["knee_extensor"]
     power = {"MTC": f_se * np.gradient(l_mtc, t), "CE": f_ce * np.gradient(l_ce, t), "SE": f_se * np.gradient(l_se, t),
-             "PE": f_pe * np.gradient(l_ce, t), "leg": -e["f_g"] * np.gradient(e["leg_length"], t)}
+             "PE": f_pe * np.gradient(l_ce, t), "leg": -result.f_g * np.gradient(result.leg_length, t)}
     work = {k: float(np.trapezoid(v, t)) for k, v in power.items()}
     neg = {k: float(np.trapezoid(np.maximum(v, 0), t)) for k, v in power.items()}
     return dict(work=work, absorbed=neg, power=power)

@@ -24,14 +24,15 @@ import mujoco
 import numpy as np
 from scipy.optimize import brentq
 
+from leglab.jumpers.base import JumpRun, RunSetup
+from leglab.physics.ballistics import crossing_weight, jump_distance
 from leglab.sim import engine, mjcf, passive
 from leglab.physics import fibres, params
-from leglab.sim import engine as _eng
 from leglab.physics import muscle as mus
 from leglab.physics import mtc_geometry as geo
 from leglab.twins.chain import Chain
-from leglab.sim.recording import Recorder, crossing_weight, mtc_result
-from leglab.results import SimulationResult
+from leglab.sim.recording import Recorder, mtc_result
+from leglab.results import LongJumpResult
 from leglab.physics.stimulation import check_onsets
 
 MODEL = "longjump"
@@ -43,7 +44,7 @@ DEFAULT_TIMESTEP = 2e-4  # s, RK4; chosen by measured convergence (docs/accuracy
 STABLE_TIMESTEP = 4e-4   # s; above it the default jump's distance is off by 0.25 m at 0.5 ms (docs/provenance.md)
 OPTIMUM_FILE = Path(__file__).resolve().parents[1] / "data" / "longjump_optimum.json"
 OPTIMUM_FILE_WOBBLING = Path(__file__).resolve().parents[1] / "data" / "longjump_optimum_wobbling.json"
-_MIN_CONTACT = 0.005  # s; take-off is searched after this (the ball is at the surface at touch-down)
+MIN_CONTACT = 0.005  # s; take-off is searched after this (the ball is at the surface at touch-down)
 
 
 # ---- model construction -------------------------------------------------------------------------
@@ -441,9 +442,17 @@ def save_onsets(path, onsets: dict, **info) -> Path:
 
 
 # ---- simulation ---------------------------------------------------------------------------------
-@dataclass
-class LongJumpSetup:
-    onsets: dict
+@dataclass(frozen=True)
+class LongJumpSetup(RunSetup):
+    """Inputs of one long-jump take-off.
+
+    Fields: ``onsets`` muscle -> switch time (s), negative = preactivation N_PREACT (:func:`check_longjump_onsets`);
+    ``wobbling`` the soft-tissue model; ``variant`` the VSB §6 muscle variant; ``touchdown`` the touch-down state
+    (:class:`~leglab.physics.params.TouchDown`); ``wobble_fraction`` the wobbling share of the shank and thigh
+    masses; ``t_max`` the longest contact simulated (s); ``flight`` the time simulated after take-off (s, for
+    videos); ``ball_law`` and ``heel`` overrides of the contact laws; ``se_compliance`` the SE strain scale.
+    """
+
     wobbling: bool = False
     variant: str = DEFAULT_VARIANT
     touchdown: params.TouchDown = params.TOUCHDOWN
@@ -454,30 +463,38 @@ class LongJumpSetup:
     heel: dict | None = None
     se_compliance: float = 1.0
 
-    def as_dict(self):
+    def as_dict(self) -> dict:
         return dict(onsets=self.onsets, wobbling=self.wobbling, variant=self.variant,
                     touchdown=self.touchdown.__dict__, wobble_fraction=self.wobble_fraction if self.wobbling else None,
                     ball_law=ball_contact_law(self.ball_law), heel=heel_law(self.heel), se_compliance=self.se_compliance)
 
 
-class LongJumpRun:
-    def __init__(self, setup: LongJumpSetup, timestep: float | None = None, model: mujoco.MjModel | None = None):
-        self.setup = setup
-        self.model = model if model is not None else build_model(
-            wobbling=setup.wobbling, variant=setup.variant, timestep=timestep, wobble_fraction=setup.wobble_fraction,
-            touchdown=setup.touchdown, ball_law=setup.ball_law, heel=setup.heel, se_compliance=setup.se_compliance)
+class LongJumpRun(JumpRun):
+    """MuJoCo model + data of one long-jump take-off from touch-down (see :class:`~leglab.jumpers.base.JumpRun`).
+
+    Besides :meth:`run` (recorded), :meth:`takeoff` and :meth:`distance` give the take-off state and the distance
+    by the lean path (no recording; the same bits).
+    """
+
+    @classmethod
+    def build(cls, setup: LongJumpSetup, timestep: float | None) -> mujoco.MjModel:
+        return build_model(wobbling=setup.wobbling, variant=setup.variant, timestep=timestep,
+                           wobble_fraction=setup.wobble_fraction, touchdown=setup.touchdown, ball_law=setup.ball_law,
+                           heel=setup.heel, se_compliance=setup.se_compliance)
+
+    @classmethod
+    def check_onsets(cls, onsets) -> dict:
+        return check_longjump_onsets(onsets)
+
+    def bind(self) -> None:
         m = self.model
-        self.data = mujoco.MjData(m)
-        self.theta0 = touchdown_posture(setup.touchdown)
+        self.theta0 = touchdown_posture(self.setup.touchdown)
         self.qadr = mjcf.joint_qpos(m, JOINTS)
         self.dof = mjcf.joint_dof(m, JOINTS)
         self.ball_dof = mjcf.joint_dof(m, ("ball_x", "ball_z"))
         self.ball_q = mjcf.joint_qpos(m, ("ball_x", "ball_z"))
-        self.root = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "foot")
-        self.act_ids = np.array([mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, n) for n in MUSCLES])
         self.coeffs = geo.coefficient_arrays(params.MTC_GEOMETRY, MUSCLES)
         self._touchdown = None
-        self.reset()
 
     def _touchdown_state(self):
         """The onset-independent part of the touch-down state, computed once: joint angles and rates, and each
@@ -497,7 +514,7 @@ class LongJumpRun:
                                    actadr=m.actuator_actadr[self.act_ids].copy(), fibres=np.empty((len(MUSCLES), 4)))
         return self._touchdown
 
-    def reset(self):
+    def reset(self) -> None:
         """Back to the touch-down state with the current ``setup.onsets`` (the onset-dependent muscle state in
         compiled code, :mod:`leglab.physics.fibres`; the same bits as :func:`initial_muscle_state`)."""
         m, d, s = self.model, self.data, self.setup
@@ -505,7 +522,6 @@ class LongJumpRun:
         mujoco.mj_resetData(m, d)
         d.qpos[self.qadr] = self.theta0
         d.qvel[self.ball_dof], d.qvel[self.dof] = td["v_ball"], td["dtheta"]
-        self.onsets = np.array([s.onsets[n] for n in MUSCLES], float)
         steady = s.touchdown.fibres == "steady"
         rows = td["fibres"]
         bad = fibres.fibre_states(td["P"], td["l_mtc"], td["v_mtc"], self.onsets, steady, rows)
@@ -549,10 +565,10 @@ class LongJumpRun:
         hist = np.empty((2, mujoco.mj_stateSize(m, spec)))
         with engine.hill_callbacks():
             k = engine.fast_forward(m, d, 0, n_max, breaks, lambda j: ctrl[j],
-                                    lambda m_, d_: d_.time > _MIN_CONTACT and fy_of(d_) <= 0.0)
+                                    lambda m_, d_: d_.time > MIN_CONTACT and fy_of(d_) <= 0.0)
             kept = 0
             for j in range(k, n_max + 1):
-                if j * dt > _MIN_CONTACT and fy_of(d) <= 0.0:
+                if j * dt > MIN_CONTACT and fy_of(d) <= 0.0:
                     break
                 if j == n_max:
                     return None
@@ -595,7 +611,7 @@ class LongJumpRun:
         _, com, vel, ball = to
         return jump_distance(com[0] - ball[0], com[1], vel[0], vel[1], -self.model.opt.gravity[2])
 
-    def run(self, fast: bool = False) -> SimulationResult:
+    def run(self, fast: bool = False) -> LongJumpResult:
         """Simulate; ``fast`` steps in C until just before take-off and records only from there (the same
         take-off values and distance, bit for bit; traces then cover the last steps only)."""
         m, d, s = self.model, self.data, self.setup
@@ -614,10 +630,10 @@ class LongJumpRun:
         with engine.hill_callbacks():
             if fast and s.flight == 0.0:
                 breaks = [int(o // dt) for o in self.onsets if o > 0] + [int(o // dt) + 1 for o in self.onsets if o > 0]
-                k_min = int(_MIN_CONTACT / dt) + 1
+                k_min = int(MIN_CONTACT / dt) + 1
 
                 def ended(m_, d_):
-                    return d_.time > _MIN_CONTACT and grf(m_, d_)[1] <= 0.0
+                    return d_.time > MIN_CONTACT and grf(m_, d_)[1] <= 0.0
                 k_start = engine.fast_forward(m, d, 0, n_max, breaks, lambda k: ctrl[k], ended)
                 k_start = max(0, min(k_start, n_max) if k_start >= k_min else 0)
                 if k_start == 0:
@@ -631,7 +647,7 @@ class LongJumpRun:
                 qpos[i], qvel[i], act[i] = d.qpos, d.qvel, d.act
                 com[i], com_vel[i] = d.subtree_com[root, 0:3:2], d.subtree_linvel[root, 0:3:2]
                 lengths[i], qfrc_heel[i] = d.actuator_length, d.qfrc_constraint[foot_dof]
-                if k_t_stop is None and t > _MIN_CONTACT and passive.grf_y(lay, d.qpos, d.qvel, numeric) <= 0.0:
+                if k_t_stop is None and t > MIN_CONTACT and passive.grf_y(lay, d.qpos, d.qvel, numeric) <= 0.0:
                     k_t_stop = k, t + s.flight
                 if (k_t_stop is not None and t >= k_t_stop[1] - 1e-12) or k == n_max:
                     break
@@ -656,7 +672,7 @@ class LongJumpRun:
             rec.n = n
         return self._result(rec, takeoff)
 
-    def _result(self, rec: Recorder, takeoff) -> SimulationResult:
+    def _result(self, rec: Recorder, takeoff) -> LongJumpResult:
         g = -self.model.opt.gravity[2]
         scalars = dict(contact_time=None, takeoff_velocity=None, takeoff_com=None, takeoff_ball=None, distance=None,
                        takeoff_angle_deg=None, takeoff_speed=None, timestep=self.model.opt.timestep,
@@ -668,16 +684,10 @@ class LongJumpRun:
                            distance=jump_distance(com[0] - ball[0], com[1], vel[0], vel[1], g),
                            takeoff_angle_deg=math.degrees(math.atan2(vel[1], vel[0])),
                            takeoff_speed=float(np.hypot(*vel)))
-        result = mtc_result(MODEL, rec, scalars, self.setup.as_dict(), JOINTS,
-                            joint_torques=rec["joint_torques"].copy())
-        result.extra.update(ball=rec["ball"].copy(), ball_velocity=rec["ball_velocity"].copy(),
-                            ball_torque=rec["ball_torque"].copy(), joint_velocities=rec["joint_velocities"].copy())
-        return result
-
-
-def jump_distance(x_e, y_e, vx, vy, g=params.GRAVITY) -> float:
-    """Ballistic jump distance from the take-off point (thesis ch. IV Eq. A10)."""
-    return float(vx / g * (vy + math.sqrt(vy * vy + 2.0 * g * y_e)) + x_e)
+        return mtc_result(LongJumpResult, MODEL, rec, self.setup.as_dict(), JOINTS,
+                          joint_torques=rec["joint_torques"].copy(), ball=rec["ball"].copy(),
+                          ball_velocity=rec["ball_velocity"].copy(), ball_torque=rec["ball_torque"].copy(),
+                          joint_velocities=rec["joint_velocities"].copy(), **scalars)
 
 
 def make_touchdown(touchdown: params.TouchDown | None = None, **overrides) -> params.TouchDown:
@@ -694,7 +704,7 @@ def make_touchdown(touchdown: params.TouchDown | None = None, **overrides) -> pa
 def simulate(onsets=None, *, wobbling: bool = False, variant: str = DEFAULT_VARIANT,
              touchdown: params.TouchDown | None = None, timestep: float | None = None, flight: float = 0.0,
              wobble_fraction: float = params.WOBBLING["fraction"], ball_law: dict | None = None,
-             heel: dict | None = None, se_compliance: float = 1.0, **overrides) -> SimulationResult:
+             heel: dict | None = None, se_compliance: float = 1.0, **overrides) -> LongJumpResult:
     """Simulate the long-jump take-off from touch-down to take-off (plus ``flight`` s for videos).
 
     ``onsets``: muscle -> switch time (s), negative = preactivation level; ``None`` uses leglab's stored
@@ -736,240 +746,3 @@ def preactivation_limits(setup: LongJumpSetup, timestep: float | None = None) ->
         out[name] = lo
     run.reset()
     return out
-
-
-class DistanceObjective:
-    """Jump distance as a function of the six onsets (clipped to [-1, 1] s); -1 for failed jumps.
-
-    ``engine``: ``"mujoco"`` (the MJCF model, lean :meth:`LongJumpRun.distance` path) or ``"planar"`` (the
-    compiled twin, :mod:`leglab.twins.planar`).  Picklable: each process builds its own model on first use, so CMA-ES
-    populations can run on any executor.  Every evaluation starts from the touch-down state, so the value does
-    not depend on history.
-    """
-
-    def __init__(self, wobbling=False, variant=DEFAULT_VARIANT, timestep=None, touchdown=None, ball_law=None,
-                 heel=None, se_compliance=1.0, engine="mujoco"):
-        from leglab.twins.planar import ENGINES
-        from leglab.util.validate import choice
-        self.engine = choice("engine", engine, ENGINES)
-        self.setup = LongJumpSetup(dict(params.THESIS_OPTIMUM_ONSETS), bool(wobbling), variant,
-                                   touchdown or params.TOUCHDOWN, ball_law=ball_law, heel=heel,
-                                   se_compliance=se_compliance)
-        self.timestep = timestep
-        self._run = None
-        self._twin = None
-
-    def __getstate__(self):
-        return {"setup": self.setup, "timestep": self.timestep, "engine": self.engine, "_run": None, "_twin": None}
-
-    def twin(self):
-        """The planar twin of this objective's model (built once)."""
-        if self._twin is None:
-            from leglab.twins.planar import PlanarTwin
-            self._twin = PlanarTwin(self.setup, self.timestep)
-        return self._twin
-
-    def batch(self, xs, nthread=None) -> list:
-        """Distances of a population: one threaded rollout (MuJoCo) or the twin on threads; same values as calls."""
-        import os
-        nthread = nthread or os.cpu_count() or 1
-        rows = np.clip(np.asarray(xs, float).reshape(-1, len(MUSCLES)), -1.0, 1.0)
-        if self.engine == "planar":
-            ds = self.twin().distances(rows, nthread)
-            return [-1.0 if math.isnan(v) else float(v) for v in ds]
-        onsets = [dict(zip(MUSCLES, x.tolist())) for x in rows]
-        try:
-            ds = batch_distances(onsets, nthread=nthread, timestep=self.timestep, setup=self.setup)
-        except engine.SimulationDiverged:  # one member diverged: score each alone (a diverged jump scores -1)
-            return [self(x) for x in rows]
-        return [-1.0 if v is None else float(v) for v in ds]
-
-    def __call__(self, x):
-        x = np.clip(np.asarray(x, float), -1.0, 1.0)
-        if self.engine == "planar":
-            v = float(self.twin().distances(x[None, :])[0])
-            return -1.0 if math.isnan(v) else v
-        if self._run is None:
-            self._run = LongJumpRun(replace(self.setup), self.timestep)
-        run = self._run
-        run.setup.onsets = dict(zip(MUSCLES, x.tolist()))
-        try:
-            run.reset()
-            jd = run.distance()
-        except (ValueError, engine.SimulationDiverged):
-            return -1.0
-        return -1.0 if jd is None else float(jd)
-
-
-#: how close (in N_PREACT) a preactivation must come to its feasibility limit to count as "on the bound"
-BOUND_TOL = 0.01
-
-
-def optimum_bounds(onsets: dict, limits: dict, contact_time: float | None = None, tol: float = BOUND_TOL) -> list:
-    """Parameters of an onset set that lie on a bound of the feasible region, as readable strings.
-
-    Bounds: the search box [-1, 1] s and, for a preactivated muscle, the largest feasible N_PREACT
-    (``limits``, :func:`preactivation_limits`).  A muscle switched on after take-off (onset > ``contact_time``)
-    is off: the distance does not depend on its onset, so it is not reported.
-    """
-    from leglab.optimization.search import on_bounds
-    out = [f"{m}: onset {onsets[m]:+.4f} s at the search bound" for m in on_bounds(
-        [onsets[m] for m in MUSCLES], -1.0, 1.0, atol=1e-6, names=MUSCLES)
-        if not (contact_time is not None and onsets[m] > contact_time)]
-    for m in MUSCLES:
-        n = -onsets[m]
-        if n > 0 and limits[m] - n <= tol:
-            out.append(f"{m}: N_PREACT {n:.4f} within {limits[m] - n:.4f} of its feasibility limit {limits[m]:.4f} "
-                       f"(active state q -> 1 at the touch-down fibre length)")
-    return out
-
-
-def optimize(onsets0=None, *, method: str = "nelder-mead", wobbling: bool = False, variant: str = DEFAULT_VARIANT,
-             max_evaluations: int = 400, progress: bool = True, out=None, timestep: float | None = None, seed: int = 0,
-             executor="process", max_workers=None, touchdown: params.TouchDown | None = None,
-             ball_law: dict | None = None, heel: dict | None = None, se_compliance: float = 1.0,
-             engine: str = "mujoco"):
-    """Switch times that maximise the jump distance (Nelder-Mead as the thesis did, or CMA-ES).
-
-    Starts from ``onsets0`` (default: the thesis's reported optimum).  Onsets are bounded to [-1, 1] s.
-    ``executor`` evaluates CMA-ES populations in parallel (:mod:`leglab.util.parallel`; e.g. ``"process"`` or a
-    Dask client's executor).  ``engine="planar"`` searches on the compiled planar twin (:mod:`leglab.twins.planar`;
-    CMA-ES populations on ``max_workers`` threads, default all cores) and re-simulates the optimum in MuJoCo;
-    ``result.distances`` holds both ({"planar": ..., "mujoco": ...}) and the returned distance is MuJoCo's.
-    Writes the result as JSON to ``out`` if given.  ``result.on_bound`` lists the parameters of the optimum that
-    lie on a bound of the feasible region (:func:`optimum_bounds`).
-    Returns ``(onsets, distance, OptimizationResult)``.
-    """
-    from leglab.optimization.search import maximize
-    onsets0 = dict(params.THESIS_OPTIMUM_ONSETS) if onsets0 is None else check_longjump_onsets(onsets0)
-    distance = DistanceObjective(wobbling, variant, timestep, touchdown, ball_law, heel, se_compliance, engine)
-    if engine == "planar" and executor == "process":
-        executor = "rollout"  # the twin's own threads: no processes, no pickling, no GIL in the compiled loop
-
-    x0 = np.array([onsets0[m] for m in MUSCLES])
-    res = maximize(distance, x0, method=method, max_evaluations=max_evaluations, initial_step=0.05, progress=progress,
-                   desc=f"long jump onsets ({engine})", seed=seed, executor=executor, max_workers=max_workers)
-    if res.value <= -1.0:
-        raise ValueError(f"no feasible onset set found in {res.n_evaluations} simulations from onsets0 = {onsets0} "
-                         f"(every jump failed or had an infeasible preactivation)")
-    best = dict(zip(MUSCLES, np.clip(res.x, -1.0, 1.0).tolist()))
-    res.distances = {engine: res.value}
-    if engine == "planar":
-        check = DistanceObjective(wobbling, variant, timestep, touchdown, ball_law, heel, se_compliance)
-        res.distances["mujoco"] = check(np.array([best[m] for m in MUSCLES]))
-        res.value = res.distances["mujoco"]
-    limits = preactivation_limits(replace(distance.setup, onsets=best), timestep)
-    try:
-        t_c = LongJumpRun(replace(distance.setup, onsets=best), timestep).run(fast=True).contact_time
-    except (ValueError, engine.SimulationDiverged):
-        t_c = None
-    res.on_bound = optimum_bounds(best, limits, t_c)
-    res.preactivation_limits = limits
-    if out is not None:
-        save_onsets(out, best, distance_m=res.value, method=method, n_evaluations=res.n_evaluations,
-                    wobbling=wobbling, variant=variant, on_bound=res.on_bound, engine=engine,
-                    distances_m=res.distances)
-    return best, res.value, res
-
-
-#: first rollout window (s) of :func:`batch_distances`: a little above the stored optimum's 90 ms contact; jumps
-#: still in contact at its end are rolled out again from touch-down over windows 1.5x longer, up to t_max (continuing from the saved state would
-#: lose MuJoCo's constraint warm start and change the last bits)
-BATCH_WINDOW = 0.11
-#: the most threads a batch may use
-MAX_THREADS = 256
-
-
-def batch_distances(onsets_list, *, engine: str = "mujoco", nthread: int = 2, window: float | None = None,
-                    wobbling: bool = False, variant: str = DEFAULT_VARIANT, timestep: float | None = None,
-                    setup: LongJumpSetup | None = None) -> list:
-    """Jump distances (m) of many onset sets; None for an infeasible preactivation or no take-off.
-
-    ``engine="mujoco"``: threaded ``mujoco.rollout`` (native callbacks, no GIL), first for ``window`` s
-    (default :data:`BATCH_WINDOW`); jumps still in contact are rolled out again from touch-down over windows
-    1.5x longer, up to t_max; take-off is located in the states exactly as in the recorded run, so the distances are those
-    of :meth:`LongJumpRun.run` bit for bit.  ``engine="planar"``: the compiled planar twin
-    (:mod:`leglab.twins.planar`) on ``nthread`` threads (it agrees with MuJoCo to ~1e-13 m, tested).
-    ``setup`` (a :class:`LongJumpSetup`, onsets ignored) sets the model, touch-down and contact laws instead
-    of ``wobbling`` and ``variant``.
-    """
-    from leglab.twins.planar import ENGINES, PlanarTwin
-    from leglab.util.validate import choice, number
-    choice("engine", engine, ENGINES)
-    nthread = number("nthread", nthread, 1, MAX_THREADS, integer=True)
-    window = BATCH_WINDOW if window is None else number("window (s)", window, 0.0, 2.0, lo_open=True)
-    setup = replace(setup) if setup is not None else LongJumpSetup(dict(params.THESIS_OPTIMUM_ONSETS), wobbling, variant)
-    onsets_list = [check_longjump_onsets(o) for o in onsets_list]
-    if engine == "planar":
-        rows = np.array([[o[m] for m in MUSCLES] for o in onsets_list], float).reshape(-1, len(MUSCLES))
-        ds = PlanarTwin(setup, timestep).distances(rows, nthread)
-        return [None if math.isnan(v) else float(v) for v in ds]
-    return _rollout_distances(onsets_list, nthread, window, setup, timestep)
-
-
-def _rollout_distances(onsets_list, nthread, window, setup, timestep) -> list:
-    def single(onsets):
-        return LongJumpRun(replace(setup, onsets=onsets), timestep).run().distance
-    import mujoco.rollout as rollout
-    if _eng.resolve_backend("native") != "native":
-        return [single(o) for o in onsets_list]
-    runs = LongJumpRun(setup, timestep)
-    m = runs.model
-    dt = m.opt.timestep
-    n_max = int(round((setup.t_max + setup.flight) / dt))
-    spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
-    trajs, controls, valid = [], [], []
-    for onsets in onsets_list:
-        runs.setup.onsets = onsets
-        try:
-            runs.reset()
-        except ValueError:  # infeasible preactivation at touch-down: no jump (as DistanceObjective)
-            valid.append(False)
-            continue
-        valid.append(True)
-        s0 = np.empty(mujoco.mj_stateSize(m, spec))
-        mujoco.mj_getState(m, runs.data, s0, spec)
-        trajs.append([s0[None, :]])
-        controls.append(runs._ctrl_table())
-    out = [None] * len(trajs)
-    lay = _eng.layout(m)
-    nq, nv = m.nq, m.nv
-    datas = [mujoco.MjData(m) for _ in range(max(1, nthread))]
-    feasible = [o for o, v in zip(onsets_list, valid) if v]
-    pending = list(range(len(trajs)))
-    alone = []
-    first = max(3, int(round(window / dt)))
-    windows = sorted({min(n_max, int(first * 1.5 ** i)) for i in range(12)})  # growing, up to t_max
-    for nstep in windows:
-        if not pending:
-            break
-        state0 = np.array([trajs[b][0][0] for b in pending])
-        ctrl = np.array([controls[b][:nstep] for b in pending])
-        with _eng.hill_callbacks("native"):
-            states, _ = rollout.rollout(m, datas, state0, ctrl, nstep=nstep)
-        still = []
-        with _eng.hill_callbacks("native"):
-            for row, b in enumerate(pending):
-                # sample k of the recorded run is the state at time k dt: sample 0 = the touch-down state
-                traj = np.vstack([trajs[b][0], states[row]])
-                qpos, qvel = traj[:, 1:1 + nq], traj[:, 1 + nq:1 + nq + nv]
-                fy = passive.grf_y_series(lay, np.ascontiguousarray(qpos), np.ascontiguousarray(qvel), m.numeric_data)
-                t = np.arange(traj.shape[0]) * dt
-                idx = np.flatnonzero((t > _MIN_CONTACT) & (fy <= 0.0))
-                if idx.size == 0 or not np.all(np.isfinite(traj)):
-                    if nstep < n_max and np.all(np.isfinite(traj)):
-                        still.append(b)
-                    else:  # no take-off within t_max, or diverged: the recorded run says which (below)
-                        alone.append(b)
-                    continue
-                k = int(idx[0])
-                if k < 3:
-                    alone.append(b)
-                    continue
-                _, com, vel, ball = runs._crossing(traj[k - 2:k], spec, k, controls[b])
-                out[b] = jump_distance(com[0] - ball[0], com[1], vel[0], vel[1], -m.opt.gravity[2])
-        pending = still
-    for b in alone:  # outside the callbacks: a recorded run compiles its own model
-        out[b] = single(feasible[b])
-    it = iter(out)
-    return [next(it) if v else None for v in valid]

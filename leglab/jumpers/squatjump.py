@@ -12,13 +12,16 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
+from leglab.jumpers.base import JumpRun, RunSetup
+from leglab.physics.ballistics import apex_height
 from leglab.sim import engine, mjcf
+from leglab.util.validate import choice, number
 from leglab.physics import params
 from leglab.physics import muscle as mus
 from leglab.physics import mtc_geometry as geo
 from leglab.twins.chain import Chain
 from leglab.sim.recording import Recorder, mtc_result
-from leglab.results import SimulationResult
+from leglab.results import SquatJumpResult
 from leglab.physics.stimulation import check_levels, check_onsets, stim_at, stim_step_average
 
 MODEL = "squatjump"
@@ -28,17 +31,8 @@ DEFAULT_TIMESTEP = 5e-4  # s, RK4; chosen by measured accuracy against the scipy
 RECORD_JOINTS = ("toe", "ankle", "knee", "hip")
 
 
-def _check_choice(name, value, allowed):
-    try:
-        known = value in allowed and not isinstance(value, bool)
-    except TypeError:  # unhashable (a list, a dict): not a name of anything
-        known = False
-    if not known:
-        raise ValueError(f"{name} = {value!r} is unknown; expected one of {list(allowed)}")
-
-
 def muscle_set(variant: str = "casius2013") -> mjcf.MuscleSet:
-    _check_choice("variant", variant, params.VARIANTS)
+    choice("variant", variant, params.VARIANTS)
     return mjcf.MuscleSet(table=dict(params.MUSCLE_TABLE), constants=params.VARIANTS[variant],
                             geometry=dict(params.MTC_GEOMETRY))
 
@@ -46,12 +40,10 @@ def muscle_set(variant: str = "casius2013") -> mjcf.MuscleSet:
 def build_model(variant: str = "casius2013", segments: int = 1, *, timestep: float | None = None,
                 spec: mujoco.MjSpec | None = None) -> mujoco.MjModel:
     """Compile the squat jumper (or a ``spec`` that includes it) with a published variant and segment set."""
-    _check_choice("segments", segments, params.SEGMENT_SETS)
+    choice("segments", segments, params.SEGMENT_SETS)
     model = mjcf.load(MODEL, params.SEGMENT_SETS[segments], muscle_set(variant), spec=spec)
     timestep = DEFAULT_TIMESTEP if timestep is None else timestep
-    if not (math.isfinite(timestep) and 0 < timestep <= 2e-3):
-        raise ValueError(f"timestep = {timestep!r} s is out of range; expected 0 < timestep <= 0.002")
-    model.opt.timestep = timestep
+    model.opt.timestep = number("timestep (s)", timestep, 0.0, 2e-3, lo_open=True)
     return model
 
 
@@ -62,9 +54,9 @@ def static_equilibrium(variant: str = "casius2013", segments: int = 1, posture: 
     The biarticular MTCs (GAS, RF, HAM) carry ``biarticular_force`` (N); SOL, VAS and GLM then
     balance the gravity moments at ankle, knee and hip.  Each CE is isometric: F_CE = q f_L F_MAX.
     """
-    _check_choice("variant", variant, params.VARIANTS)
-    _check_choice("segments", segments, params.SEGMENT_SETS)
-    _check_choice("posture", posture, params.POSTURES)
+    choice("variant", variant, params.VARIANTS)
+    choice("segments", segments, params.SEGMENT_SETS)
+    choice("posture", posture, params.POSTURES)
     if not (math.isfinite(biarticular_force) and biarticular_force >= 0):
         raise ValueError(f"biarticular_force = {biarticular_force!r} N; expected a finite force >= 0")
     const = params.VARIANTS[variant]
@@ -98,11 +90,15 @@ def static_equilibrium(variant: str = "casius2013", segments: int = 1, posture: 
     return stim0, lce0
 
 
-@dataclass
-class JumpSetup:
-    """Validated inputs of one squat jump."""
+@dataclass(frozen=True)
+class SquatJumpSetup(RunSetup):
+    """Validated inputs of one squat jump (build with :meth:`make`).
 
-    onsets: dict
+    Fields: ``onsets`` muscle -> switch time (s) at which STIM steps from STIM0 to 1; ``variant`` the VSB §6
+    parameter variant; ``segments`` the VSB segment set (1 or 2); ``posture`` "A" or "B" (VSB §2d); ``stim0`` and
+    ``lce0`` the initial STIM and l_CE / l_CE,opt per muscle; ``t_end`` the simulated time (s).
+    """
+
     variant: str = "casius2013"
     segments: int = 1
     posture: str = "A"
@@ -111,11 +107,12 @@ class JumpSetup:
     t_end: float = 0.6
 
     @classmethod
-    def make(cls, onsets, variant="casius2013", segments=1, posture="A", stim0=None, lce0=None, t_end=0.6):
-        _check_choice("variant", variant, params.VARIANTS)
-        _check_choice("segments", segments, params.SEGMENT_SETS)
-        _check_choice("posture", posture, params.POSTURES)
-        from leglab.util.validate import number
+    def make(cls, onsets, variant="casius2013", segments=1, posture="A", stim0=None, lce0=None,
+             t_end=0.6) -> SquatJumpSetup:
+        """Check every input and fill ``stim0`` / ``lce0`` from the static equilibrium (VSB §7) where None."""
+        choice("variant", variant, params.VARIANTS)
+        choice("segments", segments, params.SEGMENT_SETS)
+        choice("posture", posture, params.POSTURES)
         number("t_end (s)", t_end, 0.0, 5.0, lo_open=True)
         onsets = check_onsets(onsets, MUSCLES)
         if stim0 is None or lce0 is None:
@@ -126,29 +123,31 @@ class JumpSetup:
         lce0 = check_levels(lce0, MUSCLES, "lce0", low=0.0, high=params.VARIANTS[variant].hatze_k, low_open=True)
         return cls(onsets, variant, segments, posture, stim0, lce0, float(t_end))
 
-    def as_dict(self):
+    def as_dict(self) -> dict:
         return dict(onsets=self.onsets, variant=self.variant, segments=self.segments, posture=self.posture,
                     stim0=self.stim0, lce0=self.lce0, t_end=self.t_end)
 
 
-class SquatJumpRun:
-    """MuJoCo model + data of one squat jump, stepped under leglab's callbacks."""
+class SquatJumpRun(JumpRun):
+    """MuJoCo model + data of one squat jump from its static start (see :class:`~leglab.jumpers.base.JumpRun`)."""
 
-    def __init__(self, setup: JumpSetup, timestep: float | None = None, model: mujoco.MjModel | None = None):
-        self.setup = setup
-        self.model = model if model is not None else build_model(setup.variant, setup.segments, timestep=timestep)
+    @classmethod
+    def build(cls, setup: SquatJumpSetup, timestep: float | None) -> mujoco.MjModel:
+        return build_model(setup.variant, setup.segments, timestep=timestep)
+
+    @classmethod
+    def check_onsets(cls, onsets) -> dict:
+        return check_onsets(onsets, MUSCLES)
+
+    def bind(self) -> None:
         m = self.model
-        self.data = mujoco.MjData(m)
         self.qadr = mjcf.joint_qpos(m, RECORD_JOINTS)
         self.dof_x, self.dof_z = mjcf.joint_dof(m, ("toe_x", "toe_z"))
-        self.root = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "foot")
         self.eq_toe = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_EQUALITY, "toe_fixed_x")
-        self.act_ids = np.array([mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, n) for n in MUSCLES])
-        self.onsets = np.array([setup.onsets[n] for n in MUSCLES])
-        self.stim0 = np.array([setup.stim0[n] for n in MUSCLES])
-        self.reset()
+        self.stim0 = np.array([self.setup.stim0[n] for n in MUSCLES])
 
-    def reset(self):
+    def reset(self) -> None:
+        """The static start: posture, toe on the ground and held, STIM0 and l_CE0 of the setup."""
         m, d, s = self.model, self.data, self.setup
         mujoco.mj_resetData(m, d)
         toe_z = mjcf.joint_qpos(m, ("toe_z",))[0]
@@ -171,7 +170,7 @@ class SquatJumpRun:
         d = self.data
         return np.array([d.qfrc_constraint[self.dof_x], d.qfrc_constraint[self.dof_z]])
 
-    def run(self, stop_at_takeoff: bool = False, fast: bool = False) -> SimulationResult:
+    def run(self, fast: bool = False, stop_at_takeoff: bool = False) -> SquatJumpResult:
         """Simulate; ``fast`` (with ``stop_at_takeoff``) steps in C until just before take-off and records
         only from there (same take-off values, bit for bit; traces cover the last steps only)."""
         m, d, setup = self.model, self.data, self.setup
@@ -205,19 +204,19 @@ class SquatJumpRun:
                 engine.advance(m, d)
         return self._result(rec, takeoff)
 
-    def _result(self, rec: Recorder, takeoff) -> SimulationResult:
+    def _result(self, rec: Recorder, takeoff) -> SquatJumpResult:
         g = -self.model.opt.gravity[2]
         scalars = {"takeoff_time": None, "takeoff_com": None, "takeoff_velocity": None, "apex_height": None}
         if takeoff is not None:
             t_to, com_to, vel_to = takeoff
             scalars.update(takeoff_time=float(t_to), takeoff_com=com_to, takeoff_velocity=vel_to,
-                           apex_height=float(com_to[1] + max(vel_to[1], 0.0) ** 2 / (2 * g)))
+                           apex_height=float(apex_height(com_to[1], vel_to[1], g)))
         t, fy = rec["t"], rec["grf"][:, 1]
         k = int(np.argmax(fy))
         scalars.update(peak_grf_y=float(fy[k]), peak_grf_y_time=float(t[k]),
                        body_weight=float(g * mujoco.mj_getTotalmass(self.model)), timestep=self.model.opt.timestep,
                        limit_active_in_stance=_limits_hit(rec["joint_angles"], self.model, self.qadr, takeoff))
-        return mtc_result(MODEL, rec, scalars, self.setup.as_dict(), RECORD_JOINTS)
+        return mtc_result(SquatJumpResult, MODEL, rec, self.setup.as_dict(), RECORD_JOINTS, **scalars)
 
 
 def _limits_hit(angles, model, qadr, takeoff):
@@ -238,7 +237,7 @@ def _limits_hit(angles, model, qadr, takeoff):
 
 def simulate(onsets, *, variant: str = "casius2013", segments: int = 1, posture: str = "A", stim0=None,
              lce0=None, t_end: float = 0.6, timestep: float | None = None,
-             stop_at_takeoff: bool = False) -> SimulationResult:
+             stop_at_takeoff: bool = False) -> SquatJumpResult:
     """Simulate a squat jump from a static start.
 
     ``onsets``: muscle -> switch time (s) at which STIM steps from STIM0 to 1 (all six of SOL, GAS, VAS,
@@ -247,41 +246,13 @@ def simulate(onsets, *, variant: str = "casius2013", segments: int = 1, posture:
     l_CE / l_CE,opt per muscle; default the static equilibrium (:func:`static_equilibrium`).
     Simulates until ``t_end`` (flight included) or, with ``stop_at_takeoff``, until take-off.
     """
-    setup = JumpSetup.make(onsets, variant, segments, posture, stim0, lce0, t_end)
-    return SquatJumpRun(setup, timestep).run(stop_at_takeoff)
+    setup = SquatJumpSetup.make(onsets, variant, segments, posture, stim0, lce0, t_end)
+    return SquatJumpRun(setup, timestep).run(stop_at_takeoff=stop_at_takeoff)
 
 
 def reference_inputs(name: str = "casius2013") -> dict:
     """Keyword arguments of :func:`simulate` for a published reference jump (VSB §9)."""
-    _check_choice("reference", name, params.REFERENCE_INPUTS)
+    choice("reference", name, params.REFERENCE_INPUTS)
     ref = params.REFERENCE_INPUTS[name]
     return dict(onsets=dict(ref.onsets), variant=ref.variant, segments=ref.segments, posture=ref.posture,
                 stim0=dict(ref.stim0), lce0=dict(ref.lce0_rel))
-
-
-def optimize(onsets0=None, *, variant: str = "casius2013", segments: int = 1, posture: str = "A", stim0=None,
-             lce0=None, method: str = "nelder-mead", max_evaluations: int = 300, progress: bool = True,
-             timestep: float | None = None):
-    """Switch times that maximise the apex height (Nelder-Mead, as the thesis did).
-
-    Starts from ``onsets0`` (default: the Casius reference switch times).  Switch times are searched
-    as |x| so they stay >= 0.  Returns ``(onsets, apex_height, OptimizationResult)``.
-    """
-    from leglab.optimization.search import maximize
-    if onsets0 is None:
-        onsets0 = params.REFERENCE_INPUTS["casius2013"].onsets
-    setup = JumpSetup.make(onsets0, variant, segments, posture, stim0, lce0, t_end=0.6)
-    run = SquatJumpRun(setup, timestep)
-
-    def apex(x):
-        run.setup.onsets = dict(zip(MUSCLES, np.abs(x)))
-        run.onsets = np.abs(np.asarray(x, float))
-        run.reset()
-        h = run.run(stop_at_takeoff=True, fast=True).apex_height
-        return -1.0 if h is None else h
-
-    x0 = np.array([setup.onsets[m] for m in MUSCLES])
-    res = maximize(apex, x0, method=method, max_evaluations=max_evaluations, initial_step=0.02, progress=progress,
-                   desc="squat jump onsets")
-    best = dict(zip(MUSCLES, np.abs(res.x).tolist()))
-    return best, res.value, res

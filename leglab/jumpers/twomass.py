@@ -12,7 +12,8 @@ import mujoco
 import numpy as np
 
 from leglab.sim import engine, mjcf, passive
-from leglab.results import SimulationResult
+from leglab.physics.grf import grf_peaks
+from leglab.results import SpringMassResult
 from leglab.analytic.springmass import TAB1, TwoMass, _takeoff_scalars, _validate, passive_momentum_share
 
 
@@ -43,7 +44,7 @@ def _passive_section(m):
 
 
 def simulate(*, k=TAB1["k"], alpha0_deg=61.0, v0=8.2, v0y=0.0, mass=75.0, leg_length=1.19, eps=TAB1["eps"],
-             twomass: TwoMass | None = None, timestep=1e-4, t_max=0.5) -> SimulationResult:
+             twomass: TwoMass | None = None, timestep=1e-4, t_max=0.5) -> SpringMassResult:
     """Stance of the two-mass model in MuJoCo (RK4); same inputs and result fields as springmass.simulate."""
     tm = twomass or TAB1["twomass"]
     m = build_model(k=k, alpha0_deg=alpha0_deg, mass=mass, leg_length=leg_length, eps=eps, twomass=tm,
@@ -85,12 +86,12 @@ def simulate(*, k=TAB1["k"], alpha0_deg=61.0, v0=8.2, v0y=0.0, mass=75.0, leg_le
         ts[-1], com[-1], vel[-1], grf[-1] = t_to, c_to, v_to, 0.0
     scalars = _takeoff_scalars(took_off, float(ts[-1]), com[-1], vel[-1])
     scalars["peak_force"] = float(np.max(np.hypot(*grf.T)))
-    res = SimulationResult(model="springmass/twomass (MuJoCo)", t=ts, grf=grf, com=com, com_velocity=vel,
-                           scalars=scalars, inputs=dict(k=k, alpha0_deg=alpha0_deg, v0=v0, v0y=v0y, mass=mass,
+    res = SpringMassResult(model="springmass/twomass (MuJoCo)", t=ts, grf=grf, com=com, com_velocity=vel,
+                           **scalars, inputs=dict(k=k, alpha0_deg=alpha0_deg, v0=v0, v0y=v0y, mass=mass,
                                                         leg_length=leg_length, eps=eps, timestep=timestep))
     if took_off:
-        from leglab.studies import analysis
-        p_peak, a_peak = analysis.grf_peaks(ts, grf[:, 1], float(ts[-1]))
-        scalars.update(passive_peak=p_peak.value, passive_peak_time=p_peak.time, active_peak=a_peak.value,
-                       active_peak_time=a_peak.time, passive_momentum_share=passive_momentum_share(res))
+        p_peak, a_peak = grf_peaks(ts, grf[:, 1], float(ts[-1]))
+        res.passive_peak, res.passive_peak_time = p_peak.value, p_peak.time
+        res.active_peak, res.active_peak_time = a_peak.value, a_peak.time
+        res.passive_momentum_share = passive_momentum_share(res)
     return res

@@ -12,17 +12,40 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from leglab.util.validate import choice, number
+
+
+#: the search methods :func:`maximize` offers
+METHODS = ("nelder-mead", "cma")
+
 
 @dataclass
 class OptimizationResult:
+    """What every leglab optimiser returns.
+
+    Fields:
+        x: the best parameter vector as searched.
+        value: the objective at the best parameters (the model's: m of jump distance, m of apex height).
+        n_evaluations: objective evaluations spent.
+        method: ``"nelder-mead"`` or ``"cma"``.
+        history: (evaluation, best value so far) after each evaluation.
+        message: why the search stopped.
+        best: the best parameters by name (a model's onsets: muscle -> s), as the model reads them.
+        on_bound: parameters of the optimum on a bound of the feasible region (readable strings; model's report).
+        distances: objective value per engine where a model reports several (``{"planar": .., "mujoco": ..}``).
+        preactivation_limits: the long jumper's largest feasible N_PREACT per muscle at the optimum.
+    """
+
     x: np.ndarray
     value: float
     n_evaluations: int
     method: str
-    history: list = field(default_factory=list)  # (evaluation, best value so far)
+    history: list = field(default_factory=list)
     message: str = ""
-    on_bound: list = field(default_factory=list)  # parameters of x on a bound of the feasible region (model's report)
-    distances: dict = field(default_factory=dict)  # objective value per engine where a model reports several
+    best: dict = field(default_factory=dict)
+    on_bound: list = field(default_factory=list)
+    distances: dict = field(default_factory=dict)
+    preactivation_limits: dict = field(default_factory=dict)
 
 
 def on_bounds(x, lower, upper, *, atol=1e-6, names=None) -> list:
@@ -98,7 +121,6 @@ def maximize(objective, x0, *, method="nelder-mead", max_evaluations=400, initia
     x0 = np.asarray(x0, float)
     if not np.all(np.isfinite(x0)):
         raise ValueError(f"x0 = {x0.tolist()} must be finite")
-    from leglab.util.validate import number
     max_evaluations = number("max_evaluations", max_evaluations, 1, None, integer=True)
     track = _Tracker(objective, max_evaluations, progress, desc)
     try:
@@ -144,7 +166,7 @@ def maximize(objective, x0, *, method="nelder-mead", max_evaluations=400, initia
                     es.tell(xs, [-v for v in track.batch(xs, ex, nthread=max_workers)])
             message = message or str(es.stop())
         else:
-            raise ValueError(f"method = {method!r} is unknown; expected 'nelder-mead' or 'cma'")
+            choice("method", method, METHODS)
     finally:
         track.close()
     return OptimizationResult(track.best_x, track.best, track.n, method, track.history, message)

@@ -38,7 +38,7 @@ def table(result, kind: str = "states"):
             cols.append(result.joint_angles[:, j])
             labels.append(name)
             angular.append(True)
-    ball = result.extra.get("ball")
+    ball = getattr(result, "ball", None)
     if ball is not None:
         cols += [ball[:, 0], ball[:, 1]]
         labels += ["ball_tx", "ball_ty"]

@@ -113,23 +113,22 @@ def twoseg_figures(result, path):
     """Ch. IV Figs. 2-4 in one PNG: GRF and MTC force, CE and SE strain, work loops, power."""
     from leglab.analytic import twoseg
     plt = _plt()
-    e = result.extra
     t = result.t * 1e3
     loops = twoseg.work_loops(result)
     fig, ax = plt.subplots(2, 2, figsize=(10, 7), dpi=110)
-    ax[0, 0].plot(t, e["f_g"] / 1e3, label="GRF $F_G$")
+    ax[0, 0].plot(t, result.f_g / 1e3, label="GRF $F_G$")
     ax[0, 0].plot(t, result.fse["knee_extensor"] / 1e3, label="MTC force")
     ax[0, 0].set_ylabel("force (kN)"), ax[0, 0].legend(fontsize=8), ax[0, 0].set_title("Fig. 2A")
-    ax[0, 1].plot(t, 100 * e["ce_strain"], label="CE")
-    ax[0, 1].plot(t, 100 * e["se_strain"], label="SE")
+    ax[0, 1].plot(t, 100 * result.ce_strain, label="CE")
+    ax[0, 1].plot(t, 100 * result.se_strain, label="SE")
     ax[0, 1].set_ylabel("strain (%)"), ax[0, 1].legend(fontsize=8), ax[0, 1].set_title("Fig. 2B")
-    l_mtc, l_ce, l_se = e["l_mtc"], result.lce["knee_extensor"], result.lse["knee_extensor"]
-    for label, x, f in (("MTC", l_mtc - l_mtc[0], result.fse["knee_extensor"]), ("CE", l_ce - l_ce[0], e["f_ce"]),
-                        ("SE", l_se - l_se[0], result.fse["knee_extensor"]), ("PE", l_ce - l_ce[0], e["f_pe"])):
+    l_mtc, l_ce, l_se = result.l_mtc, result.lce["knee_extensor"], result.lse["knee_extensor"]
+    for label, x, f in (("MTC", l_mtc - l_mtc[0], result.fse["knee_extensor"]), ("CE", l_ce - l_ce[0], result.f_ce),
+                        ("SE", l_se - l_se[0], result.fse["knee_extensor"]), ("PE", l_ce - l_ce[0], result.f_pe)):
         ax[1, 0].plot(1e3 * x, f / 1e3, label=label)
-    leg = e["leg_length"]
+    leg = result.leg_length
     ax2 = ax[1, 0].twiny()
-    ax2.plot(1e3 * (leg[0] - leg), e["f_g"] / 1e3, "k--", lw=1, label="leg (top axis)")
+    ax2.plot(1e3 * (leg[0] - leg), result.f_g / 1e3, "k--", lw=1, label="leg (top axis)")
     ax2.set_xlabel("leg shortening (mm)")
     ax[1, 0].set_xlabel("length change (mm)"), ax[1, 0].set_ylabel("force (kN)"), ax[1, 0].legend(fontsize=8)
     ax[1, 0].set_title("Fig. 3 work loops", fontsize=9)
@@ -186,7 +185,7 @@ def longjump_analysis_figure(result, path):
     else:
         ax[2, 0].text(0.5, 0.5, "Fig. 4: rigid model only", ha="center", va="center", transform=ax[2, 0].transAxes)
     ax[2, 0].set_xlabel("time (ms)"), ax[2, 0].set_ylabel("F_Y (kN)")
-    ax[2, 1].plot(t, result.extra["ball_torque"][mask], "C3")
+    ax[2, 1].plot(t, result.ball_torque[mask], "C3")
     heel = analysis.heel_load_interval(result)
     if heel is not None:
         ax[2, 1].axvspan(heel[0] * 1e3, heel[1] * 1e3, color="C3", alpha=0.12, lw=0)

@@ -4,12 +4,10 @@ from __future__ import annotations
 import contextlib
 import os
 
-os.environ.setdefault("MUJOCO_GL", "egl")  # headless by default; set before any GL context exists
+import numpy as np
 
-import numpy as np  # noqa: E402
-
-from leglab.util.io import atomic_path, check_writable  # noqa: E402
-from leglab.results import SimulationResult  # noqa: E402
+from leglab.results import SimulationResult
+from leglab.util.io import atomic_path, check_writable
 
 
 def _ffmpeg():
@@ -233,7 +231,7 @@ def render_frames(model, result: SimulationResult, *, fps: int = 30, speed: floa
     import mujoco
     from leglab.util.validate import choice
     choice("color_by", color_by, COLOR_MODES)
-    qpos_traj = result.extra.get("qpos")
+    qpos_traj = getattr(result, "qpos", None)
     if qpos_traj is None:
         raise ValueError("result has no recorded qpos; simulate with leglab to render a video")
     if not (16 <= width <= model.vis.global_.offwidth and 16 <= height <= model.vis.global_.offheight):

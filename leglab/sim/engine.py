@@ -149,8 +149,9 @@ def assert_no_callbacks() -> None:
 
 
 BACKENDS = ("native", "python")
-#: default callback implementation; ``LEGLAB_BACKEND=python`` selects the pure-Python reference path
-BACKEND = os.environ.get("LEGLAB_BACKEND", "native")
+#: callback implementation chosen in code (None: the ``LEGLAB_BACKEND`` environment variable, read when a run
+#: starts, else ``"native"``; ``"python"`` is the pure-Python reference path)
+BACKEND: str | None = None
 
 
 def _callback_set(backend: str):
@@ -166,8 +167,10 @@ _warned = []
 
 
 def resolve_backend(backend: str | None = None) -> str:
-    """The backend to use: the argument, else :data:`BACKEND`; native falls back to Python if unavailable."""
-    backend = BACKEND if backend is None else backend
+    """The backend to use: the argument, else :data:`BACKEND`, else ``LEGLAB_BACKEND`` (read now), else native;
+    native falls back to Python (with one warning) where the native callbacks cannot be compiled."""
+    if backend is None:
+        backend = BACKEND if BACKEND is not None else os.environ.get("LEGLAB_BACKEND", "native")
     if backend not in BACKENDS:
         raise ValueError(f"backend = {backend!r} is unknown; expected one of {list(BACKENDS)}")
     if backend == "native":

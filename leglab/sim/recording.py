@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 from leglab.physics.params import MUSCLES
-from leglab.results import SimulationResult
+from leglab.results import MuscleJumpResult
 
 
 class Recorder:
@@ -63,15 +63,15 @@ def crossing_weight(f0: float, f1: float) -> float:
     return min(1.0 + (f1 / (f0 - f1) if f0 > f1 else 1.0), 2.0)
 
 
-def mtc_result(model_name: str, rec: Recorder, scalars: dict, inputs: dict, joints, **fields) -> SimulationResult:
-    """Assemble a SimulationResult from a recorder with the channels of a Hill-MTC model."""
+def mtc_result(cls: type[MuscleJumpResult], model_name: str, rec: Recorder, inputs: dict, joints,
+               **fields) -> MuscleJumpResult:
+    """A ``cls`` result from a recorder with the channels of a Hill-MTC model; ``fields``: the family's outcomes."""
     mtc = rec["mtc"]
     trace = lambda row: {m: mtc[:, row, i].copy() for i, m in enumerate(MUSCLES)}  # noqa: E731
     stim = rec["stim"]
-    return SimulationResult(
+    return cls(
         model=model_name, t=rec["t"].copy(), grf=rec["grf"].copy(), com=rec["com"].copy(),
         com_velocity=rec["com_velocity"].copy(), joint_names=tuple(joints), joint_angles=rec["joint_angles"].copy(),
         muscles=MUSCLES, stim={m: stim[:, i].copy() for i, m in enumerate(MUSCLES)},
         q=trace(2), lce=trace(3), lse={m: mtc[:, 0, i] - mtc[:, 3, i] for i, m in enumerate(MUSCLES)},
-        fse=trace(4), scalars=scalars, inputs=inputs,
-        extra={"l_mtc": trace(0), "gamma": trace(1), "f_pe": trace(5), "qpos": rec["qpos"].copy()}, **fields)
+        fse=trace(4), inputs=inputs, l_mtc=trace(0), gamma=trace(1), f_pe=trace(5), qpos=rec["qpos"].copy(), **fields)

@@ -6,60 +6,18 @@ joint; flexion Delta phi = phi0 - phi positive.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
+from leglab.physics.grf import Peak, grf_peaks  # noqa: F401  (part of this module's API)
 from leglab.results import SimulationResult
-
-
-@dataclass
-class Peak:
-    value: float | None
-    time: float | None
 
 
 def contact_phase(result: SimulationResult):
     """Boolean mask of the samples in ground contact (t <= contact or take-off time)."""
-    t_c = result.scalars.get("contact_time") or result.scalars.get("takeoff_time")
+    t_c = getattr(result, "contact_time", None) or getattr(result, "takeoff_time", None)
     if t_c is None:
         raise ValueError("result has no take-off; contact-phase analyses need a completed stance")
     return result.t <= t_c + 1e-12, float(t_c)
-
-
-def grf_peaks(t, fy, t_contact, passive_window=0.5, passive_until=None):
-    """Passive and active peaks of the vertical GRF (thesis ch. II, ch. V Results).
-
-    Passive: the first local maximum within ``passive_window`` * t_C, or, with ``passive_until`` (s), the
-    largest local maximum up to that time (thesis ch. V: "a first high force peak ... within the first
-    30 - 40 ms"; with a heel strike after the ball's impact the GRF has two early humps).  Active: the largest
-    value after the local minimum that follows it.  With a single hump the passive peak is None and the active
-    peak is the maximum; with ``passive_until``, a GRF that only decays after its passive peak has no active
-    peak (None).
-    """
-    t, fy = np.asarray(t), np.asarray(fy)
-    stance = t <= t_contact
-    t, fy = t[stance], fy[stance]
-    if fy.size < 5:
-        return Peak(None, None), Peak(None, None)
-    interior = np.flatnonzero((fy[1:-1] > fy[:-2]) & (fy[1:-1] >= fy[2:])) + 1
-    if passive_until is None:
-        early = interior[t[interior] <= passive_window * t_contact]
-    else:
-        early = interior[t[interior] <= passive_until]
-        early = early[np.argsort(-fy[early], kind="stable")]  # the largest first
-    k_max = int(np.argmax(fy))
-    if early.size == 0 or early[0] == k_max and not np.any(fy[k_max + 1:] > 0.0):
-        return Peak(None, None), Peak(float(fy[k_max]), float(t[k_max]))
-    kp = int(early[0])
-    minima = np.flatnonzero((fy[kp + 1:-1] < fy[kp:-2]) & (fy[kp + 1:-1] <= fy[kp + 2:])) + kp + 1
-    if minima.size == 0:
-        if passive_until is not None:
-            return Peak(float(fy[kp]), float(t[kp])), Peak(None, None)
-        return Peak(None, None), Peak(float(fy[k_max]), float(t[k_max]))
-    km = int(minima[0])
-    ka = km + int(np.argmax(fy[km:]))
-    return Peak(float(fy[kp]), float(t[kp])), Peak(float(fy[ka]), float(t[ka]))
 
 
 #: the long jumper's passive peak is searched up to this time after touch-down (thesis ch. V Results)
@@ -68,7 +26,7 @@ PASSIVE_PEAK_UNTIL = 0.040
 
 def leg_length(result: SimulationResult) -> np.ndarray:
     """Leg length l(t): distance of the ball (or toe) to the COM (thesis ch. II, ch. V)."""
-    ball = result.extra.get("ball")
+    ball = getattr(result, "ball", None)
     base = np.zeros_like(result.com) if ball is None else ball
     return np.hypot(*(result.com - base).T)
 
@@ -162,10 +120,10 @@ def force_decomposition(result: SimulationResult, chain):
     mask, _ = contact_phase(result)
     t = result.t[mask]
     theta = result.joint_angles[mask]
-    dtheta = result.extra["joint_velocities"][mask]
+    dtheta = result.joint_velocities[mask]
     torques = result.joint_torques[mask]
-    ball_torque = result.extra["ball_torque"][mask]
-    acc = np.gradient(result.extra["ball_velocity"][mask], t, axis=0)
+    ball_torque = result.ball_torque[mask]
+    acc = np.gradient(result.ball_velocity[mask], t, axis=0)
     f_mus, f_pas = np.empty(t.size), np.empty(t.size)
     for k in range(t.size):
         phi, dphi = np.cumsum(theta[k]), np.cumsum(dtheta[k])
@@ -187,10 +145,10 @@ def heel_load_interval(result: SimulationResult, threshold: float = HEEL_LOAD_TH
     """[first, last] time (s) in contact at which the heel carries load (M01 < -threshold), or None.
 
     M01 is the heel's external moment about the ball (thesis ch. V Methods, Fig. 4), recorded as
-    ``result.extra["ball_torque"]`` by the long jumper.
+    ``result.ball_torque`` by the long jumper.
     """
     mask, _ = contact_phase(result)
-    loaded = result.t[mask][result.extra["ball_torque"][mask] < -threshold]
+    loaded = result.t[mask][result.ball_torque[mask] < -threshold]
     return [float(loaded[0]), float(loaded[-1])] if loaded.size else None
 
 
@@ -207,7 +165,7 @@ def passive_fx_fy_ratio(result: SimulationResult):
 def foot_vertical_displacement(result: SimulationResult) -> float:
     """Largest downward displacement (m) of the ball of the foot during contact (thesis ch. V: ~7 cm, rigid)."""
     mask, _ = contact_phase(result)
-    return float(-np.min(result.extra["ball"][mask, 1]))
+    return float(-np.min(result.ball[mask, 1]))
 
 
 def summary(result: SimulationResult) -> dict:

@@ -377,7 +377,7 @@ def vas_sensitivity(result, path):
     def force(c=const, lo=l_opt, qq=q):
         return f_max * np.maximum(ce_force(v / lo, np.clip(qq, 1e-6, 1.0), lce / lo, c), 0.0)
     base = force()
-    fpe = result.extra["f_pe"]["VAS"][st]
+    fpe = result.f_pe["VAS"][st]
     drift = float(np.max(np.abs(base - (result.fse["VAS"][st] - fpe))) / f_max)
     cases = {"ℓ_CE,OPT": lambda k: force(lo=l_opt * k), "width": lambda k: force(c=replace(const, width=const.width * k)),
              "q(t)": lambda k: force(qq=q * k), "N_ECC": lambda k: force(c=replace(const, f_asym=const.f_asym * k)),

@@ -43,7 +43,7 @@ def classify(twin: planar.PlanarTwin, onsets: dict) -> dict:
     outside = [lj.JOINTS[j] for j in range(4) if np.any(q[:, 2 + j] < twin.lim[j, 0]) or
                np.any(q[:, 2 + j] > twin.lim[j, 1])]
     fy = r.grf[:, 1]
-    after = r.t > lj._MIN_CONTACT
+    after = r.t > lj.MIN_CONTACT
     dips = np.flatnonzero((fy[1:-1] < fy[:-2]) & (fy[1:-1] <= fy[2:]) & after[1:-1]) + 1
     grazing = bool(dips.size and fy[dips].min() < GRAZING_N)
     return {"heel_peak_N": float(max(heel.max(), 0.0)), "limits": outside, "distance": r.distance,

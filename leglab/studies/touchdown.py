@@ -11,6 +11,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from leglab.optimization import longjump as longjump_opt
 from leglab.studies import analysis
 from leglab.sim import engine
 from leglab.jumpers import longjump
@@ -30,7 +31,7 @@ def jump_metrics(result) -> dict:
     return dict(distance_m=result.distance, contact_time_s=result.contact_time, k_act_N_per_m=s["k_act_N_per_m"],
                 stv=s["stv"], passive_peak_N=s["passive_peak_N"], passive_peak_time_s=s["passive_peak_time_s"],
                 active_peak_N=s["active_peak_N"], heel_load_interval_s=heel,
-                heel_moment_min_Nm=float(np.min(result.extra["ball_torque"][mask])),
+                heel_moment_min_Nm=float(np.min(result.ball_torque[mask])),
                 knee_flexion_deg=s["knee_flexion_deg"], ankle_flexion_deg=s["ankle_flexion_deg"])
 
 
@@ -73,8 +74,8 @@ def sensitivity(touchdown: params.TouchDown | None = None, *, onsets: dict | Non
                 limits = longjump.preactivation_limits(longjump.LongJumpSetup(dict(base), wobbling, touchdown=case,
                                                                               heel=heel))
                 start = {m: max(v, -START_FRACTION * limits[m]) for m, v in base.items()}
-                best, _, _ = longjump.optimize(start, method="cma", max_evaluations=max_evaluations, wobbling=wobbling,
-                                               touchdown=case, heel=heel, executor=executor, progress=progress)
+                best = longjump_opt.optimize(start, method="cma", max_evaluations=max_evaluations, wobbling=wobbling,
+                                             touchdown=case, heel=heel, executor=executor, progress=progress).best
             r = longjump.simulate(best, touchdown=case, heel=heel, wobbling=wobbling)
             if r.distance is None:
                 raise ValueError("no take-off within 0.4 s")

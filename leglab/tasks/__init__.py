@@ -3,14 +3,20 @@
 Each domain is a module with a ``SUITE`` of tasks registered by decorator (``longjump``: ``max_distance``;
 ``squatjump``: ``max_height``).  ``load(domain, task)`` returns a ``dm_control.rl.control.Environment``.
 Gymnasium ids are registered by importing :mod:`leglab.tasks.gym`.
+
+Rendering: dm_control chooses its OpenGL backend when it is first imported, from ``MUJOCO_GL``.  Importing this
+package sets ``MUJOCO_GL=egl`` where neither it nor a display (``DISPLAY``, ``WAYLAND_DISPLAY``) is set -- the only
+environment change any leglab import makes, and only where dm_control's default could not render.
 """
 from __future__ import annotations
 
 import inspect
 import os
 
-# dm_control picks its rendering backend when it is first imported: headless EGL unless the user chose one
-os.environ.setdefault("MUJOCO_GL", "egl")
+if not any(os.environ.get(k) for k in ("MUJOCO_GL", "DISPLAY", "WAYLAND_DISPLAY")):
+    # dm_control fixes its OpenGL backend when it is first imported, and would take GLFW, which cannot open a
+    # window without a display: on such a machine (only there) default to headless EGL
+    os.environ["MUJOCO_GL"] = "egl"
 
 from leglab.tasks import longjump, squatjump  # noqa: E402
 

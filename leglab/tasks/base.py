@@ -1,7 +1,7 @@
 """dm_control Physics and Task bases shared by leglab's domains.
 
 The Hill callbacks are installed only while this Physics computes (``step``/``forward``), the pattern of
-``shared/docs/mujoco_notes.md`` §7, so other MuJoCo models in the process are unaffected.
+docs/sources.md (MuJoCo notes, callbacks), so other MuJoCo models in the process are unaffected.
 """
 from __future__ import annotations
 
@@ -95,18 +95,21 @@ class LeglabPhysics(dm_mujoco.Physics):
                                                for n in MUSCLES])
         return ids
 
-    def _mtc(self):
+    def mtc_state(self) -> np.ndarray:
+        """(6, 6) MTC state, rows l_MTC (m), gamma, q, l_CE (m), F_SE (N), F_PE (N); columns SOL ... HAM."""
         return engine.mtc_state(self.model.ptr, self.data.ptr)[:, self.muscle_ids]
 
     def muscle_forces(self) -> np.ndarray:
         """F_SE per muscle (N), order SOL, GAS, VAS, RF, GLM, HAM."""
-        return self._mtc()[4]
+        return self.mtc_state()[4]
 
     def active_state(self) -> np.ndarray:
-        return self._mtc()[2]
+        """Active state q per muscle (VSB §3), order SOL ... HAM."""
+        return self.mtc_state()[2]
 
     def ce_length(self) -> np.ndarray:
-        return self._mtc()[3]
+        """CE length l_CE per muscle (m), order SOL ... HAM."""
+        return self.mtc_state()[3]
 
     def joint_angles(self, names) -> np.ndarray:
         return np.array([self.named.data.qpos[n][0] for n in names])
@@ -143,7 +146,7 @@ class MuscleTask(base.Task):
         obs["joint_velocities"] = physics.joint_velocities(self.JOINTS)
         obs["com_position"] = physics.com()
         obs["com_velocity"] = physics.com_velocity()
-        mtc = physics._mtc()
+        mtc = physics.mtc_state()
         obs["active_state"] = mtc[2].copy()
         obs["ce_length"] = mtc[3].copy()
         obs["se_force"] = mtc[4].copy()

@@ -14,6 +14,7 @@ from dm_control.utils import containers
 
 from leglab.jumpers import longjump as lj
 from leglab.physics import params
+from leglab.physics.ballistics import jump_distance
 from leglab.tasks.base import MUSCLES, LeglabPhysics, MuscleTask, task_spec
 
 _CONTROL_TIMESTEP = 0.001  # s (5 physics steps of 0.2 ms)
@@ -33,9 +34,7 @@ class Physics(LeglabPhysics):
         """Distance of a ballistic COM landing from the ball at take-off (Eq. A10; valid any time in flight)."""
         _, x_ball, _, _ = self.takeoff
         com, vel = self.com(), self.com_velocity()
-        g = params.GRAVITY
-        t_land = (vel[1] + np.sqrt(vel[1] ** 2 + 2 * g * com[1])) / g
-        return float(com[0] + vel[0] * t_land - x_ball)
+        return float(jump_distance(com[0] - x_ball, com[1], vel[0], vel[1], params.GRAVITY))
 
 
 def get_model(wobbling=False):
@@ -52,23 +51,13 @@ class MaxDistance(MuscleTask):
         unknown = sorted(set(pre) - set(MUSCLES))
         if unknown:
             raise ValueError(f"preactivation: unknown muscle(s) {unknown}; allowed {list(MUSCLES)}")
-        self._onsets = lj.check_longjump_onsets({m: -float(pre[m]) if pre.get(m) else 1.0 for m in MUSCLES})
-        self._touchdown = touchdown or params.TOUCHDOWN
+        onsets = lj.check_longjump_onsets({m: -float(pre[m]) if pre.get(m) else 1.0 for m in MUSCLES})
+        self._setup = lj.LongJumpSetup(onsets, touchdown=touchdown or params.TOUCHDOWN)
         super().__init__(random=random)
 
     def initialize_episode(self, physics):
-        m, d = physics.model.ptr, physics.data.ptr
-        with physics.reset_context():
-            theta = lj.touchdown_posture(self._touchdown)
-            qadr = [physics.model.name2id(n, "joint") for n in lj.JOINTS]
-            for j, th in zip(qadr, theta):
-                d.qpos[m.jnt_qposadr[j]] = th
-            v_ball, dtheta = lj.touchdown_velocities(self._touchdown, theta)
-            for j, w in zip(qadr, dtheta):
-                d.qvel[m.jnt_dofadr[j]] = w
-            d.qvel[m.jnt_dofadr[physics.model.name2id("ball_x", "joint")]] = v_ball[0]
-            d.qvel[m.jnt_dofadr[physics.model.name2id("ball_z", "joint")]] = v_ball[1]
-            lj.initial_muscle_state(m, d, self._onsets, self._touchdown.fibres)
+        with physics.reset_context():  # the run's touch-down state, on this physics' model and data
+            lj.LongJumpRun(self._setup, model=physics.model.ptr, data=physics.data.ptr)
         super().initialize_episode(physics)
 
     def objective(self, physics):

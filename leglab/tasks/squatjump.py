@@ -12,8 +12,9 @@ from dm_control.rl import control
 from dm_control.utils import containers
 
 from leglab.physics import params
+from leglab.physics.ballistics import apex_height
 from leglab.jumpers import squatjump as sj
-from leglab.tasks.base import MUSCLES, LeglabPhysics, MuscleTask, task_spec
+from leglab.tasks.base import LeglabPhysics, MuscleTask, task_spec
 
 _CONTROL_TIMESTEP = 0.001  # s (2 physics steps of 0.5 ms)
 _DEFAULT_TIME_LIMIT = 0.6
@@ -31,25 +32,21 @@ class Physics(LeglabPhysics):
         self.data.ptr.eq_active[self.model.name2id("toe_fixed_x", "equality")] = 0
 
     def apex_height(self) -> float:
+        """Apex height (m) of a ballistic COM from now on (VSB §8)."""
         com, vel = self.com(), self.com_velocity()
-        return float(com[1] + max(vel[1], 0.0) ** 2 / (2 * params.GRAVITY))
+        return float(apex_height(com[1], vel[1], params.GRAVITY))
 
 
 class MaxHeight(MuscleTask):
     JOINTS = sj.RECORD_JOINTS
 
     def __init__(self, reference="casius2013", random=None):
-        self._setup = sj.JumpSetup.make(**sj.reference_inputs(reference))
+        self._setup = sj.SquatJumpSetup.make(**sj.reference_inputs(reference))
         super().__init__(random=random)
 
     def initialize_episode(self, physics):
-        run = sj.SquatJumpRun.__new__(sj.SquatJumpRun)  # reuse the state initialisation on this physics
-        run.model, run.data, run.setup = physics.model.ptr, physics.data.ptr, self._setup
-        run.qadr = sj.mjcf.joint_qpos(run.model, sj.RECORD_JOINTS)
-        run.act_ids = np.array([physics.model.name2id(n, "actuator") for n in MUSCLES])
-        run.eq_toe = physics.model.name2id("toe_fixed_x", "equality")
-        with physics.reset_context():
-            run.reset()
+        with physics.reset_context():  # the run's static start, on this physics' model and data
+            sj.SquatJumpRun(self._setup, model=physics.model.ptr, data=physics.data.ptr)
         super().initialize_episode(physics)
 
     def objective(self, physics):

@@ -25,6 +25,7 @@ import numpy as np
 from numba import njit
 
 from leglab.physics import contact, fibres, params
+from leglab.physics.ballistics import crossing_weight, jump_distance
 from leglab.physics import muscle as mus
 from leglab.physics import mtc_geometry as geo
 from leglab.sim.engine import SimulationDiverged
@@ -33,7 +34,7 @@ _jit = njit(cache=True, nogil=True)
 NB = 4          # rigid segments: foot, shank, thigh, HATL
 NMUS = 6
 NACT = 2 * NMUS + 1  # (gamma, l_CE) per MTC, then the friction anchor
-MIN_CONTACT = 0.005  # s, as leglab.jumpers.longjump._MIN_CONTACT
+MIN_CONTACT = 0.005  # s, as leglab.jumpers.longjump.MIN_CONTACT
 # status codes of _jump
 TOOK_OFF, NO_TAKEOFF, DIVERGED = 0, 1, 2
 # what diverged (code 2): index into the state vector, or these for a CE length out of range
@@ -419,7 +420,6 @@ def _contact(q, v, act, ball, heel):
 @_jit
 def _rhs(q, v, act, stim, seg, soft, P, A1, A2, ball, heel, lim, limprm, invw, g, M, f, L, qacc, dact, out, wk):
     """q'' into ``qacc`` and act' into ``dact``; ``out`` gets (F_X, F_Y ball, F_H heel, x_H)."""
-    nv = q.shape[0]
     _dynamics(q, v, seg, soft, g, M, f, wk)
     # muscles: -F_SE times the exact moment arm a1 + 2 a2 theta on each joint (VSB §3)
     for i in range(NMUS):
@@ -555,7 +555,7 @@ def _jump(x0, onsets, dt, n_max, seg, soft, P, A1, A2, ball, heel, lim, limprm, 
                 info[1:7] = smp[2:8]
                 return TOOK_OFF
             f0, f1 = fyh[0], fyh[1]
-            wgt = min(1.0 + (f1 / (f0 - f1) if f0 > f1 else 1.0), 2.0)
+            wgt = crossing_weight(f0, f1)
             info[0] = (k - 2) * dt + wgt * ((k - 1) * dt - (k - 2) * dt)
             _channels(hist[0], seg, soft, nv, smp)
             s0 = smp[2:8].copy()
@@ -582,8 +582,7 @@ def _jump(x0, onsets, dt, n_max, seg, soft, P, A1, A2, ball, heel, lim, limprm, 
 @_jit
 def _distance(info, g):
     """Ch. IV Eq. A10 from the take-off values in ``info``."""
-    vx, vy = info[3], info[4]
-    return vx / g * (vy + math.sqrt(vy * vy + 2.0 * g * info[2])) + info[1] - info[5]
+    return jump_distance(info[1] - info[5], info[2], info[3], info[4], g)
 
 
 @_jit
@@ -772,7 +771,6 @@ class PlanarTwin:
             raise SimulationDiverged(f"planar twin diverged at t = {info[8] * self.timestep:.6f} s: "
                                      f"{self.state_name(int(info[9]))}")
         tr = trace[:n]
-        nv = self.nv
         took = st == TOOK_OFF
         return PlanarResult(
             t=np.arange(n) * self.timestep, grf=tr[:, 0:2].copy(), com=tr[:, 2:4].copy(),

@@ -1,0 +1,163 @@
+"""What every ``leglab`` subcommand shares: the error types, range-checked argparse types, output checks,
+printing."""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+#: the OpenGL backends MuJoCo can render with (the value of MUJOCO_GL)
+GL_BACKENDS = ("egl", "osmesa", "glfw")
+
+
+class UsageError(Exception):
+    """Bad command-line input (exit code 2)."""
+
+
+class RunError(Exception):
+    """A failure during the run (exit code 1)."""
+
+
+class Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line instead of argparse's usage block
+        import re
+        raise UsageError(re.sub(r"^argument [^:]+: (?=-)", "", message))  # our range messages name the option
+
+
+def number(name, lo=None, hi=None, *, lo_open=False, hi_open=False, integer=False):
+    """argparse type: a finite number within a range (``validate.number`` on the parsed value)."""
+    def parse(text):
+        from leglab.util.validate import number
+        try:
+            value = int(text) if integer else float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} = {text!r} is not {'an integer' if integer else 'a number'}")
+        try:
+            return number(name, value, lo, hi, lo_open=lo_open, hi_open=hi_open, integer=integer)
+        except (TypeError, ValueError) as exc:
+            raise argparse.ArgumentTypeError(str(exc))
+    parse.__name__ = name
+    return parse
+
+
+def load_onsets(path):
+    from leglab.util.io import read_text
+    from leglab.physics.params import MUSCLES
+    from leglab.physics.stimulation import check_onsets
+    try:
+        obj = json.loads(read_text(path, "onset file"))
+    except json.JSONDecodeError as exc:
+        raise UsageError(f"onset file {path!r} is not valid JSON ({exc})") from None
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
+    onsets = obj.get("onsets", obj) if isinstance(obj, dict) else obj
+    try:
+        return check_onsets(onsets, MUSCLES)
+    except ValueError as exc:
+        raise UsageError(f"onset file {path!r}: {exc}") from None
+
+
+def outputs(**named):
+    """Check output files before any work: writable, distinct, and named for the format leglab writes.
+
+    ``named``: option -> (path or None, required suffix).  Returns the resolved paths.
+    """
+    from leglab.util.io import check_writable
+    seen = {}
+    for option, (path, suffix) in named.items():
+        if not path:
+            continue
+        if Path(path).suffix.lower() != suffix:
+            raise UsageError(f"{option} {path!r} must end in {suffix} (leglab writes {suffix[1:].upper()} there)")
+        try:
+            resolved = check_writable(path).resolve()
+        except ValueError as exc:
+            raise UsageError(str(exc)) from None
+        if resolved in seen:
+            raise UsageError(f"{option} {path!r} is the same file as {seen[resolved]}; give them different names")
+        seen[resolved] = option
+    return {o: p for o, (p, _) in named.items()}
+
+
+def video_backend():
+    """Before simulating: check that off-screen rendering works with the chosen MUJOCO_GL."""
+    from leglab.outputs import render
+    try:
+        render.check_backend()
+    except RuntimeError as exc:
+        raise UsageError(str(exc)) from None
+
+
+def say(msg):
+    """Progress and warnings on stderr (so that --json output stays clean)."""
+    print(msg, file=sys.stderr, flush=True)
+
+
+def table_outputs(args) -> dict:
+    return {"--sto": (args.sto, ".sto"), "--mot": (args.mot, ".mot"), "--csv": (args.csv, ".csv")}
+
+
+def write_tables(args, result) -> dict:
+    """Write the OpenSim Storage / motion / CSV tables asked for; {kind: path or None}."""
+    from leglab.outputs import export
+    out = {"sto": None, "mot": None, "csv": None}
+    if args.sto:
+        out["sto"] = str(export.write_storage(result, args.sto, "states"))
+    if args.mot:
+        out["mot"] = str(export.write_storage(result, args.mot, "motion"))
+    if args.csv:
+        out["csv"] = str(export.write_csv(result, args.csv))
+    return out
+
+
+def fmt(v) -> str:
+    """Readable text of a JSON value: 4 significant digits, lists inline."""
+    if isinstance(v, bool) or v is None:
+        return str(v)
+    if isinstance(v, float):
+        return f"{v:.4g}"
+    if isinstance(v, list):
+        return "[" + ", ".join(fmt(x) for x in v) + "]"
+    return str(v)
+
+
+def print_result(obj, as_json, indent=""):
+    obj = jsonable(obj)
+    if as_json:
+        print(json.dumps(obj, sort_keys=True))
+        return
+    for k, v in obj.items():
+        if isinstance(v, dict):
+            print(f"{indent}{k}:")
+            print_result(v, False, indent + "  ")
+        elif isinstance(v, list) and v and isinstance(v[0], dict):
+            print(f"{indent}{k}:")
+            for row in v:
+                print(f"{indent}  " + ", ".join(f"{a} {fmt(b)}" for a, b in row.items()))
+        else:
+            print(f"{indent}{k}: {fmt(v)}")
+
+
+def jsonable(obj):
+    from leglab.results import jsonable as conv
+    return conv(obj)
+
+
+def video_options(p):
+    from leglab.outputs.render import COLOR_MODES, FPS_RANGE, SPEED_RANGE
+    p.add_argument("--speed", type=number("--speed", *SPEED_RANGE), default=0.25,
+                   help=f"video playback speed, 1 = real time, {SPEED_RANGE[0]}-{SPEED_RANGE[1]} (default 0.25)")
+    p.add_argument("--fps", type=number("--fps", *FPS_RANGE, integer=True), default=30,
+                   help=f"video frame rate, {FPS_RANGE[0]}-{FPS_RANGE[1]} (default 30)")
+    p.add_argument("--color-by", choices=list(COLOR_MODES), default="activation",
+                   help="colour the muscles by their active state q or by F_SE / F_MAX (default activation)")
+    p.add_argument("--no-muscles", action="store_true", help="do not draw the muscles")
+    p.add_argument("--panel", action="store_true", help="put the GRF curve, drawn up to the current frame, beside "
+                                                         "the video")
+
+
+def table_options(p) -> None:
+    p.add_argument("--sto", help="write an OpenSim Storage file (.sto) of the joint angles, muscle states and GRF")
+    p.add_argument("--mot", help="write an OpenSim motion file (.mot) of the coordinates")
+    p.add_argument("--csv", help="write the same table as --sto as CSV (angles in rad)")

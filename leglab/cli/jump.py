@@ -1,0 +1,112 @@
+"""``leglab jump``: the thesis ch. V long jump -- simulate, render the mp4 and the GRF figure, summarise."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from leglab.cli.common import RunError, UsageError, jsonable, number, outputs, say, table_options, table_outputs, video_backend, video_options, write_tables
+
+
+def add_parser(sub) -> None:
+    """Add the subcommand to the ``leglab`` parser's subparsers ``sub``."""
+    from leglab.physics.params import HEEL_MODES, HEEL_PAD, TOUCHDOWN, TOUCHDOWN_VELOCITY_MODES
+    lj = sub.add_parser("jump", help="thesis ch. V long jump: simulate, render mp4 and GRF figure, summarise")
+    lj.add_argument("--out", default="jump.mp4", help="mp4 file (default jump.mp4)")
+    lj.add_argument("--no-video", action="store_true", help="skip the video")
+    lj.add_argument("--figure", help="PNG of Fx, Fy with the peaks (default: --out with .png)")
+    lj.add_argument("--wobbling", action="store_true", help="soft-tissue masses on shank and thigh (leglab extension)")
+    lj.add_argument("--onsets", help="JSON onset file (as written by 'leglab optimize'); default: stored optimum")
+    lj.add_argument("--json", action="store_true", help="print one JSON object")
+    lj.add_argument("--heel", choices=list(HEEL_MODES), default=HEEL_PAD["mode"],
+                    help=f"heel: the thesis's fixation of the foot angle or a compliant heel pad (default {HEEL_PAD['mode']})")
+    lj.add_argument("--touchdown-velocities", choices=list(TOUCHDOWN_VELOCITY_MODES), default=TOUCHDOWN.velocities,
+                    help=f"touch-down segment angular velocities (default {TOUCHDOWN.velocities}; docs/provenance.md)")
+    video_options(lj)
+    lj.add_argument("--flight", type=number("--flight", 0.0, 2.0), default=0.35,
+                    help="seconds of flight shown in the video, 0-2 (default 0.35)")
+    table_options(lj)
+    lj.set_defaults(func=run)
+
+
+def run(args) -> int:
+    from leglab.studies import analysis
+    from leglab.jumpers import longjump
+    from leglab.optimization import longjump as longjump_opt
+    from leglab.outputs import render
+    video = None if args.no_video else args.out
+    figure = args.figure or (str(Path(args.out).with_suffix(".png")) if args.out else None)
+    analysis_png = str(Path(figure).with_name(Path(figure).stem + "_analysis.png")) if figure else None
+    outputs(**{"--out": (video, ".mp4"), "--figure": (figure, ".png"), "analysis figure": (analysis_png, ".png"),
+                **table_outputs(args)})
+    if video:
+        video_backend()
+        from leglab.outputs.render import frame_times
+        try:
+            frame_times(0.5, args.fps, args.speed)  # a typical jump's length: fails on a frame count out of range
+        except ValueError as exc:
+            raise UsageError(str(exc)) from None
+    try:
+        onsets = longjump.load_onsets(args.onsets) if args.onsets else None
+        heel = {"mode": args.heel}
+        td = longjump.make_touchdown(velocities=args.touchdown_velocities)
+        say(f"simulating the long jump ({'wobbling masses' if args.wobbling else 'rigid'}) ...")
+        result = longjump.simulate(onsets, wobbling=args.wobbling, flight=args.flight if video else 0.0, heel=heel,
+                                   touchdown=td)
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
+    if result.distance is None:
+        raise RunError("no take-off within 0.4 s of contact")
+    stats = analysis.summary(result)
+    setup = longjump.LongJumpSetup(dict(result.inputs["onsets"]), args.wobbling, touchdown=td, heel=heel)
+    on_bound = longjump_opt.optimum_bounds(setup.onsets, longjump.preactivation_limits(setup), result.contact_time)
+    summary = {
+        "distance_m": result.distance, "contact_time_s": result.contact_time,
+        "takeoff_angle_deg": result.takeoff_angle_deg, "takeoff_speed_m_s": result.takeoff_speed,
+        **{k: stats[k] for k in ("passive_peak_N", "passive_peak_time_s", "active_peak_N", "active_peak_time_s",
+                                 "k_act_N_per_m", "stv", "ankle_flexion_deg", "knee_flexion_deg")},
+        "preactivation": result.preactivation, "heel_load_interval_s": analysis.heel_load_interval(result),
+        "passive_fx_fy_ratio": analysis.passive_fx_fy_ratio(result),
+        "foot_dy_m": analysis.foot_vertical_displacement(result), "rc_active": stats.get("rc_active_range"),
+        "optimum_on_bound": on_bound, "heel": args.heel, "touchdown_velocities": args.touchdown_velocities,
+        "wobbling": args.wobbling, "onsets": result.inputs["onsets"], "video": None, "figure": None,
+        "analysis_figure": None,
+    }
+    if video:
+        model = longjump.build_model(wobbling=args.wobbling, heel=heel)
+        ball = model.site("ball").id
+        summary["video"] = render.render_video(model, result, video, speed=args.speed, fps=args.fps,
+                                               grf_point=lambda m, d: d.site_xpos[ball].copy(), progress=True,
+                                               muscles=not args.no_muscles, color_by=args.color_by, panel=args.panel)
+    if figure:
+        peaks = {"passive": (stats["passive_peak_N"], stats["passive_peak_time_s"]),
+                 "active": (stats["active_peak_N"], stats["active_peak_time_s"])}
+        stance = result.t <= result.contact_time + 0.005
+        summary["figure"] = render.grf_figure(result, figure, peaks=peaks, t_max=float(result.t[stance][-1]),
+                                              title=f"long jump take-off ({'wobbling' if args.wobbling else 'rigid'})")
+        from leglab.outputs import figures
+        summary["analysis_figure"] = figures.longjump_analysis_figure(result, analysis_png)
+    summary.update(write_tables(args, result))
+    if args.json:
+        print(json.dumps(jsonable(summary), sort_keys=True))
+    else:
+        print(f"long jump take-off ({'with' if args.wobbling else 'no'} wobbling masses)")
+        print(f"  distance        {result.distance:7.3f} m (from the ball at take-off, ch. IV Eq. A10)")
+        print(f"  contact time    {result.contact_time * 1e3:7.1f} ms")
+        print(f"  take-off        {result.takeoff_speed:7.3f} m/s at {result.takeoff_angle_deg:.1f} deg")
+        for name in ("passive", "active"):
+            v, t = stats[f"{name}_peak_N"], stats[f"{name}_peak_time_s"]
+            print(f"  {name} peak    " + ("   none" if v is None else f"{v:7.0f} N at {t * 1e3:.1f} ms"))
+        if stats["k_act_N_per_m"] is not None:
+            print(f"  k_ACT, STV      {stats['k_act_N_per_m'] / 1e3:7.1f} kN/m, {stats['stv'] * 100:.1f} %")
+        print(f"  knee, ankle     {stats['knee_flexion_deg']:7.1f} deg, {stats['ankle_flexion_deg']:.1f} deg flexion")
+        heel_iv = summary["heel_load_interval_s"]
+        print("  heel loaded     " + ("  never" if heel_iv is None else
+                                      f"{heel_iv[0] * 1e3:7.1f} to {heel_iv[1] * 1e3:.1f} ms"))
+        pre = {m: n for m, n in summary["preactivation"].items() if n > 0}
+        print("  preactivation   " + (", ".join(f"{m} {n:.3f}" for m, n in pre.items()) or "none"))
+        for line in on_bound:
+            print(f"  warning: optimum on a bound: {line}")
+        for key in ("video", "figure", "analysis_figure", "sto", "mot", "csv"):
+            if summary[key]:
+                print(f"  {key:15s} {summary[key]}")
+    return 0

@@ -1,0 +1,49 @@
+"""``leglab sweep``: angle of attack x stiffness sweep of a ch. II model (Fig. 5)."""
+from __future__ import annotations
+
+from leglab.cli.common import UsageError, number, outputs, print_result
+
+
+def add_parser(sub) -> None:
+    """Add the subcommand to the ``leglab`` parser's subparsers ``sub``."""
+    from leglab.analytic.springmass import MODELS as SPRINGMASS_MODELS
+    sw = sub.add_parser("sweep", help="angle of attack x stiffness sweep of a ch. II model (Fig. 5)")
+    sw.add_argument("model", choices=list(SPRINGMASS_MODELS))
+    sw.add_argument("--n", type=number("--n", 2, 400, integer=True), default=40,
+                    help="grid points per axis, 2-400 (default 40)")
+    sw.add_argument("--alpha-min", type=number("--alpha-min", 0.0, 90.0, lo_open=True, hi_open=True), default=30.0)
+    sw.add_argument("--alpha-max", type=number("--alpha-max", 0.0, 90.0, lo_open=True, hi_open=True), default=85.0)
+    sw.add_argument("--k-min", type=number("--k-min", 0.0, 1e7, lo_open=True), default=4e3)
+    sw.add_argument("--k-max", type=number("--k-max", 0.0, 1e7, lo_open=True), default=40e3)
+    sw.add_argument("--v0", type=number("--v0", 0.0, 50.0, lo_open=True, hi_open=True), default=8.2)
+    sw.add_argument("--workers", type=number("--workers", 1, 64, integer=True), default=1,
+                    help="processes, 1-64 (default 1)")
+    sw.add_argument("--png", default="sweep.png"), sw.add_argument("--npz", default="sweep.npz")
+    sw.add_argument("--json", action="store_true")
+    sw.set_defaults(func=run)
+
+
+def run(args) -> int:
+    import numpy as np
+
+    from leglab.analytic import springmass as sm
+    outputs(**{"--png": (args.png, ".png"), "--npz": (args.npz, ".npz")})
+    if args.alpha_min >= args.alpha_max or args.k_min >= args.k_max:
+        raise UsageError(f"sweep ranges must be increasing: --alpha-min {args.alpha_min} < --alpha-max "
+                         f"{args.alpha_max}, --k-min {args.k_min} < --k-max {args.k_max}")
+    alphas = np.linspace(args.alpha_min, args.alpha_max, args.n)
+    ks = np.linspace(args.k_min, args.k_max, args.n)
+    executor = None
+    if args.workers > 1:
+        from concurrent.futures import ProcessPoolExecutor
+        executor = ProcessPoolExecutor(args.workers)
+    try:
+        s = sm.sweep(args.model, alpha0_deg=alphas, k=ks, v0=args.v0, executor=executor, progress=True)
+    except (TypeError, ValueError) as exc:
+        raise UsageError(str(exc)) from None
+    finally:
+        if executor:
+            executor.shutdown()
+    files = sm.save_sweep(s, args.npz, args.png)
+    print_result({"optimum": s["optimum"], "minimal_stiffness_99_N_per_m": s["minimal_stiffness"], **files}, args.json)
+    return 0

@@ -1,0 +1,132 @@
+"""``leglab threeseg``: the ch. III three-segment spring leg -- tables, bifurcations, maps, hop."""
+from __future__ import annotations
+
+import math
+import json
+
+from leglab.cli.common import RunError, UsageError, jsonable, number, outputs, print_result, say
+
+
+def add_parser(sub) -> None:
+    """Add the subcommand to the ``leglab`` parser's subparsers ``sub``."""
+    ts = sub.add_parser("threeseg", help="thesis ch. III three-segment spring leg: tables, bifurcations, maps, hop")
+    ts.add_argument("what", choices=["tables", "bifurcation", "map", "workrange", "asymmetric", "hop"])
+    ts.add_argument("--design", default="2:5:5", help="segment ratio foot:shank:thigh (default 2:5:5)")
+    ts.add_argument("--nu", type=number("--nu", 0.0, 10.0, lo_open=True), default=2.0,
+                    help="torque exponent, (0, 10] (default 2)")
+    ts.add_argument("--phi0", type=number("--phi0", 0.0, 180.0, lo_open=True, hi_open=True), default=150.0,
+                    help="nominal (ankle) angle in deg (default 150)")
+    ts.add_argument("--phi23", type=number("--phi23", 0.0, 180.0, lo_open=True, hi_open=True),
+                    help="nominal knee angle in deg for an asymmetric bifurcation")
+    ts.add_argument("--step", type=number("--step", 0.5, 20.0), default=5.0,
+                    help="grid step of the asymmetric map in deg, 0.5-20 (default 5)")
+    ts.add_argument("--png", help="figure file (map, workrange, asymmetric)")
+    ts.add_argument("--vx", type=number("--vx", -20.0, 20.0), default=0.0)
+    ts.add_argument("--vy", type=number("--vy", -20.0, 20.0), default=-1.0)
+    ts.add_argument("--alpha0", type=number("--alpha0", 0.0, 180.0, lo_open=True, hi_open=True), default=90.0)
+    ts.add_argument("--c23", type=number("--c23", 0.0, None, lo_open=True), default=2000.0)
+    ts.add_argument("--mass", type=number("--mass", 0.0, None, lo_open=True), default=80.0)
+    ts.add_argument("--json", action="store_true")
+    ts.set_defaults(func=run)
+
+
+def _design(text):
+    from leglab.analytic.threeseg import LegDesign
+    try:
+        parts = [float(x) for x in text.split(":")]
+        if len(parts) != 3:
+            raise ValueError
+    except ValueError:
+        raise UsageError(f"--design {text!r}: expected three numbers foot:shank:thigh, e.g. 2:5:5") from None
+    if not all(math.isfinite(x) and x > 0 for x in parts):
+        raise UsageError(f"--design {text!r}: every segment ratio must be a finite number > 0, e.g. 2:5:5")
+    try:
+        return LegDesign.from_ratio(*parts)
+    except ValueError as exc:
+        raise UsageError(f"--design {text!r}: {exc}") from None
+
+
+def _ratio_text(design) -> str:
+    """2:5:5 style text of a design's relative segment lengths (smallest integer ratio if there is one)."""
+    lam = [design.lambda1, design.lambda2, design.lambda3]
+    for scale in range(1, 101):
+        r = [x / min(lam) * scale for x in lam]
+        if all(abs(v - round(v)) < 1e-6 for v in r):
+            return ":".join(str(int(round(v))) for v in r)
+    return ":".join(f"{x:.3f}" for x in lam)
+
+
+def run(args) -> int:
+    import math
+
+    import numpy as np
+
+    from leglab.outputs import figures
+    from leglab.analytic import threeseg as ts
+    design = _design(args.design)
+    figure_default = {"map": "threeseg_map.png", "workrange": "threeseg_fig9.png", "asymmetric": "threeseg_fig11.png"}
+    if args.png and args.what not in figure_default:
+        raise UsageError(f"--png {args.png!r}: 'threeseg {args.what}' draws no figure; --png is for "
+                         f"{', '.join(figure_default)}")
+    png = args.png or figure_default.get(args.what)
+    if png:
+        outputs(**{"--png": (png, ".png")})
+    out: dict = {"design": _ratio_text(design), "lambda": [design.lambda1, design.lambda2, design.lambda3]}
+    if args.what in ("workrange", "asymmetric"):
+        say(f"computing threeseg {args.what} (this takes a while; progress below) ...")
+    try:
+        if args.what == "tables":
+            out["tab1"] = [{"lambda2_over_lambda1": k, "phi23_crit_deg": a, "phi12_ref_deg": b}
+                           for k in (1.0, 1.25, 1.5, 2.0, 2.5, 3.0, 10.0) for a, b in [ts.knee_critical_angle(k)]]
+            out["tab2"] = [{"nu": nu, "lambda2_crit": c[0], "phi_b_crit_deg": c[1], "phi_0_crit_deg": c[2]}
+                           for nu in (0.5, 1.0, 1.5, 2.0, 2.5) for c in [ts.critical_nominal_angle(nu)]]
+        elif args.what == "bifurcation":
+            pb = ts.symmetric_bifurcation(args.phi0, design.lambda2, args.nu)
+            dphi, dlam = ts.symmetric_working_range(args.phi0, design.lambda2, args.nu)
+            out.update(phi0_deg=args.phi0, nu=args.nu, phi_b_deg=pb, working_range_deg=dphi, working_range_lambda=dlam)
+            if args.phi23 is not None:
+                out["asymmetric"] = ts.asymmetric_working_range(design, args.phi0, args.phi23, args.nu)
+        elif args.what == "map":
+            springs = [ts.Springs(math.radians(a), math.radians(b), design.r_lambda, args.nu)
+                       for a, b in ((args.phi0 - 10, args.phi0), (args.phi0, args.phi0), (args.phi0, args.phi0 - 10))]
+            out["figure"] = figures.threeseg_configuration_map(design, springs, png,
+                                                               title=f"{args.design}, nu = {args.nu:g}")
+        elif args.what == "workrange":
+            grid = np.linspace(0.2, 0.49, 12)
+            data = figures.threeseg_working_range_curves(grid, (1.0, 1.5, 2.0, 3.0), png, progress=True)
+            out["fig9"] = {f"nu={nu:g}": {"lambda2": grid.tolist(), **{k: list(v) for k, v in rows.items()}}
+                           for nu, rows in data.items()}
+            out["figure"] = png
+        elif args.what == "asymmetric":
+            g12 = np.arange(60.0, 176.0, args.step)
+            g23 = np.arange(60.0, 176.0, args.step)
+            maps = ts.working_range_map(design, args.nu, g12, g23, progress=True)
+            i, j = np.unravel_index(np.nanargmax(maps["dlambda"]), maps["dlambda"].shape)
+            out["optimum"] = {"phi12_0_deg": g12[j], "phi23_0_deg": g23[i], "dlambda": maps["dlambda"][i, j],
+                              "r_c": maps["r_c"][i, j]}
+            out["figure"] = figures.threeseg_asymmetric_maps(g12, g23, maps, png,
+                                                             title=f"{args.design}, nu = {args.nu:g}")
+        elif args.what == "hop":
+            setup = ts.HopSetup(design=design, springs=ts.Springs.symmetric(design, args.phi0, nu=args.nu),
+                                v0=(args.vx, args.vy), alpha0_deg=args.alpha0, c23=args.c23, mass=args.mass)
+            r = ts.simulate(setup)
+            e = r.energy
+            out.update(contact_time_s=r.contact_time, takeoff_velocity=r.takeoff_velocity,
+                       max_leg_shortening_m=r.max_leg_shortening, peak_force_N=r.peak_force,
+                       energy_drift_rel=float((e.max() - e.min()) / e[0]))
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
+    except RuntimeError as exc:
+        raise RunError(str(exc)) from None
+    if args.json:
+        print(json.dumps(jsonable(out), sort_keys=True))
+    elif args.what == "tables":
+        print("Tab. 1  lambda2/lambda1  phi23,Crit  phi12,Ref")
+        for row in out["tab1"]:
+            print(f"        {row['lambda2_over_lambda1']:8.2f}   {row['phi23_crit_deg']:7.1f}    {row['phi12_ref_deg']:6.1f}")
+        print("Tab. 2  nu   lambda2,Crit  phi_B,Crit  phi_0,Crit")
+        for row in out["tab2"]:
+            print(f"        {row['nu']:3.1f}  {row['lambda2_crit']:8.3f}   {row['phi_b_crit_deg']:8.1f}   {row['phi_0_crit_deg']:8.1f}")
+    else:
+        print_result(out, False)
+    return 0

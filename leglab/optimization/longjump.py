@@ -1,0 +1,261 @@
+"""Stimulation search of the ch. V long jumper: the distance objective, many jumps at once, and the optimiser.
+
+:func:`optimize` maximises the jump distance over the six switch times (Nelder-Mead as the thesis, ch. V, or
+CMA-ES), on the MJCF model or its compiled planar twin; :func:`batch_distances` evaluates many onset sets in one
+threaded ``mujoco.rollout`` or on the twin's threads; :func:`optimum_bounds` reports the parameters of an optimum
+that sit on a bound of the feasible region.
+"""
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import replace
+
+import mujoco
+import numpy as np
+
+from leglab.jumpers.longjump import (
+    DEFAULT_VARIANT, MIN_CONTACT, MUSCLES, LongJumpRun, LongJumpSetup, check_longjump_onsets, preactivation_limits,
+    save_onsets,
+)
+from leglab.optimization.search import maximize, on_bounds
+from leglab.physics import params
+from leglab.physics.ballistics import jump_distance
+from leglab.sim import passive
+from leglab.sim.engine import SimulationDiverged, hill_callbacks, layout, resolve_backend
+from leglab.twins.planar import ENGINES, PlanarTwin
+from leglab.util.validate import choice, number
+
+
+class DistanceObjective:
+    """Jump distance as a function of the six onsets (clipped to [-1, 1] s); -1 for failed jumps.
+
+    ``engine``: ``"mujoco"`` (the MJCF model, lean :meth:`LongJumpRun.distance` path) or ``"planar"`` (the
+    compiled twin, :mod:`leglab.twins.planar`).  Picklable: each process builds its own model on first use, so CMA-ES
+    populations can run on any executor.  Every evaluation starts from the touch-down state, so the value does
+    not depend on history.
+    """
+
+    def __init__(self, wobbling=False, variant=DEFAULT_VARIANT, timestep=None, touchdown=None, ball_law=None,
+                 heel=None, se_compliance=1.0, engine="mujoco"):
+        self.engine = choice("engine", engine, ENGINES)
+        self.setup = LongJumpSetup(dict(params.THESIS_OPTIMUM_ONSETS), bool(wobbling), variant,
+                                   touchdown or params.TOUCHDOWN, ball_law=ball_law, heel=heel,
+                                   se_compliance=se_compliance)
+        self.timestep = timestep
+        self._run = None
+        self._twin = None
+
+    def __getstate__(self):
+        return {"setup": self.setup, "timestep": self.timestep, "engine": self.engine, "_run": None, "_twin": None}
+
+    def twin(self):
+        """The planar twin of this objective's model (built once)."""
+        if self._twin is None:
+            self._twin = PlanarTwin(self.setup, self.timestep)
+        return self._twin
+
+    def batch(self, xs, nthread=None) -> list:
+        """Distances of a population: one threaded rollout (MuJoCo) or the twin on threads; same values as calls."""
+        nthread = nthread or os.cpu_count() or 1
+        rows = np.clip(np.asarray(xs, float).reshape(-1, len(MUSCLES)), -1.0, 1.0)
+        if self.engine == "planar":
+            ds = self.twin().distances(rows, nthread)
+            return [-1.0 if math.isnan(v) else float(v) for v in ds]
+        onsets = [dict(zip(MUSCLES, x.tolist())) for x in rows]
+        try:
+            ds = batch_distances(onsets, nthread=nthread, timestep=self.timestep, setup=self.setup)
+        except SimulationDiverged:  # one member diverged: score each alone (a diverged jump scores -1)
+            return [self(x) for x in rows]
+        return [-1.0 if v is None else float(v) for v in ds]
+
+    def __call__(self, x):
+        x = np.clip(np.asarray(x, float), -1.0, 1.0)
+        if self.engine == "planar":
+            v = float(self.twin().distances(x[None, :])[0])
+            return -1.0 if math.isnan(v) else v
+        if self._run is None:
+            self._run = LongJumpRun(replace(self.setup), self.timestep)
+        run = self._run
+        run.set_onsets(dict(zip(MUSCLES, x.tolist())), checked=True)
+        try:
+            run.reset()
+            jd = run.distance()
+        except (ValueError, SimulationDiverged):
+            return -1.0
+        return -1.0 if jd is None else float(jd)
+
+
+#: how close (in N_PREACT) a preactivation must come to its feasibility limit to count as "on the bound"
+BOUND_TOL = 0.01
+
+
+def optimum_bounds(onsets: dict, limits: dict, contact_time: float | None = None, tol: float = BOUND_TOL) -> list:
+    """Parameters of an onset set that lie on a bound of the feasible region, as readable strings.
+
+    Bounds: the search box [-1, 1] s and, for a preactivated muscle, the largest feasible N_PREACT
+    (``limits``, :func:`preactivation_limits`).  A muscle switched on after take-off (onset > ``contact_time``)
+    is off: the distance does not depend on its onset, so it is not reported.
+    """
+    out = [f"{m}: onset {onsets[m]:+.4f} s at the search bound" for m in on_bounds(
+        [onsets[m] for m in MUSCLES], -1.0, 1.0, atol=1e-6, names=MUSCLES)
+        if not (contact_time is not None and onsets[m] > contact_time)]
+    for m in MUSCLES:
+        n = -onsets[m]
+        if n > 0 and limits[m] - n <= tol:
+            out.append(f"{m}: N_PREACT {n:.4f} within {limits[m] - n:.4f} of its feasibility limit {limits[m]:.4f} "
+                       f"(active state q -> 1 at the touch-down fibre length)")
+    return out
+
+
+def optimize(onsets0=None, *, method: str = "nelder-mead", wobbling: bool = False, variant: str = DEFAULT_VARIANT,
+             max_evaluations: int = 400, progress: bool = True, out=None, timestep: float | None = None, seed: int = 0,
+             executor="process", max_workers=None, touchdown: params.TouchDown | None = None,
+             ball_law: dict | None = None, heel: dict | None = None, se_compliance: float = 1.0,
+             engine: str = "mujoco"):
+    """Switch times that maximise the jump distance (Nelder-Mead as the thesis did, or CMA-ES).
+
+    Starts from ``onsets0`` (default: the thesis's reported optimum).  Onsets are bounded to [-1, 1] s.
+    ``executor`` evaluates CMA-ES populations in parallel (:mod:`leglab.util.parallel`; e.g. ``"process"`` or a
+    Dask client's executor).  ``engine="planar"`` searches on the compiled planar twin (:mod:`leglab.twins.planar`;
+    CMA-ES populations on ``max_workers`` threads, default all cores) and re-simulates the optimum in MuJoCo;
+    ``result.distances`` holds both ({"planar": ..., "mujoco": ...}) and the returned distance is MuJoCo's.
+    Writes the result as JSON to ``out`` if given.
+
+    Returns:
+        An :class:`~leglab.optimization.search.OptimizationResult`: ``best`` the onsets (muscle -> s, negative =
+        N_PREACT), ``value`` the distance (m; MuJoCo's), ``n_evaluations``, ``history``, ``on_bound`` the
+        parameters of the optimum on a bound of the feasible region (:func:`optimum_bounds`),
+        ``preactivation_limits`` and ``distances`` per engine.
+    """
+    onsets0 = dict(params.THESIS_OPTIMUM_ONSETS) if onsets0 is None else check_longjump_onsets(onsets0)
+    distance = DistanceObjective(wobbling, variant, timestep, touchdown, ball_law, heel, se_compliance, engine)
+    if engine == "planar" and executor == "process":
+        executor = "rollout"  # the twin's own threads: no processes, no pickling, no GIL in the compiled loop
+
+    x0 = np.array([onsets0[m] for m in MUSCLES])
+    res = maximize(distance, x0, method=method, max_evaluations=max_evaluations, initial_step=0.05, progress=progress,
+                   desc=f"long jump onsets ({engine})", seed=seed, executor=executor, max_workers=max_workers)
+    if res.value <= -1.0:
+        raise ValueError(f"no feasible onset set found in {res.n_evaluations} simulations from onsets0 = {onsets0} "
+                         f"(every jump failed or had an infeasible preactivation)")
+    best = dict(zip(MUSCLES, np.clip(res.x, -1.0, 1.0).tolist()))
+    res.distances = {engine: res.value}
+    if engine == "planar":
+        check = DistanceObjective(wobbling, variant, timestep, touchdown, ball_law, heel, se_compliance)
+        res.distances["mujoco"] = check(np.array([best[m] for m in MUSCLES]))
+        res.value = res.distances["mujoco"]
+    limits = preactivation_limits(replace(distance.setup, onsets=best), timestep)
+    try:
+        t_c = LongJumpRun(replace(distance.setup, onsets=best), timestep).run(fast=True).contact_time
+    except (ValueError, SimulationDiverged):
+        t_c = None
+    res.best = best
+    res.on_bound = optimum_bounds(best, limits, t_c)
+    res.preactivation_limits = limits
+    if out is not None:
+        save_onsets(out, best, distance_m=res.value, method=method, n_evaluations=res.n_evaluations,
+                    wobbling=wobbling, variant=variant, on_bound=res.on_bound, engine=engine,
+                    distances_m=res.distances)
+    return res
+
+
+#: first rollout window (s) of :func:`batch_distances`: a little above the stored optimum's 90 ms contact; jumps
+#: still in contact at its end are rolled out again from touch-down over windows 1.5x longer, up to t_max (continuing from the saved state would
+#: lose MuJoCo's constraint warm start and change the last bits)
+BATCH_WINDOW = 0.11
+#: the most threads a batch may use
+MAX_THREADS = 256
+
+
+def batch_distances(onsets_list, *, engine: str = "mujoco", nthread: int = 2, window: float | None = None,
+                    wobbling: bool = False, variant: str = DEFAULT_VARIANT, timestep: float | None = None,
+                    setup: LongJumpSetup | None = None) -> list:
+    """Jump distances (m) of many onset sets; None for an infeasible preactivation or no take-off.
+
+    ``engine="mujoco"``: threaded ``mujoco.rollout`` (native callbacks, no GIL), first for ``window`` s
+    (default :data:`BATCH_WINDOW`); jumps still in contact are rolled out again from touch-down over windows
+    1.5x longer, up to t_max; take-off is located in the states exactly as in the recorded run, so the distances are those
+    of :meth:`LongJumpRun.run` bit for bit.  ``engine="planar"``: the compiled planar twin
+    (:mod:`leglab.twins.planar`) on ``nthread`` threads (it agrees with MuJoCo to ~1e-13 m, tested).
+    ``setup`` (a :class:`LongJumpSetup`, onsets ignored) sets the model, touch-down and contact laws instead
+    of ``wobbling`` and ``variant``.
+    """
+    choice("engine", engine, ENGINES)
+    nthread = number("nthread", nthread, 1, MAX_THREADS, integer=True)
+    window = BATCH_WINDOW if window is None else number("window (s)", window, 0.0, 2.0, lo_open=True)
+    setup = replace(setup) if setup is not None else LongJumpSetup(dict(params.THESIS_OPTIMUM_ONSETS), wobbling, variant)
+    onsets_list = [check_longjump_onsets(o) for o in onsets_list]
+    if engine == "planar":
+        rows = np.array([[o[m] for m in MUSCLES] for o in onsets_list], float).reshape(-1, len(MUSCLES))
+        ds = PlanarTwin(setup, timestep).distances(rows, nthread)
+        return [None if math.isnan(v) else float(v) for v in ds]
+    return _rollout_distances(onsets_list, nthread, window, setup, timestep)
+
+
+def _rollout_distances(onsets_list, nthread, window, setup, timestep) -> list:
+    def single(onsets):
+        return LongJumpRun(replace(setup, onsets=onsets), timestep).run().distance
+    import mujoco.rollout as rollout
+    if resolve_backend("native") != "native":
+        return [single(o) for o in onsets_list]
+    runs = LongJumpRun(setup, timestep)
+    m = runs.model
+    dt = m.opt.timestep
+    n_max = int(round((setup.t_max + setup.flight) / dt))
+    spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
+    trajs, controls, valid = [], [], []
+    for onsets in onsets_list:
+        runs.set_onsets(onsets, checked=True)
+        try:
+            runs.reset()
+        except ValueError:  # infeasible preactivation at touch-down: no jump (as DistanceObjective)
+            valid.append(False)
+            continue
+        valid.append(True)
+        s0 = np.empty(mujoco.mj_stateSize(m, spec))
+        mujoco.mj_getState(m, runs.data, s0, spec)
+        trajs.append([s0[None, :]])
+        controls.append(runs._ctrl_table())
+    out = [None] * len(trajs)
+    lay = layout(m)
+    nq, nv = m.nq, m.nv
+    datas = [mujoco.MjData(m) for _ in range(max(1, nthread))]
+    feasible = [o for o, v in zip(onsets_list, valid) if v]
+    pending = list(range(len(trajs)))
+    alone = []
+    first = max(3, int(round(window / dt)))
+    windows = sorted({min(n_max, int(first * 1.5 ** i)) for i in range(12)})  # growing, up to t_max
+    for nstep in windows:
+        if not pending:
+            break
+        state0 = np.array([trajs[b][0][0] for b in pending])
+        ctrl = np.array([controls[b][:nstep] for b in pending])
+        with hill_callbacks("native"):
+            states, _ = rollout.rollout(m, datas, state0, ctrl, nstep=nstep)
+        still = []
+        with hill_callbacks("native"):
+            for row, b in enumerate(pending):
+                # sample k of the recorded run is the state at time k dt: sample 0 = the touch-down state
+                traj = np.vstack([trajs[b][0], states[row]])
+                qpos, qvel = traj[:, 1:1 + nq], traj[:, 1 + nq:1 + nq + nv]
+                fy = passive.grf_y_series(lay, np.ascontiguousarray(qpos), np.ascontiguousarray(qvel), m.numeric_data)
+                t = np.arange(traj.shape[0]) * dt
+                idx = np.flatnonzero((t > MIN_CONTACT) & (fy <= 0.0))
+                if idx.size == 0 or not np.all(np.isfinite(traj)):
+                    if nstep < n_max and np.all(np.isfinite(traj)):
+                        still.append(b)
+                    else:  # no take-off within t_max, or diverged: the recorded run says which (below)
+                        alone.append(b)
+                    continue
+                k = int(idx[0])
+                if k < 3:
+                    alone.append(b)
+                    continue
+                _, com, vel, ball = runs._crossing(traj[k - 2:k], spec, k, controls[b])
+                out[b] = jump_distance(com[0] - ball[0], com[1], vel[0], vel[1], -m.opt.gravity[2])
+        pending = still
+    for b in alone:  # outside the callbacks: a recorded run compiles its own model
+        out[b] = single(feasible[b])
+    it = iter(out)
+    return [next(it) if v else None for v in valid]

@@ -1,0 +1,54 @@
+"""The passive and active peaks of a vertical ground reaction force (thesis ch. II and ch. V definitions).
+
+A definition, not an analysis of one model: the spring-mass models fill their results with it and
+:mod:`leglab.studies.analysis` uses it for every model.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass
+class Peak:
+    """A force peak: value (N) and time (s); both None where the trace has no such peak."""
+
+    value: float | None
+    time: float | None
+
+
+
+def grf_peaks(t, fy, t_contact, passive_window=0.5, passive_until=None):
+    """Passive and active peaks of the vertical GRF (thesis ch. II, ch. V Results).
+
+    Passive: the first local maximum within ``passive_window`` * t_C, or, with ``passive_until`` (s), the
+    largest local maximum up to that time (thesis ch. V: "a first high force peak ... within the first
+    30 - 40 ms"; with a heel strike after the ball's impact the GRF has two early humps).  Active: the largest
+    value after the local minimum that follows it.  With a single hump the passive peak is None and the active
+    peak is the maximum; with ``passive_until``, a GRF that only decays after its passive peak has no active
+    peak (None).
+    """
+    t, fy = np.asarray(t), np.asarray(fy)
+    stance = t <= t_contact
+    t, fy = t[stance], fy[stance]
+    if fy.size < 5:
+        return Peak(None, None), Peak(None, None)
+    interior = np.flatnonzero((fy[1:-1] > fy[:-2]) & (fy[1:-1] >= fy[2:])) + 1
+    if passive_until is None:
+        early = interior[t[interior] <= passive_window * t_contact]
+    else:
+        early = interior[t[interior] <= passive_until]
+        early = early[np.argsort(-fy[early], kind="stable")]  # the largest first
+    k_max = int(np.argmax(fy))
+    if early.size == 0 or early[0] == k_max and not np.any(fy[k_max + 1:] > 0.0):
+        return Peak(None, None), Peak(float(fy[k_max]), float(t[k_max]))
+    kp = int(early[0])
+    minima = np.flatnonzero((fy[kp + 1:-1] < fy[kp:-2]) & (fy[kp + 1:-1] <= fy[kp + 2:])) + kp + 1
+    if minima.size == 0:
+        if passive_until is not None:
+            return Peak(float(fy[kp]), float(t[kp])), Peak(None, None)
+        return Peak(None, None), Peak(float(fy[k_max]), float(t[k_max]))
+    km = int(minima[0])
+    ka = km + int(np.argmax(fy[km:]))
+    return Peak(float(fy[kp]), float(t[kp])), Peak(float(fy[ka]), float(t[ka]))
