@@ -1,4 +1,4 @@
-"""The OpenSim 4.6 squat jumper of shared/docs/opensim_speed.md (same segments, six Millard2012 muscles with
+"""The OpenSim 4.6 squat jumper of docs/sources.md, OpenSim comparison (same segments, six Millard2012 muscles with
 elastic tendons, 2-3 point paths, VSB joint limits, the Casius switch times), for leglab's benchmarks.
 
 Needs ``pip install opensim`` (4.6); not a leglab dependency.
@@ -12,7 +12,7 @@ import numpy as np
 
 from leglab.physics import params
 
-PATHS = {  # body: (x, y) in the segment frame, from shared/docs/opensim_speed.md §3.2
+PATHS = {  # body: (x, y) in the segment frame, fitted to the VSB §3 length polynomials
     "SOL": [("shank", 0.2702, -0.0196), ("foot", 0.2063, 0.0316)],
     "GAS": [("thigh", 0.0122, 0.0144), ("shank", 0.0492, 0.0000), ("foot", 0.2100, -0.0199)],
     "VAS": [("thigh", 0.1163, 0.1398), ("thigh", -0.0486, 0.0089), ("shank", 0.4094, 0.0089)],

@@ -108,15 +108,33 @@ def test_layers_import_downwards_only(graph):
     assert upward == []
 
 
-def test_importing_leglab_changes_no_environment_variable():
-    code = ("import os, importlib, pkgutil; before = dict(os.environ); import leglab; "
-            "[importlib.import_module(m.name) for m in pkgutil.walk_packages(leglab.__path__, 'leglab.') "
-            "if not m.name.endswith(('__main__', '.gym'))]; "
-            "changed = sorted(k for k in set(before) | set(os.environ) if before.get(k) != os.environ.get(k)); "
-            "print(changed); assert not changed, changed")
-    env = {k: v for k, v in os.environ.items() if k not in ("MUJOCO_GL", "PYOPENGL_PLATFORM", "LEGLAB_BACKEND")}
+def _changed_env(skip: tuple, env: dict) -> list:
+    """Environment variables that importing every leglab module (but those starting with ``skip``) changes."""
+    names = sorted(n for n in _modules() if not n.endswith("__main__") and not n.startswith(skip))
+    code = ("import os, importlib; before = dict(os.environ); "
+            f"[importlib.import_module(n) for n in {names!r}]; "
+            "print(sorted(k for k in set(before) | set(os.environ) if before.get(k) != os.environ.get(k)))")
     res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=300)
-    assert res.returncode == 0, res.stdout + res.stderr[-2000:]
+    assert res.returncode == 0, res.stderr[-2000:]
+    return ast.literal_eval(res.stdout.strip().splitlines()[-1])
+
+
+HEADLESS = {k: v for k, v in os.environ.items()
+            if k not in ("MUJOCO_GL", "PYOPENGL_PLATFORM", "LEGLAB_BACKEND", "DISPLAY", "WAYLAND_DISPLAY")}
+
+
+def test_importing_leglab_changes_no_environment_variable():
+    """Models, glue, studies, outputs and the CLI module change nothing on import (the CLI sets MUJOCO_GL in main)."""
+    assert _changed_env(("leglab.tasks",), HEADLESS) == []
+
+
+def test_tasks_choose_egl_only_where_dm_control_could_not_render():
+    """dm_control fixes its GL backend at import: without a display and without MUJOCO_GL, leglab.tasks picks EGL
+    (and EGL sets PYOPENGL_PLATFORM); with either given, importing it changes nothing."""
+    gym = ("leglab.tasks.gym",)  # Gymnasium's own import sets PYGAME_HIDE_SUPPORT_PROMPT
+    changed = _changed_env(gym, HEADLESS)
+    assert "MUJOCO_GL" in changed and set(changed) <= {"MUJOCO_GL", "PYOPENGL_PLATFORM"}
+    assert _changed_env(gym, {**HEADLESS, "MUJOCO_GL": "egl", "PYOPENGL_PLATFORM": "egl"}) == []
 
 
 def test_version_comes_from_the_package_metadata():

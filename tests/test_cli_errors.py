@@ -61,8 +61,9 @@ def test_bad_option_is_one_line_and_exit_2(tmp_path, capsys, monkeypatch, argv, 
 def test_outputs_that_collide_are_rejected_before_simulating(tmp_path):
     """leglab jump --out x.png used to write the video and then the figure over it; the suffix rule stops that
     (test above), and two outputs of the same kind may not share a file either."""
-    with pytest.raises(cli.UsageError, match="same file"):
-        cli._outputs(**{"--figure": (str(tmp_path / "a.png"), ".png"), "analysis figure": (str(tmp_path / "a.png"), ".png")})
+    from leglab.cli.common import UsageError, outputs
+    with pytest.raises(UsageError, match="same file"):
+        outputs(**{"--figure": (str(tmp_path / "a.png"), ".png"), "analysis figure": (str(tmp_path / "a.png"), ".png")})
     assert os.listdir(tmp_path) == []
 
 

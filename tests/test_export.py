@@ -34,17 +34,17 @@ def _check_states(result, header, labels, data, degrees=True):
 
 
 def test_long_jump_storage_motion_and_csv_read_back(jump, tmp_path):
-    sto = jump.to_sto(tmp_path / "jump.sto")
+    sto = export.write_storage(jump, tmp_path / "jump.sto")
     header, labels, data = export.read_storage(sto)
     _check_states(jump, header, labels, data)
     assert labels[1:7] == ["ball", "ankle", "knee", "hip", "ball_tx", "ball_ty"]
     assert np.array_equal(data[:, labels.index("ball_tx")], jump.ball[:, 0])
     # the knee column is the joint angle, 180 deg minus the thesis's inner knee angle at touch-down
     assert data[0, labels.index("knee")] == pytest.approx(180.0 - jump.inputs["touchdown"]["knee_deg"], abs=1e-9)
-    mot = jump.to_sto(tmp_path / "jump.mot", kind="motion")
+    mot = export.write_storage(jump, tmp_path / "jump.mot", "motion")
     h2, l2, d2 = export.read_storage(mot)
     assert l2 == labels[:7] and np.array_equal(d2, data[:, :7])
-    csv = jump.to_csv(tmp_path / "jump.csv")
+    csv = export.write_csv(jump, tmp_path / "jump.csv")
     lines = csv.read_text().splitlines()
     assert lines[0].split(",") == labels
     table = np.loadtxt(csv, delimiter=",", skiprows=1)
@@ -55,21 +55,21 @@ def test_long_jump_storage_motion_and_csv_read_back(jump, tmp_path):
 
 def test_squat_jump_storage(tmp_path):
     r = squatjump.simulate(**squatjump.reference_inputs("casius2013"), t_end=0.3)
-    header, labels, data = export.read_storage(r.to_sto(tmp_path / "squat.sto"))
+    header, labels, data = export.read_storage(export.write_storage(r, tmp_path / "squat.sto"))
     _check_states(r, header, labels, data)
     assert "ball_tx" not in labels
 
 
 def test_opensim_reads_the_file(jump, tmp_path):
     osim = pytest.importorskip("opensim")
-    path = jump.to_sto(tmp_path / "jump.sto")
+    path = export.write_storage(jump, tmp_path / "jump.sto")
     table = osim.TimeSeriesTable(str(path))
     assert table.getNumRows() == len(jump.t)
     assert list(table.getColumnLabels())[:4] == ["ball", "ankle", "knee", "hip"]
 
 
 def test_reader_rejects_a_table_that_contradicts_its_header(jump, tmp_path):
-    path = jump.to_sto(tmp_path / "jump.sto", kind="motion")
+    path = export.write_storage(jump, tmp_path / "jump.sto", "motion")
     text = path.read_text().replace(f"nRows={len(jump.t)}", f"nRows={len(jump.t) + 1}")
     path.write_text(text)
     with pytest.raises(ValueError, match=r"header nRows=\d+ but the table has \d+"):

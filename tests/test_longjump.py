@@ -6,6 +6,8 @@ import mujoco
 import numpy as np
 import pytest
 
+from leglab.physics.ballistics import jump_distance
+
 from leglab.studies import analysis
 from leglab.sim import engine
 from leglab.jumpers import longjump
@@ -65,8 +67,8 @@ def test_touchdown_state_matches_the_thesis_experiment():
 
 def test_takeoff_and_distance(jump):
     r = jump
-    assert r.distance == pytest.approx(longjump.jump_distance(r.takeoff_com[0] - r.takeoff_ball[0], r.takeoff_com[1],
-                                                              *r.takeoff_velocity))
+    assert r.distance == pytest.approx(jump_distance(r.takeoff_com[0] - r.takeoff_ball[0], r.takeoff_com[1],
+                                                     *r.takeoff_velocity, params.GRAVITY))
     # Eq. A10 against a brute-force ballistic flight
     t = np.linspace(0, 2, 200001)
     x = r.takeoff_com[0] + r.takeoff_velocity[0] * t

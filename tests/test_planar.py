@@ -177,7 +177,7 @@ def test_cached_touchdown_and_lean_paths_are_bit_identical(study_sets):
     recorded = []
     for o in onsets:
         fresh = longjump.LongJumpRun(replace(setup, onsets=o)).run().distance
-        run.setup.onsets = o
+        run.set_onsets(o)
         run.reset()
         lean = run.distance()
         run.reset()

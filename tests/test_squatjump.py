@@ -51,7 +51,7 @@ def test_wong_baseline_agrees_with_scipy_reference():
 
 
 def test_published_reference_trajectory(casius):
-    """VSB §9 (values as reproduced in shared/docs/opensim_speed.md §6): take-off 0.287 s, COM 1.138 m,
+    """VSB §9 (reference outcomes, docs/sources.md): take-off 0.287 s, COM 1.138 m,
     v_y 2.585 m/s, apex 1.479 m, initial Fy 800 N, peak Fy 2173 N at 0.089 s."""
     r = casius
     assert r.takeoff_time == pytest.approx(0.287, abs=1.5e-3)

@@ -36,15 +36,21 @@ def test_tab2_closed_forms(nu, l2, phib, phi0):
     assert b == pytest.approx(0.0, abs=1e-12)  # Eq. A13 is the vanishing square root of Eq. A12
 
 
-def test_extremes_are_stationary_points_of_a10():
-    for l2, nu in [(0.45, 1.0), (0.47, 1.5)]:
-        _, _, ext = ts.bifurcation_extremes(l2, nu)
-        for pb in ext:
-            if pb is None:
-                continue
-            h = 1e-4
-            d = (ts.nominal_angle_at_bifurcation(pb + h, l2, nu) - ts.nominal_angle_at_bifurcation(pb - h, l2, nu)) / (2 * h)
-            assert abs(d) < 1e-6
+@pytest.mark.parametrize("l2,nu", [(0.47, 1.5), (0.42, 2.0)])
+def test_extremes_are_stationary_points_of_a10(l2, nu):
+    """Where Eq. A12 has real roots (B >= 0), both extremes exist and are stationary points of Eq. A10."""
+    _, b, ext = ts.bifurcation_extremes(l2, nu)
+    assert b >= 0 and all(pb is not None for pb in ext)
+    for pb in ext:
+        h = 1e-4
+        d = (ts.nominal_angle_at_bifurcation(pb + h, l2, nu) - ts.nominal_angle_at_bifurcation(pb - h, l2, nu)) / (2 * h)
+        assert abs(d) < 1e-6
+
+
+def test_no_extremes_where_a12_has_no_real_root():
+    """B < 0 in Eq. A12 (e.g. lambda2 = 0.45, nu = 1): no extreme of the bifurcation angle."""
+    _, b, ext = ts.bifurcation_extremes(0.45, 1.0)
+    assert b < 0 and ext == [None, None]
 
 
 @pytest.mark.parametrize("phi0,nu", [(150, 2.0), (150, 1.0), (120, 1.0), (100, 1.5)])
@@ -80,11 +86,13 @@ def test_equilibrium_forms_agree():
     d = ts.HUMAN
     rng = np.random.default_rng(2)
     s = ts.Springs(math.radians(140), math.radians(160), 0.8, 2.0)
+    solved = 0
     for _ in range(20):
         lam = rng.uniform(0.5, 0.9)
         x = ts.solve_configuration(d, s, lam, [math.radians(110), math.radians(130)])
         if x is None:
             continue
+        solved += 1
         h1, h3 = ts.joint_distances(d, *x)
         m12, m23 = s.torques(*x)
         assert m12 * h3 + m23 * h1 == pytest.approx(0.0, abs=1e-12)  # Eq. 5
@@ -93,6 +101,7 @@ def test_equilibrium_forms_agree():
         assert np.max(np.abs(res)) < 1e-12  # Eq. 2a-c with M01 = 0
         r = ts.segment_vectors(d, *x).sum(0)
         assert np.hypot(*f) == pytest.approx(ts.leg_force(d, s, *x), rel=1e-9) and abs(r[0] * f[1] - r[1] * f[0]) < 1e-12
+    assert solved >= 15  # the check ran on most of the lengths drawn, not on none
 
 
 def test_leg_force_is_minus_energy_gradient_along_the_path():

@@ -2,6 +2,8 @@
 import numpy as np
 import pytest
 
+from leglab.physics.params import GRAVITY
+
 from leglab.physics import muscle as mus
 from leglab.analytic import twoseg as tw
 
@@ -38,7 +40,7 @@ def test_design_relations():
 
 def test_fig2_case():
     r = tw.simulate()
-    assert r.distance == pytest.approx(6.3, abs=0.01)  # calibrated r
+    assert r.distance == pytest.approx(6.3, abs=0.01)  # the moment arm was calibrated to this: a regression check only
     assert r.takeoff_angle_deg == pytest.approx(14.0, abs=1.5)  # thesis ~14 deg
     assert 4000 < r.first_peak < 6000  # thesis ~5 kN in the first 20 ms
     assert 230 < r.energy_lost < 340  # thesis ~280 J
@@ -85,3 +87,16 @@ def test_force_length_extension_of_fig7():
     assert float(mus.force_length(1 / 1.4, 0.56)) == pytest.approx(1 - ((1 / 1.4 - 1) / 0.56) ** 2)
     with pytest.raises(ValueError, match=r"fl_opt_ratio = 0.2 is out of range"):
         tw.simulate(fl_opt_ratio=0.2)
+
+
+@pytest.mark.parametrize("moment_arm", [0.035, 0.05])
+def test_distance_is_the_ballistic_flight_of_the_takeoff_state(moment_arm):
+    """Independent of the calibration and of Eq. A10's code: fly the COM from the recorded take-off state (last
+    sample) on a parabola to height 0, the root of y + vy t - g t^2 / 2 found by numpy, and measure x there."""
+    r = tw.simulate(moment_arm=moment_arm)
+    (x, y), (vx, vy) = r.com[-1], r.com_velocity[-1]
+    t_land = max(np.roots([-0.5 * GRAVITY, vy, y]).real)
+    assert r.distance == pytest.approx(x + vx * t_land, abs=1e-9)
+    # and the take-off itself: the leg force has returned to zero and the leg is back at its touch-down length
+    assert abs(r.f_g[-1]) < 1e-6 * r.peak_force
+    assert r.leg_length[-1] == pytest.approx(r.leg_length[0], rel=0.02)

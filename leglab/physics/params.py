@@ -3,7 +3,7 @@
 Sources are named as in ``docs/provenance.md``:
 
 * ``VSB §n`` -- section n of the Van Soest & Bobbert parameter document
-  (``shared/docs/vansoest_bobbert.md``), which cites the public code/data files
+  (docs/sources.md, "VSB §n"), which cites the public code/data files
   [JW17], [KL], [KLH], [WSJ] of that group.
 * ``thesis ch. X Eq./Tab. n`` -- Seyfarth (2000).
 

@@ -1,6 +1,6 @@
 """MuJoCo glue: the Hill-MTC callbacks, installed only while a leglab model computes.
 
-MuJoCo callbacks are process-wide (``shared/docs/mujoco_notes.md`` §0, §2).  leglab installs
+MuJoCo callbacks are process-wide (docs/sources.md, MuJoCo notes §0, §2).  leglab installs
 ``mjcb_act_dyn``, ``mjcb_act_bias`` and ``mjcb_passive`` only inside :func:`hill_callbacks` and
 removes them on exit, also after an exception, so other models compile and step unaffected.
 The callbacks read every parameter from the model they are called with (``actuator_user``), so

@@ -90,11 +90,22 @@ def _find(struct_address: int, arrays: dict, limit: int = 1 << 20, chunk: int = 
                                f"structs; use the Python callbacks")
 
 
+#: the smallest model with every array the native callbacks read (user actuator rows, numeric data, two
+#: activation states): the struct offsets are the same for every model, so no leglab model is needed to find them
+_PROBE = """
+<mujoco>
+  <size nuser_actuator="2"/>
+  <custom><numeric name="probe" data="1 2"/></custom>
+  <worldbody><body><joint name="j" type="slide"/><geom size="0.1" mass="1"/></body></worldbody>
+  <actuator><general joint="j" dyntype="user" actdim="2" biastype="user" user="1 2"/></actuator>
+</mujoco>
+"""
+
+
 @functools.lru_cache(maxsize=1)
 def offsets() -> dict:
     """Byte offsets of the pointer fields used by the native callbacks (found on a probe model)."""
-    from leglab.jumpers import squatjump
-    m = squatjump.build_model()
+    m = mujoco.MjModel.from_xml_string(_PROBE)
     d = mujoco.MjData(m)
     out = _find(m._address, {f: getattr(m, f) for f in _MODEL_FIELDS})
     out.update(_find(d._address, {f: getattr(d, f) for f in _DATA_FIELDS}))

@@ -3,7 +3,7 @@
        Structure only; every published number is applied from leglab.params when leglab loads
        the model (values written here are segment set 1 so that the file compiles on its own).
        Planar in x-z (MuJoCo z is the thesis/VSB y); hinge axes are -y so positive angles are
-       counter-clockwise from +x, exactly the VSB angles (shared/docs/vansoest_bobbert.md §1). -->
+       counter-clockwise from +x, exactly the VSB angles (VSB §1, docs/sources.md). -->
   <compiler angle="radian" autolimits="true"/>
   <option timestep="0.0002" integrator="RK4" gravity="0 0 -9.81">
     <flag contact="disable"/>
