@@ -281,7 +281,7 @@ def dask_speedup():
     out["cma_speedup"] = out["cma_400_serial_s"] / out["cma_400_dask_2_workers_s"]
     out["sweep_speedup"] = out["twomass_12x12_serial_s"] / out["twomass_12x12_dask_2_workers_s"]
     out["identical_results"] = (a.best == b.best and a.value == b.value
-                                and bool(np.array_equal(sw["distance"], sw2["distance"], equal_nan=True)))
+                                and bool(np.array_equal(sw.distance, sw2.distance, equal_nan=True)))
     return out
 
 

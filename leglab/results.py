@@ -263,3 +263,48 @@ class HopResult(SimulationResult):
     energy: np.ndarray | None = None
 
     SCALARS: ClassVar[tuple] = ("contact_time", "takeoff_velocity", "max_leg_shortening", "peak_force")
+
+
+@dataclass
+class SweepResult:
+    """An angle-of-attack x stiffness sweep of a ch. II model (Fig. 5 A-I).
+
+    Grids have shape (len(k), len(alpha0_deg)): jump ``distance`` (m; NaN without take-off), ``max_leg_shortening``
+    (m) and ``max_active_force`` (N; the two-mass model's active peak, the others' peak force).  ``optimum``:
+    {k (N/m), alpha0_deg, distance (m)} of the grid's best jump; ``minimal_stiffness`` the smallest k (N/m) whose
+    best jump reaches 99 % of the optimum; ``best_alpha_per_k`` the best angle (deg) in each row.
+    """
+
+    model: str
+    alpha0_deg: np.ndarray
+    k: np.ndarray
+    distance: np.ndarray
+    max_leg_shortening: np.ndarray
+    max_active_force: np.ndarray
+    optimum: dict
+    minimal_stiffness: float
+    best_alpha_per_k: np.ndarray
+
+    def save(self, path) -> str:
+        """Write the grids to one ``.npz``, atomically.  Returns the path as text."""
+        arrays = {k: v for k, v in self.__dict__.items() if isinstance(v, np.ndarray)}
+        with atomic_path(path, suffix=".npz") as tmp, open(tmp, "wb") as fh:
+            np.savez(fh, **arrays)
+        return str(path)
+
+
+@dataclass
+class FitResult:
+    """A least-squares fit of the two-mass model to a measured GRF (ch. II Numerical methods): the fitted
+    ``parameters`` by name, the RMS residual (N), whether the optimiser converged, its message and the number of
+    residual evaluations."""
+
+    parameters: dict
+    rms_residual_N: float
+    converged: bool
+    message: str
+    n_evaluations: int
+
+    def to_dict(self) -> dict:
+        """The fields as a JSON-safe dict."""
+        return jsonable(dict(self.__dict__))

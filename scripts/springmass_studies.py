@@ -10,6 +10,7 @@ from concurrent.futures import ProcessPoolExecutor
 import numpy as np
 
 from leglab.analytic import springmass as sm
+from leglab.outputs import figures
 
 
 def main():
@@ -27,13 +28,14 @@ def main():
         s = sm.sweep(model, alpha0_deg=alphas, k=ks, v0=8.2, executor=ex, progress=True)
         if ex:
             ex.shutdown()
-        sm.save_sweep(s, os.path.join(args.out, f"fig5_{model}.npz"), os.path.join(args.out, f"fig5_{model}.png"))
-        best = np.nanmax(s["distance"], axis=1)
-        out[model] = dict(optimum=s["optimum"], minimal_stiffness_99=s["minimal_stiffness"],
-                          minimal_stiffness_95=float(ks[np.argmax(best >= 0.95 * s["optimum"]["distance"])]),
+        s.save(os.path.join(args.out, f"fig5_{model}.npz"))
+        figures.sweep_figure(s, os.path.join(args.out, f"fig5_{model}.png"))
+        best = np.nanmax(s.distance, axis=1)
+        out[model] = dict(optimum=s.optimum, minimal_stiffness_99=s.minimal_stiffness,
+                          minimal_stiffness_95=float(ks[np.argmax(best >= 0.95 * s.optimum["distance"])]),
                           best_distance_per_k={f"{k / 1e3:.1f} kN/m": (float(b), float(a)) for k, b, a in
                                                zip(ks[::max(1, n // 12)], best[::max(1, n // 12)],
-                                                   s["best_alpha_per_k"][::max(1, n // 12)])})
+                                                   s.best_alpha_per_k[::max(1, n // 12)])})
     r = sm.simulate("twomass")
     out["twomass_tab1"] = dict(passive_peak_N=r.passive_peak, passive_peak_time_s=r.passive_peak_time,
                                active_peak_N=r.active_peak, active_peak_time_s=r.active_peak_time,

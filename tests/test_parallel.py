@@ -52,7 +52,7 @@ def test_sweep_and_cma_identical_on_a_process_pool():
         pooled = springmass.sweep("simple", executor=pool, **GRID)
         a = longjump_opt.optimize(method="cma", max_evaluations=24, progress=False, executor=pool)
     b = longjump_opt.optimize(method="cma", max_evaluations=24, progress=False, executor="serial")
-    assert np.array_equal(serial["distance"], pooled["distance"])
+    assert np.array_equal(serial.distance, pooled.distance)
     assert a.value == b.value and a.best == b.best
 
 
@@ -66,7 +66,7 @@ def test_dask_local_cluster_gives_identical_results():
         ex = client.get_executor()
         dask_sweep = springmass.sweep("lengthening", executor=ex, **GRID)
         cma_dask = longjump_opt.optimize(method="cma", max_evaluations=24, progress=False, executor=ex)
-    assert np.array_equal(serial["distance"], dask_sweep["distance"])
+    assert np.array_equal(serial.distance, dask_sweep.distance)
     assert cma_dask.value == cma_serial.value and cma_dask.best == cma_serial.best
 
 

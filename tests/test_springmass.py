@@ -63,12 +63,13 @@ def test_mujoco_twomass_agrees_with_scipy():
 
 def test_sweep_marks_optimum_and_writes_outputs(tmp_path):
     s = sm.sweep("simple", alpha0_deg=np.linspace(40, 70, 7), k=np.linspace(8e3, 30e3, 5))
-    i, j = np.unravel_index(np.nanargmax(s["distance"]), s["distance"].shape)
-    assert s["optimum"]["distance"] == s["distance"][i, j]
-    assert s["distance"].shape == (5, 7) and np.all(s["max_leg_shortening"] > 0)
-    out = sm.save_sweep(s, tmp_path / "s.npz", tmp_path / "s.png")
+    i, j = np.unravel_index(np.nanargmax(s.distance), s.distance.shape)
+    assert s.optimum["distance"] == s.distance[i, j]
+    assert s.distance.shape == (5, 7) and np.all(s.max_leg_shortening > 0)
+    from leglab.outputs.figures import sweep_figure
+    assert sweep_figure(s, tmp_path / "s.png") == str(tmp_path / "s.png")
     assert (tmp_path / "s.png").stat().st_size > 10_000
-    assert np.array_equal(np.load(out["npz"])["distance"], s["distance"], equal_nan=True)
+    assert np.array_equal(np.load(s.save(tmp_path / "s.npz"))["distance"], s.distance, equal_nan=True)
 
 
 def test_sweep_is_identical_with_an_executor():
@@ -77,7 +78,7 @@ def test_sweep_is_identical_with_an_executor():
     with ThreadPoolExecutor(2) as ex:
         a = sm.sweep("lengthening", executor=ex, **kw)
     b = sm.sweep("lengthening", **kw)
-    assert np.array_equal(a["distance"], b["distance"])
+    assert np.array_equal(a.distance, b.distance)
 
 
 def test_fit_recovers_known_parameters_from_noisy_grf():
@@ -89,9 +90,9 @@ def test_fit_recovers_known_parameters_from_noisy_grf():
     fx = true.grf[::3, 0] + rng.normal(0, 30, t.size)
     fy = true.grf[::3, 1] + rng.normal(0, 30, t.size)
     f = sm.fit(t, fx, fy, mass=75.0, v0=8.2, alpha0_deg=61.0)
-    assert f["converged"] and f["rms_residual_N"] < 35.0  # at the noise level (30 N)
+    assert f.converged and f.rms_residual_N < 35.0  # at the noise level (30 N)
     for name, value in truth.items():
-        assert f["parameters"][name] == pytest.approx(value, rel=0.03), name
+        assert f.parameters[name] == pytest.approx(value, rel=0.03), name
 
 
 def test_read_force_csv(tmp_path):

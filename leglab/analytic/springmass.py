@@ -21,7 +21,9 @@ from scipy.integrate import solve_ivp
 from leglab.physics import contact
 from leglab.physics.params import GRAVITY
 from leglab.physics.grf import grf_peaks
-from leglab.results import SimulationResult, SpringMassResult
+from leglab.results import FitResult, SimulationResult, SpringMassResult, SweepResult
+from leglab.util.parallel import executor_context, imap, pmap
+from leglab.util.validate import choice, number
 
 MODELS = ("simple", "lengthening", "twomass")
 
@@ -51,13 +53,11 @@ TAB1 = {"k": 14.6e3, "eps": 3.36e-3, "twomass": TwoMass()}  # ch. II Tab. 1 mode
 
 
 def _check(name, value, low, high=None, low_open=True):
-    from leglab.util.validate import number
     number(name, value, low, high, lo_open=low_open, hi_open=True)
 
 
 def _validate(model, k, alpha0_deg, v0, v0y, mass, leg_length, eps, tm):
-    if model not in MODELS:
-        raise ValueError(f"model = {model!r} is unknown; expected one of {list(MODELS)}")
+    choice("model", model, MODELS)
     _check("k", k, 0.0, 1e7)  # N/m; the thesis's sweeps reach 40 kN/m, a leg is never as stiff as 10 MN/m
     _check("alpha0_deg", alpha0_deg, 0.0, 90.0)
     _check("v0", v0, 0.0, 50.0)  # forward run-up: v0 <= 0 has no jump (Eq. A10 would give a negative distance)
@@ -262,20 +262,26 @@ def _sweep_point(args):
 
 
 def sweep(model: str = "simple", *, alpha0_deg=np.linspace(45, 80, 36), k=np.linspace(5e3, 40e3, 36),
-          executor="process", max_workers=None, progress: bool = False, **fixed) -> dict:
-    """Grids (len(k), len(alpha0)) of jump distance, maximal leg shortening and maximal active force
-    (Fig. 5 A-I) with the optimum marked.  ``executor``: see :mod:`leglab.util.parallel` (default a process pool)."""
-    from leglab.util.parallel import executor_context
+          executor="process", max_workers=None, progress: bool = False, **fixed) -> SweepResult:
+    """Jump distance, maximal leg shortening and maximal active force over a grid of angle of attack x leg
+    stiffness (Fig. 5 A-I).
+
+    Args:
+        model: ``"simple"``, ``"lengthening"`` or ``"twomass"``.
+        alpha0_deg: angles of attack (deg).
+        k: leg stiffnesses (N/m).
+        executor: where the grid points run (:mod:`leglab.util.parallel`; default a process pool).
+        max_workers: pool size (default one per core).
+        progress: show a progress bar.
+        **fixed: further keyword arguments of :func:`simulate` (v0, mass, ...).
+
+    Returns:
+        A :class:`~leglab.results.SweepResult`.
+    """
     alpha0_deg, k = np.asarray(alpha0_deg, float), np.asarray(k, float)
     jobs = [(model, float(kk), float(a), fixed) for kk in k for a in alpha0_deg]
     with executor_context(executor, max_workers) as ex:
-        if ex is None:
-            it = map(_sweep_point, jobs)
-        else:
-            try:
-                it = ex.map(_sweep_point, jobs, chunksize=max(1, len(jobs) // 64))
-            except TypeError:
-                it = ex.map(_sweep_point, jobs)
+        it = imap(_sweep_point, jobs, ex, chunksize=max(1, len(jobs) // 64))
         if progress:
             from tqdm import tqdm
             it = tqdm(it, total=len(jobs), desc=f"sweep {model}", unit="sim")
@@ -284,41 +290,11 @@ def sweep(model: str = "simple", *, alpha0_deg=np.linspace(45, 80, 36), k=np.lin
     i, j = np.unravel_index(np.nanargmax(dist), dist.shape)
     best_per_k = np.nanmax(dist, axis=1)
     ok = best_per_k >= 0.99 * dist[i, j]
-    return dict(model=model, alpha0_deg=alpha0_deg, k=k, distance=dist, max_leg_shortening=vals[..., 1],
-                max_active_force=vals[..., 2], optimum=dict(k=float(k[i]), alpha0_deg=float(alpha0_deg[j]),
-                                                            distance=float(dist[i, j])),
-                minimal_stiffness=float(k[np.argmax(ok)]), best_alpha_per_k=alpha0_deg[np.nanargmax(dist, axis=1)])
-
-
-def save_sweep(sweep_result: dict, npz_path=None, png_path=None) -> dict:
-    """Write the grids as NPZ and the three contour maps (Fig. 5) as PNG (both atomic)."""
-    from leglab.util.io import atomic_path
-    out = {}
-    if npz_path:
-        with atomic_path(npz_path, suffix=".npz") as tmp, open(tmp, "wb") as fh:
-            np.savez(fh, **{k: v for k, v in sweep_result.items() if isinstance(v, np.ndarray)})
-        out["npz"] = str(npz_path)
-    if png_path:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-        s = sweep_result
-        fig, axes = plt.subplots(1, 3, figsize=(14, 4.2), dpi=110)
-        for ax, key, label, fmt in zip(axes, ("distance", "max_leg_shortening", "max_active_force"),
-                                       ("jump distance (m)", "max. leg shortening (m)", "max. active force (N)"),
-                                       ("%.2f", "%.2f", "%.0f")):
-            c = ax.contour(s["alpha0_deg"], s["k"] / 1e3, s[key], levels=12, cmap="viridis")
-            ax.clabel(c, fmt=fmt, fontsize=7)
-            ax.plot(s["optimum"]["alpha0_deg"], s["optimum"]["k"] / 1e3, "k+", ms=12, mew=2)
-            ax.set_xlabel("angle of attack (deg)"), ax.set_ylabel("leg stiffness (kN/m)"), ax.set_title(label)
-        fig.suptitle(f"{s['model']}: optimum {s['optimum']['distance']:.2f} m at {s['optimum']['alpha0_deg']:.1f} deg, "
-                     f"{s['optimum']['k'] / 1e3:.1f} kN/m")
-        fig.tight_layout()
-        with atomic_path(png_path, suffix=".png") as tmp:
-            fig.savefig(tmp, format="png")
-        plt.close(fig)
-        out["png"] = str(png_path)
-    return out
+    return SweepResult(model=model, alpha0_deg=alpha0_deg, k=k, distance=dist, max_leg_shortening=vals[..., 1],
+                       max_active_force=vals[..., 2], optimum=dict(k=float(k[i]), alpha0_deg=float(alpha0_deg[j]),
+                                                                   distance=float(dist[i, j])),
+                       minimal_stiffness=float(k[np.argmax(ok)]),
+                       best_alpha_per_k=alpha0_deg[np.nanargmax(dist, axis=1)])
 
 
 FIT_PARAMETERS = ("k", "eps", "mu", "lam", "log10_d", "v2", "alpha_v2_deg")
@@ -352,13 +328,16 @@ class _FitResidual:
 
 def fit(t, fx, fy, *, mass: float, v0: float, alpha0_deg: float, v0y: float = 0.0, leg_length: float = 1.19,
         initial: dict | None = None, fit_parameters=FIT_PARAMETERS, max_nfev: int = 200, rtol: float = 1e-7,
-        executor="process", max_workers=None) -> dict:
+        executor="process", max_workers=None) -> FitResult:
     """Least-squares fit of the two-mass model's GRF to a measured (t, Fx, Fy) (ch. II Numerical methods).
 
     Mass, touch-down velocity, leg length and angle of attack are given; ``fit_parameters`` (default all of
     k, eps, mu, lam, log10_d, v2, alpha_v2_deg) start from ``initial`` (default Tab. 1).  ``executor``
-    evaluates the finite-difference Jacobian columns in parallel (:mod:`leglab.util.parallel`).  Returns the
-    fitted values, the RMS residual (N), whether it converged and the optimiser's message.
+    evaluates the finite-difference Jacobian columns in parallel (:mod:`leglab.util.parallel`).
+
+    Returns:
+        A :class:`~leglab.results.FitResult`: the fitted values, the RMS residual (N), whether it converged and
+        the optimiser's message.
     """
     from scipy.optimize import least_squares
     t, fx, fy = (np.asarray(a, float) for a in (t, fx, fy))
@@ -383,7 +362,6 @@ def fit(t, fx, fy, *, mass: float, v0: float, alpha0_deg: float, v0y: float = 0.
     lo = np.array([bounds[n][0] for n in names]) / scale
     hi = np.array([bounds[n][1] for n in names]) / scale
     x0 = np.clip(np.array([start[n] for n in names]) / scale, lo, hi)
-    from leglab.util.parallel import executor_context, pmap
     with executor_context(executor, max_workers) as ex:
         def jac(x, f0=None):
             h = 1e-4 * np.maximum(np.abs(x), 1.0)
@@ -394,8 +372,8 @@ def fit(t, fx, fy, *, mass: float, v0: float, alpha0_deg: float, v0y: float = 0.
                             jac=lambda x: jac(x))
     fitted = {n: unpack(res.x)[n] for n in names}
     rms = float(np.sqrt(np.mean(res.fun ** 2)))
-    return dict(parameters=fitted, rms_residual_N=rms, converged=bool(res.success), message=str(res.message),
-                n_evaluations=int(res.nfev))
+    return FitResult(parameters=fitted, rms_residual_N=rms, converged=bool(res.success), message=str(res.message),
+                     n_evaluations=int(res.nfev))
 
 
 def read_force_csv(path):

@@ -22,6 +22,7 @@ from scipy.optimize import brentq, fsolve, minimize_scalar
 
 from leglab.physics.params import GRAVITY
 from leglab.results import HopResult
+from leglab.util.validate import number
 
 
 # ---- designs and springs ------------------------------------------------------------------------
@@ -36,15 +37,13 @@ class LegDesign:
     def __post_init__(self):
         lams = (self.lambda1, self.lambda2, self.lambda3)
         for name, v in zip(("lambda1", "lambda2", "lambda3"), lams):
-            if not (math.isfinite(v) and v > 0):
-                raise ValueError(f"{name} = {v!r} is out of range; segment fractions must be > 0")
+            number(name, v, 0.0, 1.0, lo_open=True, note=" (a segment's fraction of the leg length)")
         if abs(sum(lams) - 1.0) > 1e-9:
             raise ValueError(f"segment fractions sum to {sum(lams)!r}; expected lambda1 + lambda2 + lambda3 = 1")
 
     @classmethod
     def from_ratio(cls, foot, shank, thigh):
         """Design from segment length ratios foot:shank:thigh (each a finite number > 0, e.g. 2:5:5)."""
-        from leglab.util.validate import number
         foot, shank, thigh = (number(f"{n} ratio", v, 0.0, 1e6, lo_open=True)
                               for n, v in (("foot", foot), ("shank", shank), ("thigh", thigh)))
         s = foot + shank + thigh
@@ -80,16 +79,11 @@ class Springs:
     c23: float = 1.0
 
     def __post_init__(self):
-        for name, v in (("phi12_0", self.phi12_0), ("phi23_0", self.phi23_0)):
-            if not (math.isfinite(v) and 0.0 < v < math.pi):
-                raise ValueError(f"{name} = {math.degrees(v):.4g} deg is out of range; nominal angles must lie in "
-                                 f"(0, 180) deg")
-        if not (math.isfinite(self.nu) and self.nu > 0):
-            raise ValueError(f"nu = {self.nu!r} is out of range; the torque exponent must be > 0")
-        if not (math.isfinite(self.r_c) and self.r_c > 0):
-            raise ValueError(f"r_c = {self.r_c!r} is out of range; the stiffness ratio must be > 0")
-        if not (math.isfinite(self.c13) and self.c13 >= 0):
-            raise ValueError(f"c13 = {self.c13!r} is out of range; expected >= 0")
+        for name, v in (("phi12_0 (rad)", self.phi12_0), ("phi23_0 (rad)", self.phi23_0)):
+            number(name, v, 0.0, math.pi, lo_open=True, hi_open=True, note=" (0 to 180 deg)")
+        number("nu (torque exponent)", self.nu, 0.0, None, lo_open=True)
+        number("r_c (stiffness ratio)", self.r_c, 0.0, None, lo_open=True)
+        number("c13", self.c13, 0.0, None)
 
     @classmethod
     def symmetric(cls, design: LegDesign, phi0_deg: float, nu: float = 1.0, **kw):
@@ -187,11 +181,8 @@ def knee_critical_angle(lambda2_over_lambda1: float):
     From Eq. 12b the line is the angle of a unit circle around (-k, 0) seen from the origin, k = lambda2/lambda1;
     its minimum is the tangent: phi23_Crit = 180 deg - asin(1/k), at cos phi12_Ref = 1/k (k >= 1).
     """
-    from leglab.util.validate import number
-    k = number("lambda2_over_lambda1", lambda2_over_lambda1)  # type and finiteness; the range below
-    if not (math.isfinite(k) and k >= 1.0):
-        raise ValueError(f"lambda2_over_lambda1 = {k!r} is out of range; the h3 = 0 line has a minimum in (0, 180) "
-                         f"deg only for lambda2/lambda1 >= 1")
+    k = number("lambda2_over_lambda1", lambda2_over_lambda1, 1.0, None,
+               note=" (the h3 = 0 line has a minimum in (0, 180) deg only for lambda2/lambda1 >= 1)")
     return 180.0 - math.degrees(math.asin(1.0 / k)), math.degrees(math.acos(1.0 / k))
 
 
@@ -339,15 +330,13 @@ def shortening_path(design: LegDesign, springs: Springs, *, step=0.002, min_leng
 
 # ---- bifurcations: symmetric closed forms (Appendix 4) ------------------------------------------
 def _big_lambda(lambda2):
-    if not 0.0 < lambda2 < 1.0:
-        raise ValueError(f"lambda2 = {lambda2!r} is out of range; expected 0 < lambda2 < 1")
+    number("lambda2", lambda2, 0.0, 1.0, lo_open=True, hi_open=True)
     return (1.0 - lambda2) / lambda2
 
 
 def nominal_angle_at_bifurcation(phi_b_deg, lambda2: float, nu: float):
     """phi0(phi_B) in degrees (Eq. A10): the symmetric nominal angle whose bifurcation lies at phi_B."""
-    if not nu > 0:
-        raise ValueError(f"nu = {nu!r} is out of range; expected nu > 0")
+    number("nu", nu, 0.0, None, lo_open=True)
     big = _big_lambda(lambda2)
     pb = np.radians(np.asarray(phi_b_deg, float))
     with np.errstate(divide="ignore"):
@@ -356,8 +345,7 @@ def nominal_angle_at_bifurcation(phi_b_deg, lambda2: float, nu: float):
 
 def lambda2_crit(nu: float) -> float:
     """lambda2,Crit(nu) = 1 / (1 + sqrt(1 / (1 - nu/4))) (Eq. A13); defined for 0 < nu < 4."""
-    if not 0.0 < nu < 4.0:
-        raise ValueError(f"nu = {nu!r} is out of range; Eq. A13 needs 0 < nu < 4")
+    number("nu", nu, 0.0, 4.0, lo_open=True, hi_open=True, note=" (Eq. A13)")
     return 1.0 / (1.0 + math.sqrt(1.0 / (1.0 - nu / 4.0)))
 
 
@@ -378,7 +366,6 @@ def bifurcation_extremes(lambda2: float, nu: float):
 
 def critical_nominal_angle(nu: float):
     """(lambda2_Crit, phi_B,Crit, phi_0,Crit) in degrees at lambda2 = lambda2,Crit (Tab. 2)."""
-    from leglab.util.validate import number
     nu = number("nu", nu, 0.1, 10.0)  # Tab. 2: 0.5-2.5; below 0.1 the bifurcation search underflows
     l2 = lambda2_crit(nu)
     a, _, _ = bifurcation_extremes(l2, nu)
@@ -389,8 +376,7 @@ def critical_nominal_angle(nu: float):
 def symmetric_bifurcation(phi0_deg: float, lambda2: float, nu: float):
     """Largest phi_B < phi0 (deg) with phi0(phi_B) = phi0 (Eq. A10): the first bifurcation met when flexing
     symmetrically from phi0; None if there is none (then the leg can flex fully symmetrically)."""
-    if not 0.0 < phi0_deg < 180.0:
-        raise ValueError(f"phi0_deg = {phi0_deg!r} is out of range; expected (0, 180)")
+    number("phi0_deg", phi0_deg, 0.0, 180.0, lo_open=True, hi_open=True)
     grid = np.linspace(phi0_deg - 1e-9, 1e-6, 4000)
     f = nominal_angle_at_bifurcation(grid, lambda2, nu) - phi0_deg
     f[~np.isfinite(f)] = np.nan
@@ -500,10 +486,9 @@ def simulate(setup: HopSetup = HopSetup(), *, dt=1e-4, t_max=1.0) -> HopResult:
     """Point mass on the massless three-segment leg: m r'' = F_leg + m g with the static torque equilibrium
     solved at every step (Eq. 1, Eqs. A7b-e, M01 = 0).  RK4 at fixed ``dt``; contact ends when F_leg = 0."""
     s = setup
-    if s.mass <= 0 or s.leg_max <= 0 or s.c23 <= 0:
-        raise ValueError(f"mass, leg_max and c23 must be > 0 (got {s.mass}, {s.leg_max}, {s.c23})")
-    if not 0 < s.alpha0_deg <= 90:
-        raise ValueError(f"alpha0_deg = {s.alpha0_deg!r} is out of range; expected (0, 90]")
+    for name, v in (("mass (kg)", s.mass), ("leg_max (m)", s.leg_max), ("c23 (N m/rad)", s.c23)):
+        number(name, v, 0.0, None, lo_open=True)
+    number("alpha0_deg", s.alpha0_deg, 0.0, 90.0, lo_open=True)
     springs = s.springs
     lam0 = float(leg_length(s.design, springs.phi12_0, springs.phi23_0))
     a0 = math.radians(s.alpha0_deg)

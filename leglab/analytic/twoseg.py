@@ -20,6 +20,7 @@ from scipy.integrate import solve_ivp
 from leglab.physics import muscle as mus
 from leglab.physics.params import GRAVITY
 from leglab.results import TwoSegResult
+from leglab.util.validate import number
 
 DEFAULT_MOMENT_ARM = 0.0421  # m; calibrated to the Fig. 2 example (6.3 m), scripts/twoseg_studies.py
 
@@ -58,7 +59,6 @@ class TwoSegLeg:
     fl_width: float = 0.56
 
     def __post_init__(self):
-        from leglab.util.validate import number
         pos = ("moment_arm", "mass", "segment_length", "m_mtc", "l_mtc", "sigma_max", "density", "curvature_g",
                "strain_rate_max", "tendon_compliance", "exponent_c2", "modulus_c3", "eps_c_se", "eps_c_pe", "pe_slack")
         # physical upper bounds keep the integrator in its domain (a 46 km moment arm made LSODA fail at t = 0)
@@ -67,10 +67,9 @@ class TwoSegLeg:
         for name in pos:
             number(name, getattr(self, name), 0.0, upper.get(name), lo_open=True)
         number("alpha0_deg", self.alpha0_deg, 1.0, 90.0, hi_open=True)
-        try:
-            number("knee0_deg", self.knee0_deg, 30.0, 180.0, hi_open=True)  # below 30 deg: no leg to land on
-        except ValueError as exc:
-            raise ValueError(f"{exc} (180 = fully stretched, where the GRF moment arm vanishes)") from None
+        # below 30 deg: no leg to land on
+        number("knee0_deg", self.knee0_deg, 30.0, 180.0, hi_open=True,
+               note=" (180 = fully stretched, where the GRF moment arm vanishes)")
         number("v0x", self.v0x, 0.0, 50.0, lo_open=True)  # a forward run-up
         number("v0y", self.v0y, -20.0, 20.0)
         number("fibre_ratio", self.fibre_ratio, 0.0, 1.0, lo_open=True, hi_open=True)

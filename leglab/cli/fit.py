@@ -26,7 +26,7 @@ def run(args) -> int:
                      leg_length=args.leg_length, max_nfev=args.max_evaluations)
     except (OSError, TypeError, ValueError) as exc:
         raise UsageError(str(exc)) from None
-    print_result(res, args.json)
-    if not res["converged"]:
-        raise RunError(f"the fit did not converge: {res['message']}")
+    print_result(res.to_dict(), args.json)
+    if not res.converged:
+        raise RunError(f"the fit did not converge: {res.message}")
     return 0

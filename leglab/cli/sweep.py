@@ -44,6 +44,8 @@ def run(args) -> int:
     finally:
         if executor:
             executor.shutdown()
-    files = sm.save_sweep(s, args.npz, args.png)
-    print_result({"optimum": s["optimum"], "minimal_stiffness_99_N_per_m": s["minimal_stiffness"], **files}, args.json)
+    from leglab.outputs import figures
+    files = {"npz": s.save(args.npz) if args.npz else None, "png": figures.sweep_figure(s, args.png) if args.png else None}
+    files = {k: v for k, v in files.items() if v}
+    print_result({"optimum": s.optimum, "minimal_stiffness_99_N_per_m": s.minimal_stiffness, **files}, args.json)
     return 0

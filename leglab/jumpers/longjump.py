@@ -16,8 +16,6 @@ from __future__ import annotations
 import json
 import math
 from dataclasses import dataclass, replace
-from numbers import Real
-from typing import Mapping
 from pathlib import Path
 
 import mujoco
@@ -32,6 +30,8 @@ from leglab.physics import muscle as mus
 from leglab.physics import mtc_geometry as geo
 from leglab.twins.chain import Chain
 from leglab.sim.recording import Recorder, mtc_result
+from leglab.util import validate
+from leglab.util.validate import choice, flag, number
 from leglab.results import LongJumpResult
 from leglab.physics.stimulation import check_onsets
 
@@ -55,11 +55,8 @@ def muscle_set(variant: str = DEFAULT_VARIANT, se_compliance: float = 1.0) -> mj
     compliance of the aponeurosis, which the thesis names as a cause of its high STV (ch. V Discussion;
     :data:`leglab.physics.params.APONEUROSIS_COMPLIANCE` is ch. IV's VAS series elasticity relative to Tab. 1's).
     """
-    from leglab.util.validate import choice
     choice("variant", variant, params.VARIANTS)
-    if isinstance(se_compliance, bool) or not isinstance(se_compliance, (int, float)) or \
-            not (math.isfinite(se_compliance) and 0.25 <= se_compliance <= 5.0):
-        raise ValueError(f"se_compliance = {se_compliance!r} is out of range; expected 0.25 <= se_compliance <= 5")
+    number("se_compliance", se_compliance, 0.25, 5.0)
     const = params.VARIANTS[variant]
     if se_compliance != 1.0:
         const = replace(const, se_strain=const.se_strain * se_compliance)
@@ -72,8 +69,7 @@ def wobbling_masses(fraction: float = params.WOBBLING["fraction"]):
     Ch. II's d (Tab. 1) belongs to the lumped distal mass m2 = mu/(1+mu) * 75 kg; each segment's soft
     mass gets c and d scaled by m_i / m2 so its coupling has the same acceleration response.
     """
-    if not 0.0 < fraction < 1.0:
-        raise ValueError(f"wobble fraction = {fraction!r} is out of range; expected 0 < fraction < 1")
+    number("wobble fraction", fraction, 0.0, 1.0, lo_open=True, hi_open=True)
     w = params.WOBBLING
     m2 = w["mu"] / (1.0 + w["mu"]) * w["body_mass"]
     d_ref = 10.0 ** w["log10_d"]
@@ -87,43 +83,24 @@ def wobbling_masses(fraction: float = params.WOBBLING["fraction"]):
     return out
 
 
-def _with_overrides(defaults, overrides, what: str) -> dict:
-    """``defaults`` updated with ``overrides`` (a mapping whose keys must all be known)."""
-    if overrides is not None and not isinstance(overrides, Mapping):
-        raise ValueError(f"{what} = {overrides!r} must be a mapping of parameter names to values")
-    law = dict(defaults)
-    for key, v in (overrides or {}).items():
-        if key not in law:
-            raise ValueError(f"{what} key {key!r} is unknown; expected some of {sorted(law)}")
-        law[key] = v
-    return law
-
-
 def ball_contact_law(overrides: dict | None = None) -> dict:
     """The ball-contact law (:data:`leglab.physics.params.BALL_CONTACT`) with ``overrides`` applied and checked."""
-    law = _with_overrides(params.BALL_CONTACT, overrides, "ball_law")
+    law = validate.overrides("ball_law", params.BALL_CONTACT, overrides)
     for key, v in law.items():
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or math.isnan(v):
-            raise ValueError(f"ball_law[{key!r}] = {v!r} is not a number")
         if key == "mu":
-            if not v >= 0:
-                raise ValueError(f"ball_law['mu'] = {v!r} is out of range; expected mu >= 0 (inf: no friction cone)")
-        elif not (math.isfinite(v) and v >= 0) or (key in ("d_y", "v_unit", "exponent") and v == 0):
-            raise ValueError(f"ball_law[{key!r}] = {v!r} is out of range; expected a finite value > 0"
-                             f"{' (>= 0 allowed)' if key in ('d_x', 'x_tau', 'x_exponent') else ''}")
+            number("ball_law['mu']", v, 0.0, None, finite=False, note=" (inf: no friction cone)")
+        else:
+            number(f"ball_law[{key!r}]", v, 0.0, None, lo_open=key in ("d_y", "v_unit", "exponent"))
     return law
 
 
 def heel_law(overrides: dict | None = None) -> dict:
     """The heel law (:data:`leglab.physics.params.HEEL_PAD`) with ``overrides`` applied and checked."""
-    law = _with_overrides(params.HEEL_PAD, overrides, "heel")
-    if law["mode"] not in params.HEEL_MODES:
-        raise ValueError(f"heel mode = {law['mode']!r} is unknown; expected one of {list(params.HEEL_MODES)}")
+    law = validate.overrides("heel", params.HEEL_PAD, overrides)
+    choice("heel mode", law["mode"], params.HEEL_MODES)
     ranges = {"d": (0.0, 1e13), "exponent": (1.0, 5.0), "v_unit": (1e-3, 100.0), "lever": (0.05, 0.3)}
     for key, (lo, hi) in ranges.items():
-        v = law[key]
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and lo < v <= hi):
-            raise ValueError(f"heel {key} = {v!r} is out of range; expected {lo} < {key} <= {hi}")
+        number(f"heel {key}", law[key], lo, hi, lo_open=True)
     return law
 
 
@@ -182,7 +159,6 @@ def build_model(*, wobbling: bool = False, variant: str = DEFAULT_VARIANT, times
     ball = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, "ball")
     # fixation: the heel is the limit phi_1 <= phi_1(touch-down); pad: the limit is out of reach (the pad holds)
     model.jnt_range[ball] = (0.0, math.pi if pad else math.radians(td.foot_deg))
-    from leglab.util.validate import number
     dt = DEFAULT_TIMESTEP if timestep is None else number("timestep (s)", timestep, 0.0, 1e-3, lo_open=True)
     if dt > STABLE_TIMESTEP:
         import warnings
@@ -301,26 +277,27 @@ def _check_touchdown(td: params.TouchDown):
               ("omega_shank", td.omega_shank, -40.0, 40.0), ("omega_thigh", td.omega_thigh, -40.0, 40.0),
               ("omega_trunk", td.omega_trunk, -40.0, 40.0))
     for name, v, lo, hi in checks:
-        if isinstance(v, bool) or not isinstance(v, Real):
-            raise TypeError(f"touch-down {name} = {v!r} is not a number; expected {lo} <= {name} <= {hi}")
-        if not (math.isfinite(v) and lo <= v <= hi):
-            extra = " (beyond full knee extension)" if name == "knee_deg" and v > 180 else ""
-            unit = " rad/s" if name.startswith("omega") else ""
-            raise ValueError(f"touch-down {name} = {v!r}{unit} is out of range{extra}; expected {lo} <= {name} <= {hi}")
-    if td.fibres not in params.FIBRE_STATES:
-        raise ValueError(f"touch-down fibres = {td.fibres!r} is unknown; expected one of {list(params.FIBRE_STATES)}")
-    if td.velocities not in params.TOUCHDOWN_VELOCITY_MODES:
-        raise ValueError(f"touch-down velocities = {td.velocities!r} is unknown; expected one of "
-                         f"{list(params.TOUCHDOWN_VELOCITY_MODES)}")
+        unit = " (rad/s)" if name.startswith("omega") else " (deg)" if name.endswith("_deg") else ""
+        note = " (180 is full knee extension: larger is beyond full knee extension)" if name == "knee_deg" else ""
+        number(f"touch-down {name}{unit}", v, lo, hi, note=note)
+    choice("touch-down fibres", td.fibres, params.FIBRE_STATES)
+    choice("touch-down velocities", td.velocities, params.TOUCHDOWN_VELOCITY_MODES)
 
 
 # ---- stimulation and initial muscle state ------------------------------------------------------
 def check_longjump_onsets(onsets) -> dict:
-    """Onsets (s) >= 0 switch STIM 0 -> 1; values in [-1, 0) are preactivation levels N = -onset."""
+    """Validate the long jumper's onsets: values >= 0 are switch times (s, STIM 0 -> 1), values in [-1, 0)
+    preactivation levels N_PREACT = -onset (F_TD / F_MAX, ch. V).
+
+    Returns:
+        A plain dict of floats in muscle order.
+
+    Raises:
+        ArgumentError: naming the muscle and its value.
+    """
     out = check_onsets(onsets, MUSCLES, allow_negative=True)
     for m, v in out.items():
-        if v < -1.0:
-            raise ValueError(f"onsets[{m!r}] = {v!r}: a preactivation level -onset must be <= 1 (F_TD <= F_MAX)")
+        number(f"onsets[{m!r}]", v, -1.0, None, note=" (a preactivation level N_PREACT = -onset is at most 1)")
     return out
 
 
@@ -713,12 +690,10 @@ def simulate(onsets=None, *, wobbling: bool = False, variant: str = DEFAULT_VARI
     ``overrides``: fields of
     :class:`leglab.physics.params.TouchDown` (v0x, v0y, alpha0_deg, knee_deg, foot_deg, trunk_deg, omega_*, velocities).
     """
-    if not isinstance(wobbling, bool):
-        raise ValueError(f"wobbling = {wobbling!r} must be True or False")
+    flag("wobbling", wobbling)
     onsets = stored_optimum(wobbling) if onsets is None else check_longjump_onsets(onsets)
     td = make_touchdown(touchdown, **overrides)
-    if isinstance(flight, bool) or not isinstance(flight, (int, float)) or not (math.isfinite(flight) and 0.0 <= flight <= 2.0):
-        raise ValueError(f"flight = {flight!r} s is out of range; expected 0 <= flight <= 2")
+    number("flight (s)", flight, 0.0, 2.0)
     setup = LongJumpSetup(onsets, wobbling, variant, td, wobble_fraction, flight=flight, ball_law=ball_law, heel=heel,
                           se_compliance=se_compliance)
     return LongJumpRun(setup, timestep).run()

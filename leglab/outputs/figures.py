@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 
+from leglab.results import SweepResult
 from leglab.util.io import atomic_path
 
 
@@ -439,3 +440,35 @@ def threeseg_fig10a(path, lambda2: float = 0.42, nu: float = 2.0, phi0s=(130.0, 
     fig.tight_layout()
     _save(fig, path)
     return worst
+
+
+def sweep_figure(sweep: SweepResult, path) -> str:
+    """The three contour maps of a spring-mass sweep (ch. II Fig. 5: distance, leg shortening, active force) with
+    the optimum marked, as one PNG (atomic).
+
+    Args:
+        sweep: the result of :func:`leglab.analytic.springmass.sweep`.
+        path: the ``.png`` file.
+
+    Returns:
+        The path as text.
+    """
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    s = sweep
+    fig, axes = plt.subplots(1, 3, figsize=(14, 4.2), dpi=110)
+    for ax, key, label, fmt in zip(axes, ("distance", "max_leg_shortening", "max_active_force"),
+                                   ("jump distance (m)", "max. leg shortening (m)", "max. active force (N)"),
+                                   ("%.2f", "%.2f", "%.0f")):
+        c = ax.contour(s.alpha0_deg, s.k / 1e3, getattr(s, key), levels=12, cmap="viridis")
+        ax.clabel(c, fmt=fmt, fontsize=7)
+        ax.plot(s.optimum["alpha0_deg"], s.optimum["k"] / 1e3, "k+", ms=12, mew=2)
+        ax.set_xlabel("angle of attack (deg)"), ax.set_ylabel("leg stiffness (kN/m)"), ax.set_title(label)
+    fig.suptitle(f"{s.model}: optimum {s.optimum['distance']:.2f} m at {s.optimum['alpha0_deg']:.1f} deg, "
+                 f"{s.optimum['k'] / 1e3:.1f} kN/m")
+    fig.tight_layout()
+    with atomic_path(path, suffix=".png") as tmp:
+        fig.savefig(tmp, format="png")
+    plt.close(fig)
+    return str(path)

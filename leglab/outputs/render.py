@@ -8,6 +8,7 @@ import numpy as np
 
 from leglab.results import SimulationResult
 from leglab.util.io import atomic_path, check_writable
+from leglab.util.validate import choice, number
 
 
 def _ffmpeg():
@@ -24,7 +25,6 @@ MAX_FRAMES = 20_000         # ~10 min at 30 fps; beyond that a video of a 1 s ju
 
 def check_video_options(fps, speed) -> tuple[int, float]:
     """Validated (fps, speed) of a video (TypeError/ValueError naming the option and its range)."""
-    from leglab.util.validate import number
     return (number("fps", fps, *FPS_RANGE, integer=True), number("speed", speed, *SPEED_RANGE))
 
 
@@ -229,7 +229,6 @@ def render_frames(model, result: SimulationResult, *, fps: int = 30, speed: floa
     """The frames of :func:`render_video` as (height, width [+ panel], 3) uint8 arrays (``samples``: sample
     indices to draw instead of the frame times)."""
     import mujoco
-    from leglab.util.validate import choice
     choice("color_by", color_by, COLOR_MODES)
     qpos_traj = getattr(result, "qpos", None)
     if qpos_traj is None:

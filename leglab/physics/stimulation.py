@@ -4,56 +4,43 @@ Also the input checks shared by every model that takes switch times.
 """
 from __future__ import annotations
 
-import math
-from numbers import Real
-from typing import Mapping
-
 import numpy as np
+
+from leglab.util.validate import keys, number
 
 
 def check_onsets(onsets, muscles, *, allow_negative: bool = False, name: str = "onsets") -> dict:
-    """Validate a mapping muscle -> switch time (s) and return it as a plain dict of floats."""
-    if not isinstance(onsets, Mapping):
-        raise ValueError(f"{name} must be a mapping of muscle name to switch time (s); got {type(onsets).__name__}")
-    unknown = sorted(set(onsets) - set(muscles))
-    if unknown:
-        raise ValueError(f"{name}: unknown muscle name(s) {unknown}; allowed: {list(muscles)}")
-    missing = [m for m in muscles if m not in onsets]
-    if missing:
-        raise ValueError(f"{name}: missing switch time(s) for {missing}; every one of {list(muscles)} is required")
-    out = {}
-    for m in muscles:
-        v = onsets[m]
-        if isinstance(v, bool) or not isinstance(v, Real):  # true is not 1.0 s, "0.1" is not a time
-            raise ValueError(f"{name}[{m!r}] = {v!r} is not a number; expected a switch time in s")
-        t = float(v)
-        if not math.isfinite(t):
-            raise ValueError(f"{name}[{m!r}] = {t!r}; expected a finite time in s")
-        if t < 0 and not allow_negative:
-            raise ValueError(f"{name}[{m!r}] = {t!r} s is negative; expected a switch time >= 0 s")
-        out[m] = t
-    return out
+    """Validate a complete mapping muscle -> switch time (s).
+
+    Args:
+        onsets: muscle -> switch time (s) for every muscle in ``muscles``.
+        muscles: the model's muscle names.
+        allow_negative: accept negative values (the long jumper's preactivation levels).
+        name: the argument's name in messages.
+
+    Returns:
+        A plain dict of floats in ``muscles`` order.
+
+    Raises:
+        ArgumentError: naming the muscle, the value and the valid range.
+    """
+    onsets = keys(name, onsets, muscles, what="switch time", key="muscle name")
+    lo = None if allow_negative else 0.0
+    note = "" if allow_negative else " s (a switch time is not negative)"
+    return {m: number(f"{name}[{m!r}]", onsets[m], lo, None, note=note) for m in muscles}
 
 
 def check_levels(levels, muscles, name: str, *, low: float, high: float | None, low_open: bool = False) -> dict:
-    """Validate a complete mapping muscle -> value within [low, high] (or (low, high] if ``low_open``)."""
-    if not isinstance(levels, Mapping):
-        raise ValueError(f"{name} must be a mapping of muscle name to value; got {type(levels).__name__}")
-    unknown = sorted(set(levels) - set(muscles))
-    missing = [m for m in muscles if m not in levels]
-    if unknown or missing:
-        raise ValueError(f"{name}: unknown {unknown}, missing {missing}; expected exactly {list(muscles)}")
-    out = {}
-    for m in muscles:
-        if isinstance(levels[m], bool) or not isinstance(levels[m], Real):
-            raise ValueError(f"{name}[{m!r}] = {levels[m]!r} is not a number")
-        v = float(levels[m])
-        bad_low = v <= low if low_open else v < low
-        if not math.isfinite(v) or bad_low or (high is not None and v > high):
-            rng = f"{'(' if low_open else '['}{low}, {high if high is not None else 'inf'}{']' if high is not None else ')'}"
-            raise ValueError(f"{name}[{m!r}] = {v!r} is out of range; expected a value in {rng}")
-        out[m] = v
-    return out
+    """Validate a complete mapping muscle -> value within [low, high] (or (low, high] with ``low_open``).
+
+    Returns:
+        A plain dict of floats in ``muscles`` order.
+
+    Raises:
+        ArgumentError: naming the muscle, the value and the valid range.
+    """
+    levels = keys(name, levels, muscles, what="value", key="muscle name")
+    return {m: number(f"{name}[{m!r}]", levels[m], low, high, lo_open=low_open) for m in muscles}
 
 
 def stim_at(t, onsets: np.ndarray, stim0: np.ndarray) -> np.ndarray:

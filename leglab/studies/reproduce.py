@@ -100,21 +100,21 @@ def _vsb(out: Path, quick: bool, sec: Section):
 
 
 def _ch2(out: Path, quick: bool, sec: Section):
-    from leglab.outputs import render
+    from leglab.outputs import figures, render
     from leglab.analytic import springmass as sm
     n = 8 if quick else 36
     alphas, ks = np.linspace(30, 85, n), np.linspace(4e3, 40e3, n)
     ex = "serial" if quick else "process"
     simple = sm.sweep("simple", alpha0_deg=alphas, k=ks, v0=8.2, executor=ex)
-    sm.save_sweep(simple, png_path=out / "ch2_fig5_simple.png")
+    figures.sweep_figure(simple, out / "ch2_fig5_simple.png")
     sec.figures.append(("ch2_fig5_simple.png", "Fig. 5 A–C (simple spring-mass model, v0 = 8.2 m/s): distance, leg "
                                                "shortening and force over stiffness and angle of attack"))
     leng = sm.sweep("lengthening", alpha0_deg=alphas, k=ks, v0=8.2, executor=ex)
-    sm.save_sweep(leng, png_path=out / "ch2_fig5_lengthening.png")
+    figures.sweep_figure(leng, out / "ch2_fig5_lengthening.png")
     sec.figures.append(("ch2_fig5_lengthening.png", "Fig. 5 D–F (spring-mass model with leg lengthening)"))
     m = 4 if quick else 12
     two = sm.sweep("twomass", alpha0_deg=np.linspace(40, 80, m), k=np.linspace(5e3, 40e3, m), v0=8.2, executor=ex)
-    sm.save_sweep(two, png_path=out / "ch2_fig5_twomass.png")
+    figures.sweep_figure(two, out / "ch2_fig5_twomass.png")
     sec.figures.append(("ch2_fig5_twomass.png", "Fig. 5 G–I (two-mass model with the wobbling mass)"))
     simple_r = sm.simulate("simple")
     render.grf_figure(simple_r, out / "ch2_fig4b_simple.png", title="simple spring-mass model, Tab. 1 stiffness "
@@ -135,7 +135,7 @@ def _ch2(out: Path, quick: bool, sec: Section):
     sec.figures.append(("ch2_fig8a_twomass.png", "Fig. 8A: GRF of the two-mass model with the Tab. 1 mean values"))
     sec.claims += [
         Claim("simple model: minimal stiffness for the optimum (99 % of the sweep maximum)", "about 10 kN/m",
-              simple["minimal_stiffness"] / 1e3, 8.0, 12.0, "kN/m", "ch. II Fig. 5, Results",
+              simple.minimal_stiffness / 1e3, 8.0, 12.0, "kN/m", "ch. II Fig. 5, Results",
               "the grid (coarse in --quick) sets the resolution"),
         Claim("two-mass model: passive peak", "4–8 kN (experiment, within 30–40 ms)", r.passive_peak / 1e3, 4.0, 8.0,
               "kN", "ch. II Fig. 8, Tab. 1",

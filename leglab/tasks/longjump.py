@@ -15,6 +15,7 @@ from dm_control.utils import containers
 from leglab.jumpers import longjump as lj
 from leglab.physics import params
 from leglab.physics.ballistics import jump_distance
+from leglab.util.validate import keys
 from leglab.tasks.base import MUSCLES, LeglabPhysics, MuscleTask, task_spec
 
 _CONTROL_TIMESTEP = 0.001  # s (5 physics steps of 0.2 ms)
@@ -47,10 +48,7 @@ class MaxDistance(MuscleTask):
     JOINTS = lj.JOINTS
 
     def __init__(self, preactivation=None, touchdown=None, random=None):
-        pre = dict(preactivation or {})
-        unknown = sorted(set(pre) - set(MUSCLES))
-        if unknown:
-            raise ValueError(f"preactivation: unknown muscle(s) {unknown}; allowed {list(MUSCLES)}")
+        pre = keys("preactivation", preactivation or {}, MUSCLES, required=False, what="level", key="muscle")
         onsets = lj.check_longjump_onsets({m: -float(pre[m]) if pre.get(m) else 1.0 for m in MUSCLES})
         self._setup = lj.LongJumpSetup(onsets, touchdown=touchdown or params.TOUCHDOWN)
         super().__init__(random=random)

@@ -29,6 +29,7 @@ from leglab.physics.ballistics import crossing_weight, jump_distance
 from leglab.physics import muscle as mus
 from leglab.physics import mtc_geometry as geo
 from leglab.sim.engine import SimulationDiverged
+from leglab.util.validate import number
 
 _jit = njit(cache=True, nogil=True)
 NB = 4          # rigid segments: foot, shank, thigh, HATL
@@ -676,7 +677,6 @@ class PlanarTwin:
 
     def __init__(self, setup, timestep: float | None = None):
         from leglab.jumpers import longjump as lj
-        from leglab.util.validate import number
         self.setup = setup
         dt = lj.DEFAULT_TIMESTEP if timestep is None else number("timestep (s)", timestep, 0.0, 1e-3, lo_open=True)
         self.timestep = float(dt)

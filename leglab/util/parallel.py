@@ -9,6 +9,7 @@ depend on the executor.
 from __future__ import annotations
 
 import contextlib
+import inspect
 import os
 from concurrent.futures import Executor, ProcessPoolExecutor
 
@@ -31,12 +32,35 @@ def executor_context(executor="process", max_workers: int | None = None):
         raise ValueError(f"executor = {executor!r}; expected 'process', 'serial', None or a concurrent.futures.Executor")
 
 
-def pmap(fn, items, executor=None, chunksize: int = 1) -> list:
-    """``list(map(fn, items))`` on ``executor`` (order preserved)."""
+def _takes_chunksize(executor) -> bool:
+    """Whether ``executor.map`` accepts ``chunksize`` (concurrent.futures' do; Dask's ClientExecutor does not)."""
+    try:
+        params = inspect.signature(executor.map).parameters
+    except (TypeError, ValueError):  # a builtin without a signature: call it plainly
+        return False
+    return "chunksize" in params or any(p.kind is p.VAR_KEYWORD for p in params.values())
+
+
+def imap(fn, items, executor=None, chunksize: int = 1):
+    """``map(fn, items)`` on ``executor`` (None: serial), lazily and in order; ``chunksize`` where supported."""
     items = list(items)
     if executor is None:
-        return [fn(x) for x in items]
-    try:
-        return list(executor.map(fn, items, chunksize=chunksize))
-    except TypeError:  # executors without chunksize (e.g. Dask's ClientExecutor)
-        return list(executor.map(fn, items))
+        return map(fn, items)
+    if _takes_chunksize(executor):
+        return executor.map(fn, items, chunksize=chunksize)
+    return executor.map(fn, items)
+
+
+def pmap(fn, items, executor=None, chunksize: int = 1) -> list:
+    """``list(map(fn, items))`` on ``executor``, order preserved.
+
+    Args:
+        fn: the function, applied to each item (picklable for a process pool).
+        items: the inputs.
+        executor: None for serial, or a ``concurrent.futures.Executor``-like object with ``map``.
+        chunksize: items per task where the executor supports it.
+
+    Returns:
+        The results in the order of ``items``.  An exception raised by ``fn`` propagates unchanged.
+    """
+    return list(imap(fn, items, executor, chunksize))

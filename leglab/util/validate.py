@@ -1,12 +1,18 @@
-"""Argument checks shared by the models and the command line: one message style for every bad value.
+"""Argument checks shared by every model, task and the command line: one message style for every bad value.
 
-Every check names the argument, shows the value and states the valid range, and raises ``TypeError`` for a
-value of the wrong type (booleans and strings are not numbers) and ``ValueError`` for one out of range.
+Every check names the argument, shows the value and states the valid range or the allowed names.  A bad value raises
+:class:`ArgumentError`, which is both a ``ValueError`` and a ``TypeError`` (a value of the wrong type -- a boolean or a
+string where a number belongs -- is caught either way).
 """
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from numbers import Integral, Real
+
+
+class ArgumentError(ValueError, TypeError):
+    """A bad argument: out of range, of the wrong type, or not one of the allowed names."""
 
 
 def _range(lo, hi, lo_open, hi_open) -> str:
@@ -15,34 +21,94 @@ def _range(lo, hi, lo_open, hi_open) -> str:
     return f"{left}{'-inf' if lo is None else lo}, {'inf' if hi is None else hi}{right}"
 
 
-def number(name: str, value, lo=None, hi=None, *, lo_open: bool = False, hi_open: bool = False,
-           integer: bool = False) -> float | int:
-    """``value`` as a float (or int with ``integer``) if it is a finite number within the range, else raise."""
+def number(name: str, value, lo: float | None = None, hi: float | None = None, *, lo_open: bool = False,
+           hi_open: bool = False, integer: bool = False, finite: bool = True, note: str = "") -> float | int:
+    """Check a number against a range.
+
+    Args:
+        name: the argument's name as the user wrote it (with its unit, e.g. ``"timestep (s)"``).
+        value: the value to check; booleans and strings are not numbers.
+        lo, hi: the bounds (None: unbounded); closed unless ``lo_open`` / ``hi_open``.
+        integer: require an integer (returned as int).
+        finite: reject infinity (NaN is always rejected).
+        note: text appended to the expected range (what the bound means).
+
+    Returns:
+        ``value`` as a float (an int with ``integer``).
+
+    Raises:
+        ArgumentError: naming ``name``, the value and the range.
+    """
     kind = "an integer" if integer else "a number"
-    ok_type = isinstance(value, Integral if integer else Real) and not isinstance(value, bool)
-    if not ok_type:
-        raise TypeError(f"{name} = {value!r} is not {kind}; expected {kind} in {_range(lo, hi, lo_open, hi_open)}")
+    expected = f"expected {kind} in {_range(lo, hi, lo_open, hi_open)}{note}"
+    if isinstance(value, bool) or not isinstance(value, Integral if integer else Real):
+        raise ArgumentError(f"{name} = {value!r} is not {kind}; {expected}")
     v = int(value) if integer else float(value)
-    if not math.isfinite(v) or (lo is not None and (v <= lo if lo_open else v < lo)) or \
+    if math.isnan(v) or (finite and math.isinf(v)) or (lo is not None and (v <= lo if lo_open else v < lo)) or \
             (hi is not None and (v >= hi if hi_open else v > hi)):
-        raise ValueError(f"{name} = {value!r} is out of range; expected {kind} in {_range(lo, hi, lo_open, hi_open)}")
+        raise ArgumentError(f"{name} = {value!r} is out of range; {expected}")
     return v
 
 
 def flag(name: str, value) -> bool:
-    """``value`` if it is a bool, else raise (``"no"`` is not False)."""
+    """``value`` if it is a bool (``"no"`` is not False), else raise :class:`ArgumentError`."""
     if not isinstance(value, bool):
-        raise TypeError(f"{name} = {value!r} is not a boolean; expected True or False")
+        raise ArgumentError(f"{name} = {value!r} is not a boolean; expected True or False")
     return value
 
 
-def choice(name: str, value, options) -> str:
-    """``value`` if it is one of ``options``, else raise naming them."""
+def choice(name: str, value, options):
+    """``value`` if it is one of ``options`` (a registry's names), else raise :class:`ArgumentError` naming them."""
     options = list(options)
     try:
         known = value in options and not isinstance(value, bool)
     except TypeError:  # unhashable values are not names
         known = False
     if not known:
-        raise ValueError(f"{name} = {value!r} is unknown; expected one of {options}")
+        raise ArgumentError(f"{name} = {value!r} is unknown; expected one of {options}")
     return value
+
+
+def keys(name: str, value, allowed, *, required: bool = True, what: str = "value", key: str = "key") -> dict:
+    """Check a mapping's keys.
+
+    Args:
+        name: the argument's name.
+        value: the mapping to check.
+        allowed: the keys it may have (in the order messages list them).
+        required: every allowed key must be present.
+        what: what the mapping's values are (e.g. ``"switch time"``).
+        key: what the mapping's keys are (e.g. ``"muscle name"``).
+
+    Returns:
+        The mapping as a plain dict.
+
+    Raises:
+        ArgumentError: for a non-mapping, an unknown key or (with ``required``) a missing one.
+    """
+    allowed = list(allowed)
+    if not isinstance(value, Mapping):
+        raise ArgumentError(f"{name} must be a mapping of names to {what}s; got {type(value).__name__}")
+    unknown = sorted(set(value) - set(allowed), key=str)
+    if unknown:
+        raise ArgumentError(f"{name}: unknown {key}(s) {unknown}; allowed: {allowed}")
+    missing = [k for k in allowed if k not in value]
+    if required and missing:
+        raise ArgumentError(f"{name}: missing {what}(s) for {missing}; every one of {allowed} is required")
+    return dict(value)
+
+
+def overrides(name: str, defaults: Mapping, changes: Mapping | None) -> dict:
+    """``defaults`` updated with ``changes`` (None for none), whose keys must all be known.
+
+    Raises:
+        ArgumentError: ``"<name> key 'x' is unknown"`` for a key not in ``defaults``.
+    """
+    if changes is not None and not isinstance(changes, Mapping):
+        raise ArgumentError(f"{name} = {changes!r} must be a mapping of parameter names to values")
+    out = dict(defaults)
+    for key, v in (changes or {}).items():
+        if key not in out:
+            raise ArgumentError(f"{name} key {key!r} is unknown; expected some of {sorted(out)}")
+        out[key] = v
+    return out
