@@ -26,8 +26,9 @@ def figures(outdir, out):
 
     from leglab.outputs import figures as lf
     files = {"fig5": os.path.join(outdir, "fig5.png"), "fig6": os.path.join(outdir, "fig6.png")}
-    lf.twoseg_fig5(files["fig5"])
-    lf.twoseg_fig6(files["fig6"])
+    alphas, speeds = np.arange(55.0, 81.0, 2.5), np.arange(5.0, 12.1, 1.0)
+    lf.twoseg_fig5(files["fig5"], tw.speed_angle_grid(alphas, speeds), alphas, speeds)
+    lf.twoseg_fig6(files["fig6"], tw.design_angle_grids(alphas), alphas)
     fig, ax = plt.subplots(figsize=(5, 4), dpi=110)
     rows = out["optimal_alpha_vs_speed"]
     ax.plot([r["v0"] for r in rows], [r["alpha_opt_deg"] for r in rows], "o-", label="two-segment leg")

@@ -228,3 +228,44 @@ def calibrate_moment_arm(target_distance=6.3, bounds=(0.03, 0.08), **overrides) 
         d = simulate(moment_arm=r, rtol=1e-8, atol=1e-10, **overrides).distance
         return (d if d is not None else 0.0) - target_distance
     return float(brentq(f, *bounds, xtol=1e-6))
+
+
+#: the muscle designs of ch. IV Fig. 6: (field, values, axis label)
+FIG6_DESIGNS = (("m_mtc", (2.0, 3.0, 4.0, 6.0, 8.0), "m_MTC (kg)"),
+                ("area_ratio", (30.0, 60.0, 100.0, 140.0), "R_A"),
+                ("fibre_ratio", (0.05, 0.1, 0.16, 0.25), "R_l"))
+
+
+def speed_angle_grid(alphas, speeds) -> np.ndarray:
+    """Ch. IV Fig. 5's study: distance (m), take-off / touch-down energy (%) and take-off angle (deg) of the Fig. 2
+    leg over angle of attack (deg) x approach speed (m/s), v0y = 0.
+
+    Returns:
+        (3, len(speeds), len(alphas)); NaN where the leg does not take off.
+    """
+    grid = np.full((3, len(speeds), len(alphas)), np.nan)
+    for i, v in enumerate(speeds):
+        for j, a in enumerate(alphas):
+            r = simulate(alpha0_deg=a, v0x=v, v0y=0.0, rtol=1e-8, atol=1e-10)
+            if r.distance is not None:
+                grid[:, i, j] = (r.distance, 100 * r.energy_ratio, r.takeoff_angle_deg)
+    return grid
+
+
+def design_angle_grids(alphas, designs=FIG6_DESIGNS) -> dict:
+    """Ch. IV Fig. 6's study: distance (m) over angle of attack (deg) x one muscle design parameter at a time.
+
+    Args:
+        alphas: angles of attack (deg).
+        designs: (field of :class:`TwoSegLeg`, values, axis label) triples.
+
+    Returns:
+        {field: (values, label, distances (len(values), len(alphas)); NaN without take-off)}.
+    """
+    out = {}
+    for name, values, label in designs:
+        values = np.asarray(values, float)
+        g = np.array([[simulate(alpha0_deg=a, v0y=0.0, rtol=1e-8, atol=1e-10, **{name: v}).distance or np.nan
+                       for a in alphas] for v in values])
+        out[name] = (values, label, g)
+    return out

@@ -199,17 +199,18 @@ def longjump_analysis_figure(result, path):
     return _save(fig, path)
 
 
-def twoseg_fig5(path, alphas=np.arange(55.0, 81.0, 2.5), speeds=np.arange(5.0, 12.1, 1.0)):
+def twoseg_fig5(path, grid: np.ndarray, alphas, speeds) -> np.ndarray:
     """Ch. IV Fig. 5: distance, take-off / touch-down energy and take-off angle over angle of attack x speed.
-    Returns the grids (3, n_speeds, n_alphas) and the best angle per speed."""
-    from leglab.analytic import twoseg as tw
+
+    Args:
+        path: the ``.png`` file.
+        grid: (3, n_speeds, n_alphas) from :func:`leglab.analytic.twoseg.speed_angle_grid`.
+        alphas, speeds: its axes (deg, m/s).
+
+    Returns:
+        The best angle (deg) per speed.
+    """
     plt = _plt()
-    grid = np.full((3, len(speeds), len(alphas)), np.nan)
-    for i, v in enumerate(speeds):
-        for j, a in enumerate(alphas):
-            r = tw.simulate(alpha0_deg=a, v0x=v, v0y=0.0, rtol=1e-8, atol=1e-10)
-            if r.distance is not None:
-                grid[:, i, j] = (r.distance, 100 * r.energy_ratio, r.takeoff_angle_deg)
     fig, ax = plt.subplots(1, 3, figsize=(14, 4.2), dpi=110)
     for k, (label, fmt) in enumerate((("jump distance (m)", "%.1f"), ("take-off / touch-down energy (%)", "%.0f"),
                                       ("take-off angle (deg)", "%.0f"))):
@@ -221,22 +222,24 @@ def twoseg_fig5(path, alphas=np.arange(55.0, 81.0, 2.5), speeds=np.arange(5.0, 1
     fig.suptitle("two-segment leg, ch. IV Fig. 5")
     fig.tight_layout()
     _save(fig, path)
-    return grid, best
+    return best
 
 
-def twoseg_fig6(path, alphas=np.arange(55.0, 81.0, 2.5), designs=None):
-    """Ch. IV Fig. 6: distance over angle of attack x muscle design (m_MTC, R_A, R_l).  Returns {name: (values,
-    best angle per value, best distance per value)}."""
-    from leglab.analytic import twoseg as tw
+def twoseg_fig6(path, grids: dict, alphas) -> dict:
+    """Ch. IV Fig. 6: distance over angle of attack x muscle design (m_MTC, R_A, R_l).
+
+    Args:
+        path: the ``.png`` file.
+        grids: from :func:`leglab.analytic.twoseg.design_angle_grids`: {name: (values, label, distances)}.
+        alphas: the angles of attack (deg).
+
+    Returns:
+        {name: (values, best angle per value, best distance per value)}.
+    """
     plt = _plt()
-    designs = designs or (("m_mtc", np.array([2.0, 3.0, 4.0, 6.0, 8.0]), "m_MTC (kg)"),
-                          ("area_ratio", np.array([30.0, 60.0, 100.0, 140.0]), "R_A"),
-                          ("fibre_ratio", np.array([0.05, 0.1, 0.16, 0.25]), "R_l"))
     out = {}
-    fig, ax = plt.subplots(1, len(designs), figsize=(14, 4.2), dpi=110)
-    for k, (name, values, label) in enumerate(designs):
-        g = np.array([[tw.simulate(alpha0_deg=a, v0y=0.0, rtol=1e-8, atol=1e-10, **{name: v}).distance or np.nan
-                       for a in alphas] for v in values])
+    fig, ax = plt.subplots(1, len(grids), figsize=(14, 4.2), dpi=110)
+    for k, (name, (values, label, g)) in enumerate(grids.items()):
         c = ax[k].contour(alphas, values, g, levels=10, cmap="viridis")
         ax[k].clabel(c, fmt="%.1f", fontsize=7)
         best = np.asarray(alphas)[np.nanargmax(g, axis=1)]

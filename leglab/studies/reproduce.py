@@ -258,13 +258,14 @@ def _ch4(out: Path, quick: bool, sec: Section):
         sec.claims.append(Claim(f"sensitivity of the distance to {label}", thesis, 100 * (d / base - 1), lo, hi, "%",
                                 "ch. IV Results (sensitivity)"))
     a5 = np.arange(55.0, 81.0, 12.5 if quick else 2.5)
-    figures.twoseg_fig5(out / "ch4_fig5.png", alphas=a5, speeds=np.arange(5.0, 12.1, 3.5 if quick else 1.0))
+    speeds = np.arange(5.0, 12.1, 3.5 if quick else 1.0)
+    figures.twoseg_fig5(out / "ch4_fig5.png", tw.speed_angle_grid(a5, speeds), a5, speeds)
     sec.figures.append(("ch4_fig5.png", "Fig. 5: distance, energy ratio and take-off angle over angle of attack and "
                                         "approach speed"))
-    designs = None if not quick else (("m_mtc", np.array([2.0, 8.0]), "m_MTC (kg)"),
-                                      ("area_ratio", np.array([30.0, 140.0]), "R_A"),
-                                      ("fibre_ratio", np.array([0.05, 0.25]), "R_l"))
-    f6 = figures.twoseg_fig6(out / "ch4_fig6.png", alphas=a5, designs=designs)
+    designs = tw.FIG6_DESIGNS if not quick else (("m_mtc", (2.0, 8.0), "m_MTC (kg)"),
+                                                 ("area_ratio", (30.0, 140.0), "R_A"),
+                                                 ("fibre_ratio", (0.05, 0.25), "R_l"))
+    f6 = figures.twoseg_fig6(out / "ch4_fig6.png", tw.design_angle_grids(a5, designs), a5)
     sec.figures.append(("ch4_fig6.png", "Fig. 6: distance over angle of attack and muscle design (m_MTC, R_A, R_l)"))
     values, best_a, best_d = f6["fibre_ratio"]
     sec.claims.append(Claim("Fig. 6C: distance with short fibres (R_l = 0.05)", "~9 m", float(best_d[0]),
