@@ -104,6 +104,25 @@ def heel_law(overrides: dict | None = None) -> dict:
     return law
 
 
+def _add_soft_masses(spec: mujoco.MjSpec, seg: params.SegmentSet, fraction: float) -> None:
+    """Shank and thigh soft-tissue bodies on two slide joints each, at the segment COM (ch. II Eqs. 6, 9)."""
+    for name, w in wobbling_masses(fraction).items():
+        k = BODIES.index(name)
+        body = spec.body(name)
+        body.mass = seg.mass[k] - w["mass"]          # rigid part keeps the segment COM
+        body.inertia = [seg.inertia[k] - w["inertia"]] * 3
+        soft = body.add_body(name=f"{name}_soft", pos=[w["com"], 0, 0], childclass="longjump")
+        soft.add_joint(name=f"{name}_soft_x", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[1, 0, 0],
+                       limited=mujoco.mjtLimited.mjLIMITED_FALSE)
+        soft.add_joint(name=f"{name}_soft_z", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0, 0, 1],
+                       limited=mujoco.mjtLimited.mjLIMITED_FALSE)
+        soft.mass, soft.inertia, soft.explicitinertial = w["mass"], [w["inertia"]] * 3, True
+        soft.ipos = [0.0, 0.0, 0.0]  # the soft mass sits at the segment COM (body origin)
+        soft.add_geom(type=mujoco.mjtGeom.mjGEOM_ELLIPSOID, size=[0.4 * w["length"], 0.05, 0.06],
+                      rgba=[0.75, 0.2, 0.2, 0.45], contype=0, conaffinity=0, group=2, density=0)
+        spec.add_numeric(name=f"wobble_{name}", data=[w["c"], w["d"], w["nu"]])
+
+
 def build_model(*, wobbling: bool = False, variant: str = DEFAULT_VARIANT, timestep: float | None = None,
                 wobble_fraction: float = params.WOBBLING["fraction"], touchdown: params.TouchDown | None = None,
                 scene: bool = True, ball_law: dict | None = None, heel: dict | None = None,
@@ -124,30 +143,16 @@ def build_model(*, wobbling: bool = False, variant: str = DEFAULT_VARIANT, times
     if hl["mode"] == "pad" and td.foot_deg > 180.0 - params.SOLE_ANGLE_DEG + 1e-9:
         raise ValueError(f"touch-down foot_deg = {td.foot_deg!r} starts the heel pad compressed (heel below the "
                          f"ball's level); with heel mode 'pad' expected foot_deg <= {180.0 - params.SOLE_ANGLE_DEG}")
-    if spec is None:
-        spec = mujoco.MjSpec.from_file(str(mjcf.scene_path(MODEL) if scene else mjcf.model_dir() / mjcf.MODEL_FILES[MODEL]))
-    mjcf.apply_segments(spec, seg, bodies=BODIES)
-    # heel drawn from the ankle to the heel contact point on the sole (foot frame: x along ball -> ankle)
-    spec.geom("heel").fromto = [seg.length[0], 0.0, 0.0, hl["lever"] * math.cos(beta), 0.0, hl["lever"] * math.sin(beta)]
-    if wobbling:
-        for name, w in wobbling_masses(wobble_fraction).items():
-            k = BODIES.index(name)
-            body = spec.body(name)
-            body.mass = seg.mass[k] - w["mass"]          # rigid part keeps the segment COM
-            body.inertia = [seg.inertia[k] - w["inertia"]] * 3
-            soft = body.add_body(name=f"{name}_soft", pos=[w["com"], 0, 0], childclass="longjump")
-            soft.add_joint(name=f"{name}_soft_x", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[1, 0, 0],
-                           limited=mujoco.mjtLimited.mjLIMITED_FALSE)
-            soft.add_joint(name=f"{name}_soft_z", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0, 0, 1],
-                           limited=mujoco.mjtLimited.mjLIMITED_FALSE)
-            soft.mass, soft.inertia, soft.explicitinertial = w["mass"], [w["inertia"]] * 3, True
-            soft.ipos = [0.0, 0.0, 0.0]  # the soft mass sits at the segment COM (body origin)
-            soft.add_geom(type=mujoco.mjtGeom.mjGEOM_ELLIPSOID, size=[0.4 * w["length"], 0.05, 0.06],
-                          rgba=[0.75, 0.2, 0.2, 0.45], contype=0, conaffinity=0, group=2, density=0)
-            spec.add_numeric(name=f"wobble_{name}", data=[w["c"], w["d"], w["nu"]])
-    model = mjcf.compile_spec(spec)
-    mjcf.apply_muscles(model, muscles)
-    mjcf.center_tracking_cameras(model)
+
+    def edit(spec: mujoco.MjSpec) -> None:
+        # heel drawn from the ankle to the heel contact point on the sole (foot frame: x along ball -> ankle)
+        spec.geom("heel").fromto = [seg.length[0], 0.0, 0.0, hl["lever"] * math.cos(beta), 0.0,
+                                    hl["lever"] * math.sin(beta)]
+        if wobbling:
+            _add_soft_masses(spec, seg, wobble_fraction)
+
+    model = mjcf.load(MODEL, seg, muscles, scene=scene, spec=spec, bodies=BODIES, edit=edit,
+                      layout=lambda m: (passive.KIND_LONGJUMP, _passive_section(m)))
     nid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_NUMERIC, "ball_contact")
     model.numeric_data[model.numeric_adr[nid]:model.numeric_adr[nid] + 7] = (
         law["d_x"], law["d_y"], law["exponent"], law["v_unit"], law["x_exponent"], law["x_tau"],
@@ -166,7 +171,6 @@ def build_model(*, wobbling: bool = False, variant: str = DEFAULT_VARIANT, times
                       f"within 0.14 mm, 0.5 ms off by 0.25 m; docs/provenance.md); results may be wrong",
                       RuntimeWarning, stacklevel=3)
     model.opt.timestep = dt
-    engine.write_layout(model, passive.KIND_LONGJUMP, _passive_section(model))
     return model
 
 

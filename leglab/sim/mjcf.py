@@ -7,6 +7,7 @@ parameter set, so one file serves all variants.
 """
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -104,17 +105,35 @@ def center_tracking_cameras(model: mujoco.MjModel) -> None:
 
 
 def load(name: str, segments: params.SegmentSet, muscles: MuscleSet, *, scene: bool = True,
-         spec: mujoco.MjSpec | None = None) -> mujoco.MjModel:
-    """Compile model ``name`` (or a ``spec`` that includes it, e.g. a task scene) with segments and muscles applied."""
+         spec: mujoco.MjSpec | None = None, bodies=SEGMENT_BODIES, edit: Callable | None = None,
+         layout: Callable | None = None) -> mujoco.MjModel:
+    """Compile a leglab model with its published parameters applied (the one loading pipeline of every model).
+
+    Args:
+        name: the model in ``models/`` (:data:`MODEL_FILES`).
+        segments: the segment set written into the bodies ``bodies`` (lengths, masses, COMs, inertias).
+        muscles: the MTC parameters written into the actuators' user rows.
+        scene: load ``scene.xml`` (floor, light, cameras) rather than the bare model.
+        spec: an MjSpec that includes the model (e.g. a task scene) instead of the file.
+        bodies: the body names, from the ground up, that receive ``segments``.
+        edit: ``edit(spec)`` before compiling, for what a model adds to its MJCF (e.g. soft masses).
+        layout: ``layout(model) -> (kind, section)`` of the callbacks' data layout (:func:`leglab.sim.engine.
+            write_layout`); default the MTCs alone.
+
+    Returns:
+        The compiled model, ready for :func:`leglab.sim.engine.hill_callbacks`.
+    """
+    from leglab.sim.engine import write_layout
     if spec is None:
         path = scene_path(name) if scene else model_dir() / MODEL_FILES[name]
         spec = mujoco.MjSpec.from_file(str(path))
-    apply_segments(spec, segments)
+    apply_segments(spec, segments, bodies=bodies)
+    if edit is not None:
+        edit(spec)
     model = compile_spec(spec)
     apply_muscles(model, muscles)
     center_tracking_cameras(model)
-    from leglab.sim.engine import write_layout
-    write_layout(model)
+    write_layout(model, *(layout(model) if layout is not None else ()))
     return model
 
 
