@@ -13,6 +13,7 @@ touch-down; it grows during contact.  Jump distance: ch. IV Eq. A10 from the con
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -81,8 +82,27 @@ def simulate(model: str = "simple", *, k: float = TAB1["k"], alpha0_deg: float =
              v0y: float = 0.0, mass: float = 75.0, leg_length: float = 1.19, eps: float | None = None,
              twomass: TwoMass | None = None, rtol: float = 1e-10, atol: float = 1e-12, t_max: float = 1.0,
              n_samples: int = 600) -> SpringMassResult:
-    """Simulate one contact of a ch. II model; ``eps`` defaults to Tab. 1 (3.36e-3 m/deg) for
-    ``"lengthening"`` and ``"twomass"`` and is 0 for ``"simple"``."""
+    """One contact of a ch. II spring-mass model, integrated with scipy.
+
+    Args:
+        model: ``"simple"``, ``"lengthening"`` (leg rest length grows with the leg angle, Eq. 4) or ``"twomass"``
+            (visco-elastically coupled wobbling mass, Eqs. 6, 9).
+        k: leg stiffness (N/m).
+        alpha0_deg: angle of attack (deg) in (0, 90).
+        v0: horizontal touch-down velocity (m/s).
+        v0y: vertical touch-down velocity (m/s).
+        mass: body mass (kg).
+        leg_length: leg length at touch-down (m).
+        eps: leg lengthening (m/deg); None for Tab. 1's 3.36e-3 (``"lengthening"``, ``"twomass"``) or 0
+            (``"simple"``).
+        twomass: the two-mass coupling parameters; None for Tab. 1's.
+        rtol, atol: integrator tolerances.
+        t_max: longest contact simulated (s).
+        n_samples: samples of the returned traces.
+
+    Returns:
+        A :class:`~leglab.results.SpringMassResult`.
+    """
     tm = twomass or TAB1["twomass"]
     if eps is None:
         eps = 0.0 if model == "simple" else TAB1["eps"]
@@ -261,8 +281,9 @@ def _sweep_point(args):
     return (r.distance, r.max_leg_shortening, math.nan if active is None else active)
 
 
-def sweep(model: str = "simple", *, alpha0_deg=np.linspace(45, 80, 36), k=np.linspace(5e3, 40e3, 36),
-          executor="process", max_workers=None, progress: bool = False, **fixed) -> SweepResult:
+def sweep(model: str = "simple", *, alpha0_deg: np.ndarray = np.linspace(45, 80, 36),
+          k: np.ndarray = np.linspace(5e3, 40e3, 36), executor: object = "process", max_workers: int | None = None,
+          progress: bool = False, **fixed: object) -> SweepResult:
     """Jump distance, maximal leg shortening and maximal active force over a grid of angle of attack x leg
     stiffness (Fig. 5 A-I).
 
@@ -326,14 +347,25 @@ class _FitResidual:
         return np.concatenate([mx - self.fx, my - self.fy])
 
 
-def fit(t, fx, fy, *, mass: float, v0: float, alpha0_deg: float, v0y: float = 0.0, leg_length: float = 1.19,
-        initial: dict | None = None, fit_parameters=FIT_PARAMETERS, max_nfev: int = 200, rtol: float = 1e-7,
-        executor="process", max_workers=None) -> FitResult:
+def fit(t: np.ndarray, fx: np.ndarray, fy: np.ndarray, *, mass: float, v0: float, alpha0_deg: float,
+        v0y: float = 0.0, leg_length: float = 1.19, initial: dict | None = None,
+        fit_parameters: tuple = FIT_PARAMETERS, max_nfev: int = 200, rtol: float = 1e-7,
+        executor: object = "process", max_workers: int | None = None) -> FitResult:
     """Least-squares fit of the two-mass model's GRF to a measured (t, Fx, Fy) (ch. II Numerical methods).
 
-    Mass, touch-down velocity, leg length and angle of attack are given; ``fit_parameters`` (default all of
-    k, eps, mu, lam, log10_d, v2, alpha_v2_deg) start from ``initial`` (default Tab. 1).  ``executor``
-    evaluates the finite-difference Jacobian columns in parallel (:mod:`leglab.util.parallel`).
+    Args:
+        t, fx, fy: the measured force (s, N, N), 1-D, at least 10 finite samples, t strictly increasing.
+        mass: body mass (kg), given.
+        v0: horizontal touch-down velocity (m/s), given.
+        alpha0_deg: angle of attack (deg), given.
+        v0y: vertical touch-down velocity (m/s), given.
+        leg_length: leg length (m), given.
+        initial: start values of the fitted parameters; None for Tab. 1.
+        fit_parameters: which of k, eps, mu, lam, log10_d, v2, alpha_v2_deg to fit (default all).
+        max_nfev: residual evaluations allowed.
+        rtol: integrator tolerance of each model run.
+        executor: where the finite-difference Jacobian columns run (:mod:`leglab.util.parallel`).
+        max_workers: pool size.
 
     Returns:
         A :class:`~leglab.results.FitResult`: the fitted values, the RMS residual (N), whether it converged and
@@ -376,8 +408,16 @@ def fit(t, fx, fy, *, mass: float, v0: float, alpha0_deg: float, v0y: float = 0.
                      n_evaluations=int(res.nfev))
 
 
-def read_force_csv(path):
-    """(t, fx, fy) from a CSV with a header naming the columns t, Fx, Fy (any case; extra columns ignored)."""
+def read_force_csv(path: str | os.PathLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Read a measured GRF from a CSV file with a header naming the columns t, Fx, Fy (any case; extra columns
+    ignored).
+
+    Args:
+        path: the CSV file.
+
+    Returns:
+        (t in s, Fx in N, Fy in N).
+    """
     import csv
     with open(path, newline="") as fh:
         rows = list(csv.reader(fh))

@@ -175,11 +175,17 @@ def h_zero_lines(design: LegDesign, phi12):
     return h1, h3
 
 
-def knee_critical_angle(lambda2_over_lambda1: float):
-    """(phi23_Crit, phi12_Ref) in degrees: the minimum of the h3 = 0 line (Tab. 1).
+def knee_critical_angle(lambda2_over_lambda1: float) -> tuple[float, float]:
+    """The minimum of the h3 = 0 line (ch. III Tab. 1).
 
     From Eq. 12b the line is the angle of a unit circle around (-k, 0) seen from the origin, k = lambda2/lambda1;
     its minimum is the tangent: phi23_Crit = 180 deg - asin(1/k), at cos phi12_Ref = 1/k (k >= 1).
+
+    Args:
+        lambda2_over_lambda1: shank over foot length, >= 1.
+
+    Returns:
+        (phi23_Crit, phi12_Ref) in degrees.
     """
     k = number("lambda2_over_lambda1", lambda2_over_lambda1, 1.0, None,
                note=" (the h3 = 0 line has a minimum in (0, 180) deg only for lambda2/lambda1 >= 1)")
@@ -364,8 +370,15 @@ def bifurcation_extremes(lambda2: float, nu: float):
     return a, b, out
 
 
-def critical_nominal_angle(nu: float):
-    """(lambda2_Crit, phi_B,Crit, phi_0,Crit) in degrees at lambda2 = lambda2,Crit (Tab. 2)."""
+def critical_nominal_angle(nu: float) -> tuple[float, float, float]:
+    """The critical design of the symmetric leg (ch. III Tab. 2, Eqs. A12, A13).
+
+    Args:
+        nu: torque exponent in (0, 4).
+
+    Returns:
+        (lambda2_Crit, phi_B,Crit in deg, phi_0,Crit in deg) at lambda2 = lambda2,Crit.
+    """
     nu = number("nu", nu, 0.1, 10.0)  # Tab. 2: 0.5-2.5; below 0.1 the bifurcation search underflows
     l2 = lambda2_crit(nu)
     a, _, _ = bifurcation_extremes(l2, nu)
@@ -373,9 +386,18 @@ def critical_nominal_angle(nu: float):
     return l2, pb, float(nominal_angle_at_bifurcation(pb, l2, nu))
 
 
-def symmetric_bifurcation(phi0_deg: float, lambda2: float, nu: float):
-    """Largest phi_B < phi0 (deg) with phi0(phi_B) = phi0 (Eq. A10): the first bifurcation met when flexing
-    symmetrically from phi0; None if there is none (then the leg can flex fully symmetrically)."""
+def symmetric_bifurcation(phi0_deg: float, lambda2: float, nu: float) -> float | None:
+    """The first bifurcation met when flexing the symmetric leg from phi0 (ch. III Eq. A10).
+
+    Args:
+        phi0_deg: nominal angle (deg) in (0, 180).
+        lambda2: shank fraction of the leg length, in (0, 1).
+        nu: torque exponent, > 0.
+
+    Returns:
+        The largest phi_B < phi0 (deg) with phi0(phi_B) = phi0; None if there is none (the leg can then flex
+        fully symmetrically).
+    """
     number("phi0_deg", phi0_deg, 0.0, 180.0, lo_open=True, hi_open=True)
     grid = np.linspace(phi0_deg - 1e-9, 1e-6, 4000)
     f = nominal_angle_at_bifurcation(grid, lambda2, nu) - phi0_deg
@@ -433,11 +455,19 @@ def solve_bifurcation(design: LegDesign, phi12_0, phi23_0, nu, guess):
     return x
 
 
-def asymmetric_working_range(design: LegDesign, phi12_0_deg, phi23_0_deg, nu, n_guess=6):
-    """Largest translational working range over the bifurcations of a nominal configuration (Fig. 11).
+def asymmetric_working_range(design: LegDesign, phi12_0_deg: float, phi23_0_deg: float, nu: float,
+                             n_guess: int = 6) -> dict | None:
+    """Largest translational working range over the bifurcations of a nominal configuration (ch. III Fig. 11).
 
-    Returns dict(dlambda, r_c, phi12_b_deg, phi23_b_deg, r_dphi, alpha_dphi_deg) or None when no bifurcation
-    with flexion in both joints exists.
+    Args:
+        design: the segment lengths.
+        phi12_0_deg, phi23_0_deg: nominal ankle and knee angles (deg).
+        nu: torque exponent.
+        n_guess: start points per stiffness ratio for the bifurcation solver.
+
+    Returns:
+        {dlambda, r_c, phi12_b_deg, phi23_b_deg, r_dphi, alpha_dphi_deg}, or None when no bifurcation with flexion
+        in both joints exists.
     """
     p12, p23 = math.radians(phi12_0_deg), math.radians(phi23_0_deg)
     lam0 = float(leg_length(design, p12, p23))
@@ -482,9 +512,18 @@ class HopSetup:
     alpha0_deg: float = 90.0  # leg angle to the ground at touch-down
 
 
-def simulate(setup: HopSetup = HopSetup(), *, dt=1e-4, t_max=1.0) -> HopResult:
-    """Point mass on the massless three-segment leg: m r'' = F_leg + m g with the static torque equilibrium
-    solved at every step (Eq. 1, Eqs. A7b-e, M01 = 0).  RK4 at fixed ``dt``; contact ends when F_leg = 0."""
+def simulate(setup: HopSetup = HopSetup(), *, dt: float = 1e-4, t_max: float = 1.0) -> HopResult:
+    """A point mass on the massless three-segment leg: m r'' = F_leg + m g with the static torque equilibrium
+    solved at every step (Eq. 1, Eqs. A7b-e, M01 = 0); RK4 at fixed ``dt``; contact ends when F_leg = 0.
+
+    Args:
+        setup: design, springs, mass, touch-down velocity and angle.
+        dt: RK4 step (s).
+        t_max: longest contact simulated (s).
+
+    Returns:
+        A :class:`~leglab.results.HopResult`.
+    """
     s = setup
     for name, v in (("mass (kg)", s.mass), ("leg_max (m)", s.leg_max), ("c23 (N m/rad)", s.c23)):
         number(name, v, 0.0, None, lo_open=True)

@@ -12,6 +12,7 @@ touch-down the tendon is at slack length and the fibres at their rest length (ch
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass, replace
 
 import numpy as np
@@ -145,8 +146,19 @@ class _Leg:
         return [vx, vy, ax, ay, v_ce]
 
 
-def simulate(params: TwoSegLeg | None = None, *, rtol=1e-10, atol=1e-12, n_samples=800, **overrides) -> TwoSegResult:
-    """One take-off of the two-segment leg; keyword overrides are fields of :class:`TwoSegLeg`."""
+def simulate(params: TwoSegLeg | None = None, *, rtol: float = 1e-10, atol: float = 1e-12, n_samples: int = 800,
+             **overrides: object) -> TwoSegResult:
+    """One take-off of the ch. IV two-segment leg with one Hill-type knee extensor (scipy LSODA).
+
+    Args:
+        params: the leg; None for :class:`TwoSegLeg`'s defaults (the Fig. 2 case).
+        rtol, atol: integrator tolerances.
+        n_samples: samples of the returned traces.
+        **overrides: fields of :class:`TwoSegLeg` (moment_arm, alpha0_deg, knee0_deg, v0x, v0y, mass, ...).
+
+    Returns:
+        A :class:`~leglab.results.TwoSegResult` (distance by ch. IV Eq. A10, energies, forces, strains).
+    """
     p = replace(params or TwoSegLeg(), **overrides)
     leg = _Leg(p)
     a0 = math.radians(p.alpha0_deg)
@@ -209,7 +221,15 @@ def simulate(params: TwoSegLeg | None = None, *, rtol=1e-10, atol=1e-12, n_sampl
 
 
 def work_loops(result: TwoSegResult) -> dict:
-    """Work (J) of MTC, CE, SE, PE (positive = done on the element) and of the leg, and their power traces (Fig. 3, 4)."""
+    """Work of the MTC, CE, SE, PE and of the leg over the stance, and their power traces (ch. IV Figs. 3, 4).
+
+    Args:
+        result: a two-segment take-off.
+
+    Returns:
+        {"work": name -> J (positive = done on the element), "absorbed": name -> J of positive power,
+        "power": name -> W trace on ``result.t``}.
+    """
     t = result.t
     f_se, f_pe, f_ce = result.fse["knee_extensor"], result.f_pe, result.f_ce
     l_mtc, l_ce, l_se = result.l_mtc, result.lce["knee_extensor"], result.lse["knee_extensor"]
@@ -236,9 +256,13 @@ FIG6_DESIGNS = (("m_mtc", (2.0, 3.0, 4.0, 6.0, 8.0), "m_MTC (kg)"),
                 ("fibre_ratio", (0.05, 0.1, 0.16, 0.25), "R_l"))
 
 
-def speed_angle_grid(alphas, speeds) -> np.ndarray:
+def speed_angle_grid(alphas: Sequence[float], speeds: Sequence[float]) -> np.ndarray:
     """Ch. IV Fig. 5's study: distance (m), take-off / touch-down energy (%) and take-off angle (deg) of the Fig. 2
-    leg over angle of attack (deg) x approach speed (m/s), v0y = 0.
+    leg over angle of attack x approach speed, v0y = 0.
+
+    Args:
+        alphas: angles of attack (deg).
+        speeds: approach speeds (m/s).
 
     Returns:
         (3, len(speeds), len(alphas)); NaN where the leg does not take off.
@@ -252,7 +276,7 @@ def speed_angle_grid(alphas, speeds) -> np.ndarray:
     return grid
 
 
-def design_angle_grids(alphas, designs=FIG6_DESIGNS) -> dict:
+def design_angle_grids(alphas: Sequence[float], designs: Sequence[tuple] = FIG6_DESIGNS) -> dict:
     """Ch. IV Fig. 6's study: distance (m) over angle of attack (deg) x one muscle design parameter at a time.
 
     Args:

@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+from collections.abc import Sequence
 
 from leglab.cli import fit, jump, optimize, reproduce, springmass, squatjump, sweep, threeseg, twoseg
 from leglab.cli.common import GL_BACKENDS, Parser, RunError, UsageError
@@ -18,7 +19,12 @@ SUBCOMMANDS = (squatjump, jump, optimize, reproduce, threeseg, springmass, sweep
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The ``leglab`` argument parser (every numeric option range-checked when parsed)."""
+    """The ``leglab`` argument parser: every numeric option range-checked when parsed, choice lists from the
+    registries.
+
+    Returns:
+        The parser, one subparser per module of :data:`SUBCOMMANDS`.
+    """
     parser = Parser(prog="leglab", description="Spring-like leg models in MuJoCo")
     parser.add_argument("--debug", action="store_true", help="show tracebacks instead of one-line errors")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -27,8 +33,15 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def main(argv=None) -> int:
-    """Run the ``leglab`` command; returns the exit code (see the module docstring)."""
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the ``leglab`` command (see the module docstring for the exit codes).
+
+    Args:
+        argv: the arguments without the program name; None for ``sys.argv[1:]``.
+
+    Returns:
+        The exit code.
+    """
     argv = list(sys.argv[1:] if argv is None else argv)
     debug = "--debug" in argv  # accepted anywhere on the line
     argv = [a for a in argv if a != "--debug"]

@@ -31,6 +31,8 @@ class RunSetup:
 class JumpRun:
     """MuJoCo model and data of one jump model, stepped under leglab's callbacks.
 
+    The constructor builds (or takes) the model and puts the data in the start state of ``setup``.
+
     Args:
         setup: the validated inputs (the model's setup dataclass).
         timestep: integration step (s); None for the model's default.  Ignored when ``model`` is given.
@@ -43,6 +45,14 @@ class JumpRun:
 
     def __init__(self, setup: RunSetup, timestep: float | None = None, model: mujoco.MjModel | None = None,
                  data: mujoco.MjData | None = None):
+        """See the class docstring.
+
+        Args:
+            setup: the validated inputs.
+            timestep: integration step (s); None for the model's default.
+            model: an already compiled model of this kind, instead of building one.
+            data: the ``MjData`` to drive; default a new one.
+        """
         self._setup = setup
         self._onsets = self._onset_array(setup.onsets)
         self.model = model if model is not None else self.build(setup, timestep)
@@ -71,7 +81,14 @@ class JumpRun:
         raise NotImplementedError
 
     def run(self, fast: bool = False) -> SimulationResult:
-        """Simulate from the current state; ``fast`` records only the last steps before take-off."""
+        """Simulate from the current state (call :meth:`reset` first to start again).
+
+        Args:
+            fast: step in C until just before take-off and record only the last steps (the same take-off values).
+
+        Returns:
+            The model family's result.
+        """
         raise NotImplementedError
 
     # -- shared ---------------------------------------------------------------------------------------------

@@ -15,6 +15,8 @@ from __future__ import annotations
 
 import json
 import math
+import os
+from collections.abc import Mapping
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -125,14 +127,27 @@ def _add_soft_masses(spec: mujoco.MjSpec, seg: params.SegmentSet, fraction: floa
 
 def build_model(*, wobbling: bool = False, variant: str = DEFAULT_VARIANT, timestep: float | None = None,
                 wobble_fraction: float = params.WOBBLING["fraction"], touchdown: params.TouchDown | None = None,
-                scene: bool = True, ball_law: dict | None = None, heel: dict | None = None,
+                scene: bool = True, ball_law: Mapping | None = None, heel: Mapping | None = None,
                 se_compliance: float = 1.0, spec: mujoco.MjSpec | None = None) -> mujoco.MjModel:
-    """Compile the long jumper.
+    """Compile the ch. V long jumper (four segments, six MTCs, ball and heel contact).
 
-    ``ball_law`` overrides entries of :data:`leglab.physics.params.BALL_CONTACT`, e.g. ``params.BALL_CONTACT_AS_PRINTED``;
-    ``heel`` overrides entries of :data:`leglab.physics.params.HEEL_PAD` (``{"mode": "fixation"}``: the thesis's heel,
-    a limit on the foot angle at its touch-down value); ``spec`` is an MjSpec that includes ``longjump.xml``
-    (e.g. a task scene) instead of ``scene.xml``.
+    Args:
+        wobbling: add the soft-tissue masses of shank and thigh (ch. II Eqs. 6, 9; a leglab extension).
+        variant: muscle parameter variant (VSB §6).
+        timestep: RK4 step (s) in (0, 0.001]; None for :data:`DEFAULT_TIMESTEP`.  Above :data:`STABLE_TIMESTEP` a
+            RuntimeWarning says the results may be wrong.
+        wobble_fraction: share of the shank and thigh masses that wobbles, in (0, 1).
+        touchdown: the touch-down state (its foot angle sets the heel fixation); None for
+            :data:`leglab.physics.params.TOUCHDOWN`.
+        scene: load ``scene.xml`` (floor, light, cameras) rather than the bare model.
+        ball_law: overrides of :data:`leglab.physics.params.BALL_CONTACT`, e.g. ``params.BALL_CONTACT_AS_PRINTED``.
+        heel: overrides of :data:`leglab.physics.params.HEEL_PAD` (``{"mode": "fixation"}``: the thesis's heel, a
+            limit on the foot angle at its touch-down value).
+        se_compliance: scale of every MTC's SE strain at F_MAX (:func:`muscle_set`).
+        spec: an MjSpec that includes ``longjump.xml`` (e.g. a task scene) instead of ``scene.xml``.
+
+    Returns:
+        The compiled model.
     """
     td = touchdown or params.TOUCHDOWN
     seg = params.ONE_LEG_SEGMENTS
@@ -289,9 +304,12 @@ def _check_touchdown(td: params.TouchDown):
 
 
 # ---- stimulation and initial muscle state ------------------------------------------------------
-def check_longjump_onsets(onsets) -> dict:
+def check_longjump_onsets(onsets: Mapping[str, float]) -> dict:
     """Validate the long jumper's onsets: values >= 0 are switch times (s, STIM 0 -> 1), values in [-1, 0)
     preactivation levels N_PREACT = -onset (F_TD / F_MAX, ch. V).
+
+    Args:
+        onsets: muscle -> onset for all six muscles.
 
     Returns:
         A plain dict of floats in muscle order.
@@ -392,18 +410,39 @@ def _constants_of(p) -> params.MuscleConstants:
 
 
 def optimum_file(wobbling: bool = False) -> Path:
-    """Where leglab's stored optimum of the rigid (or wobbling-mass) long jumper lives."""
+    """Where leglab's stored optimum of the rigid (or wobbling-mass) long jumper lives.
+
+    Args:
+        wobbling: the wobbling-mass model's optimum.
+
+    Returns:
+        The JSON file inside the package.
+    """
     return OPTIMUM_FILE_WOBBLING if wobbling else OPTIMUM_FILE
 
 
 def stored_optimum(wobbling: bool = False) -> dict:
     """leglab's optimised onsets of the rigid or wobbling-mass model, shipped with the package
-    (``leglab optimize`` writes this format)."""
+    (``scripts/optimize_longjump.py`` made them; ``leglab optimize`` writes this format).
+
+    Args:
+        wobbling: the wobbling-mass model's optimum.
+
+    Returns:
+        muscle -> onset (s; negative = preactivation level).
+    """
     return load_onsets(optimum_file(wobbling))
 
 
-def load_onsets(path) -> dict:
-    """Read onsets from a JSON file written by :func:`save_onsets` (or a plain {muscle: value} object)."""
+def load_onsets(path: str | os.PathLike) -> dict:
+    """Read onsets from a JSON file written by :func:`save_onsets` (or a plain {muscle: value} object).
+
+    Args:
+        path: the JSON file.
+
+    Returns:
+        muscle -> onset (s), validated (:func:`check_longjump_onsets`).
+    """
     from leglab.util.io import read_text
     path = Path(path)
     try:
@@ -417,7 +456,17 @@ def load_onsets(path) -> dict:
         raise ValueError(f"onset file {str(path)!r}: {exc}") from None
 
 
-def save_onsets(path, onsets: dict, **info) -> Path:
+def save_onsets(path: str | os.PathLike, onsets: Mapping[str, float], **info: object) -> Path:
+    """Write onsets as JSON, atomically, with any further ``info`` (distance, method, ...).
+
+    Args:
+        path: the JSON file.
+        onsets: muscle -> onset (s; negative = preactivation level).
+        **info: further JSON-serialisable fields.
+
+    Returns:
+        The path written.
+    """
     from leglab.util.io import write_json
     return write_json(path, {"model": MODEL, "onsets": check_longjump_onsets(onsets), **info})
 
@@ -525,12 +574,14 @@ class LongJumpRun(JumpRun):
         ctrl[:, self.act_ids] = np.where(self.onsets[None, :] < 0, 1.0, frac)
         return ctrl
 
-    def takeoff(self):
-        """(contact time, COM, COM velocity, ball position) at take-off, or None without take-off within t_max.
+    def takeoff(self) -> tuple | None:
+        """The take-off state by the lean path (the optimiser's): C steps in chunks to just before take-off, then
+        single steps that keep the last two states, and one forward pass on each of them; nothing is recorded.  The
+        values are those of :meth:`run` bit for bit (tested).  Call after :meth:`reset`.
 
-        The lean path of the optimiser: C steps in chunks to just before take-off, then single steps that
-        keep the last two states, and one forward pass on each of them; nothing is recorded.  The values are
-        those of :meth:`run` bit for bit (tested).  Call after :meth:`reset`.
+        Returns:
+            (contact time (s), COM (m), COM velocity (m/s), ball position (m)), or None without take-off within
+            ``setup.t_max``.
         """
         m, d, s = self.model, self.data, self.setup
         dt = m.opt.timestep
@@ -585,7 +636,11 @@ class LongJumpRun(JumpRun):
         return tuple(samples[0][i] + w * (samples[1][i] - samples[0][i]) for i in range(4))
 
     def distance(self) -> float | None:
-        """Jump distance (m, ch. IV Eq. A10) by the lean :meth:`takeoff` path; None without take-off."""
+        """The jump distance by the lean :meth:`takeoff` path.  Call after :meth:`reset`.
+
+        Returns:
+            The distance (m, ch. IV Eq. A10) from the ball at take-off; None without take-off.
+        """
         to = self.takeoff()
         if to is None:
             return None
@@ -593,8 +648,15 @@ class LongJumpRun(JumpRun):
         return jump_distance(com[0] - ball[0], com[1], vel[0], vel[1], -self.model.opt.gravity[2])
 
     def run(self, fast: bool = False) -> LongJumpResult:
-        """Simulate; ``fast`` steps in C until just before take-off and records only from there (the same
-        take-off values and distance, bit for bit; traces then cover the last steps only)."""
+        """Simulate from touch-down and record (call :meth:`reset` first to start again).
+
+        Args:
+            fast: step in C until just before take-off and record only from there (the same take-off values and
+                distance, bit for bit; traces then cover the last steps only).
+
+        Returns:
+            The recorded take-off (plus ``setup.flight`` s of flight).
+        """
         m, d, s = self.model, self.data, self.setup
         dt = m.opt.timestep
         n_max = int(round((s.t_max + s.flight) / dt))
@@ -671,8 +733,17 @@ class LongJumpRun(JumpRun):
                           joint_velocities=rec["joint_velocities"].copy(), **scalars)
 
 
-def make_touchdown(touchdown: params.TouchDown | None = None, **overrides) -> params.TouchDown:
-    """:data:`leglab.physics.params.TOUCHDOWN` (or ``touchdown``) with field ``overrides``, checked."""
+def make_touchdown(touchdown: params.TouchDown | None = None, **overrides: object) -> params.TouchDown:
+    """A touch-down state with some fields changed, checked.
+
+    Args:
+        touchdown: the state to start from; None for :data:`leglab.physics.params.TOUCHDOWN`.
+        **overrides: fields of :class:`~leglab.physics.params.TouchDown` (v0x, v0y, alpha0_deg, knee_deg,
+            foot_deg, trunk_deg, omega_*, velocities, fibres).
+
+    Returns:
+        The new touch-down state.
+    """
     td = touchdown or params.TOUCHDOWN
     unknown = sorted(set(overrides) - set(td.__dataclass_fields__))
     if unknown:
@@ -682,17 +753,34 @@ def make_touchdown(touchdown: params.TouchDown | None = None, **overrides) -> pa
     return td
 
 
-def simulate(onsets=None, *, wobbling: bool = False, variant: str = DEFAULT_VARIANT,
+def simulate(onsets: Mapping[str, float] | None = None, *, wobbling: bool = False, variant: str = DEFAULT_VARIANT,
              touchdown: params.TouchDown | None = None, timestep: float | None = None, flight: float = 0.0,
-             wobble_fraction: float = params.WOBBLING["fraction"], ball_law: dict | None = None,
-             heel: dict | None = None, se_compliance: float = 1.0, **overrides) -> LongJumpResult:
+             wobble_fraction: float = params.WOBBLING["fraction"], ball_law: Mapping | None = None,
+             heel: Mapping | None = None, se_compliance: float = 1.0, **overrides: object) -> LongJumpResult:
     """Simulate the long-jump take-off from touch-down to take-off (plus ``flight`` s for videos).
 
-    ``onsets``: muscle -> switch time (s), negative = preactivation level; ``None`` uses leglab's stored
-    optimum of the chosen model (rigid or wobbling).  ``ball_law``, ``heel``: overrides of
-    :data:`leglab.physics.params.BALL_CONTACT` and :data:`leglab.physics.params.HEEL_PAD`; ``se_compliance``: see :func:`muscle_set`.
-    ``overrides``: fields of
-    :class:`leglab.physics.params.TouchDown` (v0x, v0y, alpha0_deg, knee_deg, foot_deg, trunk_deg, omega_*, velocities).
+    Args:
+        onsets: muscle -> switch time (s), negative = preactivation level N_PREACT; None for leglab's stored
+            optimum of the chosen model (rigid or wobbling).
+        wobbling: the soft-tissue model (shank and thigh wobbling masses).
+        variant: muscle parameter variant (VSB §6).
+        touchdown: the touch-down state; None for :data:`leglab.physics.params.TOUCHDOWN`.
+        timestep: RK4 step (s); None for :data:`DEFAULT_TIMESTEP`.
+        flight: time (s) simulated after take-off, in [0, 2].
+        wobble_fraction: share of the shank and thigh masses that wobbles.
+        ball_law: overrides of :data:`leglab.physics.params.BALL_CONTACT`.
+        heel: overrides of :data:`leglab.physics.params.HEEL_PAD`.
+        se_compliance: scale of every MTC's SE strain at F_MAX (:func:`muscle_set`).
+        **overrides: fields of :class:`~leglab.physics.params.TouchDown` (v0x, v0y, alpha0_deg, knee_deg,
+            foot_deg, trunk_deg, omega_*, velocities).
+
+    Returns:
+        A :class:`~leglab.results.LongJumpResult` (distance, contact time, take-off state, GRF and muscle traces).
+
+    Example:
+        >>> r = simulate()                  # doctest: +SKIP
+        >>> round(r.distance, 3)            # doctest: +SKIP
+        5.92
     """
     flag("wobbling", wobbling)
     onsets = stored_optimum(wobbling) if onsets is None else check_longjump_onsets(onsets)
@@ -704,7 +792,16 @@ def simulate(onsets=None, *, wobbling: bool = False, variant: str = DEFAULT_VARI
 
 
 def preactivation_limits(setup: LongJumpSetup, timestep: float | None = None) -> dict:
-    """{muscle: largest feasible N_PREACT} at the touch-down state of ``setup`` (active state q < 1 needed)."""
+    """The largest feasible preactivation of each muscle at the touch-down state of ``setup`` (the active state
+    must stay below 1 at the touch-down fibre length).
+
+    Args:
+        setup: the model, touch-down state and contact laws (its onsets are ignored).
+        timestep: RK4 step (s); None for the default.
+
+    Returns:
+        muscle -> largest feasible N_PREACT in [0, 1] (bisection to 1e-12).
+    """
     run = LongJumpRun(replace(setup, onsets={m: 1.0 for m in MUSCLES}), timestep)
     m, d = run.model, run.data
     out = {}

@@ -7,6 +7,7 @@ stops the toe sliding until take-off.  Apex height h = y_COM(TO) + v_y(TO)^2 / (
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import mujoco
@@ -39,7 +40,17 @@ def muscle_set(variant: str = "casius2013") -> mjcf.MuscleSet:
 
 def build_model(variant: str = "casius2013", segments: int = 1, *, timestep: float | None = None,
                 spec: mujoco.MjSpec | None = None) -> mujoco.MjModel:
-    """Compile the squat jumper (or a ``spec`` that includes it) with a published variant and segment set."""
+    """Compile the squat jumper with a published muscle variant and segment set.
+
+    Args:
+        variant: muscle parameter variant (VSB §6): ``vansoest1993``, ``casius2013`` or ``wong2016``.
+        segments: VSB segment set 1 or 2 (§2a, §2b).
+        timestep: RK4 step (s) in (0, 0.002]; None for :data:`DEFAULT_TIMESTEP`.
+        spec: an MjSpec that includes ``squatjump.xml`` (e.g. a task scene) instead of ``scene.xml``.
+
+    Returns:
+        The compiled model.
+    """
     choice("segments", segments, params.SEGMENT_SETS)
     model = mjcf.load(MODEL, params.SEGMENT_SETS[segments], muscle_set(variant), spec=spec)
     timestep = DEFAULT_TIMESTEP if timestep is None else timestep
@@ -48,11 +59,20 @@ def build_model(variant: str = "casius2013", segments: int = 1, *, timestep: flo
 
 
 def static_equilibrium(variant: str = "casius2013", segments: int = 1, posture: str = "A",
-                       biarticular_force: float = params.STATIC_BIARTICULAR_FORCE):
+                       biarticular_force: float = params.STATIC_BIARTICULAR_FORCE) -> tuple[dict, dict]:
     """STIM0 and l_CE/l_opt that hold ``posture`` still (VSB §7).
 
-    The biarticular MTCs (GAS, RF, HAM) carry ``biarticular_force`` (N); SOL, VAS and GLM then
-    balance the gravity moments at ankle, knee and hip.  Each CE is isometric: F_CE = q f_L F_MAX.
+    The biarticular MTCs (GAS, RF, HAM) carry ``biarticular_force``; SOL, VAS and GLM then balance the gravity
+    moments at ankle, knee and hip.  Each CE is isometric: F_CE = q f_L F_MAX.
+
+    Args:
+        variant: muscle parameter variant (VSB §6).
+        segments: VSB segment set 1 or 2.
+        posture: initial posture ``"A"`` or ``"B"`` (VSB §2d).
+        biarticular_force: force of each biarticular MTC (N, >= 0).
+
+    Returns:
+        (stim0, lce0): muscle -> STIM0 and muscle -> l_CE / l_CE,opt.
     """
     choice("variant", variant, params.VARIANTS)
     choice("segments", segments, params.SEGMENT_SETS)
@@ -107,9 +127,23 @@ class SquatJumpSetup(RunSetup):
     t_end: float = 0.6
 
     @classmethod
-    def make(cls, onsets, variant="casius2013", segments=1, posture="A", stim0=None, lce0=None,
-             t_end=0.6) -> SquatJumpSetup:
-        """Check every input and fill ``stim0`` / ``lce0`` from the static equilibrium (VSB §7) where None."""
+    def make(cls, onsets: Mapping[str, float], variant: str = "casius2013", segments: int = 1, posture: str = "A",
+             stim0: Mapping[str, float] | None = None, lce0: Mapping[str, float] | None = None,
+             t_end: float = 0.6) -> SquatJumpSetup:
+        """Check every input and fill ``stim0`` / ``lce0`` from the static equilibrium (VSB §7) where None.
+
+        Args:
+            onsets: muscle -> switch time (s, >= 0) for SOL, GAS, VAS, RF, GLM, HAM.
+            variant: muscle parameter variant (VSB §6).
+            segments: VSB segment set 1 or 2.
+            posture: initial posture ``"A"`` or ``"B"``.
+            stim0: muscle -> initial STIM in [0, 1]; None for the static equilibrium.
+            lce0: muscle -> initial l_CE / l_CE,opt; None for the static equilibrium.
+            t_end: simulated time (s) in (0, 5].
+
+        Returns:
+            The validated setup.
+        """
         choice("variant", variant, params.VARIANTS)
         choice("segments", segments, params.SEGMENT_SETS)
         choice("posture", posture, params.POSTURES)
@@ -171,8 +205,16 @@ class SquatJumpRun(JumpRun):
         return np.array([d.qfrc_constraint[self.dof_x], d.qfrc_constraint[self.dof_z]])
 
     def run(self, fast: bool = False, stop_at_takeoff: bool = False) -> SquatJumpResult:
-        """Simulate; ``fast`` (with ``stop_at_takeoff``) steps in C until just before take-off and records
-        only from there (same take-off values, bit for bit; traces cover the last steps only)."""
+        """Simulate from the current state (call :meth:`reset` first to start again).
+
+        Args:
+            fast: with ``stop_at_takeoff``, step in C until just before take-off and record only from there (the same
+                take-off values, bit for bit; traces then cover the last steps only).
+            stop_at_takeoff: end at take-off instead of ``setup.t_end``.
+
+        Returns:
+            The recorded jump.
+        """
         m, d, setup = self.model, self.data, self.setup
         dt = m.opt.timestep
         n_max = int(round(setup.t_end / dt))
@@ -235,23 +277,44 @@ def _limits_hit(angles, model, qadr, takeoff):
     return hit
 
 
-def simulate(onsets, *, variant: str = "casius2013", segments: int = 1, posture: str = "A", stim0=None,
-             lce0=None, t_end: float = 0.6, timestep: float | None = None,
-             stop_at_takeoff: bool = False) -> SquatJumpResult:
-    """Simulate a squat jump from a static start.
+def simulate(onsets: Mapping[str, float], *, variant: str = "casius2013", segments: int = 1, posture: str = "A",
+             stim0: Mapping[str, float] | None = None, lce0: Mapping[str, float] | None = None, t_end: float = 0.6,
+             timestep: float | None = None, stop_at_takeoff: bool = False) -> SquatJumpResult:
+    """Simulate a squat jump from a static start (VSB §1-§9).
 
-    ``onsets``: muscle -> switch time (s) at which STIM steps from STIM0 to 1 (all six of SOL, GAS, VAS,
-    RF, GLM, HAM).  ``variant``: published parameter variant (VSB §6).  ``segments``: VSB segment set 1 or
-    2.  ``posture``: initial posture "A" or "B" (VSB §2d).  ``stim0`` / ``lce0``: initial STIM and
-    l_CE / l_CE,opt per muscle; default the static equilibrium (:func:`static_equilibrium`).
-    Simulates until ``t_end`` (flight included) or, with ``stop_at_takeoff``, until take-off.
+    Args:
+        onsets: muscle -> switch time (s) at which STIM steps from STIM0 to 1, for all six of SOL, GAS, VAS, RF,
+            GLM, HAM.
+        variant: published muscle parameter variant (VSB §6).
+        segments: VSB segment set 1 or 2.
+        posture: initial posture ``"A"`` or ``"B"`` (VSB §2d).
+        stim0: muscle -> initial STIM; None for the static equilibrium (:func:`static_equilibrium`).
+        lce0: muscle -> initial l_CE / l_CE,opt; None for the static equilibrium.
+        t_end: simulated time (s), flight included.
+        timestep: RK4 step (s); None for :data:`DEFAULT_TIMESTEP`.
+        stop_at_takeoff: end at take-off.
+
+    Returns:
+        A :class:`~leglab.results.SquatJumpResult` (take-off time, COM, velocity, apex height, traces).
+
+    Example:
+        >>> r = simulate(**reference_inputs("casius2013"))   # doctest: +SKIP
+        >>> round(r.apex_height, 3)                           # doctest: +SKIP
+        1.479
     """
     setup = SquatJumpSetup.make(onsets, variant, segments, posture, stim0, lce0, t_end)
     return SquatJumpRun(setup, timestep).run(stop_at_takeoff=stop_at_takeoff)
 
 
 def reference_inputs(name: str = "casius2013") -> dict:
-    """Keyword arguments of :func:`simulate` for a published reference jump (VSB §9)."""
+    """Keyword arguments of :func:`simulate` for a published reference jump (VSB §9).
+
+    Args:
+        name: ``casius2013`` or ``wong2016`` (:data:`leglab.physics.params.REFERENCE_INPUTS`).
+
+    Returns:
+        {onsets, variant, segments, posture, stim0, lce0}.
+    """
     choice("reference", name, params.REFERENCE_INPUTS)
     ref = params.REFERENCE_INPUTS[name]
     return dict(onsets=dict(ref.onsets), variant=ref.variant, segments=ref.segments, posture=ref.posture,

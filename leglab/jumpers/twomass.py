@@ -17,8 +17,22 @@ from leglab.results import SpringMassResult
 from leglab.analytic.springmass import TAB1, TwoMass, _takeoff_scalars, _validate, passive_momentum_share
 
 
-def build_model(*, k=TAB1["k"], alpha0_deg=61.0, mass=75.0, leg_length=1.19, eps=TAB1["eps"],
-                twomass: TwoMass | None = None, timestep=1e-4) -> mujoco.MjModel:
+def build_model(*, k: float = TAB1["k"], alpha0_deg: float = 61.0, mass: float = 75.0, leg_length: float = 1.19,
+                eps: float = TAB1["eps"], twomass: TwoMass | None = None, timestep: float = 1e-4) -> mujoco.MjModel:
+    """Compile the ch. II two-mass model (leg spring on m1, m2 coupled visco-elastically; Eqs. 6, 9).
+
+    Args:
+        k: leg stiffness (N/m).
+        alpha0_deg: angle of attack (deg).
+        mass: total mass (kg).
+        leg_length: leg length at touch-down (m).
+        eps: leg lengthening (m/deg).
+        twomass: the coupling parameters; None for Tab. 1's.
+        timestep: RK4 step (s).
+
+    Returns:
+        The compiled model.
+    """
     tm = twomass or TAB1["twomass"]
     _validate("twomass", k, alpha0_deg, 1.0, 0.0, mass, leg_length, eps, tm)  # velocities: set by simulate()
     spec = mujoco.MjSpec.from_file(str(mjcf.scene_path("twomass")))
@@ -43,9 +57,27 @@ def _passive_section(m):
     return [q("rod"), q("r1"), v("r1"), q("dq"), v("dq"), q("ds"), v("ds"), m.numeric_adr[nid]]
 
 
-def simulate(*, k=TAB1["k"], alpha0_deg=61.0, v0=8.2, v0y=0.0, mass=75.0, leg_length=1.19, eps=TAB1["eps"],
-             twomass: TwoMass | None = None, timestep=1e-4, t_max=0.5) -> SpringMassResult:
-    """Stance of the two-mass model in MuJoCo (RK4); same inputs and result fields as springmass.simulate."""
+def simulate(*, k: float = TAB1["k"], alpha0_deg: float = 61.0, v0: float = 8.2, v0y: float = 0.0,
+             mass: float = 75.0, leg_length: float = 1.19, eps: float = TAB1["eps"], twomass: TwoMass | None = None,
+             timestep: float = 1e-4, t_max: float = 0.5) -> SpringMassResult:
+    """One stance of the two-mass model in MuJoCo (RK4): the independent check of the scipy model.
+
+    Args:
+        k: leg stiffness (N/m).
+        alpha0_deg: angle of attack (deg).
+        v0: horizontal touch-down velocity (m/s).
+        v0y: vertical touch-down velocity (m/s).
+        mass: total mass (kg).
+        leg_length: leg length at touch-down (m).
+        eps: leg lengthening (m/deg).
+        twomass: the coupling parameters; None for Tab. 1's.
+        timestep: RK4 step (s).
+        t_max: longest stance simulated (s).
+
+    Returns:
+        A :class:`~leglab.results.SpringMassResult` with the fields of
+        :func:`leglab.analytic.springmass.simulate`.
+    """
     tm = twomass or TAB1["twomass"]
     m = build_model(k=k, alpha0_deg=alpha0_deg, mass=mass, leg_length=leg_length, eps=eps, twomass=tm,
                     timestep=timestep)

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Mapping, Sequence
 from dataclasses import replace
 
 import mujoco
@@ -18,7 +19,7 @@ from leglab.jumpers.longjump import (
     DEFAULT_VARIANT, MIN_CONTACT, MUSCLES, LongJumpRun, LongJumpSetup, check_longjump_onsets, preactivation_limits,
     save_onsets,
 )
-from leglab.optimization.search import maximize, on_bounds
+from leglab.optimization.search import OptimizationResult, maximize, on_bounds
 from leglab.physics import params
 from leglab.physics.ballistics import jump_distance
 from leglab.sim import passive
@@ -36,8 +37,21 @@ class DistanceObjective:
     not depend on history.
     """
 
-    def __init__(self, wobbling=False, variant=DEFAULT_VARIANT, timestep=None, touchdown=None, ball_law=None,
-                 heel=None, se_compliance=1.0, engine="mujoco"):
+    def __init__(self, wobbling: bool = False, variant: str = DEFAULT_VARIANT, timestep: float | None = None,
+                 touchdown: params.TouchDown | None = None, ball_law: Mapping | None = None, heel: Mapping | None = None,
+                 se_compliance: float = 1.0, engine: str = "mujoco"):
+        """The objective of one long-jump model.
+
+        Args:
+            wobbling: the soft-tissue model.
+            variant: muscle parameter variant (VSB §6).
+            timestep: RK4 step (s); None for the default.
+            touchdown: the touch-down state; None for the default.
+            ball_law: overrides of the ball-contact law.
+            heel: overrides of the heel law.
+            se_compliance: SE strain scale.
+            engine: ``"mujoco"`` or ``"planar"`` (:data:`leglab.twins.planar.ENGINES`).
+        """
         self.engine = choice("engine", engine, ENGINES)
         self.setup = LongJumpSetup(dict(params.THESIS_OPTIMUM_ONSETS), bool(wobbling), variant,
                                    touchdown or params.TOUCHDOWN, ball_law=ball_law, heel=heel,
@@ -55,8 +69,16 @@ class DistanceObjective:
             self._twin = PlanarTwin(self.setup, self.timestep)
         return self._twin
 
-    def batch(self, xs, nthread=None) -> list:
-        """Distances of a population: one threaded rollout (MuJoCo) or the twin on threads; same values as calls."""
+    def batch(self, xs: Sequence[np.ndarray], nthread: int | None = None) -> list:
+        """Distances of a population: one threaded rollout (MuJoCo) or the twin on threads; the same values as calls.
+
+        Args:
+            xs: onset vectors (order SOL, GAS, VAS, RF, GLM, HAM), clipped to [-1, 1].
+            nthread: threads (default all cores).
+
+        Returns:
+            The distance (m) of each, -1 for a failed jump.
+        """
         nthread = nthread or os.cpu_count() or 1
         rows = np.clip(np.asarray(xs, float).reshape(-1, len(MUSCLES)), -1.0, 1.0)
         if self.engine == "planar":
@@ -69,7 +91,15 @@ class DistanceObjective:
             return [self(x) for x in rows]
         return [-1.0 if v is None else float(v) for v in ds]
 
-    def __call__(self, x):
+    def __call__(self, x: np.ndarray) -> float:
+        """The distance of one onset vector.
+
+        Args:
+            x: onsets (s; order SOL, GAS, VAS, RF, GLM, HAM), clipped to [-1, 1].
+
+        Returns:
+            The jump distance (m); -1 for an infeasible preactivation, a diverged jump or no take-off.
+        """
         x = np.clip(np.asarray(x, float), -1.0, 1.0)
         if self.engine == "planar":
             v = float(self.twin().distances(x[None, :])[0])
@@ -90,12 +120,22 @@ class DistanceObjective:
 BOUND_TOL = 0.01
 
 
-def optimum_bounds(onsets: dict, limits: dict, contact_time: float | None = None, tol: float = BOUND_TOL) -> list:
+def optimum_bounds(onsets: Mapping[str, float], limits: Mapping[str, float], contact_time: float | None = None,
+                   tol: float = BOUND_TOL) -> list:
     """Parameters of an onset set that lie on a bound of the feasible region, as readable strings.
 
-    Bounds: the search box [-1, 1] s and, for a preactivated muscle, the largest feasible N_PREACT
-    (``limits``, :func:`preactivation_limits`).  A muscle switched on after take-off (onset > ``contact_time``)
-    is off: the distance does not depend on its onset, so it is not reported.
+    Bounds: the search box [-1, 1] s and, for a preactivated muscle, the largest feasible N_PREACT.  A muscle
+    switched on after take-off (onset > ``contact_time``) is off: the distance does not depend on its onset, so it
+    is not reported.
+
+    Args:
+        onsets: muscle -> onset (s; negative = N_PREACT).
+        limits: muscle -> largest feasible N_PREACT (:func:`leglab.jumpers.longjump.preactivation_limits`).
+        contact_time: the jump's contact time (s); None to report every muscle.
+        tol: how close (in N_PREACT) a preactivation must come to its limit to count as on it.
+
+    Returns:
+        One line per parameter on a bound (empty if none).
     """
     out = [f"{m}: onset {onsets[m]:+.4f} s at the search bound" for m in on_bounds(
         [onsets[m] for m in MUSCLES], -1.0, 1.0, atol=1e-6, names=MUSCLES)
@@ -108,25 +148,39 @@ def optimum_bounds(onsets: dict, limits: dict, contact_time: float | None = None
     return out
 
 
-def optimize(onsets0=None, *, method: str = "nelder-mead", wobbling: bool = False, variant: str = DEFAULT_VARIANT,
-             max_evaluations: int = 400, progress: bool = True, out=None, timestep: float | None = None, seed: int = 0,
-             executor="process", max_workers=None, touchdown: params.TouchDown | None = None,
-             ball_law: dict | None = None, heel: dict | None = None, se_compliance: float = 1.0,
-             engine: str = "mujoco"):
+def optimize(onsets0: Mapping[str, float] | None = None, *, method: str = "nelder-mead", wobbling: bool = False,
+             variant: str = DEFAULT_VARIANT, max_evaluations: int = 400, progress: bool = True,
+             out: str | os.PathLike | None = None, timestep: float | None = None, seed: int = 0,
+             executor: object = "process", max_workers: int | None = None,
+             touchdown: params.TouchDown | None = None, ball_law: Mapping | None = None, heel: Mapping | None = None,
+             se_compliance: float = 1.0, engine: str = "mujoco") -> OptimizationResult:
     """Switch times that maximise the jump distance (Nelder-Mead as the thesis did, or CMA-ES).
 
-    Starts from ``onsets0`` (default: the thesis's reported optimum).  Onsets are bounded to [-1, 1] s.
-    ``executor`` evaluates CMA-ES populations in parallel (:mod:`leglab.util.parallel`; e.g. ``"process"`` or a
-    Dask client's executor).  ``engine="planar"`` searches on the compiled planar twin (:mod:`leglab.twins.planar`;
-    CMA-ES populations on ``max_workers`` threads, default all cores) and re-simulates the optimum in MuJoCo;
-    ``result.distances`` holds both ({"planar": ..., "mujoco": ...}) and the returned distance is MuJoCo's.
-    Writes the result as JSON to ``out`` if given.
+    Args:
+        onsets0: start (muscle -> s); None for the thesis's reported optimum.  Onsets are bounded to [-1, 1] s.
+        method: ``"nelder-mead"`` or ``"cma"``.
+        wobbling: the soft-tissue model.
+        variant: muscle parameter variant (VSB §6).
+        max_evaluations: simulations allowed (a hard budget).
+        progress: show a progress bar.
+        out: write the result as JSON here (:func:`leglab.jumpers.longjump.save_onsets`).
+        timestep: RK4 step (s); None for the default.
+        seed: CMA-ES seed.
+        executor: where CMA-ES populations run (:mod:`leglab.util.parallel`: ``"process"``, ``"serial"``,
+            ``"rollout"`` or an Executor, e.g. a Dask client's).
+        max_workers: pool size / threads.
+        touchdown: the touch-down state; None for the default.
+        ball_law: overrides of the ball-contact law.
+        heel: overrides of the heel law.
+        se_compliance: SE strain scale.
+        engine: ``"mujoco"``, or ``"planar"``: search on the compiled planar twin (CMA-ES populations on
+            ``max_workers`` threads) and re-simulate the optimum in MuJoCo.
 
     Returns:
         An :class:`~leglab.optimization.search.OptimizationResult`: ``best`` the onsets (muscle -> s, negative =
         N_PREACT), ``value`` the distance (m; MuJoCo's), ``n_evaluations``, ``history``, ``on_bound`` the
         parameters of the optimum on a bound of the feasible region (:func:`optimum_bounds`),
-        ``preactivation_limits`` and ``distances`` per engine.
+        ``preactivation_limits`` and ``distances`` per engine ({"planar": ..., "mujoco": ...}).
     """
     onsets0 = dict(params.THESIS_OPTIMUM_ONSETS) if onsets0 is None else check_longjump_onsets(onsets0)
     distance = DistanceObjective(wobbling, variant, timestep, touchdown, ball_law, heel, se_compliance, engine)
@@ -168,18 +222,30 @@ BATCH_WINDOW = 0.11
 MAX_THREADS = 256
 
 
-def batch_distances(onsets_list, *, engine: str = "mujoco", nthread: int = 2, window: float | None = None,
-                    wobbling: bool = False, variant: str = DEFAULT_VARIANT, timestep: float | None = None,
-                    setup: LongJumpSetup | None = None) -> list:
-    """Jump distances (m) of many onset sets; None for an infeasible preactivation or no take-off.
+def batch_distances(onsets_list: Sequence[Mapping[str, float]], *, engine: str = "mujoco", nthread: int = 2,
+                    window: float | None = None, wobbling: bool = False, variant: str = DEFAULT_VARIANT,
+                    timestep: float | None = None, setup: LongJumpSetup | None = None) -> list:
+    """Jump distances of many onset sets at once.
 
-    ``engine="mujoco"``: threaded ``mujoco.rollout`` (native callbacks, no GIL), first for ``window`` s
-    (default :data:`BATCH_WINDOW`); jumps still in contact are rolled out again from touch-down over windows
-    1.5x longer, up to t_max; take-off is located in the states exactly as in the recorded run, so the distances are those
-    of :meth:`LongJumpRun.run` bit for bit.  ``engine="planar"``: the compiled planar twin
-    (:mod:`leglab.twins.planar`) on ``nthread`` threads (it agrees with MuJoCo to ~1e-13 m, tested).
-    ``setup`` (a :class:`LongJumpSetup`, onsets ignored) sets the model, touch-down and contact laws instead
-    of ``wobbling`` and ``variant``.
+    ``engine="mujoco"``: threaded ``mujoco.rollout`` (native callbacks, no GIL), first for ``window`` s; jumps still
+    in contact are rolled out again from touch-down over windows 1.5x longer, up to t_max; take-off is located in
+    the states exactly as in the recorded run, so the distances are those of
+    :meth:`~leglab.jumpers.longjump.LongJumpRun.run` bit for bit.  ``engine="planar"``: the compiled planar twin
+    (it agrees with MuJoCo to ~1e-13 m, tested).
+
+    Args:
+        onsets_list: onset sets (muscle -> s; negative = N_PREACT).
+        engine: ``"mujoco"`` or ``"planar"``.
+        nthread: threads, 1 to :data:`MAX_THREADS`.
+        window: first rollout window (s); None for :data:`BATCH_WINDOW`.
+        wobbling: the soft-tissue model (when ``setup`` is None).
+        variant: muscle parameter variant (when ``setup`` is None).
+        timestep: RK4 step (s); None for the default.
+        setup: a :class:`~leglab.jumpers.longjump.LongJumpSetup` (onsets ignored) that sets the model, touch-down
+            and contact laws instead of ``wobbling`` and ``variant``.
+
+    Returns:
+        The distance (m) of each set; None for an infeasible preactivation or no take-off.
     """
     choice("engine", engine, ENGINES)
     nthread = number("nthread", nthread, 1, MAX_THREADS, integer=True)

@@ -8,6 +8,7 @@ from __future__ import annotations
 import contextlib
 import math
 import sys
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -48,8 +49,19 @@ class OptimizationResult:
     preactivation_limits: dict = field(default_factory=dict)
 
 
-def on_bounds(x, lower, upper, *, atol=1e-6, names=None) -> list:
-    """Names (or indices) of the components of ``x`` within ``atol`` of the box [lower, upper]."""
+def on_bounds(x: np.ndarray, lower: float | np.ndarray, upper: float | np.ndarray, *, atol: float = 1e-6,
+              names: Sequence[str] | None = None) -> list:
+    """The components of ``x`` that sit on the box [lower, upper].
+
+    Args:
+        x: the point.
+        lower, upper: the box (scalars or one bound per component).
+        atol: how close to a bound counts as on it.
+        names: a name per component; None to report indices.
+
+    Returns:
+        The names (or indices) of the components within ``atol`` of a bound.
+    """
     x = np.asarray(x, float)
     lo = np.broadcast_to(np.asarray(lower, float), x.shape)
     hi = np.broadcast_to(np.asarray(upper, float), x.shape)
@@ -106,17 +118,36 @@ class _Tracker:
             self.bar.close()
 
 
-def maximize(objective, x0, *, method="nelder-mead", max_evaluations=400, initial_step=0.02, xatol=1e-4,
-             fatol=1e-6, seed=0, progress=True, desc="optimise", executor="serial", max_workers=None,
-             popsize=None) -> OptimizationResult:
+def maximize(objective: Callable[[np.ndarray], float], x0: np.ndarray, *, method: str = "nelder-mead",
+             max_evaluations: int = 400, initial_step: float = 0.02, xatol: float = 1e-4, fatol: float = 1e-6,
+             seed: int = 0, progress: bool = True, desc: str = "optimise", executor: object = "serial",
+             max_workers: int | None = None, popsize: int | None = None) -> OptimizationResult:
     """Maximise ``objective`` from ``x0``.
 
     ``nelder-mead``: scipy's simplex (Lagarias et al. 1998, the thesis's fmins) with an initial simplex of
     ``initial_step`` around x0 (sequential).  ``cma``: CMA-ES from the ``cma`` package with sigma0 =
-    ``initial_step``; each population is evaluated on ``executor`` (:mod:`leglab.util.parallel`; the objective
-    must then be picklable), or with ``executor="rollout"`` as one threaded ``mujoco.rollout`` through the
-    objective's ``batch`` method.  Results do not depend on the executor.  CMA-ES draws from its own
-    stream seeded by ``seed``, never from (or into) numpy's global RNG.
+    ``initial_step``.  Results do not depend on the executor.  CMA-ES draws from its own stream seeded by ``seed``,
+    never from (or into) numpy's global RNG.
+
+    Args:
+        objective: f(x) -> value, larger is better (picklable for a process pool; with a ``batch`` method for
+            ``executor="rollout"``).
+        x0: the start.
+        method: one of :data:`METHODS`.
+        max_evaluations: a hard budget of objective evaluations.
+        initial_step: simplex size (Nelder-Mead) or sigma0 (CMA-ES).
+        xatol, fatol: Nelder-Mead's and CMA-ES's convergence tolerances.
+        seed: CMA-ES seed.
+        progress: show a progress bar.
+        desc: the progress bar's label.
+        executor: where CMA-ES populations run (:mod:`leglab.util.parallel`), or ``"rollout"`` for the objective's
+            ``batch``.
+        max_workers: pool size / threads.
+        popsize: CMA-ES population size; None for the package's default.
+
+    Returns:
+        An :class:`OptimizationResult` (``x``, ``value``, ``n_evaluations``, ``history``, ``message``); the model's
+        optimiser fills ``best`` and its reports.
     """
     x0 = np.asarray(x0, float)
     if not np.all(np.isfinite(x0)):

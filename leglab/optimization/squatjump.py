@@ -1,6 +1,8 @@
 """Stimulation search of the VSB squat jumper: the six switch times that maximise the apex height (VSB §8)."""
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 import numpy as np
 
 from leglab.jumpers.squatjump import MUSCLES, SquatJumpRun, SquatJumpSetup
@@ -8,13 +10,25 @@ from leglab.optimization.search import OptimizationResult, maximize
 from leglab.physics import params
 
 
-def optimize(onsets0=None, *, variant: str = "casius2013", segments: int = 1, posture: str = "A", stim0=None,
-             lce0=None, method: str = "nelder-mead", max_evaluations: int = 300, progress: bool = True,
+def optimize(onsets0: Mapping[str, float] | None = None, *, variant: str = "casius2013", segments: int = 1,
+             posture: str = "A", stim0: Mapping[str, float] | None = None, lce0: Mapping[str, float] | None = None,
+             method: str = "nelder-mead", max_evaluations: int = 300, progress: bool = True,
              timestep: float | None = None) -> OptimizationResult:
-    """Switch times that maximise the apex height (Nelder-Mead, as the thesis did).
+    """Switch times that maximise the squat jump's apex height (VSB §8; Nelder-Mead, as the thesis did).
 
-    Starts from ``onsets0`` (default: the Casius reference switch times).  Switch times are searched
-    as |x| so they stay >= 0.
+    Switch times are searched as |x| so they stay >= 0.
+
+    Args:
+        onsets0: start (muscle -> s); None for the Casius reference switch times.
+        variant: muscle parameter variant (VSB §6).
+        segments: VSB segment set 1 or 2.
+        posture: initial posture ``"A"`` or ``"B"``.
+        stim0: muscle -> initial STIM; None for the static equilibrium.
+        lce0: muscle -> initial l_CE / l_CE,opt; None for the static equilibrium.
+        method: ``"nelder-mead"`` or ``"cma"``.
+        max_evaluations: simulations allowed.
+        progress: show a progress bar.
+        timestep: RK4 step (s); None for the default.
 
     Returns:
         An :class:`~leglab.optimization.search.OptimizationResult`: ``best`` the switch times (muscle -> s),

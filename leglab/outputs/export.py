@@ -14,11 +14,13 @@ OpenSim 4's state-variable paths so the columns map onto an OpenSim model's musc
 """
 from __future__ import annotations
 
+import os
 import math
 from pathlib import Path
 
 import numpy as np
 
+from leglab.results import MuscleJumpResult
 from leglab.util.io import atomic_path
 
 KINDS = ("states", "motion")
@@ -64,8 +66,22 @@ def _check_suffix(path: Path, suffixes) -> None:
         raise ValueError(f"output file {str(path)!r} must end in {' or '.join(suffixes)}")
 
 
-def write_storage(result, path, kind: str = "states", in_degrees: bool = True) -> Path:
-    """Write ``result`` as an OpenSim Storage file (``.sto``, or ``.mot`` for ``kind="motion"``), atomically."""
+def write_storage(result: MuscleJumpResult, path: str | os.PathLike, kind: str = "states",
+                  in_degrees: bool = True) -> Path:
+    """Write a jump as an OpenSim Storage file, atomically.
+
+    Columns: time, joint angles, ball_tx/ty, com_x/y, then per muscle excitation, activation, fiber_length and
+    tendon_force, and the GRF (ground_force_vx/vy); ``kind="motion"`` writes the coordinates alone.
+
+    Args:
+        result: a squat or long jump.
+        path: ``.sto`` (states) or ``.mot`` (motion).
+        kind: ``"states"`` or ``"motion"``.
+        in_degrees: joint angles in degrees (OpenSim's ``inDegrees=yes``).
+
+    Returns:
+        The path written.
+    """
     path = Path(path)
     _check_suffix(path, (".sto", ".mot"))
     labels, data, angular = table(result, kind)
@@ -83,8 +99,17 @@ def write_storage(result, path, kind: str = "states", in_degrees: bool = True) -
     return path
 
 
-def write_csv(result, path, in_degrees: bool = False) -> Path:
-    """Write the states table as CSV (one header line of labels; angles in rad unless ``in_degrees``)."""
+def write_csv(result: MuscleJumpResult, path: str | os.PathLike, in_degrees: bool = False) -> Path:
+    """Write the states table of :func:`write_storage` as CSV (one header line of labels), atomically.
+
+    Args:
+        result: a squat or long jump.
+        path: the ``.csv`` file.
+        in_degrees: joint angles in degrees (default rad).
+
+    Returns:
+        The path written.
+    """
     path = Path(path)
     _check_suffix(path, (".csv",))
     labels, data, angular = table(result, "states")
@@ -102,11 +127,20 @@ def _fmt(v: float) -> str:
     return repr(float(v)) if math.isfinite(v) else "nan"
 
 
-def read_storage(path):
-    """(header dict, labels, data array) of an OpenSim Storage / motion file (this module's or OpenSim's).
+def read_storage(path: str | os.PathLike) -> tuple[dict, list, np.ndarray]:
+    """Read an OpenSim Storage / motion file (this module's or OpenSim's).
 
     Reads ``key=value`` header lines up to ``endheader`` (also the legacy ``datarows N`` / ``datacolumns N``), then
-    the label line and the rows; raises ValueError naming the file when the table does not match its header.
+    the label line and the rows.
+
+    Args:
+        path: the ``.sto`` / ``.mot`` file.
+
+    Returns:
+        (header dict, column labels, data array (rows, columns)).
+
+    Raises:
+        ValueError: naming the file when the table does not match its header.
     """
     path = Path(path)
     text = path.read_text().splitlines()

@@ -2,6 +2,8 @@
 call the models (some run the study they draw, e.g. the ch. IV grids) and plot what those return."""
 from __future__ import annotations
 
+import os
+from collections.abc import Sequence
 import math
 
 import numpy as np
@@ -199,7 +201,8 @@ def longjump_analysis_figure(result, path):
     return _save(fig, path)
 
 
-def twoseg_fig5(path, grid: np.ndarray, alphas, speeds) -> np.ndarray:
+def twoseg_fig5(path: str | os.PathLike, grid: np.ndarray, alphas: Sequence[float],
+                speeds: Sequence[float]) -> np.ndarray:
     """Ch. IV Fig. 5: distance, take-off / touch-down energy and take-off angle over angle of attack x speed.
 
     Args:
@@ -225,7 +228,7 @@ def twoseg_fig5(path, grid: np.ndarray, alphas, speeds) -> np.ndarray:
     return best
 
 
-def twoseg_fig6(path, grids: dict, alphas) -> dict:
+def twoseg_fig6(path: str | os.PathLike, grids: dict, alphas: Sequence[float]) -> dict:
     """Ch. IV Fig. 6: distance over angle of attack x muscle design (m_MTC, R_A, R_l).
 
     Args:
@@ -445,7 +448,7 @@ def threeseg_fig10a(path, lambda2: float = 0.42, nu: float = 2.0, phi0s=(130.0, 
     return worst
 
 
-def sweep_figure(sweep: SweepResult, path) -> str:
+def sweep_figure(sweep: SweepResult, path: str | os.PathLike) -> str:
     """The three contour maps of a spring-mass sweep (ch. II Fig. 5: distance, leg shortening, active force) with
     the optimum marked, as one PNG (atomic).
 

@@ -3,12 +3,17 @@ from __future__ import annotations
 
 import contextlib
 import os
+from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from leglab.results import SimulationResult
+from leglab.results import MuscleJumpResult, SimulationResult
 from leglab.util.io import atomic_path, check_writable
 from leglab.util.validate import choice, number
+
+if TYPE_CHECKING:  # mujoco is imported where frames are drawn
+    import mujoco
 
 
 def _ffmpeg():
@@ -193,19 +198,32 @@ class _Panel:
         return np.asarray(im)
 
 
-def render_video(model, result: SimulationResult, path, *, fps: int = 30, speed: float = 0.25,
-                 width: int = 640, height: int = 480, camera: str = "follow", grf_scale: float = 8e-4,
-                 grf_point=None, distance: float = 4.0, progress: bool = False, muscles: bool = True,
-                 color_by: str = "activation", panel: bool = False) -> str:
-    """Replay ``result.extra['qpos']`` in ``model`` and write an H.264 mp4 (atomically).
+def render_video(model: mujoco.MjModel, result: MuscleJumpResult, path: str | os.PathLike, *, fps: int = 30,
+                 speed: float = 0.25, width: int = 640, height: int = 480, camera: str = "follow",
+                 grf_scale: float = 8e-4, grf_point: Callable | None = None, distance: float = 4.0,
+                 progress: bool = False, muscles: bool = True, color_by: str = "activation",
+                 panel: bool = False) -> str:
+    """Replay a jump's recorded ``qpos`` in ``model`` and write an H.264 mp4, rendered off-screen, atomically.
 
-    ``speed`` < 1 is slow motion.  ``camera="follow"`` is a side view that follows the COM horizontally;
-    any other value names a camera of the model.  The GRF is drawn as a red arrow from ``grf_point`` (the
-    contact point, a function of the frame's data; default the model's root body origin), ``grf_scale`` m per N.
-    ``muscles``: draw each MTC along its display path (:data:`MUSCLE_PATHS`), coloured by ``color_by``
-    (``"activation"``: the active state q; ``"force"``: F_SE / F_MAX) from grey-blue (0) to red (1), with a
-    read-out of time, GRF and each muscle's level.  ``panel``: the GRF curves up to the current frame beside the
-    video.  ``progress`` shows a progress bar (frames, then the encoding) on stderr.
+    Args:
+        model: the model the result was simulated with (e.g. ``build_model()`` of its module).
+        result: the jump.
+        path: the ``.mp4`` file.
+        fps: frame rate, in :data:`FPS_RANGE`.
+        speed: playback speed (1 = real time, < 1 slow motion), in :data:`SPEED_RANGE`.
+        width, height: frame size (pixels).
+        camera: ``"follow"`` (a side view following the COM horizontally) or a camera of the model.
+        grf_scale: length of the GRF arrow (m per N).
+        grf_point: f(model, data) -> the arrow's origin (the contact point); None for the root body's origin.
+        distance: the follow camera's distance (m).
+        progress: progress bars (frames, then encoding) on stderr.
+        muscles: draw each MTC along its display path (:data:`MUSCLE_PATHS`) with a read-out of time, GRF and each
+            muscle's level.
+        color_by: ``"activation"`` (active state q) or ``"force"`` (F_SE / F_MAX), grey-blue (0) to red (1).
+        panel: the GRF curves up to the current frame beside the video.
+
+    Returns:
+        The path written, as text.
     """
     path = check_writable(path)
     frames = render_frames(model, result, fps=fps, speed=speed, width=width, height=height, camera=camera,
@@ -222,12 +240,32 @@ def render_video(model, result: SimulationResult, path, *, fps: int = 30, speed:
     return str(path)
 
 
-def render_frames(model, result: SimulationResult, *, fps: int = 30, speed: float = 0.25, width: int = 640,
-                  height: int = 480, camera: str = "follow", grf_scale: float = 8e-4, grf_point=None,
-                  distance: float = 4.0, progress: bool = False, muscles: bool = True, color_by: str = "activation",
-                  panel: bool = False, samples=None) -> list:
-    """The frames of :func:`render_video` as (height, width [+ panel], 3) uint8 arrays (``samples``: sample
-    indices to draw instead of the frame times)."""
+def render_frames(model: mujoco.MjModel, result: MuscleJumpResult, *, fps: int = 30, speed: float = 0.25,
+                  width: int = 640, height: int = 480, camera: str = "follow", grf_scale: float = 8e-4,
+                  grf_point: Callable | None = None, distance: float = 4.0, progress: bool = False,
+                  muscles: bool = True, color_by: str = "activation", panel: bool = False,
+                  samples: Sequence[int] | None = None) -> list:
+    """The frames of :func:`render_video` (same arguments), without encoding.
+
+    Args:
+        model: the model the result was simulated with.
+        result: the jump.
+        fps: frame rate.
+        speed: playback speed.
+        width, height: frame size (pixels).
+        camera: ``"follow"`` or a camera of the model.
+        grf_scale: length of the GRF arrow (m per N).
+        grf_point: f(model, data) -> the arrow's origin.
+        distance: the follow camera's distance (m).
+        progress: a progress bar on stderr.
+        muscles: draw the MTCs.
+        color_by: ``"activation"`` or ``"force"``.
+        panel: the GRF curves beside the frame.
+        samples: sample indices of the result to draw instead of the frame times.
+
+    Returns:
+        (height, width [+ panel], 3) uint8 arrays.
+    """
     import mujoco
     choice("color_by", color_by, COLOR_MODES)
     qpos_traj = getattr(result, "qpos", None)
@@ -296,10 +334,21 @@ def _frame(model, data, renderer, result, qpos_traj, k, cam, camera, grf_point, 
     return renderer.render().copy()
 
 
-def grf_figure(result: SimulationResult, path, *, title: str = "", peaks: dict | None = None,
+def grf_figure(result: SimulationResult, path: str | os.PathLike, *, title: str = "", peaks: dict | None = None,
                t_max: float | None = None, bands: dict | None = None) -> str:
-    """PNG of Fx and Fy against time, with named peaks {label: (value N, time s)} marked and named force ranges
-    {label: (low N, high N)} shaded (e.g. the thesis's stated peak ranges), written atomically."""
+    """Fx and Fy against time as PNG, written atomically.
+
+    Args:
+        result: any result with a GRF.
+        path: the ``.png`` file.
+        title: the figure title.
+        peaks: {label: (value N, time s)} to mark (None values are skipped).
+        t_max: draw up to this time (s); None for all.
+        bands: {label: (low N, high N)} force ranges to shade (e.g. the thesis's stated peak ranges).
+
+    Returns:
+        The path written, as text.
+    """
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

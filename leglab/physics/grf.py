@@ -19,15 +19,25 @@ class Peak:
 
 
 
-def grf_peaks(t, fy, t_contact, passive_window=0.5, passive_until=None):
+def grf_peaks(t: np.ndarray, fy: np.ndarray, t_contact: float, passive_window: float = 0.5,
+              passive_until: float | None = None) -> tuple[Peak, Peak]:
     """Passive and active peaks of the vertical GRF (thesis ch. II, ch. V Results).
 
-    Passive: the first local maximum within ``passive_window`` * t_C, or, with ``passive_until`` (s), the
-    largest local maximum up to that time (thesis ch. V: "a first high force peak ... within the first
-    30 - 40 ms"; with a heel strike after the ball's impact the GRF has two early humps).  Active: the largest
-    value after the local minimum that follows it.  With a single hump the passive peak is None and the active
-    peak is the maximum; with ``passive_until``, a GRF that only decays after its passive peak has no active
-    peak (None).
+    Passive: the first local maximum within ``passive_window`` * t_C, or, with ``passive_until``, the largest
+    local maximum up to that time (thesis ch. V: "a first high force peak ... within the first 30 - 40 ms"; with a
+    heel strike after the ball's impact the GRF has two early humps).  Active: the largest value after the local
+    minimum that follows it.  With a single hump the passive peak is None and the active peak is the maximum; with
+    ``passive_until``, a GRF that only decays after its passive peak has no active peak (None).
+
+    Args:
+        t: sample times (s).
+        fy: vertical GRF (N) at ``t``.
+        t_contact: the contact time (s); later samples are ignored.
+        passive_window: fraction of the contact time searched for the passive peak.
+        passive_until: search the passive peak up to this time (s) instead.
+
+    Returns:
+        (passive, active) peaks.
     """
     t, fy = np.asarray(t), np.asarray(fy)
     stance = t <= t_contact

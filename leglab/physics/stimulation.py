@@ -6,10 +6,13 @@ from __future__ import annotations
 
 import numpy as np
 
+from collections.abc import Mapping, Sequence
+
 from leglab.util.validate import keys, number
 
 
-def check_onsets(onsets, muscles, *, allow_negative: bool = False, name: str = "onsets") -> dict:
+def check_onsets(onsets: Mapping[str, float], muscles: Sequence[str], *, allow_negative: bool = False,
+                 name: str = "onsets") -> dict:
     """Validate a complete mapping muscle -> switch time (s).
 
     Args:
@@ -30,8 +33,16 @@ def check_onsets(onsets, muscles, *, allow_negative: bool = False, name: str = "
     return {m: number(f"{name}[{m!r}]", onsets[m], lo, None, note=note) for m in muscles}
 
 
-def check_levels(levels, muscles, name: str, *, low: float, high: float | None, low_open: bool = False) -> dict:
+def check_levels(levels: Mapping[str, float], muscles: Sequence[str], name: str, *, low: float,
+                 high: float | None, low_open: bool = False) -> dict:
     """Validate a complete mapping muscle -> value within [low, high] (or (low, high] with ``low_open``).
+
+    Args:
+        levels: muscle -> value for every muscle in ``muscles``.
+        muscles: the model's muscle names.
+        name: the argument's name in messages.
+        low, high: the range (``high`` None: unbounded).
+        low_open: exclude ``low``.
 
     Returns:
         A plain dict of floats in ``muscles`` order.

@@ -14,6 +14,7 @@ moment arm is the exact r(theta) = dl/dtheta of VSB §3).
 from __future__ import annotations
 
 import contextlib
+from collections.abc import Iterator
 import math
 import os
 import warnings
@@ -184,11 +185,17 @@ def resolve_backend(backend: str | None = None) -> str:
 
 
 @contextlib.contextmanager
-def hill_callbacks(backend: str | None = None):
+def hill_callbacks(backend: str | None = None) -> Iterator[None]:
     """Install leglab's callbacks for the duration of the block, then remove them (also on error).
 
-    ``backend``: ``"native"`` (numba cfuncs, default) or ``"python"`` (the reference implementation); both
-    run the same kernels.  Nested use is allowed.  Raises if a foreign callback is installed.
+    Nested use is allowed.  Raises RuntimeError if a foreign callback is installed.
+
+    Args:
+        backend: ``"native"`` (numba cfuncs) or ``"python"`` (the reference implementation; both run the same
+            kernels); None for :func:`resolve_backend`'s choice.
+
+    Yields:
+        Nothing; step leglab models inside the block.
     """
     ours = _callback_set(resolve_backend(backend))
     current = tuple(g() for g in _GETTERS)

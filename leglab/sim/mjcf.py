@@ -7,7 +7,7 @@ parameter set, so one file serves all variants.
 """
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -105,7 +105,7 @@ def center_tracking_cameras(model: mujoco.MjModel) -> None:
 
 
 def load(name: str, segments: params.SegmentSet, muscles: MuscleSet, *, scene: bool = True,
-         spec: mujoco.MjSpec | None = None, bodies=SEGMENT_BODIES, edit: Callable | None = None,
+         spec: mujoco.MjSpec | None = None, bodies: Sequence[str] = SEGMENT_BODIES, edit: Callable | None = None,
          layout: Callable | None = None) -> mujoco.MjModel:
     """Compile a leglab model with its published parameters applied (the one loading pipeline of every model).
 

@@ -12,8 +12,18 @@ from leglab.physics.grf import Peak, grf_peaks  # noqa: F401  (part of this modu
 from leglab.results import SimulationResult
 
 
-def contact_phase(result: SimulationResult):
-    """Boolean mask of the samples in ground contact (t <= contact or take-off time)."""
+def contact_phase(result: SimulationResult) -> tuple[np.ndarray, float]:
+    """The samples of a result in ground contact.
+
+    Args:
+        result: a result with ``contact_time`` or ``takeoff_time``.
+
+    Returns:
+        (mask of the samples with t <= the contact / take-off time, that time in s).
+
+    Raises:
+        ValueError: the result has no take-off.
+    """
     t_c = getattr(result, "contact_time", None) or getattr(result, "takeoff_time", None)
     if t_c is None:
         raise ValueError("result has no take-off; contact-phase analyses need a completed stance")
@@ -141,11 +151,16 @@ def force_decomposition(result: SimulationResult, chain):
 HEEL_LOAD_THRESHOLD = 1.0
 
 
-def heel_load_interval(result: SimulationResult, threshold: float = HEEL_LOAD_THRESHOLD):
-    """[first, last] time (s) in contact at which the heel carries load (M01 < -threshold), or None.
+def heel_load_interval(result: SimulationResult, threshold: float = HEEL_LOAD_THRESHOLD) -> list | None:
+    """When the heel carries load: M01 < -threshold, M01 the heel's external moment about the ball (thesis ch. V
+    Methods, Fig. 4), recorded as ``result.ball_torque`` by the long jumper.
 
-    M01 is the heel's external moment about the ball (thesis ch. V Methods, Fig. 4), recorded as
-    ``result.ball_torque`` by the long jumper.
+    Args:
+        result: a long-jump take-off.
+        threshold: moment (N m) below which the heel counts as loaded.
+
+    Returns:
+        [first, last] time (s) in contact with the heel loaded, or None if it never is.
     """
     mask, _ = contact_phase(result)
     loaded = result.t[mask][result.ball_torque[mask] < -threshold]
@@ -169,7 +184,16 @@ def foot_vertical_displacement(result: SimulationResult) -> float:
 
 
 def summary(result: SimulationResult) -> dict:
-    """Headline numbers of a stance (JSON-safe)."""
+    """Headline numbers of a stance (thesis ch. II, V definitions), JSON-safe.
+
+    Args:
+        result: a completed stance (a result with a contact or take-off time).
+
+    Returns:
+        {contact_time_s, passive_peak_N, passive_peak_time_s, active_peak_N, active_peak_time_s, k_leg_N_per_m,
+        k_act_N_per_m, stv, knee/ankle flexion (deg), muscle peaks, R_C ...}; the keys a model cannot give are
+        left out or None.
+    """
     _, t_c = contact_phase(result)
     until = PASSIVE_PEAK_UNTIL if result.model == "longjump" else None
     passive, active = grf_peaks(result.t, result.grf[:, 1], t_c, passive_until=until)

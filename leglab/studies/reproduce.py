@@ -22,6 +22,7 @@ import shutil
 import sys
 import tempfile
 import time
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
@@ -513,8 +514,18 @@ def check_folder(out) -> Path:
     return out
 
 
-def run(out, only=(), quick: bool = False, progress: bool = True) -> dict:
-    """Run the sections and write the report to ``out`` (replaced at the end, atomically).  Returns the scorecard."""
+def run(out: str | os.PathLike, only: Sequence[str] = (), quick: bool = False, progress: bool = True) -> dict:
+    """Run the sections and write the report to ``out`` (built beside it, moved into place when complete).
+
+    Args:
+        out: the report folder.
+        only: sections to run (:data:`SECTIONS`); empty for all.
+        quick: coarse grids (about a minute).
+        progress: show a progress bar.
+
+    Returns:
+        The scorecard (as written to ``scorecard.json``).
+    """
     sections = check_sections(only)
     out = check_folder(out)
     parent = out.resolve().parent

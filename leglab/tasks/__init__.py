@@ -20,14 +20,27 @@ if not any(os.environ.get(k) for k in ("MUJOCO_GL", "DISPLAY", "WAYLAND_DISPLAY"
 
 from leglab.tasks import longjump, squatjump  # noqa: E402
 
+from dm_control.rl import control  # noqa: E402
+
 _DOMAINS = {name: module for name, module in (("longjump", longjump), ("squatjump", squatjump))
             if hasattr(module, "SUITE")}
 
 ALL_TASKS = tuple((domain, task) for domain, module in _DOMAINS.items() for task in module.SUITE)
 
 
-def load(domain: str, task: str, task_kwargs=None, environment_kwargs=None):
-    """Environment for ``domain``/``task`` (see ``ALL_TASKS``)."""
+def load(domain: str, task: str, task_kwargs: dict | None = None,
+         environment_kwargs: dict | None = None) -> control.Environment:
+    """A dm_control environment of a leglab task.
+
+    Args:
+        domain: ``"longjump"`` or ``"squatjump"`` (see :data:`ALL_TASKS`).
+        task: the task in the domain's ``SUITE`` (``"max_distance"``, ``"max_height"``).
+        task_kwargs: keyword arguments of the task's factory (e.g. ``preactivation``, ``wobbling``).
+        environment_kwargs: keyword arguments of ``control.Environment``.
+
+    Returns:
+        The environment.
+    """
     if domain not in _DOMAINS:
         raise ValueError(f"domain = {domain!r} is unknown; expected one of {sorted(_DOMAINS)}")
     suite = _DOMAINS[domain].SUITE

@@ -18,8 +18,10 @@ F_Y <= 0, the crossing extrapolated from the two samples before it, ch. IV Eq. A
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numba import njit
@@ -30,6 +32,9 @@ from leglab.physics import muscle as mus
 from leglab.physics import mtc_geometry as geo
 from leglab.sim.engine import SimulationDiverged
 from leglab.util.validate import number
+
+if TYPE_CHECKING:  # annotations only: the twin reads a long jumper's setup
+    from leglab.jumpers.longjump import LongJumpSetup
 
 _jit = njit(cache=True, nogil=True)
 NB = 4          # rigid segments: foot, shank, thigh, HATL
@@ -675,7 +680,13 @@ class PlanarTwin:
     SOLIMP = (0.999, 0.9999, 0.001, 0.5, 2.0)
     RANGES = ((0.0, math.pi), (-2.2, -0.1), (0.0, 2.7), (-3.0, 0.35))  # ball (pad mode), ankle, knee, hip
 
-    def __init__(self, setup, timestep: float | None = None):
+    def __init__(self, setup: LongJumpSetup, timestep: float | None = None):
+        """Compile the arrays of ``setup``'s long jumper.
+
+        Args:
+            setup: the long jumper's setup (model, touch-down state, contact laws; its onsets are not used).
+            timestep: RK4 step (s) in (0, 0.001]; None for the long jumper's default.
+        """
         from leglab.jumpers import longjump as lj
         self.setup = setup
         dt = lj.DEFAULT_TIMESTEP if timestep is None else number("timestep (s)", timestep, 0.0, 1e-3, lo_open=True)
@@ -748,9 +759,19 @@ class PlanarTwin:
         _initial_states(self.q0, self.v0, self.P, self.A1, self.A2, onset_rows, self.steady, x0s, status)
         return x0s, status
 
-    def simulate(self, onsets: dict) -> PlanarResult:
-        """One jump with every sample recorded; raises ValueError (infeasible touch-down state) or
-        :class:`leglab.sim.engine.SimulationDiverged` (with the time and the variable)."""
+    def simulate(self, onsets: Mapping[str, float]) -> PlanarResult:
+        """One jump with every sample recorded.
+
+        Args:
+            onsets: muscle -> onset (s; negative = N_PREACT).
+
+        Returns:
+            The recorded jump.
+
+        Raises:
+            ValueError: an infeasible touch-down state.
+            SimulationDiverged: with the time and the variable.
+        """
         from leglab.jumpers.longjump import MUSCLES, check_longjump_onsets
         onsets = check_longjump_onsets(onsets)
         row = np.array([onsets[m] for m in MUSCLES])
@@ -835,9 +856,16 @@ class PlanarTwin:
             return "friction anchor of the ball is not finite"
         return f"{'gamma' if a % 2 == 0 else 'l_CE'} of {MUSCLES[a // 2]} is not finite"
 
-    def distances(self, onset_rows, nthread: int = 1) -> np.ndarray:
-        """Distances (m) of many onset rows (n, 6); NaN for infeasible, diverged or no take-off.
-        ``nthread`` threads run the compiled loop in parallel (no GIL)."""
+    def distances(self, onset_rows: np.ndarray, nthread: int = 1) -> np.ndarray:
+        """Distances of many jumps, the compiled loop on ``nthread`` threads in parallel (no GIL).
+
+        Args:
+            onset_rows: (n, 6) onsets (s; order SOL, GAS, VAS, RF, GLM, HAM; negative = N_PREACT).
+            nthread: threads.
+
+        Returns:
+            (n,) distances (m); NaN for an infeasible preactivation, a diverged jump or no take-off.
+        """
         x0s, _ = self.initial_states(onset_rows)
         rows = np.ascontiguousarray(onset_rows, float).reshape(-1, NMUS)
         out = np.empty(rows.shape[0])
@@ -857,15 +885,35 @@ class PlanarTwin:
         return out
 
 
-def twin(setup=None, timestep: float | None = None, **setup_fields) -> PlanarTwin:
-    """A :class:`PlanarTwin` of ``setup`` (default: the default long jumper; ``setup_fields`` replace its fields)."""
+def twin(setup: LongJumpSetup | None = None, timestep: float | None = None, **setup_fields: object) -> PlanarTwin:
+    """The planar twin of a long jumper.
+
+    Args:
+        setup: the long jumper's setup; None for the default one.
+        timestep: RK4 step (s); None for the default.
+        **setup_fields: fields of the setup to replace.
+
+    Returns:
+        A :class:`PlanarTwin`.
+    """
     from leglab.jumpers import longjump as lj
     base = setup if setup is not None else lj.LongJumpSetup(dict(params.THESIS_OPTIMUM_ONSETS))
     return PlanarTwin(replace(base, **setup_fields) if setup_fields else base, timestep)
 
 
-def simulate(onsets=None, *, wobbling: bool = False, timestep: float | None = None, **setup_fields) -> PlanarResult:
-    """One jump of the planar twin (``onsets`` None: the stored optimum of the chosen model)."""
+def simulate(onsets: Mapping[str, float] | None = None, *, wobbling: bool = False, timestep: float | None = None,
+             **setup_fields: object) -> PlanarResult:
+    """One jump of the planar twin.
+
+    Args:
+        onsets: muscle -> onset (s; negative = N_PREACT); None for the stored optimum of the chosen model.
+        wobbling: the soft-tissue model.
+        timestep: RK4 step (s); None for the long jumper's default.
+        **setup_fields: further fields of :class:`~leglab.jumpers.longjump.LongJumpSetup`.
+
+    Returns:
+        A :class:`PlanarResult`.
+    """
     from leglab.jumpers import longjump as lj
     onsets = lj.stored_optimum(wobbling) if onsets is None else onsets
     return twin(None, timestep, onsets=onsets, wobbling=wobbling, **setup_fields).simulate(onsets)

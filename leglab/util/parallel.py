@@ -9,6 +9,7 @@ depend on the executor.
 from __future__ import annotations
 
 import contextlib
+from collections.abc import Callable, Iterable, Iterator
 import inspect
 import os
 from concurrent.futures import Executor, ProcessPoolExecutor
@@ -41,7 +42,7 @@ def _takes_chunksize(executor) -> bool:
     return "chunksize" in params or any(p.kind is p.VAR_KEYWORD for p in params.values())
 
 
-def imap(fn, items, executor=None, chunksize: int = 1):
+def imap(fn: Callable, items: Iterable, executor: Executor | None = None, chunksize: int = 1) -> Iterator:
     """``map(fn, items)`` on ``executor`` (None: serial), lazily and in order; ``chunksize`` where supported."""
     items = list(items)
     if executor is None:
@@ -51,7 +52,7 @@ def imap(fn, items, executor=None, chunksize: int = 1):
     return executor.map(fn, items)
 
 
-def pmap(fn, items, executor=None, chunksize: int = 1) -> list:
+def pmap(fn: Callable, items: Iterable, executor: Executor | None = None, chunksize: int = 1) -> list:
     """``list(map(fn, items))`` on ``executor``, order preserved.
 
     Args:

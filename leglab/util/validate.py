@@ -7,7 +7,7 @@ string where a number belongs -- is caught either way).
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from numbers import Integral, Real
 
 
@@ -21,7 +21,7 @@ def _range(lo, hi, lo_open, hi_open) -> str:
     return f"{left}{'-inf' if lo is None else lo}, {'inf' if hi is None else hi}{right}"
 
 
-def number(name: str, value, lo: float | None = None, hi: float | None = None, *, lo_open: bool = False,
+def number(name: str, value: object, lo: float | None = None, hi: float | None = None, *, lo_open: bool = False,
            hi_open: bool = False, integer: bool = False, finite: bool = True, note: str = "") -> float | int:
     """Check a number against a range.
 
@@ -50,14 +50,14 @@ def number(name: str, value, lo: float | None = None, hi: float | None = None, *
     return v
 
 
-def flag(name: str, value) -> bool:
+def flag(name: str, value: object) -> bool:
     """``value`` if it is a bool (``"no"`` is not False), else raise :class:`ArgumentError`."""
     if not isinstance(value, bool):
         raise ArgumentError(f"{name} = {value!r} is not a boolean; expected True or False")
     return value
 
 
-def choice(name: str, value, options):
+def choice(name: str, value: object, options: Iterable) -> object:
     """``value`` if it is one of ``options`` (a registry's names), else raise :class:`ArgumentError` naming them."""
     options = list(options)
     try:
@@ -69,7 +69,7 @@ def choice(name: str, value, options):
     return value
 
 
-def keys(name: str, value, allowed, *, required: bool = True, what: str = "value", key: str = "key") -> dict:
+def keys(name: str, value: object, allowed: Iterable, *, required: bool = True, what: str = "value", key: str = "key") -> dict:
     """Check a mapping's keys.
 
     Args:

@@ -1,0 +1,79 @@
+"""The public API the README names: every function has Args/Returns in its docstring and type hints (the issue's
+'done when'), so the API reference documents it."""
+import importlib
+import inspect
+
+import pytest
+
+PUBLIC_API = {
+    "leglab.jumpers.squatjump": ["simulate", "reference_inputs", "build_model", "static_equilibrium",
+                                 "SquatJumpSetup.make"],
+    "leglab.jumpers.base": ["JumpRun.__init__", "JumpRun.set_onsets", "JumpRun.reset", "JumpRun.run"],
+    "leglab.jumpers.longjump": ["simulate", "build_model", "make_touchdown", "preactivation_limits", "stored_optimum",
+                                "load_onsets", "save_onsets", "LongJumpRun.takeoff", "LongJumpRun.distance",
+                                "LongJumpRun.run", "check_longjump_onsets"],
+    "leglab.jumpers.twomass": ["simulate", "build_model"],
+    "leglab.optimization.longjump": ["optimize", "batch_distances", "optimum_bounds", "DistanceObjective.__init__",
+                                     "DistanceObjective.__call__", "DistanceObjective.batch"],
+    "leglab.optimization.squatjump": ["optimize"],
+    "leglab.optimization.search": ["maximize", "on_bounds"],
+    "leglab.analytic.springmass": ["simulate", "sweep", "fit", "read_force_csv"],
+    "leglab.analytic.twoseg": ["simulate", "work_loops", "speed_angle_grid", "design_angle_grids"],
+    "leglab.analytic.threeseg": ["knee_critical_angle", "critical_nominal_angle", "asymmetric_working_range",
+                                 "symmetric_bifurcation", "simulate"],
+    "leglab.twins.planar": ["simulate", "twin", "PlanarTwin.__init__", "PlanarTwin.distances"],
+    "leglab.studies.analysis": ["summary", "heel_load_interval", "contact_phase"],
+    "leglab.physics.grf": ["grf_peaks"],
+    "leglab.physics.ballistics": ["jump_distance", "apex_height", "crossing_weight"],
+    "leglab.physics.stimulation": ["check_onsets", "check_levels"],
+    "leglab.studies.reproduce": ["run"],
+    "leglab.outputs.render": ["render_video", "render_frames", "grf_figure"],
+    "leglab.outputs.export": ["write_storage", "write_csv", "read_storage"],
+    "leglab.outputs.figures": ["sweep_figure", "twoseg_fig5", "twoseg_fig6"],
+    "leglab.tasks": ["load"],
+    "leglab.sim.engine": ["hill_callbacks"],
+    "leglab.sim.mjcf": ["load"],
+    "leglab.util.validate": ["number", "keys"],
+    "leglab.util.parallel": ["pmap"],
+    "leglab.cli": ["build_parser", "main"],
+}
+CASES = [(mod, name) for mod, names in PUBLIC_API.items() for name in names]
+
+
+def _resolve(mod, name):
+    obj = importlib.import_module(mod)
+    for part in name.split("."):
+        obj = getattr(obj, part)
+    return getattr(obj, "py_func", obj)  # numba dispatchers: the Python function
+
+
+@pytest.mark.parametrize("mod,name", CASES, ids=[f"{m}.{n}" for m, n in CASES])
+def test_documented_and_typed(mod, name):
+    fn = _resolve(mod, name)
+    doc = inspect.getdoc(fn) or ""
+    sig = inspect.signature(fn)
+    params = [p for p in sig.parameters.values() if p.name not in ("self", "cls")]
+    problems = []
+    if params and "Args:" not in doc:
+        problems.append("no Args: section")
+    returns_none = sig.return_annotation in (None, "None") or name.endswith("__init__")
+    if not returns_none and not any(k in doc for k in ("Returns:", "Yields:")):
+        problems.append("no Returns: section")
+    unannotated = [p.name for p in params if p.annotation is inspect.Parameter.empty]
+    if unannotated:
+        problems.append(f"parameters without type hints: {unannotated}")
+    if sig.return_annotation is inspect.Signature.empty and not name.endswith("__init__"):
+        problems.append("no return type hint")
+    documented = doc.split("Args:", 1)[1] if "Args:" in doc else ""
+    missing = [p.name for p in params if p.name not in documented]
+    if "Args:" in doc and missing:
+        problems.append(f"parameters not described under Args: {missing}")
+    assert not problems, f"{mod}.{name}: " + "; ".join(problems)
+
+
+def test_the_checker_catches_an_undocumented_function():
+    def f(x, y: int = 1):
+        """Nothing about the arguments."""
+        return x
+    sig = inspect.signature(f)
+    assert "Args:" not in inspect.getdoc(f) and sig.parameters["x"].annotation is inspect.Parameter.empty
