@@ -12,9 +12,9 @@ import time
 import mujoco
 import numpy as np
 
-from leglab.sim import engine, mjcf
-from leglab.physics import params
 from leglab.jumpers import squatjump
+from leglab.physics import params
+from leglab.sim import engine, mjcf
 
 
 def builtin_muscle_model(timestep):

@@ -16,13 +16,13 @@ import mujoco
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(__file__))
-from bench_squatjump import builtin_muscle_model, time_steps  # noqa: E402
+from bench_squatjump import builtin_muscle_model, time_steps
 
-from leglab.optimization import longjump as longjump_opt
-from leglab.sim import engine  # noqa: E402
-from leglab.jumpers import longjump, squatjump
-from leglab.twins import squatjump_ode as reference
 from leglab.analytic import springmass
+from leglab.jumpers import longjump, squatjump
+from leglab.optimization import longjump as longjump_opt
+from leglab.sim import engine
+from leglab.twins import squatjump_ode as reference
 
 REF = squatjump.reference_inputs("casius2013")
 

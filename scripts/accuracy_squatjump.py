@@ -6,8 +6,8 @@ import time
 
 import mujoco
 
-from leglab.twins import squatjump_ode as reference
 from leglab.jumpers import squatjump
+from leglab.twins import squatjump_ode as reference
 
 
 def main():
@@ -18,7 +18,8 @@ def main():
         t_ref = time.perf_counter() - t0
         print(f"\n{name}: scipy DOP853 rtol 1e-11: take-off {ref.takeoff_time:.6f} s, apex {ref.apex_height:.6f} m "
               f"({t_ref:.2f} s wall, {ref.n_rhs} RHS)")
-        print("| integrator | dt (ms) | take-off error (µs) | apex error (µm) | COM y at TO error (µm) | v_y error (mm/s) | wall (ms) |")
+        print("| integrator | dt (ms) | take-off error (µs) | apex error (µm) | COM y at TO error (µm) | v_y error (mm/s) "
+              "| wall (ms) |")
         print("|---|---|---|---|---|---|---|")
         for integ, dts in (("RK4", (2e-3, 1e-3, 5e-4, 2e-4, 1e-4)), ("Euler", (2e-4, 1e-4, 5e-5))):
             for dt in dts:
@@ -27,7 +28,7 @@ def main():
                 t0 = time.perf_counter()
                 try:
                     r = run.run(stop_at_takeoff=True)
-                except Exception as exc:  # noqa: BLE001 - report and go on
+                except Exception as exc:
                     print(f"| {integ} | {dt * 1e3:g} | failed: {exc} |")
                     continue
                 w = time.perf_counter() - t0

@@ -1,7 +1,7 @@
 """Regenerate tests/data/longjump_reference.json (leglab's own GRF regression values for the default jump)."""
+from leglab.jumpers import longjump
 from leglab.studies import analysis
 from leglab.util import io
-from leglab.jumpers import longjump
 
 if __name__ == "__main__":
     r = longjump.simulate()

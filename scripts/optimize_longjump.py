@@ -6,8 +6,8 @@ Usage: python scripts/optimize_longjump.py [--cma-evals 1500] [--nm-evals 600] [
 import argparse
 import time
 
-from leglab.optimization import longjump as longjump_opt
 from leglab.jumpers import longjump
+from leglab.optimization import longjump as longjump_opt
 from leglab.physics import params
 
 

@@ -7,9 +7,9 @@ import time
 
 import numpy as np
 
+from leglab import tasks
 from leglab.jumpers import longjump, squatjump
 from leglab.physics import params
-from leglab import tasks
 
 
 def run(env, policy):
@@ -28,7 +28,7 @@ def main():
     on = longjump.stored_optimum()
     pre = {m: -v for m, v in on.items() if v < 0}
     env = tasks.load("longjump", "max_distance", task_kwargs={"preactivation": pre})
-    bang = lambda t: np.array([1.0 if on[m] < 0 or t >= on[m] else 0.0 for m in params.MUSCLES])  # noqa: E731
+    bang = lambda t: np.array([1.0 if on[m] < 0 or t >= on[m] else 0.0 for m in params.MUSCLES])
     run(env, bang)  # warm-up (numba kernels compiled or loaded from cache)
     ret, steps, wall = run(env, bang)
     ref = longjump.simulate(on).distance
@@ -39,7 +39,7 @@ def main():
     print(f"longjump/max_distance, random policy: return {ret:.3f} m; {steps} steps, {wall * 1e3:.1f} ms per episode, "
           f"{wall / steps * 1e6:.0f} us per step")
     ref_in = squatjump.reference_inputs()
-    sq = lambda t: np.array([1.0 if t >= ref_in["onsets"][m] else ref_in["stim0"][m] for m in params.MUSCLES])  # noqa
+    sq = lambda t: np.array([1.0 if t >= ref_in["onsets"][m] else ref_in["stim0"][m] for m in params.MUSCLES])
     ret, steps, wall = run(tasks.load("squatjump", "max_height"), sq)
     print(f"squatjump/max_height, bang-bang (Casius onsets at 1 ms control): return {ret:.4f} m, "
           f"simulate() {squatjump.simulate(**ref_in, stop_at_takeoff=True).apex_height:.4f} m; {steps} steps, "

@@ -7,12 +7,12 @@ import json
 
 import numpy as np
 
-from leglab.optimization import squatjump as squatjump_opt
-from leglab.studies import analysis
-from leglab.jumpers import longjump, squatjump
-from leglab.physics import params
-from leglab.twins import squatjump_ode as reference
 from leglab.analytic import threeseg as ts
+from leglab.jumpers import longjump, squatjump
+from leglab.optimization import squatjump as squatjump_opt
+from leglab.physics import params
+from leglab.studies import analysis
+from leglab.twins import squatjump_ode as reference
 from leglab.twins.chain import Chain
 
 

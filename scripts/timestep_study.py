@@ -9,11 +9,11 @@ import time
 
 import numpy as np
 
-from leglab.optimization import longjump as longjump_opt
-from leglab.util import io
 from leglab.jumpers import longjump
-from leglab.twins import planar
+from leglab.optimization import longjump as longjump_opt
 from leglab.studies import timestep as ts
+from leglab.twins import planar
+from leglab.util import io
 
 
 def main():
@@ -58,7 +58,8 @@ def main():
     print(f"{time.time() - t0:.0f} s")
     if args.out:
         io.write_json(args.out, {"labels": conv["labels"], "dts": conv["dts"], "reference_dt": conv["reference_dt"],
-                                 "error_m": conv["error"].tolist(), "max_error_m": conv["max_error"].tolist(), "largest_step": best,
+                                 "error_m": conv["error"].tolist(), "max_error_m": conv["max_error"].tolist(),
+                                 "largest_step": best,
                                  "mujoco_vs_twin_m": agree, "grazing_left_out": ts.onset_set.grazing,
                                  "stiffness": stiff, "onsets": rows})
 

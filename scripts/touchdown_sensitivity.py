@@ -7,9 +7,9 @@ Usage: python scripts/touchdown_sensitivity.py [--velocities least_kinetic_energ
 import argparse
 import time
 
-from leglab.util import io
 from leglab.physics import params
 from leglab.studies.touchdown import markdown_table, sensitivity
+from leglab.util import io
 
 
 def main():

@@ -2,9 +2,9 @@ import os
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
-import pytest  # noqa: E402
+import pytest
 
-from leglab.sim import engine  # noqa: E402
+from leglab.sim import engine
 
 
 @pytest.fixture(autouse=True)

@@ -3,9 +3,9 @@ import mujoco
 import numpy as np
 import pytest
 
-from leglab.sim import engine
-from leglab.physics import params
 from leglab.jumpers import squatjump
+from leglab.physics import params
+from leglab.sim import engine
 
 REF = squatjump.reference_inputs("casius2013")
 
@@ -59,7 +59,8 @@ def backend(request, monkeypatch):
 
 def test_native_and_python_callbacks_give_the_same_trajectories():
     """Issue 7: relative difference <= 1e-9 (in fact identical: the same kernels run in both)."""
-    from leglab.jumpers import longjump, twomass as twomass_mujoco
+    from leglab.jumpers import longjump
+    from leglab.jumpers import twomass as twomass_mujoco
     runs = {}
     for be in engine.BACKENDS:
         engine.BACKEND = be

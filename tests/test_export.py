@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from leglab import cli
-from leglab.outputs import export
 from leglab.jumpers import longjump, squatjump
+from leglab.outputs import export
 
 
 @pytest.fixture(scope="module")

@@ -10,9 +10,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from leglab import cli
-from leglab.sim import engine
-from leglab.jumpers import longjump, squatjump
 from leglab.analytic import springmass, threeseg, twoseg
+from leglab.jumpers import longjump, squatjump
+from leglab.sim import engine
 
 BAD = st.one_of(st.none(), st.booleans(), st.text(max_size=5), st.just(""), st.just([]), st.just({}),
                 st.floats(allow_nan=True, allow_infinity=True), st.integers(-10**12, 10**12),

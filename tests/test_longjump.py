@@ -6,12 +6,11 @@ import mujoco
 import numpy as np
 import pytest
 
-from leglab.physics.ballistics import jump_distance
-
-from leglab.studies import analysis
-from leglab.sim import engine
 from leglab.jumpers import longjump
 from leglab.physics import params
+from leglab.physics.ballistics import jump_distance
+from leglab.sim import engine
+from leglab.studies import analysis
 from leglab.twins.chain import Chain
 
 

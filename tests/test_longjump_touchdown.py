@@ -5,13 +5,13 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from leglab.optimization import longjump as longjump_opt
-from leglab.studies import analysis
 from leglab.jumpers import longjump
-from leglab.physics import params
-from leglab.twins.chain import Chain
+from leglab.optimization import longjump as longjump_opt
 from leglab.optimization.search import maximize, on_bounds
+from leglab.physics import params
+from leglab.studies import analysis
 from leglab.studies.touchdown import sensitivity
+from leglab.twins.chain import Chain
 
 PAD = {"mode": "pad"}
 SEGMENTS = replace(params.TOUCHDOWN, velocities="segments")
@@ -156,8 +156,9 @@ def test_bad_touchdown_and_contact_input(kwargs, match):
 
 
 def test_aponeurosis_option_scales_every_se_and_is_validated():
-    from leglab.physics import muscle as mus
     import mujoco
+
+    from leglab.physics import muscle as mus
     base, apo = longjump.build_model(), longjump.build_model(se_compliance=params.APONEUROSIS_COMPLIANCE)
     for name in params.MUSCLES:
         i = mujoco.mj_name2id(base, mujoco.mjtObj.mjOBJ_ACTUATOR, name)

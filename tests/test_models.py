@@ -5,10 +5,10 @@ import mujoco
 import numpy as np
 import pytest
 
-from leglab.sim import engine, mjcf
-from leglab.physics import params
 from leglab.jumpers import squatjump
 from leglab.physics import mtc_geometry as geo
+from leglab.physics import params
+from leglab.sim import engine, mjcf
 
 SCENES = sorted(mjcf.SCENE_FILES)
 

@@ -59,7 +59,7 @@ def test_isometric_slope_ratio_is_slopfac(c, q, l_rel):
 
 def test_series_and_parallel_elastic_elements():
     c = params.VARIANTS["casius2013"]
-    for name, (f_max, l_opt, l_se0) in params.MUSCLE_TABLE.items():
+    for _name, (f_max, l_opt, l_se0) in params.MUSCLE_TABLE.items():
         assert mus.se_force(1.04 * l_se0, f_max, l_se0, 0.04) == pytest.approx(f_max, rel=1e-12)
         assert mus.se_force(l_se0, f_max, l_se0, 0.04) == 0.0
         assert mus.se_force(0.9 * l_se0, f_max, l_se0, 0.04) == 0.0

@@ -5,9 +5,9 @@ from concurrent.futures import ProcessPoolExecutor
 import numpy as np
 import pytest
 
-from leglab.optimization import longjump as longjump_opt
-from leglab.jumpers import longjump
 from leglab.analytic import springmass
+from leglab.jumpers import longjump
+from leglab.optimization import longjump as longjump_opt
 from leglab.util.parallel import executor_context, pmap
 
 GRID = dict(alpha0_deg=np.linspace(45, 70, 4), k=np.linspace(1e4, 3e4, 3))

@@ -10,13 +10,13 @@ import mujoco
 import numpy as np
 import pytest
 
-from leglab.optimization import longjump as longjump_opt
-from leglab.sim import engine
-from leglab.physics import fibres
 from leglab.jumpers import longjump
-from leglab.twins import planar
-from leglab.studies import timestep as ts
 from leglab.jumpers.longjump import MUSCLES
+from leglab.optimization import longjump as longjump_opt
+from leglab.physics import fibres
+from leglab.sim import engine
+from leglab.studies import timestep as ts
+from leglab.twins import planar
 
 RNG_SEED = 7
 

@@ -2,9 +2,9 @@
 import numpy as np
 import pytest
 
-from leglab.physics import params
 from leglab.analytic import springmass as sm
 from leglab.jumpers import twomass as twomass_mujoco
+from leglab.physics import params
 
 
 def test_simple_model_conserves_energy():

@@ -4,11 +4,11 @@ import json
 import numpy as np
 import pytest
 
-from leglab.optimization import squatjump as squatjump_opt
-from leglab.sim import engine
-from leglab.physics import params
-from leglab.twins import squatjump_ode as reference
 from leglab.jumpers import squatjump
+from leglab.optimization import squatjump as squatjump_opt
+from leglab.physics import params
+from leglab.sim import engine
+from leglab.twins import squatjump_ode as reference
 
 REF = squatjump.reference_inputs("casius2013")
 WONG = squatjump.reference_inputs("wong2016")

@@ -5,10 +5,10 @@ import numpy as np
 import pytest
 from dm_env import test_utils
 
-from leglab.sim import engine
+from leglab import tasks
 from leglab.jumpers import longjump
 from leglab.physics import params
-from leglab import tasks
+from leglab.sim import engine
 
 
 def _make_case(domain, task):
@@ -132,8 +132,9 @@ gymnasium = pytest.importorskip("gymnasium")
 
 @pytest.mark.parametrize("env_id", ["leglab/LongJump-v0", "leglab/SquatJump-v0"])
 def test_gymnasium_adapter(env_id):
-    import leglab.tasks.gym  # noqa: F401  registers the ids
     from gymnasium.utils.env_checker import check_env
+
+    import leglab.tasks.gym  # noqa: F401  registers the ids
     env = gymnasium.make(env_id)
     check_env(env.unwrapped, skip_render_check=True)
     obs, _ = env.reset(seed=0)
@@ -147,8 +148,9 @@ def test_gymnasium_adapter(env_id):
 
 
 def test_gymnasium_step_after_termination_raises_and_rewards_are_floats():
-    import leglab.tasks.gym  # noqa: F401
     from gymnasium.utils.env_checker import check_env
+
+    import leglab.tasks.gym  # noqa: F401
     from leglab.tasks.gym import make_env
     check_env(make_env("longjump", "max_distance"), skip_render_check=True)
     with pytest.raises(RuntimeError, match="reset"):

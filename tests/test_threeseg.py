@@ -18,7 +18,7 @@ def test_tab1_knee_critical_angle(k, phi23, phi12):
     assert crit == pytest.approx(phi23, abs=0.05)
     # phi12,Ref sits on a very flat minimum; the thesis values (up to 3.1 deg off at k = 10) all lie where
     # the h3 = 0 line is within 0.05 deg of its minimum
-    line = lambda p12: math.degrees(math.atan2(math.sin(math.radians(p12)), math.cos(math.radians(p12)) - k))  # noqa
+    line = lambda p12: math.degrees(math.atan2(math.sin(math.radians(p12)), math.cos(math.radians(p12)) - k))
     assert line(phi12) - crit < 0.05 if k > 1 else ref == pytest.approx(phi12, abs=0.05)
     # and the closed form is the true minimum of Eq. 12b
     grid = np.linspace(1e-3, 180, 360001)

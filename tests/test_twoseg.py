@@ -2,10 +2,9 @@
 import numpy as np
 import pytest
 
-from leglab.physics.params import GRAVITY
-
-from leglab.physics import muscle as mus
 from leglab.analytic import twoseg as tw
+from leglab.physics import muscle as mus
+from leglab.physics.params import GRAVITY
 
 
 def test_ch4_force_velocity_law():

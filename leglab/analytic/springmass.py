@@ -20,8 +20,8 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from leglab.physics import contact
-from leglab.physics.params import GRAVITY
 from leglab.physics.grf import grf_peaks
+from leglab.physics.params import GRAVITY
 from leglab.results import FitResult, SimulationResult, SpringMassResult, SweepResult
 from leglab.util.parallel import executor_context, imap, pmap
 from leglab.util.validate import choice, number

@@ -166,7 +166,7 @@ def h_zero_lines(design: LegDesign, phi12):
     h1 = np.full_like(p12, np.nan)
     with np.errstate(invalid="ignore"):
         for i, a in enumerate(np.atleast_1d(p12)):
-            f = lambda p23: math.sin(p23) * math.cos(a) - math.sin(a) * (math.cos(p23) - k3)  # noqa: E731
+            f = lambda p23: math.sin(p23) * math.cos(a) - math.sin(a) * (math.cos(p23) - k3)
             grid = np.linspace(1e-6, math.pi - 1e-6, 721)
             vals = np.array([f(g) for g in grid])
             idx = np.flatnonzero(np.sign(vals[:-1]) * np.sign(vals[1:]) < 0)

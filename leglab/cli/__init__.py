@@ -71,7 +71,7 @@ def _run(argv, debug, terminated) -> int:
     except terminated:
         print("\nleglab: terminated (SIGTERM); no output was left half-written", file=sys.stderr)
         return 143
-    except Exception as exc:  # noqa: BLE001 - a failure during the run: one line unless --debug
+    except Exception as exc:
         if debug:
             raise
         print(f"leglab: error: {type(exc).__name__ + ': ' if not isinstance(exc, RunError) else ''}{exc}",

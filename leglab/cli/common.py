@@ -32,19 +32,19 @@ def number(name, lo=None, hi=None, *, lo_open=False, hi_open=False, integer=Fals
         try:
             value = int(text) if integer else float(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} = {text!r} is not {'an integer' if integer else 'a number'}")
+            raise argparse.ArgumentTypeError(f"{name} = {text!r} is not {'an integer' if integer else 'a number'}") from None
         try:
             return number(name, value, lo, hi, lo_open=lo_open, hi_open=hi_open, integer=integer)
         except (TypeError, ValueError) as exc:
-            raise argparse.ArgumentTypeError(str(exc))
+            raise argparse.ArgumentTypeError(str(exc)) from None
     parse.__name__ = name
     return parse
 
 
 def load_onsets(path):
-    from leglab.util.io import read_text
     from leglab.physics.params import MUSCLES
     from leglab.physics.stimulation import check_onsets
+    from leglab.util.io import read_text
     try:
         obj = json.loads(read_text(path, "onset file"))
     except json.JSONDecodeError as exc:

@@ -4,7 +4,19 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from leglab.cli.common import RunError, UsageError, jsonable, number, outputs, say, table_options, table_outputs, video_backend, video_options, write_tables
+from leglab.cli.common import (
+    RunError,
+    UsageError,
+    jsonable,
+    number,
+    outputs,
+    say,
+    table_options,
+    table_outputs,
+    video_backend,
+    video_options,
+    write_tables,
+)
 
 
 def add_parser(sub) -> None:
@@ -29,10 +41,10 @@ def add_parser(sub) -> None:
 
 
 def run(args) -> int:
-    from leglab.studies import analysis
     from leglab.jumpers import longjump
     from leglab.optimization import longjump as longjump_opt
     from leglab.outputs import render
+    from leglab.studies import analysis
     video = None if args.no_video else args.out
     figure = args.figure or (str(Path(args.out).with_suffix(".png")) if args.out else None)
     analysis_png = str(Path(figure).with_name(Path(figure).stem + "_analysis.png")) if figure else None

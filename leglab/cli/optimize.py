@@ -49,7 +49,7 @@ def run(args) -> int:
         if args.engine == "planar":
             print(f"  planar twin {res.distances['planar']:.6f} m, re-simulated in MuJoCo {res.distances['mujoco']:.6f} m")
         for m, v in best.items():
-            print(f"  {m:4s} {'preactivation %.3f' % -v if v < 0 else 'switch at %.4f s' % v}")
+            print(f"  {m:4s} {'preactivation %.3f' % -v if v < 0 else f'switch at {v:.4f} s'}")
         for line in res.on_bound:
             print(f"  warning: optimum on a bound: {line}")
     return 0

@@ -3,7 +3,18 @@ from __future__ import annotations
 
 import json
 
-from leglab.cli.common import UsageError, load_onsets, number, outputs, say, table_options, table_outputs, video_backend, video_options, write_tables
+from leglab.cli.common import (
+    UsageError,
+    load_onsets,
+    number,
+    outputs,
+    say,
+    table_options,
+    table_outputs,
+    video_backend,
+    video_options,
+    write_tables,
+)
 
 
 def add_parser(sub) -> None:
@@ -26,8 +37,8 @@ def add_parser(sub) -> None:
 
 
 def run(args) -> int:
-    from leglab.outputs import render
     from leglab.jumpers import squatjump
+    from leglab.outputs import render
     outputs(**{"--out": (args.out, ".mp4"), "--figure": (args.figure, ".png"), **table_outputs(args)})
     if args.out:
         video_backend()

@@ -1,8 +1,8 @@
 """``leglab threeseg``: the ch. III three-segment spring leg -- tables, bifurcations, maps, hop."""
 from __future__ import annotations
 
-import math
 import json
+import math
 
 from leglab.cli.common import RunError, UsageError, jsonable, number, outputs, print_result, say
 
@@ -61,8 +61,8 @@ def run(args) -> int:
 
     import numpy as np
 
-    from leglab.outputs import figures
     from leglab.analytic import threeseg as ts
+    from leglab.outputs import figures
     design = _design(args.design)
     figure_default = {"map": "threeseg_map.png", "workrange": "threeseg_fig9.png", "asymmetric": "threeseg_fig11.png"}
     if args.png and args.what not in figure_default:
@@ -126,7 +126,8 @@ def run(args) -> int:
             print(f"        {row['lambda2_over_lambda1']:8.2f}   {row['phi23_crit_deg']:7.1f}    {row['phi12_ref_deg']:6.1f}")
         print("Tab. 2  nu   lambda2,Crit  phi_B,Crit  phi_0,Crit")
         for row in out["tab2"]:
-            print(f"        {row['nu']:3.1f}  {row['lambda2_crit']:8.3f}   {row['phi_b_crit_deg']:8.1f}   {row['phi_0_crit_deg']:8.1f}")
+            print(f"        {row['nu']:3.1f}  {row['lambda2_crit']:8.3f}   {row['phi_b_crit_deg']:8.1f}   "
+                  f"{row['phi_0_crit_deg']:8.1f}")
     else:
         print_result(out, False)
     return 0

@@ -25,17 +25,17 @@ import numpy as np
 from scipy.optimize import brentq
 
 from leglab.jumpers.base import JumpRun, RunSetup
-from leglab.physics.ballistics import crossing_weight, jump_distance
-from leglab.sim import engine, mjcf, passive
 from leglab.physics import fibres, params
-from leglab.physics import muscle as mus
 from leglab.physics import mtc_geometry as geo
-from leglab.twins.chain import Chain
+from leglab.physics import muscle as mus
+from leglab.physics.ballistics import crossing_weight, jump_distance
+from leglab.physics.stimulation import check_onsets
+from leglab.results import LongJumpResult
+from leglab.sim import engine, mjcf, passive
 from leglab.sim.recording import Recorder, mtc_result
+from leglab.twins.chain import Chain
 from leglab.util import validate
 from leglab.util.validate import choice, flag, number
-from leglab.results import LongJumpResult
-from leglab.physics.stimulation import check_onsets
 
 MODEL = "longjump"
 MUSCLES = params.MUSCLES
@@ -192,8 +192,8 @@ def build_model(*, wobbling: bool = False, variant: str = DEFAULT_VARIANT, times
 
 def _passive_section(m: mujoco.MjModel):
     """Layout section of the ball contact and the soft-mass slides (see :mod:`leglab.sim.passive`)."""
-    jid = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n)  # noqa: E731
-    nid = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_NUMERIC, n)  # noqa: E731
+    jid = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n)
+    nid = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_NUMERIC, n)
     sec = [m.jnt_qposadr[jid("ball_x")], m.jnt_qposadr[jid("ball_z")], m.jnt_dofadr[jid("ball_x")],
            m.jnt_dofadr[jid("ball_z")], m.numeric_adr[nid("ball_contact")], m.jnt_qposadr[jid("ball")],
            m.jnt_dofadr[jid("ball")], m.numeric_adr[nid("heel_pad")],

@@ -14,16 +14,16 @@ import mujoco
 import numpy as np
 
 from leglab.jumpers.base import JumpRun, RunSetup
-from leglab.physics.ballistics import apex_height
-from leglab.sim import engine, mjcf
-from leglab.util.validate import choice, number
-from leglab.physics import params
-from leglab.physics import muscle as mus
 from leglab.physics import mtc_geometry as geo
-from leglab.twins.chain import Chain
-from leglab.sim.recording import Recorder, mtc_result
-from leglab.results import SquatJumpResult
+from leglab.physics import muscle as mus
+from leglab.physics import params
+from leglab.physics.ballistics import apex_height
 from leglab.physics.stimulation import check_levels, check_onsets, stim_at, stim_step_average
+from leglab.results import SquatJumpResult
+from leglab.sim import engine, mjcf
+from leglab.sim.recording import Recorder, mtc_result
+from leglab.twins.chain import Chain
+from leglab.util.validate import choice, number
 
 MODEL = "squatjump"
 MUSCLES = params.MUSCLES

@@ -11,10 +11,10 @@ import math
 import mujoco
 import numpy as np
 
-from leglab.sim import engine, mjcf, passive
+from leglab.analytic.springmass import TAB1, TwoMass, _takeoff_scalars, _validate, passive_momentum_share
 from leglab.physics.grf import grf_peaks
 from leglab.results import SpringMassResult
-from leglab.analytic.springmass import TAB1, TwoMass, _takeoff_scalars, _validate, passive_momentum_share
+from leglab.sim import engine, mjcf, passive
 
 
 def build_model(*, k: float = TAB1["k"], alpha0_deg: float = 61.0, mass: float = 75.0, leg_length: float = 1.19,
@@ -51,8 +51,8 @@ def build_model(*, k: float = TAB1["k"], alpha0_deg: float = 61.0, mass: float =
 
 
 def _passive_section(m):
-    q = lambda n: int(m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n)])  # noqa: E731
-    v = lambda n: int(m.jnt_dofadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n)])  # noqa: E731
+    q = lambda n: int(m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n)])
+    v = lambda n: int(m.jnt_dofadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n)])
     nid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_NUMERIC, "twomass")
     return [q("rod"), q("r1"), v("r1"), q("dq"), v("dq"), q("ds"), v("ds"), m.numeric_adr[nid]]
 

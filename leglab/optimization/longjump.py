@@ -16,7 +16,13 @@ import mujoco
 import numpy as np
 
 from leglab.jumpers.longjump import (
-    DEFAULT_VARIANT, MIN_CONTACT, MUSCLES, LongJumpRun, LongJumpSetup, check_longjump_onsets, preactivation_limits,
+    DEFAULT_VARIANT,
+    MIN_CONTACT,
+    MUSCLES,
+    LongJumpRun,
+    LongJumpSetup,
+    check_longjump_onsets,
+    preactivation_limits,
     save_onsets,
 )
 from leglab.optimization.search import OptimizationResult, maximize, on_bounds
@@ -215,8 +221,8 @@ def optimize(onsets0: Mapping[str, float] | None = None, *, method: str = "nelde
 
 
 #: first rollout window (s) of :func:`batch_distances`: a little above the stored optimum's 90 ms contact; jumps
-#: still in contact at its end are rolled out again from touch-down over windows 1.5x longer, up to t_max (continuing from the saved state would
-#: lose MuJoCo's constraint warm start and change the last bits)
+#: still in contact at its end are rolled out again from touch-down over windows 1.5x longer, up to t_max
+#: (continuing from the saved state would lose MuJoCo's constraint warm start and change the last bits)
 BATCH_WINDOW = 0.11
 #: the most threads a batch may use
 MAX_THREADS = 256

@@ -15,7 +15,6 @@ import numpy as np
 
 from leglab.util.validate import choice, number
 
-
 #: the search methods :func:`maximize` offers
 METHODS = ("nelder-mead", "cma")
 

@@ -14,8 +14,8 @@ OpenSim 4's state-variable paths so the columns map onto an OpenSim model's musc
 """
 from __future__ import annotations
 
-import os
 import math
+import os
 from pathlib import Path
 
 import numpy as np

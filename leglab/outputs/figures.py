@@ -2,9 +2,9 @@
 call the models (some run the study they draw, e.g. the ch. IV grids) and plot what those return."""
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Sequence
-import math
 
 import numpy as np
 
@@ -148,8 +148,8 @@ def twoseg_figures(result, path):
 def longjump_analysis_figure(result, path):
     """Ch. V Figs. 3, 5, 8 and 4: leg force-length, k_LEG(t), muscle forces, joint stiffness and R_C, the
     'muscle' / 'no muscle' split of F_Y and the heel's moment M01 with the interval in which the heel is loaded."""
-    from leglab.studies import analysis
     from leglab.physics import params
+    from leglab.studies import analysis
     from leglab.twins.chain import Chain
     plt = _plt()
     mask, t_c = analysis.contact_phase(result)
@@ -385,7 +385,7 @@ def threeseg_fig4(path, n: int = 60):
     fig, ax = plt.subplots(figsize=(6, 5.2), dpi=110)
     sc = ax.scatter(xs, ys, c=cs, s=12, cmap="viridis", vmin=90, vmax=180)
     fig.colorbar(sc, ax=ax, label="φ23,Crit (deg); blank: λ2 < λ1, no focus-free limit")
-    for (l1, l2, l3), name in (((1 / 3, 1 / 3, 1 / 3), "1:1:1"), ((2 / 12, 5 / 12, 5 / 12), "2:5:5 (human)")):
+    for (_l1, l2, l3), name in (((1 / 3, 1 / 3, 1 / 3), "1:1:1"), ((2 / 12, 5 / 12, 5 / 12), "2:5:5 (human)")):
         x, y = l3 + 0.5 * l2, math.sqrt(3) / 2 * l2
         ax.plot(x, y, "r*", ms=12)
         ax.annotate(name, (x, y), textcoords="offset points", xytext=(6, 4), color="r")

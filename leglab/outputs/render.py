@@ -51,7 +51,7 @@ def check_backend() -> None:
         m = mujoco.MjModel.from_xml_string("<mujoco><worldbody><geom size='.1'/></worldbody></mujoco>")
         with mujoco.Renderer(m, 32, 32) as r:
             r.render()
-    except Exception as exc:  # noqa: BLE001 - any failure of the GL stack means: this backend does not work
+    except Exception as exc:
         first = (str(exc).strip().splitlines() or [type(exc).__name__])[0][:160]
         raise RuntimeError(f"off-screen rendering with MUJOCO_GL={backend} failed ({type(exc).__name__}: {first}); "
                            f"use MUJOCO_GL=egl (leglab's default, needs libEGL/Mesa) or MUJOCO_GL=osmesa with "
@@ -98,6 +98,7 @@ def muscle_color(level: float) -> np.ndarray:
 def _muscle_levels(model, result, k, color_by):
     """{muscle: level in [0, 1]} at sample k: active state q, or F_SE / F_MAX."""
     import mujoco
+
     from leglab.physics.muscle import P_FMAX
     out = {}
     for m in result.muscles:
@@ -185,7 +186,7 @@ class _Panel:
         dr = ImageDraw.Draw(im)
         dr.rectangle((self.x0, self.y0, self.x1, self.y1), outline=(120, 120, 120))
         dr.line([self._xy(0.0, 0.0), self._xy(self.t[-1], 0.0)], fill=(180, 180, 180))
-        for comp, col, name in ((1, (31, 119, 180), "Fy"), (0, (255, 127, 14), "Fx")):
+        for comp, col, _name in ((1, (31, 119, 180), "Fy"), (0, (255, 127, 14), "Fx")):
             pts = [self._xy(t, v) for t, v in zip(self.t[:k + 1], self.f[:k + 1, comp])]
             if len(pts) > 1:
                 dr.line(pts, fill=col, width=2)
@@ -283,8 +284,9 @@ def render_frames(model: mujoco.MjModel, result: MuscleJumpResult, *, fps: int =
     bodies = _segment_bodies(model) if muscles else {}
     side = _Panel(result, 2 * int(PANEL_FRACTION * width / 2), height) if panel else None
     frames = []
-    from tqdm import tqdm
     import sys
+
+    from tqdm import tqdm
     bar = tqdm(total=len(idx), desc="rendering", unit="frame", file=sys.stderr, disable=not progress, leave=False)
     cam = camera
     if camera == "follow":

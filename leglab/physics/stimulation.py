@@ -4,9 +4,9 @@ Also the input checks shared by every model that takes switch times.
 """
 from __future__ import annotations
 
-import numpy as np
-
 from collections.abc import Mapping, Sequence
+
+import numpy as np
 
 from leglab.util.validate import keys, number
 

@@ -14,11 +14,11 @@ moment arm is the exact r(theta) = dl/dtheta of VSB §3).
 from __future__ import annotations
 
 import contextlib
-from collections.abc import Iterator
 import math
 import os
 import warnings
 import weakref
+from collections.abc import Iterator
 
 import mujoco
 import numpy as np
@@ -27,7 +27,7 @@ from numba import njit
 from leglab.physics import muscle as mus
 from leglab.sim import passive
 
-_structures: "weakref.WeakKeyDictionary[mujoco.MjModel, _Structure]" = weakref.WeakKeyDictionary()
+_structures: weakref.WeakKeyDictionary[mujoco.MjModel, _Structure] = weakref.WeakKeyDictionary()
 
 
 class SimulationDiverged(RuntimeError):
@@ -178,7 +178,8 @@ def resolve_backend(backend: str | None = None) -> str:
         from leglab.sim import native
         if not native.available():
             if not _warned:
-                warnings.warn("leglab: native callbacks unavailable here, using the Python callbacks", RuntimeWarning)
+                warnings.warn("leglab: native callbacks unavailable here, using the Python callbacks", RuntimeWarning,
+                              stacklevel=2)
                 _warned.append(True)
             return "python"
     return backend

@@ -180,5 +180,5 @@ def available() -> bool:
     try:
         callbacks()
         return True
-    except Exception:  # noqa: BLE001 - any failure means: fall back to Python
+    except Exception:
         return False

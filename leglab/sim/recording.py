@@ -28,7 +28,7 @@ class Recorder:
         self.n += 1
 
     @classmethod
-    def from_arrays(cls, **channels) -> "Recorder":
+    def from_arrays(cls, **channels) -> Recorder:
         """A full recorder holding ``channels`` (arrays sharing their first axis)."""
         n = len(next(iter(channels.values())))
         rec = cls(n)
@@ -67,7 +67,7 @@ def mtc_result(cls: type[MuscleJumpResult], model_name: str, rec: Recorder, inpu
                **fields) -> MuscleJumpResult:
     """A ``cls`` result from a recorder with the channels of a Hill-MTC model; ``fields``: the family's outcomes."""
     mtc = rec["mtc"]
-    trace = lambda row: {m: mtc[:, row, i].copy() for i, m in enumerate(MUSCLES)}  # noqa: E731
+    trace = lambda row: {m: mtc[:, row, i].copy() for i, m in enumerate(MUSCLES)}
     stim = rec["stim"]
     return cls(
         model=model_name, t=rec["t"].copy(), grf=rec["grf"].copy(), com=rec["com"].copy(),

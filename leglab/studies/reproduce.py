@@ -83,8 +83,8 @@ def _band(center, rel=None, abs_=None):
 
 # ---- sections ------------------------------------------------------------------------------------------
 def _vsb(out: Path, quick: bool, sec: Section):
-    from leglab.outputs import render
     from leglab.jumpers import squatjump
+    from leglab.outputs import render
     kw = squatjump.reference_inputs("casius2013")
     r = squatjump.simulate(**kw)
     sec.figures.append(("vsb_squat_grf.png", "Squat jump (Casius reference inputs): ground reaction force"))
@@ -101,8 +101,8 @@ def _vsb(out: Path, quick: bool, sec: Section):
 
 
 def _ch2(out: Path, quick: bool, sec: Section):
-    from leglab.outputs import figures, render
     from leglab.analytic import springmass as sm
+    from leglab.outputs import figures, render
     n = 8 if quick else 36
     alphas, ks = np.linspace(30, 85, n), np.linspace(4e3, 40e3, n)
     ex = "serial" if quick else "process"
@@ -151,8 +151,8 @@ def _ch2(out: Path, quick: bool, sec: Section):
 
 
 def _ch3(out: Path, quick: bool, sec: Section):
-    from leglab.outputs import figures
     from leglab.analytic import threeseg as ts
+    from leglab.outputs import figures
     tab1 = {1.0: (90.0, 0.0), 1.25: (126.9, 36.9), 1.5: (138.2, 48.1), 2.0: (150.0, 58.8), 2.5: (156.4, 65.1),
             3.0: (160.5, 70.1), 10.0: (174.3, 81.2)}
     rows = ["| λ2/λ1 | φ23,Crit leglab | thesis | φ12,Ref leglab | thesis |", "|---|---|---|---|---|"]
@@ -236,8 +236,8 @@ def _get(d, key):
 
 
 def _ch4(out: Path, quick: bool, sec: Section):
-    from leglab.outputs import figures
     from leglab.analytic import twoseg as tw
+    from leglab.outputs import figures
     r = tw.simulate()
     figures.twoseg_figures(r, out / "ch4_figs2-4.png")
     sec.figures.append(("ch4_figs2-4.png", "Figs. 2–4: GRF and MTC force, CE and SE strain, work loops, power (the "
@@ -308,10 +308,10 @@ def _ch4(out: Path, quick: bool, sec: Section):
 
 
 def _ch5(out: Path, quick: bool, sec: Section):
-    from leglab.studies import analysis
-    from leglab.outputs import figures, render
     from leglab.jumpers import longjump
+    from leglab.outputs import figures, render
     from leglab.physics import params
+    from leglab.studies import analysis
     r = longjump.simulate()
     s = analysis.summary(r)
     stance = r.t <= r.contact_time + 0.005
@@ -366,6 +366,7 @@ def vas_sensitivity(result, path):
     and v_MAX; the largest difference between the recomputed baseline and the simulated F_SE - F_PE, over F_MAX).
     """
     from dataclasses import replace
+
     from leglab.jumpers import longjump
     from leglab.physics import params
     from leglab.physics.muscle import ce_force

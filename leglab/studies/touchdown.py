@@ -11,11 +11,11 @@ from dataclasses import replace
 
 import numpy as np
 
-from leglab.optimization import longjump as longjump_opt
-from leglab.studies import analysis
-from leglab.sim import engine
 from leglab.jumpers import longjump
+from leglab.optimization import longjump as longjump_opt
 from leglab.physics import params
+from leglab.sim import engine
+from leglab.studies import analysis
 
 ANGLE_FIELDS = ("alpha0_deg", "knee_deg", "trunk_deg")
 START_FRACTION = 0.97  # re-optimisations start with each preactivation at most this share of its limit
@@ -97,7 +97,8 @@ def markdown_table(rows) -> str:
             lines.append(f"| {r['case']} | failed: {r.get('error', '')} | | | | | | |")
             continue
         pp = "none" if m["passive_peak_N"] is None else f"{m['passive_peak_N'] / 1e3:.2f} at {m['passive_peak_time_s'] * 1e3:.1f}"
-        heel = "never" if m["heel_load_interval_s"] is None else "{:.0f}-{:.0f}".format(*np.multiply(m["heel_load_interval_s"], 1e3))
+        heel_iv = m["heel_load_interval_s"]
+        heel = "never" if heel_iv is None else "{:.0f}-{:.0f}".format(*np.multiply(heel_iv, 1e3))
         k = "–" if m["k_act_N_per_m"] is None else f"{m['k_act_N_per_m'] / 1e3:.1f}"
         stv = "–" if m["stv"] is None else f"{m['stv'] * 100:.1f}"
         lines.append(f"| {r['case']} | {m['distance_m']:.3f} | {m['contact_time_s'] * 1e3:.1f} | {k} | {stv} | {pp} | "

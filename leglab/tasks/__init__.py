@@ -18,9 +18,9 @@ if not any(os.environ.get(k) for k in ("MUJOCO_GL", "DISPLAY", "WAYLAND_DISPLAY"
     # window without a display: on such a machine (only there) default to headless EGL
     os.environ["MUJOCO_GL"] = "egl"
 
-from leglab.tasks import longjump, squatjump  # noqa: E402
+from dm_control.rl import control
 
-from dm_control.rl import control  # noqa: E402
+from leglab.tasks import longjump, squatjump
 
 _DOMAINS = {name: module for name, module in (("longjump", longjump), ("squatjump", squatjump))
             if hasattr(module, "SUITE")}

@@ -6,6 +6,7 @@ docs/sources.md (MuJoCo notes, callbacks), so other MuJoCo models in the process
 from __future__ import annotations
 
 import collections
+from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -13,10 +14,8 @@ from dm_control import mujoco as dm_mujoco
 from dm_control.mujoco import wrapper
 from dm_control.suite import base
 
-from pathlib import Path
-
-from leglab.sim import engine, mjcf
 from leglab.physics import params
+from leglab.sim import engine, mjcf
 
 MUSCLES = params.MUSCLES
 

@@ -15,8 +15,8 @@ from dm_control.utils import containers
 from leglab.jumpers import longjump as lj
 from leglab.physics import params
 from leglab.physics.ballistics import jump_distance
-from leglab.util.validate import keys
 from leglab.tasks.base import MUSCLES, LeglabPhysics, MuscleTask, task_spec
+from leglab.util.validate import keys
 
 _CONTROL_TIMESTEP = 0.001  # s (5 physics steps of 0.2 ms)
 _DEFAULT_TIME_LIMIT = 0.4   # s; contact lasts about 0.12 s

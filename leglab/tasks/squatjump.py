@@ -11,9 +11,9 @@ import numpy as np
 from dm_control.rl import control
 from dm_control.utils import containers
 
+from leglab.jumpers import squatjump as sj
 from leglab.physics import params
 from leglab.physics.ballistics import apex_height
-from leglab.jumpers import squatjump as sj
 from leglab.tasks.base import LeglabPhysics, MuscleTask, task_spec
 
 _CONTROL_TIMESTEP = 0.001  # s (2 physics steps of 0.5 ms)

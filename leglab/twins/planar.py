@@ -27,9 +27,9 @@ import numpy as np
 from numba import njit
 
 from leglab.physics import contact, fibres, params
-from leglab.physics.ballistics import crossing_weight, jump_distance
-from leglab.physics import muscle as mus
 from leglab.physics import mtc_geometry as geo
+from leglab.physics import muscle as mus
+from leglab.physics.ballistics import crossing_weight, jump_distance
 from leglab.sim.engine import SimulationDiverged
 from leglab.util.validate import number
 

@@ -9,9 +9,9 @@ depend on the executor.
 from __future__ import annotations
 
 import contextlib
-from collections.abc import Callable, Iterable, Iterator
 import inspect
 import os
+from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import Executor, ProcessPoolExecutor
 
 
