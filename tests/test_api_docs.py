@@ -15,10 +15,16 @@ def test_api_reference_builds(tmp_path):
                          capture_output=True, text=True, timeout=300, env={**os.environ, "MUJOCO_GL": "egl"})
     assert res.returncode == 0, res.stderr[-2000:]
     pages = {p.relative_to(tmp_path).as_posix() for p in tmp_path.rglob("*.html")}
-    for module in ("longjump", "planar", "squatjump", "muscle", "contact", "export", "render", "analysis",
-                   "springmass", "threeseg", "twoseg", "tasks"):
-        assert f"leglab/{module}.html" in pages
-    longjump = (tmp_path / "leglab" / "longjump.html").read_text()
-    for name in ("simulate", "optimize", "batch_distances", "LongJumpRun", "DistanceObjective"):
+    for module in ("jumpers/longjump", "jumpers/squatjump", "jumpers/base", "twins/planar", "physics/muscle",
+                   "physics/contact", "physics/ballistics", "outputs/export", "outputs/render", "studies/analysis",
+                   "analytic/springmass", "analytic/threeseg", "analytic/twoseg", "optimization/longjump", "results",
+                   "tasks", "cli"):
+        assert f"leglab/{module}.html" in pages, module
+    longjump = (tmp_path / "leglab" / "jumpers" / "longjump.html").read_text()
+    for name in ("simulate", "LongJumpRun", "LongJumpSetup", "build_model"):
         assert f'id="{name}"' in longjump
-    assert 'id="PlanarTwin"' in (tmp_path / "leglab" / "planar.html").read_text()
+    search = (tmp_path / "leglab" / "optimization" / "longjump.html").read_text()
+    for name in ("optimize", "batch_distances", "DistanceObjective", "optimum_bounds"):
+        assert f'id="{name}"' in search
+    assert 'id="PlanarTwin"' in (tmp_path / "leglab" / "twins" / "planar.html").read_text()
+    assert 'id="LongJumpResult"' in (tmp_path / "leglab" / "results.html").read_text()

@@ -5,6 +5,7 @@ import mujoco
 import numpy as np
 import pytest
 
+from leglab import tasks
 from leglab.jumpers import squatjump
 from leglab.physics import mtc_geometry as geo
 from leglab.physics import params
@@ -105,7 +106,7 @@ def test_muscle_torque_uses_exact_moment_arm():
         assert np.allclose(d.actuator_force, -fse)
 
 
-@pytest.mark.parametrize("domain", ["longjump", "squatjump"])
+@pytest.mark.parametrize("domain", sorted({domain for domain, _ in tasks.ALL_TASKS}))
 def test_task_scenes_compile_and_step_without_warnings(domain):
     """Each dm_control domain's .xml (beside its .py) includes the one model file and steps cleanly."""
     from leglab.tasks.base import task_spec
