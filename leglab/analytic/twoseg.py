@@ -19,6 +19,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from leglab.physics import muscle as mus
+from leglab.physics.ballistics import jump_distance
 from leglab.physics.params import GRAVITY
 from leglab.results import TwoSegResult
 from leglab.util.validate import number
@@ -200,7 +201,7 @@ def simulate(params: TwoSegLeg | None = None, *, rtol: float = 1e-10, atol: floa
                    f_max=p.f_max, v_max=p.v_max)
     if took_off:
         c, v = com[-1], vel[-1]
-        scalars.update(distance=float(v[0] / GRAVITY * (v[1] + math.sqrt(v[1] ** 2 + 2 * GRAVITY * c[1])) + c[0]),
+        scalars.update(distance=float(jump_distance(c[0], c[1], v[0], v[1], GRAVITY)),  # Eq. A10
                        takeoff_angle_deg=math.degrees(math.atan2(v[1], v[0])), takeoff_velocity=v,
                        energy_lost=float(energy[0] - energy[-1]),
                        energy_ratio=float(energy[-1] / energy[0]))

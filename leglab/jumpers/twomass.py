@@ -12,6 +12,7 @@ import mujoco
 import numpy as np
 
 from leglab.analytic.springmass import TAB1, TwoMass, _takeoff_scalars, _validate, passive_momentum_share
+from leglab.physics.ballistics import sign_change_weight
 from leglab.physics.grf import grf_peaks
 from leglab.results import SpringMassResult
 from leglab.sim import engine, mjcf, passive
@@ -112,7 +113,7 @@ def simulate(*, k: float = TAB1["k"], alpha0_deg: float = 61.0, v0: float = 8.2,
     ts, grf, com, vel, legf = map(np.array, (ts, grf, com, vel, legf))
     took_off = legf[-1] <= 0.0
     if took_off:  # the leg-spring force crosses zero between the last two samples: interpolate
-        w_ = legf[-2] / (legf[-2] - legf[-1])
+        w_ = sign_change_weight(legf[-2], legf[-1])
         t_to = ts[-2] + w_ * (ts[-1] - ts[-2])
         c_to, v_to = com[-2] + w_ * (com[-1] - com[-2]), vel[-2] + w_ * (vel[-1] - vel[-2])
         ts[-1], com[-1], vel[-1], grf[-1] = t_to, c_to, v_to, 0.0

@@ -15,6 +15,7 @@ import mujoco
 import numpy as np
 
 from leglab.physics import muscle, params
+from leglab.sim.engine import assert_no_callbacks, write_layout
 
 SEGMENT_BODIES = params.SEGMENTS  # body names in the MJCF
 MODEL_FILES = {"squatjump": "squatjump/squatjump.xml", "longjump": "longjump/longjump.xml",
@@ -89,7 +90,6 @@ def apply_muscles(model: mujoco.MjModel, muscles: MuscleSet) -> None:
 
 def compile_spec(spec: mujoco.MjSpec) -> mujoco.MjModel:
     """Compile with leglab's callbacks guaranteed absent (a compile with Python callbacks installed fails)."""
-    from leglab.sim.engine import assert_no_callbacks
     assert_no_callbacks()
     return spec.compile()
 
@@ -123,7 +123,6 @@ def load(name: str, segments: params.SegmentSet, muscles: MuscleSet, *, scene: b
     Returns:
         The compiled model, ready for :func:`leglab.sim.engine.hill_callbacks`.
     """
-    from leglab.sim.engine import write_layout
     if spec is None:
         path = scene_path(name) if scene else model_dir() / MODEL_FILES[name]
         spec = mujoco.MjSpec.from_file(str(path))

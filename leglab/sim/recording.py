@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from leglab.physics.ballistics import crossing_weight
 from leglab.physics.params import MUSCLES
 from leglab.results import MuscleJumpResult
 
@@ -52,15 +53,6 @@ class Recorder:
         f0, f1 = f[k - 1, component], f[k, component]
         w = crossing_weight(f0, f1)
         return tuple(self._data[nm][k - 1] + w * (self._data[nm][k] - self._data[nm][k - 1]) for nm in names)
-
-
-def crossing_weight(f0: float, f1: float) -> float:
-    """Samples after ``f0`` at which the line through (0, f0), (1, f1) reaches zero, in (1, 2].
-
-    Used where the sample after ``f1`` reads exactly 0 (a released contact); a non-falling pair
-    puts the crossing at that sample.
-    """
-    return min(1.0 + (f1 / (f0 - f1) if f0 > f1 else 1.0), 2.0)
 
 
 def mtc_result(cls: type[MuscleJumpResult], model_name: str, rec: Recorder, inputs: dict, joints,

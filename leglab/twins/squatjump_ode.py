@@ -15,6 +15,7 @@ from scipy.integrate import solve_ivp
 from leglab.physics import mtc_geometry as geo
 from leglab.physics import muscle as mus
 from leglab.physics import params
+from leglab.physics.ballistics import apex_height
 from leglab.twins.chain import Chain
 
 
@@ -109,5 +110,5 @@ def simulate_reference(onsets, *, variant="casius2013", segments=1, posture="A",
     if takeoff is None:
         return ReferenceJump(None, None, None, None, np.array(ts), np.array(coms), np.array(grfs), ode.n_rhs)
     t_to, com, vel = takeoff
-    return ReferenceJump(t_to, com, vel, float(com[1] + max(vel[1], 0.0) ** 2 / (2 * g)),
+    return ReferenceJump(t_to, com, vel, float(apex_height(com[1], vel[1], g)),
                          np.array(ts), np.array(coms), np.array(grfs), ode.n_rhs)
