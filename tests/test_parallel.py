@@ -94,3 +94,35 @@ def test_optimiser_never_exceeds_its_budget(method, budget):
     res = maximize(f, np.zeros(6), method=method, max_evaluations=budget, initial_step=0.1, progress=False)
     assert len(calls) == res.n_evaluations <= budget
     assert res.n_evaluations == budget  # this bowl never converges that fast: the whole budget is used
+
+
+class _MapOnly:
+    """An executor whose map takes no chunksize (like Dask's ClientExecutor); counts calls."""
+
+    def __init__(self):
+        self.calls = 0
+
+    def map(self, fn, items):
+        self.calls += 1
+        return map(fn, items)
+
+
+def _fails_on_three(x):
+    if x == 3:
+        raise TypeError("a bug inside the user's function")
+    return x * 2
+
+
+def test_an_error_inside_the_function_propagates_and_nothing_is_rerun():
+    """A TypeError raised by the mapped function used to be taken for 'this executor has no chunksize' and the
+    whole batch was run again serially; now it propagates from every executor kind, and the batch runs once."""
+    from concurrent.futures import ThreadPoolExecutor
+    ex = _MapOnly()
+    assert pmap(_fails_on_three, [1, 2], ex) == [2, 4] and ex.calls == 1
+    with pytest.raises(TypeError, match="user's function"):
+        pmap(_fails_on_three, [1, 2, 3], ex)
+    assert ex.calls == 2
+    with ThreadPoolExecutor(2) as pool, pytest.raises(TypeError, match="user's function"):
+        pmap(_fails_on_three, [1, 2, 3, 4], pool, chunksize=2)
+    with pytest.raises(TypeError, match="user's function"):
+        pmap(_fails_on_three, [3], None)
