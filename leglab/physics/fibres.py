@@ -22,7 +22,7 @@ from leglab.physics import muscle as mus
 #: status codes of :func:`fibre_state`
 OK, SHORT_MTC, SHORT_CE, Q_LOW, Q_HIGH, NO_ROOT = 0, 1, 2, 3, 4, 5
 _RTOL = 4.0 * np.finfo(float).eps  # scipy.optimize.brentq's default rtol
-_HATZE_C = 1.373e-4  # mol/L (VSB §6); longjump._constants_of round-trips rho0 through it
+_HATZE_C = 1.373e-4  # mol/L (VSB §6); longjump.touchdown._constants_of round-trips rho0 through it
 _jit = njit(cache=True, nogil=True)
 
 

@@ -17,6 +17,7 @@ import math
 import numpy as np
 
 from leglab.jumpers import longjump as lj
+from leglab.physics import params
 from leglab.twins import planar
 
 #: time steps (s) of the convergence grid
@@ -60,7 +61,7 @@ def onset_set(seed: int = 0, candidates: int = 400) -> list:
     twin = planar.twin()
     limits = lj.preactivation_limits(lj.LongJumpSetup(lj.stored_optimum()))
     rng = np.random.default_rng(seed)
-    out = [("stored optimum", lj.stored_optimum()), ("thesis optimum", dict(lj.params.THESIS_OPTIMUM_ONSETS))]
+    out = [("stored optimum", lj.stored_optimum()), ("thesis optimum", dict(params.THESIS_OPTIMUM_ONSETS))]
     want = {"heel": N_HEEL, "limit": N_LIMIT, "other": N_OTHER}
     skipped = []
     for k in range(candidates):

@@ -1,0 +1,201 @@
+"""The ch. V long jumper's MuJoCo model: constants, muscle set, soft masses, contact laws, compilation, GRF."""
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import replace
+
+import mujoco
+import numpy as np
+
+from leglab.physics import params
+from leglab.sim import engine, mjcf, passive
+from leglab.util import validate
+from leglab.util.validate import choice, number
+
+MODEL = "longjump"
+MUSCLES = params.MUSCLES
+BODIES = ("foot", "shank", "thigh", "hatl")
+JOINTS = ("ball", "ankle", "knee", "hip")
+DEFAULT_VARIANT = "vansoest1993"
+DEFAULT_TIMESTEP = 2e-4  # s, RK4; chosen by measured convergence (docs/accuracy.md)
+STABLE_TIMESTEP = 4e-4   # s; above it the default jump's distance is off by 0.25 m at 0.5 ms (docs/provenance.md)
+MIN_CONTACT = 0.005  # s; take-off is searched after this (the ball is at the surface at touch-down)
+
+
+
+# ---- model construction -------------------------------------------------------------------------
+def muscle_set(variant: str = DEFAULT_VARIANT, se_compliance: float = 1.0) -> mjcf.MuscleSet:
+    """The six MTCs of ch. V Tab. 1 with one variant's constants.
+
+    ``se_compliance`` scales the SE strain at F_MAX of every MTC (VSB §4b: 4 %); values above 1 add the
+    compliance of the aponeurosis, which the thesis names as a cause of its high STV (ch. V Discussion;
+    :data:`leglab.physics.params.APONEUROSIS_COMPLIANCE` is ch. IV's VAS series elasticity relative to Tab. 1's).
+    """
+    choice("variant", variant, params.VARIANTS)
+    number("se_compliance", se_compliance, 0.25, 5.0)
+    const = params.VARIANTS[variant]
+    if se_compliance != 1.0:
+        const = replace(const, se_strain=const.se_strain * se_compliance)
+    return mjcf.MuscleSet(table=dict(params.THESIS_MUSCLE_TABLE), constants=const, geometry=dict(params.MTC_GEOMETRY))
+
+
+def wobbling_masses(fraction: float = params.WOBBLING["fraction"]):
+    """Soft-tissue masses of shank and thigh and their coupling constants (thesis ch. II Eqs. 6, 9).
+
+    Ch. II's d (Tab. 1) belongs to the lumped distal mass m2 = mu/(1+mu) * 75 kg; each segment's soft
+    mass gets c and d scaled by m_i / m2 so its coupling has the same acceleration response.
+    """
+    number("wobble fraction", fraction, 0.0, 1.0, lo_open=True, hi_open=True)
+    w = params.WOBBLING
+    m2 = w["mu"] / (1.0 + w["mu"]) * w["body_mass"]
+    d_ref = 10.0 ** w["log10_d"]
+    seg = params.ONE_LEG_SEGMENTS
+    out = {}
+    for k, name in ((1, "shank"), (2, "thigh")):
+        m = fraction * seg.mass[k]
+        d = d_ref * m / m2
+        out[name] = {"mass": m, "c": d * w["c_over_d"], "d": d, "nu": w["nu"], "com": seg.com[k],
+                     "inertia": fraction * seg.inertia[k], "length": seg.length[k]}
+    return out
+
+
+def ball_contact_law(overrides: dict | None = None) -> dict:
+    """The ball-contact law (:data:`leglab.physics.params.BALL_CONTACT`) with ``overrides`` applied and checked."""
+    law = validate.overrides("ball_law", params.BALL_CONTACT, overrides)
+    for key, v in law.items():
+        if key == "mu":
+            number("ball_law['mu']", v, 0.0, None, finite=False, note=" (inf: no friction cone)")
+        else:
+            number(f"ball_law[{key!r}]", v, 0.0, None, lo_open=key in ("d_y", "v_unit", "exponent"))
+    return law
+
+
+def heel_law(overrides: dict | None = None) -> dict:
+    """The heel law (:data:`leglab.physics.params.HEEL_PAD`) with ``overrides`` applied and checked."""
+    law = validate.overrides("heel", params.HEEL_PAD, overrides)
+    choice("heel mode", law["mode"], params.HEEL_MODES)
+    ranges = {"d": (0.0, 1e13), "exponent": (1.0, 5.0), "v_unit": (1e-3, 100.0), "lever": (0.05, 0.3)}
+    for key, (lo, hi) in ranges.items():
+        number(f"heel {key}", law[key], lo, hi, lo_open=True)
+    return law
+
+
+def _add_soft_masses(spec: mujoco.MjSpec, seg: params.SegmentSet, fraction: float) -> None:
+    """Shank and thigh soft-tissue bodies on two slide joints each, at the segment COM (ch. II Eqs. 6, 9)."""
+    for name, w in wobbling_masses(fraction).items():
+        k = BODIES.index(name)
+        body = spec.body(name)
+        body.mass = seg.mass[k] - w["mass"]          # rigid part keeps the segment COM
+        body.inertia = [seg.inertia[k] - w["inertia"]] * 3
+        soft = body.add_body(name=f"{name}_soft", pos=[w["com"], 0, 0], childclass="longjump")
+        soft.add_joint(name=f"{name}_soft_x", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[1, 0, 0],
+                       limited=mujoco.mjtLimited.mjLIMITED_FALSE)
+        soft.add_joint(name=f"{name}_soft_z", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0, 0, 1],
+                       limited=mujoco.mjtLimited.mjLIMITED_FALSE)
+        soft.mass, soft.inertia, soft.explicitinertial = w["mass"], [w["inertia"]] * 3, True
+        soft.ipos = [0.0, 0.0, 0.0]  # the soft mass sits at the segment COM (body origin)
+        soft.add_geom(type=mujoco.mjtGeom.mjGEOM_ELLIPSOID, size=[0.4 * w["length"], 0.05, 0.06],
+                      rgba=[0.75, 0.2, 0.2, 0.45], contype=0, conaffinity=0, group=2, density=0)
+        spec.add_numeric(name=f"wobble_{name}", data=[w["c"], w["d"], w["nu"]])
+
+
+def build_model(*, wobbling: bool = False, variant: str = DEFAULT_VARIANT, timestep: float | None = None,
+                wobble_fraction: float = params.WOBBLING["fraction"], touchdown: params.TouchDown | None = None,
+                scene: bool = True, ball_law: Mapping | None = None, heel: Mapping | None = None,
+                se_compliance: float = 1.0, spec: mujoco.MjSpec | None = None) -> mujoco.MjModel:
+    """Compile the ch. V long jumper (four segments, six MTCs, ball and heel contact).
+
+    Args:
+        wobbling: add the soft-tissue masses of shank and thigh (ch. II Eqs. 6, 9; a leglab extension).
+        variant: muscle parameter variant (VSB §6).
+        timestep: RK4 step (s) in (0, 0.001]; None for :data:`DEFAULT_TIMESTEP`.  Above :data:`STABLE_TIMESTEP` a
+            RuntimeWarning says the results may be wrong.
+        wobble_fraction: share of the shank and thigh masses that wobbles, in (0, 1).
+        touchdown: the touch-down state (its foot angle sets the heel fixation); None for
+            :data:`leglab.physics.params.TOUCHDOWN`.
+        scene: load ``scene.xml`` (floor, light, cameras) rather than the bare model.
+        ball_law: overrides of :data:`leglab.physics.params.BALL_CONTACT`, e.g. ``params.BALL_CONTACT_AS_PRINTED``.
+        heel: overrides of :data:`leglab.physics.params.HEEL_PAD` (``{"mode": "fixation"}``: the thesis's heel, a
+            limit on the foot angle at its touch-down value).
+        se_compliance: scale of every MTC's SE strain at F_MAX (:func:`muscle_set`).
+        spec: an MjSpec that includes ``longjump.xml`` (e.g. a task scene) instead of ``scene.xml``.
+
+    Returns:
+        The compiled model.
+    """
+    td = touchdown or params.TOUCHDOWN
+    seg = params.ONE_LEG_SEGMENTS
+    law = ball_contact_law(ball_law)
+    hl = heel_law(heel)
+    muscles = muscle_set(variant, se_compliance)
+    beta = math.radians(params.SOLE_ANGLE_DEG)
+    if hl["mode"] == "pad" and td.foot_deg > 180.0 - params.SOLE_ANGLE_DEG + 1e-9:
+        raise ValueError(f"touch-down foot_deg = {td.foot_deg!r} starts the heel pad compressed (heel below the "
+                         f"ball's level); with heel mode 'pad' expected foot_deg <= {180.0 - params.SOLE_ANGLE_DEG}")
+
+    def edit(spec: mujoco.MjSpec) -> None:
+        # heel drawn from the ankle to the heel contact point on the sole (foot frame: x along ball -> ankle)
+        spec.geom("heel").fromto = [seg.length[0], 0.0, 0.0, hl["lever"] * math.cos(beta), 0.0,
+                                    hl["lever"] * math.sin(beta)]
+        if wobbling:
+            _add_soft_masses(spec, seg, wobble_fraction)
+
+    model = mjcf.load(MODEL, seg, muscles, scene=scene, spec=spec, bodies=BODIES, edit=edit,
+                      layout=lambda m: (passive.KIND_LONGJUMP, _passive_section(m)))
+    nid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_NUMERIC, "ball_contact")
+    model.numeric_data[model.numeric_adr[nid]:model.numeric_adr[nid] + 7] = (
+        law["d_x"], law["d_y"], law["exponent"], law["v_unit"], law["x_exponent"], law["x_tau"],
+        law["mu"] if math.isfinite(law["mu"]) else -1.0)
+    hid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_NUMERIC, "heel_pad")
+    pad = hl["mode"] == "pad"
+    model.numeric_data[model.numeric_adr[hid]:model.numeric_adr[hid] + 6] = (
+        float(pad), hl["d"], hl["exponent"], hl["v_unit"], hl["lever"], beta)
+    ball = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, "ball")
+    # fixation: the heel is the limit phi_1 <= phi_1(touch-down); pad: the limit is out of reach (the pad holds)
+    model.jnt_range[ball] = (0.0, math.pi if pad else math.radians(td.foot_deg))
+    dt = DEFAULT_TIMESTEP if timestep is None else number("timestep (s)", timestep, 0.0, 1e-3, lo_open=True)
+    if dt > STABLE_TIMESTEP:
+        import warnings
+        warnings.warn(f"timestep = {dt} s is near RK4's stability limit for the long jumper (measured: 0.4 ms is "
+                      f"within 0.14 mm, 0.5 ms off by 0.25 m; docs/provenance.md); results may be wrong",
+                      RuntimeWarning, stacklevel=3)
+    model.opt.timestep = dt
+    return model
+
+
+
+def _passive_section(m: mujoco.MjModel):
+    """Layout section of the ball contact and the soft-mass slides (see :mod:`leglab.sim.passive`)."""
+    jid = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n)
+    nid = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_NUMERIC, n)
+    sec = [m.jnt_qposadr[jid("ball_x")], m.jnt_qposadr[jid("ball_z")], m.jnt_dofadr[jid("ball_x")],
+           m.jnt_dofadr[jid("ball_z")], m.numeric_adr[nid("ball_contact")], m.jnt_qposadr[jid("ball")],
+           m.jnt_dofadr[jid("ball")], m.numeric_adr[nid("heel_pad")],
+           m.actuator_actadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, passive.ANCHOR)]]
+    slides = []
+    for seg in ("shank", "thigh"):
+        if nid(f"wobble_{seg}") < 0:
+            continue
+        for axis in ("x", "z"):
+            j = jid(f"{seg}_soft_{axis}")
+            slides += [m.jnt_qposadr[j], m.jnt_dofadr[j], m.numeric_adr[nid(f"wobble_{seg}")]]
+    return sec + [len(slides) // 3] + slides
+
+
+def ball_force(m: mujoco.MjModel, d: mujoco.MjData) -> np.ndarray:
+    """(F_X, F_Y) of the ball contact alone (the GRF without the heel pad) at the current state."""
+    return np.array(passive.ball_force(engine.layout(m), d.qpos, d.qvel, d.act, m.numeric_data))
+
+
+def grf(m: mujoco.MjModel, d: mujoco.MjData) -> np.ndarray:
+    """Ground reaction force (F_X, F_Y) on the foot: the ball contact plus the heel pad's vertical force."""
+    force = ball_force(m, d)
+    force[1] += passive.heel_force(engine.layout(m), d.qpos, d.qvel, m.numeric_data)[0]
+    return force
+
+
+def heel_moment(m: mujoco.MjModel, d: mujoco.MjData) -> float:
+    """M01 (N m): the heel's external moment on the foot about the ball, heel pad or fixation limit (<= 0)."""
+    dof = m.jnt_dofadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "ball")]
+    return float(passive.heel_torque(engine.layout(m), d.qpos, d.qvel, m.numeric_data) + d.qfrc_constraint[dof])

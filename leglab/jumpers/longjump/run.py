@@ -1,0 +1,371 @@
+"""One long-jump take-off in MuJoCo: the setup, the run (recorded and lean paths) and ``simulate``."""
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, replace
+
+import mujoco
+import numpy as np
+
+from leglab.jumpers.base import JumpRun, RunSetup
+from leglab.jumpers.longjump.model import (
+    DEFAULT_VARIANT,
+    JOINTS,
+    MIN_CONTACT,
+    MODEL,
+    MUSCLES,
+    ball_contact_law,
+    build_model,
+    grf,
+    heel_law,
+)
+from leglab.jumpers.longjump.onsets import stored_optimum
+from leglab.jumpers.longjump.touchdown import (
+    check_longjump_onsets,
+    initial_muscle_state,
+    make_touchdown,
+    mtc_velocities,
+    touchdown_posture,
+    touchdown_velocities,
+)
+from leglab.physics import fibres, params
+from leglab.physics import mtc_geometry as geo
+from leglab.physics.ballistics import crossing_weight, jump_distance
+from leglab.results import LongJumpResult
+from leglab.sim import engine, mjcf, passive
+from leglab.sim.recording import Recorder, mtc_result
+from leglab.util.validate import flag, number
+
+
+# ---- simulation ---------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class LongJumpSetup(RunSetup):
+    """Inputs of one long-jump take-off.
+
+    Fields: ``onsets`` muscle -> switch time (s), negative = preactivation N_PREACT (:func:`check_longjump_onsets`);
+    ``wobbling`` the soft-tissue model; ``variant`` the VSB §6 muscle variant; ``touchdown`` the touch-down state
+    (:class:`~leglab.physics.params.TouchDown`); ``wobble_fraction`` the wobbling share of the shank and thigh
+    masses; ``t_max`` the longest contact simulated (s); ``flight`` the time simulated after take-off (s, for
+    videos); ``ball_law`` and ``heel`` overrides of the contact laws; ``se_compliance`` the SE strain scale.
+    """
+
+    wobbling: bool = False
+    variant: str = DEFAULT_VARIANT
+    touchdown: params.TouchDown = params.TOUCHDOWN
+    wobble_fraction: float = params.WOBBLING["fraction"]
+    t_max: float = 0.4
+    flight: float = 0.0
+    ball_law: dict | None = None
+    heel: dict | None = None
+    se_compliance: float = 1.0
+
+    def as_dict(self) -> dict:
+        return dict(onsets=self.onsets, wobbling=self.wobbling, variant=self.variant,
+                    touchdown=self.touchdown.__dict__, wobble_fraction=self.wobble_fraction if self.wobbling else None,
+                    ball_law=ball_contact_law(self.ball_law), heel=heel_law(self.heel), se_compliance=self.se_compliance)
+
+
+class LongJumpRun(JumpRun):
+    """MuJoCo model + data of one long-jump take-off from touch-down (see :class:`~leglab.jumpers.base.JumpRun`).
+
+    Besides :meth:`run` (recorded), :meth:`takeoff` and :meth:`distance` give the take-off state and the distance
+    by the lean path (no recording; the same bits).
+    """
+
+    @classmethod
+    def build(cls, setup: LongJumpSetup, timestep: float | None) -> mujoco.MjModel:
+        return build_model(wobbling=setup.wobbling, variant=setup.variant, timestep=timestep,
+                           wobble_fraction=setup.wobble_fraction, touchdown=setup.touchdown, ball_law=setup.ball_law,
+                           heel=setup.heel, se_compliance=setup.se_compliance)
+
+    @classmethod
+    def check_onsets(cls, onsets) -> dict:
+        return check_longjump_onsets(onsets)
+
+    def bind(self) -> None:
+        m = self.model
+        self.theta0 = touchdown_posture(self.setup.touchdown)
+        self.qadr = mjcf.joint_qpos(m, JOINTS)
+        self.dof = mjcf.joint_dof(m, JOINTS)
+        self.ball_dof = mjcf.joint_dof(m, ("ball_x", "ball_z"))
+        self.ball_q = mjcf.joint_qpos(m, ("ball_x", "ball_z"))
+        self.coeffs = geo.coefficient_arrays(params.MTC_GEOMETRY, MUSCLES)
+        self._touchdown = None
+
+    def _touchdown_state(self):
+        """The onset-independent part of the touch-down state, computed once: joint angles and rates, and each
+        MTC's length and lengthening velocity there (with the parameter rows the compiled fibre state needs)."""
+        if self._touchdown is None:
+            m, d, s = self.model, self.data, self.setup
+            mujoco.mj_resetData(m, d)
+            d.qpos[self.qadr] = self.theta0
+            v_ball, dtheta = touchdown_velocities(s.touchdown, self.theta0)
+            d.qvel[self.ball_dof], d.qvel[self.dof] = v_ball, dtheta
+            mujoco.mj_fwdPosition(m, d)
+            lengths = engine.mtc_state(m, d)[0][self.act_ids]
+            v_mtc = mtc_velocities(m, d)
+            self._touchdown = dict(v_ball=v_ball, dtheta=dtheta, l_mtc=np.ascontiguousarray(lengths),
+                                   v_mtc=np.array([v_mtc[n] for n in MUSCLES]),
+                                   P=np.ascontiguousarray(m.actuator_user[self.act_ids]),
+                                   actadr=m.actuator_actadr[self.act_ids].copy(), fibres=np.empty((len(MUSCLES), 4)))
+        return self._touchdown
+
+    def reset(self) -> None:
+        """Back to the touch-down state with the current ``setup.onsets`` (the onset-dependent muscle state in
+        compiled code, :mod:`leglab.physics.fibres`; the same bits as :func:`initial_muscle_state`)."""
+        m, d, s = self.model, self.data, self.setup
+        td = self._touchdown_state()
+        mujoco.mj_resetData(m, d)
+        d.qpos[self.qadr] = self.theta0
+        d.qvel[self.ball_dof], d.qvel[self.dof] = td["v_ball"], td["dtheta"]
+        steady = s.touchdown.fibres == "steady"
+        rows = td["fibres"]
+        bad = fibres.fibre_states(td["P"], td["l_mtc"], td["v_mtc"], self.onsets, steady, rows)
+        if bad >= 0:
+            raise ValueError(fibres.error_message(MUSCLES[bad], s.onsets[MUSCLES[bad]], rows[bad], td["P"][bad],
+                                                  td["v_mtc"][bad], steady))
+        d.act[td["actadr"]] = rows[:, 1]
+        d.act[td["actadr"] + 1] = rows[:, 2]
+        self.q_td = dict(zip(MUSCLES, rows[:, 3].tolist()))
+
+    def _ctrl_table(self) -> np.ndarray:
+        """(n_max + 1, nu) controls of every step: step-mean STIM, preactivated muscles on from touch-down, the
+        others switching 0 -> 1 at their onset (the switch enters as the step's mean, so it is not rounded to the grid)."""
+        m, s = self.model, self.setup
+        dt = m.opt.timestep
+        n = int(round((s.t_max + s.flight) / dt)) + 1
+        t = np.arange(n) * dt
+        frac = np.clip((t[:, None] + dt - self.onsets[None, :]) / dt, 0.0, 1.0)
+        ctrl = np.zeros((n, m.nu))
+        ctrl[:, self.act_ids] = np.where(self.onsets[None, :] < 0, 1.0, frac)
+        return ctrl
+
+    def takeoff(self) -> tuple | None:
+        """The take-off state by the lean path (the optimiser's): C steps in chunks to just before take-off, then
+        single steps that keep the last two states, and one forward pass on each of them; nothing is recorded.  The
+        values are those of :meth:`run` bit for bit (tested).  Call after :meth:`reset`.
+
+        Returns:
+            (contact time (s), COM (m), COM velocity (m/s), ball position (m)), or None without take-off within
+            ``setup.t_max``.
+        """
+        m, d, s = self.model, self.data, self.setup
+        dt = m.opt.timestep
+        n_max = int(round((s.t_max + s.flight) / dt))
+        ctrl = self._ctrl_table()
+        lay = engine.layout(m)
+        numeric = m.numeric_data
+
+        def fy_of(d_):
+            return passive.grf_y(lay, d_.qpos, d_.qvel, numeric)
+        breaks = [int(o // dt) for o in self.onsets if o > 0] + [int(o // dt) + 1 for o in self.onsets if o > 0]
+        spec = engine._STATE
+        hist = np.empty((2, mujoco.mj_stateSize(m, spec)))
+        with engine.hill_callbacks():
+            k = engine.fast_forward(m, d, 0, n_max, breaks, lambda j: ctrl[j],
+                                    lambda m_, d_: d_.time > MIN_CONTACT and fy_of(d_) <= 0.0)
+            kept = 0
+            for j in range(k, n_max + 1):
+                if j * dt > MIN_CONTACT and fy_of(d) <= 0.0:
+                    break
+                if j == n_max:
+                    return None
+                hist[0] = hist[1]
+                mujoco.mj_getState(m, d, hist[1], spec)
+                kept += 1
+                d.ctrl[:] = ctrl[j]
+                mujoco.mj_step(m, d)
+                engine.check_state(m, d)
+            if kept < 2 or j < 3:  # too little history for the recorder's extrapolation: the recorded run decides
+                self.reset()
+                res = self.run()
+                if res.contact_time is None:
+                    return None
+                return res.contact_time, res.takeoff_com, res.takeoff_velocity, res.takeoff_ball
+            return self._crossing(hist, spec, j, ctrl)
+
+    def _crossing(self, states, spec, k, ctrl):
+        """(t, COM, COM velocity, ball) where F_Y reaches zero, extrapolated from the two samples before sample k
+        (their ``states`` in ``spec``), as the recorder does (:meth:`Recorder.zero_crossing`).  Callers hold the
+        callbacks."""
+        m, d = self.model, self.data
+        dt = m.opt.timestep
+        lay = engine.layout(m)
+        samples, fys = [], []
+        for state, j in zip(states, (k - 2, k - 1)):
+            mujoco.mj_setState(m, d, state, spec)
+            engine.forward_at(m, d, j * dt, ctrl[j])
+            fys.append(passive.grf_y(lay, d.qpos, d.qvel, m.numeric_data))
+            samples.append((j * dt, d.subtree_com[self.root, [0, 2]].copy(),
+                            d.subtree_linvel[self.root, [0, 2]].copy(), d.qpos[self.ball_q].copy()))
+        w = crossing_weight(fys[0], fys[1])
+        return tuple(samples[0][i] + w * (samples[1][i] - samples[0][i]) for i in range(4))
+
+    def distance(self) -> float | None:
+        """The jump distance by the lean :meth:`takeoff` path.  Call after :meth:`reset`.
+
+        Returns:
+            The distance (m, ch. IV Eq. A10) from the ball at take-off; None without take-off.
+        """
+        to = self.takeoff()
+        if to is None:
+            return None
+        _, com, vel, ball = to
+        return jump_distance(com[0] - ball[0], com[1], vel[0], vel[1], -self.model.opt.gravity[2])
+
+    def run(self, fast: bool = False) -> LongJumpResult:
+        """Simulate from touch-down and record (call :meth:`reset` first to start again).
+
+        Args:
+            fast: step in C until just before take-off and record only from there (the same take-off values and
+                distance, bit for bit; traces then cover the last steps only).
+
+        Returns:
+            The recorded take-off (plus ``setup.flight`` s of flight).
+        """
+        m, d, s = self.model, self.data, self.setup
+        dt = m.opt.timestep
+        n_max = int(round((s.t_max + s.flight) / dt))
+        ctrl = self._ctrl_table()
+        lay, numeric = engine.layout(m), m.numeric_data
+        n_buf = n_max + 1
+        qpos, qvel, act = np.empty((n_buf, m.nq)), np.empty((n_buf, m.nv)), np.empty((n_buf, m.na))
+        com, com_vel = np.empty((n_buf, 2)), np.empty((n_buf, 2))
+        lengths, qfrc_heel = np.empty((n_buf, m.nu)), np.empty(n_buf)
+        foot_dof = self.dof[0]  # the foot-angle hinge: the heel fixation's constraint force acts there
+        root = self.root
+        k_t_stop = None
+        k_start = 0
+        with engine.hill_callbacks():
+            if fast and s.flight == 0.0:
+                breaks = [int(o // dt) for o in self.onsets if o > 0] + [int(o // dt) + 1 for o in self.onsets if o > 0]
+                k_min = int(MIN_CONTACT / dt) + 1
+
+                def ended(m_, d_):
+                    return d_.time > MIN_CONTACT and grf(m_, d_)[1] <= 0.0
+                k_start = engine.fast_forward(m, d, 0, n_max, breaks, lambda k: ctrl[k], ended)
+                k_start = max(0, min(k_start, n_max) if k_start >= k_min else 0)
+                if k_start == 0:
+                    self.reset()
+            # raw state per sample; every channel is computed afterwards from these by the same kernels
+            i = -1
+            for k in range(k_start, n_max + 1):
+                t = k * dt
+                engine.forward_at(m, d, t, ctrl[k])
+                i += 1
+                qpos[i], qvel[i], act[i] = d.qpos, d.qvel, d.act
+                com[i], com_vel[i] = d.subtree_com[root, 0:3:2], d.subtree_linvel[root, 0:3:2]
+                lengths[i], qfrc_heel[i] = d.actuator_length, d.qfrc_constraint[foot_dof]
+                if k_t_stop is None and t > MIN_CONTACT and passive.grf_y(lay, d.qpos, d.qvel, numeric) <= 0.0:
+                    k_t_stop = k, t + s.flight
+                if (k_t_stop is not None and t >= k_t_stop[1] - 1e-12) or k == n_max:
+                    break
+                engine.advance(m, d)
+        n = i + 1
+        qpos, qvel, act = qpos[:n], qvel[:n], act[:n]
+        steps = np.arange(k_start, k_start + n)
+        t = steps * dt
+        force, m01 = passive.grf_series(lay, qpos, qvel, act, numeric)
+        mtc = engine.mtc_state_series(m, act, lengths[:n], qpos)[:, :, self.act_ids]
+        theta = qpos[:, self.qadr]
+        torque = -np.einsum("km,kmj->kj", mtc[:, 4, :], geo.moment_arms(self.coeffs, theta[:, None, :]))
+        stim = np.where(self.onsets[None, :] < 0, 1.0, (t[:, None] >= self.onsets[None, :]).astype(float))
+        rec = Recorder.from_arrays(
+            t=t, grf=force, com=com[:n], com_velocity=com_vel[:n], ball=qpos[:, self.ball_q],
+            ball_velocity=qvel[:, self.ball_dof], joint_angles=theta, joint_velocities=qvel[:, self.dof],
+            joint_torques=torque, ball_torque=m01 + qfrc_heel[:n], stim=stim, mtc=mtc, qpos=qpos)
+        takeoff = None
+        if k_t_stop is not None:
+            rec.n = k_t_stop[0] - k_start + 1  # the recorder's crossing is taken at the first sample with F_Y <= 0
+            takeoff = rec.zero_crossing("grf", 1, "t", "com", "com_velocity", "ball")
+            rec.n = n
+        return self._result(rec, takeoff)
+
+    def _result(self, rec: Recorder, takeoff) -> LongJumpResult:
+        g = -self.model.opt.gravity[2]
+        scalars = dict(contact_time=None, takeoff_velocity=None, takeoff_com=None, takeoff_ball=None, distance=None,
+                       takeoff_angle_deg=None, takeoff_speed=None, timestep=self.model.opt.timestep,
+                       preactivation={m: float(-o) if o < 0 else 0.0 for m, o in zip(MUSCLES, self.onsets)},
+                       q_touchdown=self.q_td, body_weight=float(g * mujoco.mj_getTotalmass(self.model)))
+        if takeoff is not None:
+            t_to, com, vel, ball = takeoff
+            scalars.update(contact_time=float(t_to), takeoff_velocity=vel, takeoff_com=com, takeoff_ball=ball,
+                           distance=jump_distance(com[0] - ball[0], com[1], vel[0], vel[1], g),
+                           takeoff_angle_deg=math.degrees(math.atan2(vel[1], vel[0])),
+                           takeoff_speed=float(np.hypot(*vel)))
+        return mtc_result(LongJumpResult, MODEL, rec, self.setup.as_dict(), JOINTS,
+                          joint_torques=rec["joint_torques"].copy(), ball=rec["ball"].copy(),
+                          ball_velocity=rec["ball_velocity"].copy(), ball_torque=rec["ball_torque"].copy(),
+                          joint_velocities=rec["joint_velocities"].copy(), **scalars)
+
+
+def simulate(onsets: Mapping[str, float] | None = None, *, wobbling: bool = False, variant: str = DEFAULT_VARIANT,
+             touchdown: params.TouchDown | None = None, timestep: float | None = None, flight: float = 0.0,
+             wobble_fraction: float = params.WOBBLING["fraction"], ball_law: Mapping | None = None,
+             heel: Mapping | None = None, se_compliance: float = 1.0, **overrides: object) -> LongJumpResult:
+    """Simulate the long-jump take-off from touch-down to take-off (plus ``flight`` s for videos).
+
+    Args:
+        onsets: muscle -> switch time (s), negative = preactivation level N_PREACT; None for leglab's stored
+            optimum of the chosen model (rigid or wobbling).
+        wobbling: the soft-tissue model (shank and thigh wobbling masses).
+        variant: muscle parameter variant (VSB §6).
+        touchdown: the touch-down state; None for :data:`leglab.physics.params.TOUCHDOWN`.
+        timestep: RK4 step (s); None for :data:`DEFAULT_TIMESTEP`.
+        flight: time (s) simulated after take-off, in [0, 2].
+        wobble_fraction: share of the shank and thigh masses that wobbles.
+        ball_law: overrides of :data:`leglab.physics.params.BALL_CONTACT`.
+        heel: overrides of :data:`leglab.physics.params.HEEL_PAD`.
+        se_compliance: scale of every MTC's SE strain at F_MAX (:func:`muscle_set`).
+        **overrides: fields of :class:`~leglab.physics.params.TouchDown` (v0x, v0y, alpha0_deg, knee_deg,
+            foot_deg, trunk_deg, omega_*, velocities).
+
+    Returns:
+        A :class:`~leglab.results.LongJumpResult` (distance, contact time, take-off state, GRF and muscle traces).
+
+    Example:
+        >>> r = simulate()                  # doctest: +SKIP
+        >>> round(r.distance, 3)            # doctest: +SKIP
+        5.92
+    """
+    flag("wobbling", wobbling)
+    onsets = stored_optimum(wobbling) if onsets is None else check_longjump_onsets(onsets)
+    td = make_touchdown(touchdown, **overrides)
+    number("flight (s)", flight, 0.0, 2.0)
+    setup = LongJumpSetup(onsets, wobbling, variant, td, wobble_fraction, flight=flight, ball_law=ball_law, heel=heel,
+                          se_compliance=se_compliance)
+    return LongJumpRun(setup, timestep).run()
+
+
+def preactivation_limits(setup: LongJumpSetup, timestep: float | None = None) -> dict:
+    """The largest feasible preactivation of each muscle at the touch-down state of ``setup`` (the active state
+    must stay below 1 at the touch-down fibre length).
+
+    Args:
+        setup: the model, touch-down state and contact laws (its onsets are ignored).
+        timestep: RK4 step (s); None for the default.
+
+    Returns:
+        muscle -> largest feasible N_PREACT in [0, 1] (bisection to 1e-12).
+    """
+    run = LongJumpRun(replace(setup, onsets={m: 1.0 for m in MUSCLES}), timestep)
+    m, d = run.model, run.data
+    out = {}
+    for name in MUSCLES:
+        def feasible(n):
+            try:
+                initial_muscle_state(m, d, {**run.setup.onsets, name: -n}, run.setup.touchdown.fibres)
+                return True
+            except ValueError:
+                return False
+        lo, hi = 0.0, 1.0
+        if feasible(hi):
+            out[name] = 1.0
+            continue
+        for _ in range(40):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if feasible(mid) else (lo, mid)
+        out[name] = lo
+    run.reset()
+    return out
