@@ -1,0 +1,3 @@
+"""Shared rules with no physics: argument checks (``validate``), atomic output files (``io``), executors
+(``parallel``), Ctrl-C / SIGTERM handling (``interrupts``).
+"""
