@@ -142,3 +142,12 @@ def test_version_comes_from_the_package_metadata():
 
     import leglab
     assert leglab.__version__ == importlib.metadata.version("leglab")
+
+
+def test_every_subpackage_is_installed():
+    """pyproject lists the packages explicitly (models/ is mapped in from the top level): a new subpackage that is
+    not listed would be missing from a wheel while every test in a checkout passes."""
+    import tomllib
+    listed = set(tomllib.loads((PACKAGE.parent / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"])
+    found = {".".join(p.parent.relative_to(PACKAGE.parent).parts) for p in PACKAGE.rglob("__init__.py")}
+    assert found - listed == set()
