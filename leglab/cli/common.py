@@ -7,6 +7,8 @@ import json
 import sys
 from pathlib import Path
 
+from leglab.results import jsonable
+
 #: the OpenGL backends MuJoCo can render with (the value of MUJOCO_GL)
 GL_BACKENDS = ("egl", "osmesa", "glfw")
 
@@ -137,11 +139,6 @@ def print_result(obj, as_json, indent=""):
                 print(f"{indent}  " + ", ".join(f"{a} {fmt(b)}" for a, b in row.items()))
         else:
             print(f"{indent}{k}: {fmt(v)}")
-
-
-def jsonable(obj):
-    from leglab.results import jsonable as conv
-    return conv(obj)
 
 
 def video_options(p):

@@ -8,7 +8,6 @@ is the only way to change them, so optimisers, tasks and batch evaluators drive 
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
-from typing import ClassVar
 
 import mujoco
 import numpy as np
@@ -32,26 +31,17 @@ class JumpRun:
     """MuJoCo model and data of one jump model, stepped under leglab's callbacks.
 
     The constructor builds (or takes) the model and puts the data in the start state of ``setup``.
-
-    Args:
-        setup: the validated inputs (the model's setup dataclass).
-        timestep: integration step (s); None for the model's default.  Ignored when ``model`` is given.
-        model: an already compiled model of this kind (e.g. a dm_control task's), instead of building one.
-        data: the ``MjData`` to drive (a task's physics data); default a new one for ``model``.
     """
-
-    #: the muscles in actuator order of the result arrays
-    MUSCLES: ClassVar[tuple] = MUSCLES
 
     def __init__(self, setup: RunSetup, timestep: float | None = None, model: mujoco.MjModel | None = None,
                  data: mujoco.MjData | None = None):
-        """See the class docstring.
+        """Build (or take) the model and put the data in the start state of ``setup``.
 
         Args:
-            setup: the validated inputs.
-            timestep: integration step (s); None for the model's default.
-            model: an already compiled model of this kind, instead of building one.
-            data: the ``MjData`` to drive; default a new one.
+            setup: the validated inputs (the model's setup dataclass).
+            timestep: integration step (s); None for the model's default.  Ignored when ``model`` is given.
+            model: an already compiled model of this kind (e.g. a dm_control task's), instead of building one.
+            data: the ``MjData`` to drive (a task's physics data); default a new one for ``model``.
         """
         self._setup = setup
         self._onsets = self._onset_array(setup.onsets)

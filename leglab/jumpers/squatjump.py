@@ -256,7 +256,7 @@ class SquatJumpRun(JumpRun):
         t, fy = rec["t"], rec["grf"][:, 1]
         k = int(np.argmax(fy))
         scalars.update(peak_grf_y=float(fy[k]), peak_grf_y_time=float(t[k]),
-                       body_weight=float(g * mujoco.mj_getTotalmass(self.model)), timestep=self.model.opt.timestep,
+                       body_weight=self.body_weight, timestep=self.model.opt.timestep,
                        limit_active_in_stance=_limits_hit(rec["joint_angles"], self.model, self.qadr, takeoff))
         return mtc_result(SquatJumpResult, MODEL, rec, self.setup.as_dict(), RECORD_JOINTS, **scalars)
 

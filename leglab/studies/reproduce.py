@@ -28,6 +28,8 @@ from pathlib import Path
 
 import numpy as np
 
+from leglab.results import jsonable
+
 SECTIONS = ("vsb", "ch2", "ch3", "ch4", "ch5")
 TITLES = {"vsb": "Van Soest & Bobbert squat jump (the muscle model's foundation)",
           "ch2": "Chapter II: spring-mass models", "ch3": "Chapter III: three-segment spring leg",
@@ -573,15 +575,11 @@ def _scorecard(results, quick) -> dict:
         for c in sec.claims:
             counts[c.verdict] += 1
         sections[sec.key] = {"title": TITLES[sec.key], "seconds": sec.seconds,
-                             "claims": [_jsonable(asdict(c)) for c in sec.claims],
+                             "claims": [jsonable(asdict(c)) for c in sec.claims],
                              "figures": [f for f, _ in sec.figures]}
     return {"quick": quick, "counts": counts, "sections": sections, "date": time.strftime("%Y-%m-%d %H:%M"),
             "verdict_rule": "reproduced: inside [lo, hi]; close: inside the band widened by half its width on each "
                             "side; not comparable: no leglab value or no thesis number"}
-
-
-def _jsonable(d):
-    return {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in d.items()}
 
 
 def _fmt(v, unit):

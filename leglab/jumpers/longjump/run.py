@@ -287,7 +287,7 @@ class LongJumpRun(JumpRun):
         scalars = dict(contact_time=None, takeoff_velocity=None, takeoff_com=None, takeoff_ball=None, distance=None,
                        takeoff_angle_deg=None, takeoff_speed=None, timestep=self.model.opt.timestep,
                        preactivation={m: float(-o) if o < 0 else 0.0 for m, o in zip(MUSCLES, self.onsets)},
-                       q_touchdown=self.q_td, body_weight=float(g * mujoco.mj_getTotalmass(self.model)))
+                       q_touchdown=self.q_td, body_weight=self.body_weight)
         if takeoff is not None:
             t_to, com, vel, ball = takeoff
             scalars.update(contact_time=float(t_to), takeoff_velocity=vel, takeoff_com=com, takeoff_ball=ball,
