@@ -25,6 +25,10 @@ Subpackages, along the data flow (parameters -> model -> simulation -> result ->
 """
 from importlib.metadata import PackageNotFoundError, version
 
+from leglab.util import jitcache as _jitcache
+
+_jitcache.install()  # before any kernel is decorated: numba's cache goes to a per-user folder, not site-packages
+
 try:
     __version__ = version("leglab")
 except PackageNotFoundError:  # pragma: no cover - running from a checkout that was never installed

@@ -13,3 +13,25 @@ def no_callbacks_leak():
     assert not engine.installed(), "a MuJoCo callback was installed before the test"
     yield
     assert not engine.installed(), "the test left a MuJoCo callback installed"
+
+
+DIVERGED_MESSAGE = r"simulation diverged at t = (\d+\.\d{6}) s: (.+) = (nan|-?inf)"
+
+
+def assert_names_a_non_finite_state(exc, model):
+    """A divergence report is well formed and names a real state that is non-finite at the reported time.
+
+    Which of several states that turn NaN in the same step is named first depends on MuJoCo's release (4.0.1:
+    ``qvel of joint ball_x``; 4.1.0: ``act[9] (l_CE of GLM)``), so only the report's form and truth are checked.
+    """
+    import re
+
+    import numpy as np
+    found = re.fullmatch(DIVERGED_MESSAGE, str(exc))
+    assert found, str(exc)
+    assert float(found[1]) == round(exc.time, 6)
+    label, idx = exc.variable
+    assert found[2] == engine.state_name(model, label, idx)
+    assert not np.isfinite(exc.state[label][idx]) and not np.isfinite(exc.value)
+    assert exc.state["qpos"].shape == (model.nq,) and exc.state["qvel"].shape == (model.nv,)
+    return exc.time

@@ -123,11 +123,13 @@ HEADLESS = {k: v for k, v in os.environ.items()
             if k not in ("MUJOCO_GL", "PYOPENGL_PLATFORM", "LEGLAB_BACKEND", "DISPLAY", "WAYLAND_DISPLAY")}
 
 
+@pytest.mark.slow
 def test_importing_leglab_changes_no_environment_variable():
     """Models, glue, studies, outputs and the CLI module change nothing on import (the CLI sets MUJOCO_GL in main)."""
     assert _changed_env(("leglab.tasks",), HEADLESS) == []
 
 
+@pytest.mark.slow
 def test_tasks_choose_egl_only_where_dm_control_could_not_render():
     """dm_control fixes its GL backend at import: without a display and without MUJOCO_GL, leglab.tasks picks EGL
     (and EGL sets PYOPENGL_PLATFORM); with either given, importing it changes nothing."""

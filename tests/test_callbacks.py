@@ -10,6 +10,7 @@ from leglab.sim import engine
 REF = squatjump.reference_inputs("casius2013")
 
 
+@pytest.mark.slow
 def test_callbacks_removed_after_simulation():
     squatjump.simulate(**REF, t_end=0.05)
     assert not engine.installed()
@@ -57,6 +58,7 @@ def backend(request, monkeypatch):
     return request.param
 
 
+@pytest.mark.slow
 def test_native_and_python_callbacks_give_the_same_trajectories():
     """Issue 7: relative difference <= 1e-9 (in fact identical: the same kernels run in both)."""
     from leglab.jumpers import longjump

@@ -78,6 +78,7 @@ def test_bad_onset_files_name_the_file(tmp_path, capsys):
     _fails(capsys, ["squatjump", "--onsets", str(tmp_path / "none.json")], "does not exist")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("backend", ["bogus", "osmesa", "glfw"])
 def test_unusable_rendering_backend_is_one_line_naming_mujoco_gl(tmp_path, backend):
     env = {k: v for k, v in os.environ.items() if k != "DISPLAY"}
@@ -111,6 +112,7 @@ def _run_and_signal(tmp_path, sig):
     return proc.returncode, log.read_text(), video
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("sig,code", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
 def test_signals_stop_cleanly_and_leave_previous_output(tmp_path, sig, code):
     rc, err, video = _run_and_signal(tmp_path, sig)
@@ -137,6 +139,7 @@ def test_unwritable_figure_fails_before_the_long_work(tmp_path, capsys):
     assert time.perf_counter() - t < 3.0  # was: after 97 s of computing
 
 
+@pytest.mark.slow
 def test_text_output_warns_when_joint_stops_carry_load(capsys):
     assert cli.main(["squatjump", "--variant", "vansoest1993", "--t-end", "0.5"]) == 0
     out = capsys.readouterr().out

@@ -33,6 +33,7 @@ def _check_states(result, header, labels, data, degrees=True):
     assert np.array_equal(data[:, labels.index("com_y")], result.com[:, 1])
 
 
+@pytest.mark.slow
 def test_long_jump_storage_motion_and_csv_read_back(jump, tmp_path):
     sto = export.write_storage(jump, tmp_path / "jump.sto")
     header, labels, data = export.read_storage(sto)
@@ -87,6 +88,7 @@ def test_bad_suffix_and_kind(jump, tmp_path):
     assert os.listdir(tmp_path) == []
 
 
+@pytest.mark.slow
 def test_cli_writes_tables(tmp_path, capsys):
     sto, mot, csv = tmp_path / "j.sto", tmp_path / "j.mot", tmp_path / "j.csv"
     assert cli.main(["jump", "--no-video", "--sto", str(sto), "--mot", str(mot), "--csv", str(csv), "--json"]) == 0

@@ -171,9 +171,13 @@ def test_aponeurosis_option_scales_every_se_and_is_validated():
 
 
 def test_a_diverging_heel_law_stops_with_time_and_variable():
+    from conftest import assert_names_a_non_finite_state
+
     from leglab.sim import engine
-    with pytest.raises(engine.SimulationDiverged, match=r"diverged at t = 0\.0\d+ s: qvel of joint ball"):
+    with pytest.raises(engine.SimulationDiverged) as err:
         longjump.simulate(heel={"d": 1e13}, timestep=1e-3)  # a far too stiff pad for RK4 at 1 ms
+    t = assert_names_a_non_finite_state(err.value, longjump.build_model(heel={"d": 1e13}, timestep=1e-3))
+    assert 0.0 < t < 0.1  # during contact, long before the window ends
 
 
 def test_a_timestep_near_the_stability_limit_warns():

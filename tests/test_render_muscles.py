@@ -36,6 +36,7 @@ def _read(path):
     return [np.frombuffer(f, np.uint8).reshape(h, w, 3) for f in gen]
 
 
+@pytest.mark.slow
 def test_a_muscles_colour_follows_its_activation(jump, tmp_path):
     model, result = jump
     k = int(np.searchsorted(result.t, 0.04))

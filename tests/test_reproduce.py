@@ -7,6 +7,8 @@ import pytest
 from leglab import cli
 from leglab.studies import reproduce
 
+pytestmark = pytest.mark.slow  # one report of every figure (~30 s) serves all its tests
+
 
 @pytest.fixture(scope="module")
 def report(tmp_path_factory):

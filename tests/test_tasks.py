@@ -168,6 +168,7 @@ def test_gymnasium_step_after_termination_raises_and_rewards_are_floats():
     assert env.step(np.ones(6))[1] == 0.0  # a new episode steps again
 
 
+@pytest.mark.slow
 def test_rendering_from_tasks_is_headless_without_mujoco_gl():
     import subprocess
     import sys
@@ -175,6 +176,8 @@ def test_rendering_from_tasks_is_headless_without_mujoco_gl():
             "env = gymnasium.make('leglab/SquatJump-v0', render_mode='rgb_array'); env.reset(seed=0); "
             "print(env.render().shape)")
     env = {k: v for k, v in __import__("os").environ.items() if k not in ("MUJOCO_GL", "DISPLAY", "PYOPENGL_PLATFORM")}
-    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=120)
+    # -X faulthandler: a crash in the child prints its Python stack instead of a bare SIGSEGV
+    res = subprocess.run([sys.executable, "-X", "faulthandler", "-c", code], capture_output=True, text=True, env=env,
+                         timeout=120)
     assert res.returncode == 0, res.stderr[-2000:]
     assert res.stdout.strip().startswith("(") and "3)" in res.stdout

@@ -122,6 +122,7 @@ def test_hop_conserves_energy():
     assert r.contact_time is not None and r.peak_force > 0
 
 
+@pytest.mark.slow
 def test_vertical_hop_is_symmetric():
     r = ts.simulate(ts.HopSetup(v0=(0.0, -1.0), alpha0_deg=90.0), dt=1e-4)
     assert r.takeoff_velocity[1] == pytest.approx(1.0, abs=1e-3)

@@ -59,6 +59,8 @@ def _run(argv, debug, terminated) -> int:
             raise UsageError(f"MUJOCO_GL = {gl!r} is not a rendering backend; expected one of {list(GL_BACKENDS)} "
                              f"(egl is leglab's default)")
         args = build_parser().parse_args(argv)
+        from leglab.util.jitcache import announce_compilation
+        announce_compilation()  # after the usage checks: a bad option is refused at once, not after a compile note
         return args.func(args)
     except UsageError as exc:
         if debug:

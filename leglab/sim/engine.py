@@ -31,7 +31,18 @@ _structures: weakref.WeakKeyDictionary[mujoco.MjModel, _Structure] = weakref.Wea
 
 
 class SimulationDiverged(RuntimeError):
-    """A state became NaN, infinite or left its physical range."""
+    """A state became NaN, infinite or left its physical range.
+
+    Besides the message (time and variable), where the engine found a non-finite state: ``time`` (s), ``variable``
+    (``(array name, index)``, e.g. ``("qvel", 3)``), ``value`` and ``state`` (copies of ``qpos``, ``qvel``, ``act``
+    at that time), so a caller can check what was reported without parsing the text.  Several states usually turn
+    NaN in the same step; which one is named first follows the check order and may change with MuJoCo's release.
+    """
+
+    def __init__(self, message: str, *, time: float | None = None, variable: tuple | None = None,
+                 value: float | None = None, state: dict | None = None):
+        super().__init__(message)
+        self.time, self.variable, self.value, self.state = time, variable, value, state
 
 
 class _Structure:
@@ -305,11 +316,15 @@ def check_state(m: mujoco.MjModel, d: mujoco.MjData, names=None) -> None:
 
 def _raise_diverged(m: mujoco.MjModel, d: mujoco.MjData) -> None:
     # mechanical states first: a diverging contact or soft-tissue law shows there before it reaches the muscles
-    for label, arr in (("qvel", d.qvel), ("qpos", d.qpos), ("act", d.act)):
+    state = {"qpos": d.qpos.copy(), "qvel": d.qvel.copy(), "act": d.act.copy()}
+    for label in ("qvel", "qpos", "act"):
+        arr = state[label]
         bad = np.flatnonzero(~np.isfinite(arr))
         if bad.size:
-            raise SimulationDiverged(f"simulation diverged at t = {d.time:.6f} s: {_state_name(m, label, bad[0])} "
-                                     f"= {arr[bad[0]]}")
+            i = int(bad[0])
+            raise SimulationDiverged(f"simulation diverged at t = {d.time:.6f} s: {state_name(m, label, i)} "
+                                     f"= {arr[i]}", time=float(d.time), variable=(label, i), value=float(arr[i]),
+                                     state=state)
     s = structure(m)
     for i in s.mtc_ids:
         adr = s.actadr[i]
@@ -318,7 +333,8 @@ def _raise_diverged(m: mujoco.MjModel, d: mujoco.MjData) -> None:
         if not 0.0 < l_rel < p[mus.P_HATZE_K]:
             raise SimulationDiverged(f"simulation diverged at t = {d.time:.6f} s: CE length of "
                                      f"{_actuator_name(m, i)} = {l_rel:.4g} l_opt (valid 0 < l_CE < "
-                                     f"{p[mus.P_HATZE_K]} l_opt)")
+                                     f"{p[mus.P_HATZE_K]} l_opt)", time=float(d.time), variable=("act", int(adr + 1)),
+                                     value=float(d.act[adr + 1]), state=state)
     warn = d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number
     if warn:
         raise SimulationDiverged(f"simulation diverged at t = {d.time:.6f} s: MuJoCo reports a bad acceleration")
@@ -328,7 +344,7 @@ def _actuator_name(m, i):
     return mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, i) or f"actuator {i}"
 
 
-def _state_name(m, label, idx):
+def state_name(m, label, idx):
     if label == "act":
         for i in range(m.nu):
             a = m.actuator_actadr[i]

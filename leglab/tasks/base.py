@@ -5,7 +5,9 @@ docs/sources.md (MuJoCo notes, callbacks), so other MuJoCo models in the process
 """
 from __future__ import annotations
 
+import atexit
 import collections
+import weakref
 from pathlib import Path
 
 import mujoco
@@ -34,6 +36,19 @@ class LeglabPhysics(dm_mujoco.Physics):
     @classmethod
     def from_mujoco_model(cls, model: mujoco.MjModel):
         return cls.from_model(wrapper.MjModel(model))
+
+    # -- rendering contexts --------------------------------------------------------------------
+    def _make_rendering_contexts(self):
+        super()._make_rendering_contexts()
+        _LIVE_CONTEXTS.add(self)
+        _free_contexts_before_egl_terminates()
+
+    def free_rendering_contexts(self) -> None:
+        """Free this physics' OpenGL and MuJoCo render contexts now (``close()`` of the task environments)."""
+        with self._contexts_lock:
+            if self._contexts:
+                self._free_rendering_contexts()
+        _LIVE_CONTEXTS.discard(self)
 
     # -- stepping ----------------------------------------------------------------------------
     def step(self, nstep: int = 1) -> None:
@@ -115,6 +130,25 @@ class LeglabPhysics(dm_mujoco.Physics):
 
     def joint_velocities(self, names) -> np.ndarray:
         return np.array([self.named.data.qvel[n][0] for n in names])
+
+
+#: physics objects that hold render contexts (weak: a collected physics frees its own)
+_LIVE_CONTEXTS: weakref.WeakSet = weakref.WeakSet()
+_teardown_registered = False
+
+
+def _free_contexts_before_egl_terminates() -> None:
+    """Free every live render context at exit, before dm_control's EGL display is terminated.
+
+    dm_control registers ``eglTerminate`` with ``atexit`` when it is imported; a physics still referenced at exit
+    (an environment in a script's globals) is otherwise collected during interpreter shutdown, after that, with its
+    MuJoCo context freed against a terminated display.  Registered on the first context, so it runs first
+    (``atexit`` is last in, first out).
+    """
+    global _teardown_registered
+    if not _teardown_registered:
+        atexit.register(lambda: [p.free_rendering_contexts() for p in list(_LIVE_CONTEXTS)])
+        _teardown_registered = True
 
 
 class MuscleTask(base.Task):
