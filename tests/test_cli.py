@@ -10,6 +10,7 @@ import pytest
 from leglab import cli
 
 
+@pytest.mark.slow
 def test_squatjump_json_video_and_figure(tmp_path, capsys):
     video, fig = tmp_path / "j.mp4", tmp_path / "j.png"
     assert cli.main(["squatjump", "--json", "--out", str(video), "--figure", str(fig), "--speed", "1"]) == 0
@@ -43,12 +44,14 @@ def test_bad_onset_file(tmp_path, capsys):
     _error(capsys, ["squatjump", "--onsets", str(bad)], "not valid JSON")
 
 
+@pytest.mark.slow
 def test_module_entry_point_runs_from_any_directory(tmp_path):
     res = subprocess.run([sys.executable, "-m", "leglab", "squatjump", "--json", "--t-end", "0.35"],
                          cwd=tmp_path, capture_output=True, text=True, check=True)
     assert json.loads(res.stdout)["takeoff_time"] == pytest.approx(0.2867, abs=1e-3)
 
 
+@pytest.mark.slow
 def test_jump_json_video_and_figure(tmp_path, capsys):
     video = tmp_path / "jump.mp4"
     assert cli.main(["jump", "--json", "--out", str(video), "--speed", "1", "--flight", "0.1"]) == 0
@@ -80,9 +83,10 @@ def test_jump_rejects_bad_onsets_and_paths(tmp_path, capsys):
     assert os.listdir(tmp_path) == ["o.json"]
 
 
+@pytest.mark.slow
 def test_optimize_writes_onsets_that_jump_accepts(tmp_path, capsys):
     out = tmp_path / "best.json"
-    assert cli.main(["optimize", "--max-evaluations", "8", "--out", str(out), "--json"]) == 0
+    assert cli.main(["optimize", "--method", "nelder-mead", "--max-evaluations", "8", "--out", str(out), "--json"]) == 0
     res = json.loads(capsys.readouterr().out)
     assert res["n_evaluations"] == 8 and out.exists()
     assert cli.main(["jump", "--onsets", str(out), "--no-video", "--figure", str(tmp_path / "f.png"), "--json"]) == 0
@@ -90,6 +94,23 @@ def test_optimize_writes_onsets_that_jump_accepts(tmp_path, capsys):
     assert again["distance_m"] == pytest.approx(res["distance_m"], abs=1e-9)
 
 
+@pytest.mark.slow
+def test_optimize_global_reports_its_starts(tmp_path, capsys):
+    out = tmp_path / "g.json"
+    assert cli.main(["optimize", "--starts", "2", "--max-evaluations", "60", "--out", str(out), "--json"]) == 0
+    res = json.loads(capsys.readouterr().out)
+    assert res["method"] == "global" and len(res["start_distances_m"]) == 2 and 1 <= res["agreeing_starts"] <= 2
+    assert res["n_evaluations"] <= 60 and abs(res["distance_m"] - max(res["start_distances_m"])) < 1e-9
+    stored = json.loads(out.read_text())
+    assert stored["n_starts"] == 2 and stored["onsets"] == res["onsets"]
+
+
+def test_optimize_refuses_a_budget_below_the_starts_before_any_work(capsys):
+    _error(capsys, ["optimize", "--max-evaluations", "8"], "--max-evaluations = 8 is too small for 8 starts")
+    _error(capsys, ["optimize", "--start", "x.json"], "--start is for --method nelder-mead or cma")
+
+
+@pytest.mark.slow
 def test_optimize_on_the_planar_twin_reports_both_engines(tmp_path, capsys):
     out = tmp_path / "best.json"
     assert cli.main(["optimize", "--method", "cma", "--max-evaluations", "12", "--engine", "planar", "--out", str(out),
@@ -107,6 +128,7 @@ def test_threeseg_tables_json(capsys):
     assert out["tab1"][4]["phi23_crit_deg"] == pytest.approx(156.4, abs=0.05)
 
 
+@pytest.mark.slow
 def test_springmass_sweep_fit_twoseg(tmp_path, capsys):
     assert cli.main(["springmass", "twomass", "--json", "--png", str(tmp_path / "g.png")]) == 0
     out = json.loads(capsys.readouterr().out)
@@ -129,6 +151,7 @@ def test_springmass_sweep_fit_twoseg(tmp_path, capsys):
     _error(capsys, ["fit", str(bad), "--mass", "75", "--v0", "8.2", "--alpha0", "61"], "missing column")
 
 
+@pytest.mark.slow
 def test_installed_package_finds_all_its_data(tmp_path):
     """From outside the checkout: models, the stored optimum and the task scenes come from the package."""
     code = ("import leglab, numpy as np; from leglab import tasks; from leglab.jumpers import longjump; "

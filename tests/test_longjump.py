@@ -152,10 +152,11 @@ def test_thesis_target(target_values, key, lo, hi):
 
 
 def test_preactivation_pattern_against_the_thesis(jump):
-    """Thesis: VAS and SOL above GLM and RF, GAS and HAM off.  leglab's optimum: HAM and RF off, VAS highest;
-    GLM above SOL and GAS preactivated are documented misses (docs/discussion.md)."""
+    """Thesis: VAS highest, then SOL, GLM, RF; GAS and HAM off.  leglab's global optimum: VAS highest and RF not
+    preactivated (switched on during contact); HAM and GAS preactivated, GLM above SOL are documented misses
+    (docs/discussion.md)."""
     pre = jump.preactivation
-    assert pre["HAM"] == 0.0 and pre["RF"] == 0.0
+    assert pre["RF"] == 0.0 and 0.0 < jump.inputs["onsets"]["RF"] < jump.contact_time
     assert pre["VAS"] == max(pre.values())
 
 

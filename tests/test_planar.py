@@ -9,6 +9,7 @@ from dataclasses import replace
 import mujoco
 import numpy as np
 import pytest
+from conftest import assert_names_a_non_finite_state
 
 from leglab.jumpers import longjump
 from leglab.jumpers.longjump import MUSCLES
@@ -211,16 +212,20 @@ def test_twin_batch_matches_single_jumps_and_threads(study_sets):
 
 
 def test_twin_reports_divergence_like_mujoco():
-    setup = longjump.LongJumpSetup(longjump.stored_optimum(), ball_law={"v_unit": 1e-4})
+    # leglab 0.2's stored optimum, written out: a jump whose ball law diverges into NaN (not a CE-range stop)
+    onsets = {"SOL": -0.5493410982157043, "GAS": -0.30232476228717386, "VAS": -0.712955667214058,
+              "RF": 0.4737055447758288, "GLM": -0.5742659377302419, "HAM": 0.89996255048416}
+    setup = longjump.LongJumpSetup(onsets, ball_law={"v_unit": 1e-4})
     with pytest.warns(RuntimeWarning):
         run = longjump.LongJumpRun(setup, 9e-4)
-    with pytest.raises(engine.SimulationDiverged, match=r"t = 0\.007200 s: qvel of joint ball_x") as mj:
+    with pytest.raises(engine.SimulationDiverged) as mj:
         run.run()
+    assert assert_names_a_non_finite_state(mj.value, run.model) == pytest.approx(0.0072, abs=1e-12)
     with pytest.warns(RuntimeWarning, match="stability limit"):
         twin = planar.PlanarTwin(setup, 9e-4)
-    with pytest.raises(engine.SimulationDiverged, match=r"t = 0\.007200 s: qvel of joint ball_x") as tw:
+    # the twin's own loop (numba, no MuJoCo) checks its states in a fixed order: its report is version-proof
+    with pytest.raises(engine.SimulationDiverged, match=r"^planar twin diverged at t = 0\.007200 s: qvel of joint ball_x"):
         twin.simulate(setup.onsets)
-    assert "planar twin" in str(tw.value) and "nan" in str(mj.value)
 
 
 def test_twin_infeasible_preactivation_message():

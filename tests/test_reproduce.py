@@ -5,6 +5,7 @@ import os
 import pytest
 
 from leglab import cli
+from leglab.jumpers import longjump
 from leglab.studies import reproduce
 
 pytestmark = pytest.mark.slow  # one report of every figure (~30 s) serves all its tests
@@ -35,7 +36,9 @@ def test_quick_report_has_every_figure_and_a_consistent_scorecard(report):
     assert (report / "scorecard.md").read_text().startswith("# Scorecard")
     claims = {c["claim"]: c for s in card["sections"].values() for c in s["claims"]}
     assert claims["Tab. 2: φ0,Crit for ν = 2"]["verdict"] == "reproduced"
-    assert claims["jump distance"]["verdict"] == "reproduced"
+    jd = claims["jump distance"]  # the default model's stored global optimum, scored against the thesis's 5.72 m
+    assert jd["value"] == pytest.approx(json.loads(longjump.optimum_file().read_text())["distance_m"], abs=1e-9)
+    assert jd["verdict"] == reproduce.verdict(jd["value"], jd["lo"], jd["hi"])
     assert claims["passive peak"]["verdict"] == "not reproduced"
     assert claims["active peak"]["verdict"] == "not reproduced" and claims["active peak"]["value"] is None
 

@@ -27,7 +27,10 @@ def add_parser(sub) -> None:
     lj.add_argument("--no-video", action="store_true", help="skip the video")
     lj.add_argument("--figure", help="PNG of Fx, Fy with the peaks (default: --out with .png)")
     lj.add_argument("--wobbling", action="store_true", help="soft-tissue masses on shank and thigh (leglab extension)")
-    lj.add_argument("--onsets", help="JSON onset file (as written by 'leglab optimize'); default: stored optimum")
+    lj.add_argument("--onsets", help="JSON onset file (as written by 'leglab optimize'); default: a stored optimum")
+    lj.add_argument("--optimum", choices=["global", "thesis_procedure"], default="global",
+                    help="which stored optimum to jump with when --onsets is not given: the global search's "
+                         "(default) or Nelder-Mead with fmins' defaults from the thesis's onsets")
     lj.add_argument("--json", action="store_true", help="print one JSON object")
     lj.add_argument("--heel", choices=list(HEEL_MODES), default=HEEL_PAD["mode"],
                     help=f"heel: the thesis's fixation of the foot angle or a compliant heel pad (default {HEEL_PAD['mode']})")
@@ -58,7 +61,8 @@ def run(args) -> int:
         except ValueError as exc:
             raise UsageError(str(exc)) from None
     try:
-        onsets = longjump.load_onsets(args.onsets) if args.onsets else None
+        onsets = (longjump.load_onsets(args.onsets) if args.onsets
+                  else longjump.stored_optimum(args.wobbling, kind=args.optimum))
         heel = {"mode": args.heel}
         td = longjump.make_touchdown(velocities=args.touchdown_velocities)
         say(f"simulating the long jump ({'wobbling masses' if args.wobbling else 'rigid'}) ...")

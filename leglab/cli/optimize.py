@@ -8,17 +8,25 @@ from leglab.cli.common import RunError, UsageError, jsonable, number, outputs
 
 def add_parser(sub) -> None:
     """Add the subcommand to the ``leglab`` parser's subparsers ``sub``."""
-    from leglab.optimization.search import METHODS
+    from leglab.optimization.longjump import DEFAULT_EVALUATIONS, METHODS
     from leglab.twins.planar import ENGINES
     op = sub.add_parser("optimize", help="optimise the long jump's six switch times for distance")
-    op.add_argument("--method", choices=list(METHODS), default="nelder-mead")
-    op.add_argument("--max-evaluations", type=number("--max-evaluations", 1, 100_000, integer=True), default=400)
-    op.add_argument("--start", help="onset file to start from (default: the thesis's reported optimum)")
+    op.add_argument("--method", choices=list(METHODS), default="global",
+                    help="global: independent CMA-ES starts in the scaled preactivation/onset variables, each "
+                         "polished by Nelder-Mead (default; reproduces the stored optimum); nelder-mead: the "
+                         "thesis's procedure (fmins defaults) from --start; cma: CMA-ES from --start")
+    op.add_argument("--max-evaluations", type=number("--max-evaluations", 1, 1_000_000, integer=True), default=None,
+                    help="simulations allowed in all (default: " +
+                         ", ".join(f"{k} {v}" for k, v in DEFAULT_EVALUATIONS.items()) + ")")
+    op.add_argument("--starts", type=number("--starts", 1, 1000, integer=True), default=8,
+                    help="independent starts of the global search (default 8)")
+    op.add_argument("--start", help="onset file to start from (nelder-mead, cma; default: the thesis's reported "
+                                    "optimum)")
     op.add_argument("--wobbling", action="store_true")
     op.add_argument("--seed", type=number("--seed", 0, 2**31 - 2, integer=True), default=0)
-    op.add_argument("--engine", choices=list(ENGINES), default="mujoco",
-                    help="simulate the search on MuJoCo or on the compiled planar twin (the optimum is then "
-                         "re-simulated in MuJoCo; default mujoco)")
+    op.add_argument("--engine", choices=list(ENGINES), default="planar",
+                    help="simulate the search on the compiled planar twin (default; the optimum is then "
+                         "re-simulated in MuJoCo, agreement ~1e-13 m) or on MuJoCo itself")
     op.add_argument("--out", default="onsets.json", help="where to write the best onsets (JSON)")
     op.add_argument("--json", action="store_true")
     op.set_defaults(func=run)
@@ -28,19 +36,27 @@ def run(args) -> int:
     from leglab.jumpers import longjump
     from leglab.optimization import longjump as longjump_opt
     outputs(**{"--out": (args.out, ".json")})
+    if args.start and args.method == "global":
+        raise UsageError("--start is for --method nelder-mead or cma; the global search draws its own starts")
+    budget = args.max_evaluations or longjump_opt.DEFAULT_EVALUATIONS[args.method]
+    if args.method == "global" and budget < 20 * args.starts:
+        raise UsageError(f"--max-evaluations = {budget} is too small for {args.starts} starts; expected at least "
+                         f"{20 * args.starts} (20 per start)")
     try:
         start = longjump.load_onsets(args.start) if args.start else None
     except ValueError as exc:
         raise UsageError(str(exc)) from None
     try:
-        res = longjump_opt.optimize(start, method=args.method, wobbling=args.wobbling,
-                                                max_evaluations=args.max_evaluations, progress=True,
-                                                out=args.out, seed=args.seed, engine=args.engine)
+        res = longjump_opt.optimize(start, method=args.method, wobbling=args.wobbling, max_evaluations=budget,
+                                    progress=True, out=args.out, seed=args.seed, engine=args.engine,
+                                    n_starts=args.starts)
         best, distance = res.best, res.value
     except ValueError as exc:
         raise RunError(str(exc)) from None
     out = {"distance_m": distance, "onsets": best, "n_evaluations": res.n_evaluations, "method": args.method,
-           "file": args.out, "on_bound": res.on_bound, "engine": args.engine, "distances_m": res.distances}
+           "file": args.out, "on_bound": res.on_bound, "engine": args.engine, "distances_m": res.distances,
+           "agreeing_starts": res.agreeing if args.method == "global" else None,
+           "start_distances_m": [v for v, _ in res.starts]}
     if args.json:
         print(json.dumps(jsonable(out), sort_keys=True))
     else:
@@ -50,6 +66,10 @@ def run(args) -> int:
             print(f"  planar twin {res.distances['planar']:.6f} m, re-simulated in MuJoCo {res.distances['mujoco']:.6f} m")
         for m, v in best.items():
             print(f"  {m:4s} {'preactivation %.3f' % -v if v < 0 else f'switch at {v:.4f} s'}")
+        if args.method == "global":
+            ds = sorted((v for v, _ in res.starts), reverse=True)
+            print(f"  {res.agreeing} of {len(ds)} independent starts within 1 mm of the best; start optima (m): "
+                  + ", ".join(f"{v:.4f}" for v in ds))
         for line in res.on_bound:
             print(f"  warning: optimum on a bound: {line}")
     return 0

@@ -25,7 +25,7 @@ from leglab.jumpers.longjump import (
     preactivation_limits,
     save_onsets,
 )
-from leglab.optimization.search import OptimizationResult, maximize, on_bounds
+from leglab.optimization.search import AGREEMENT_TOL, OptimizationResult, maximize, multistart, on_bounds
 from leglab.physics import params
 from leglab.physics.ballistics import jump_distance
 from leglab.sim import passive
@@ -122,8 +122,99 @@ class DistanceObjective:
         return -1.0 if jd is None else float(jd)
 
 
+#: thesis ch. V Results: "a first high force peak ... within the first 30 - 40 ms"; the measured passive peaks
+#: are 4-8 kN (ch. V Fig. 2, experiment), the bound a constrained search may put on the model's
+PASSIVE_WINDOW = 0.04
+MEASURED_PASSIVE_PEAK_MAX = 8000.0
+
+
+class PassivePeakLimited:
+    """The jump distance with the passive GRF peak bounded: an exterior-penalty objective on the planar twin.
+
+    The passive peak is the largest vertical GRF in the first :data:`PASSIVE_WINDOW` s (the heel pad's included).
+    A jump within ``limit`` scores its distance; one above scores ``-1 - excess / 1 kN``, below every feasible jump
+    and ranked by how far it overshoots, so a ranking search (CMA-ES) is drawn to the feasible side.  Picklable.
+    """
+
+    def __init__(self, distance: DistanceObjective, limit: float = MEASURED_PASSIVE_PEAK_MAX):
+        self.distance = distance
+        self.limit = number("limit (N)", limit, 0.0, None, lo_open=True)
+
+    def peak_and_distance(self, x) -> tuple:
+        """(passive peak N, distance m) of one onset vector (order MUSCLES); (nan, None) if it fails."""
+        try:
+            r = self.distance.twin().simulate(dict(zip(MUSCLES, np.clip(np.asarray(x, float), -1, 1).tolist())))
+        except (ValueError, SimulationDiverged):
+            return math.nan, None
+        early = r.t <= PASSIVE_WINDOW
+        return float(np.max(r.grf[early, 1])), r.distance
+
+    def __call__(self, x) -> float:
+        peak, d = self.peak_and_distance(x)
+        if d is None or math.isnan(peak):
+            return -1e3
+        return float(d) if peak <= self.limit else -1.0 - (peak - self.limit) / 1000.0
+
+    def batch(self, xs, nthread: int | None = None) -> list:
+        return [self(x) for x in xs]
+
+
 #: how close (in N_PREACT) a preactivation must come to its feasibility limit to count as "on the bound"
 BOUND_TOL = 0.01
+#: the long jumper's search methods: a multi-start global search in the scaled variables (default), or Nelder-Mead
+#: (the thesis's fmins) / CMA-ES on the raw switch times
+METHODS = ("global", "nelder-mead", "cma")
+#: s of onset time per unit of the search variable (u > 0): u in (0, 1] covers onsets up to 0.2 s, past every
+#: take-off (contact 90-135 ms), so "switched on late" and "off during contact" are both inside the box
+ONSET_SPAN = 0.2
+#: CMA-ES population of each global-search start: the package default for six variables (10) converges on a
+#: secondary ridge (SOL/GAS trade-off, ~3 mm short) in about half of the starts; 24 finds the best one more often
+GLOBAL_POPSIZE = 24
+#: the simulation budget each method gets from ``leglab optimize`` when none is given (global: 8 starts x 3000)
+DEFAULT_EVALUATIONS = {"global": 24_000, "nelder-mead": 1200, "cma": 400}
+
+
+def onsets_from_search(u: Sequence[float], limits: Mapping[str, float]) -> dict:
+    """The thesis's t_START convention from one search variable per muscle, scaled so the search crosses it.
+
+    ch. V Methods: t_START < 0 is a preactivation N_PREACT = -t_START, t_START >= 0 an onset.  Here u in [-1, 0]
+    is N_PREACT = -u x the muscle's feasibility limit (so u = -1 is the largest feasible preactivation, a box bound
+    instead of a cliff), u in [0, 1] the onset u x :data:`ONSET_SPAN` s; u = 0 is both "no preactivation" and
+    "on at touch-down", so the map is continuous.
+
+    Args:
+        u: search variables, order :data:`~leglab.jumpers.longjump.MUSCLES`, each in [-1, 1].
+        limits: muscle -> largest feasible N_PREACT (:func:`~leglab.jumpers.longjump.preactivation_limits`).
+
+    Returns:
+        muscle -> t_START (s; negative = N_PREACT).
+    """
+    u = np.clip(np.asarray(u, float), -1.0, 1.0)
+    return {m: float(v * limits[m]) if v < 0 else float(v * ONSET_SPAN) for m, v in zip(MUSCLES, u)}
+
+
+def search_from_onsets(onsets: Mapping[str, float], limits: Mapping[str, float]) -> np.ndarray:
+    """The inverse of :func:`onsets_from_search` (onsets past :data:`ONSET_SPAN` and preactivations past the limit
+    are clipped to the box)."""
+    return np.array([max(-1.0, onsets[m] / limits[m]) if onsets[m] < 0 else min(1.0, onsets[m] / ONSET_SPAN)
+                     for m in MUSCLES])
+
+
+class SearchObjective:
+    """The distance as a function of the scaled search variables (:func:`onsets_from_search`); picklable."""
+
+    def __init__(self, distance: DistanceObjective, limits: Mapping[str, float]):
+        self.distance, self.limits = distance, dict(limits)
+
+    def _x(self, u):
+        o = onsets_from_search(u, self.limits)
+        return np.array([o[m] for m in MUSCLES])
+
+    def __call__(self, u: np.ndarray) -> float:
+        return self.distance(self._x(u))
+
+    def batch(self, us, nthread: int | None = None) -> list:
+        return self.distance.batch([self._x(u) for u in us], nthread=nthread)
 
 
 def optimum_bounds(onsets: Mapping[str, float], limits: Mapping[str, float], contact_time: float | None = None,
@@ -154,20 +245,28 @@ def optimum_bounds(onsets: Mapping[str, float], limits: Mapping[str, float], con
     return out
 
 
-def optimize(onsets0: Mapping[str, float] | None = None, *, method: str = "nelder-mead", wobbling: bool = False,
-             variant: str = DEFAULT_VARIANT, max_evaluations: int = 400, progress: bool = True,
+def optimize(onsets0: Mapping[str, float] | None = None, *, method: str = "global", wobbling: bool = False,
+             variant: str = DEFAULT_VARIANT, max_evaluations: int | None = None, progress: bool = True,
              out: str | os.PathLike | None = None, timestep: float | None = None, seed: int = 0,
              executor: object = "process", max_workers: int | None = None,
              touchdown: params.TouchDown | None = None, ball_law: Mapping | None = None, heel: Mapping | None = None,
-             se_compliance: float = 1.0, engine: str = "mujoco") -> OptimizationResult:
-    """Switch times that maximise the jump distance (Nelder-Mead as the thesis did, or CMA-ES).
+             se_compliance: float = 1.0, engine: str = "planar", n_starts: int = 8,
+             passive_peak_max: float | None = None) -> OptimizationResult:
+    """Switch times that maximise the jump distance: a global search, or Nelder-Mead from one start as the thesis.
+
+    ``method="global"``: :func:`~leglab.optimization.search.multistart` in the scaled variables of
+    :func:`onsets_from_search` -- ``n_starts`` independent CMA-ES runs from random points of the box, each polished
+    by a bounded Nelder-Mead, ``max_evaluations`` split evenly between the starts (4/5 CMA-ES, 1/5 polish);
+    ``onsets0`` is ignored.  ``"nelder-mead"`` is the thesis's procedure: MATLAB fmins (Lagarias et al. 1998) with
+    its defaults -- initial simplex +5 % of each coordinate, TolX = TolFun = 1e-4 -- on the raw switch times from
+    ``onsets0``; ``"cma"`` searches the raw switch times from ``onsets0`` with sigma0 = 0.05 s.
 
     Args:
         onsets0: start (muscle -> s); None for the thesis's reported optimum.  Onsets are bounded to [-1, 1] s.
-        method: ``"nelder-mead"`` or ``"cma"``.
+        method: one of :data:`METHODS`.
         wobbling: the soft-tissue model.
         variant: muscle parameter variant (VSB §6).
-        max_evaluations: simulations allowed (a hard budget).
+        max_evaluations: simulations allowed (a hard budget); None for :data:`DEFAULT_EVALUATIONS` of the method.
         progress: show a progress bar.
         out: write the result as JSON here (:func:`leglab.jumpers.longjump.save_onsets`).
         timestep: RK4 step (s); None for the default.
@@ -179,32 +278,65 @@ def optimize(onsets0: Mapping[str, float] | None = None, *, method: str = "nelde
         ball_law: overrides of the ball-contact law.
         heel: overrides of the heel law.
         se_compliance: SE strain scale.
-        engine: ``"mujoco"``, or ``"planar"``: search on the compiled planar twin (CMA-ES populations on
-            ``max_workers`` threads) and re-simulate the optimum in MuJoCo.
+        engine: ``"planar"`` (default): search on the compiled planar twin (CMA-ES populations on
+            ``max_workers`` threads) and re-simulate the optimum in MuJoCo; or ``"mujoco"``.
+        n_starts: independent starts of the global search.
+        passive_peak_max: bound (N) on the passive GRF peak (the largest F_Y in the first 40 ms), e.g.
+            :data:`MEASURED_PASSIVE_PEAK_MAX`; searched with :class:`PassivePeakLimited` on the planar twin.  None:
+            unconstrained.
 
     Returns:
         An :class:`~leglab.optimization.search.OptimizationResult`: ``best`` the onsets (muscle -> s, negative =
         N_PREACT), ``value`` the distance (m; MuJoCo's), ``n_evaluations``, ``history``, ``on_bound`` the
         parameters of the optimum on a bound of the feasible region (:func:`optimum_bounds`),
-        ``preactivation_limits`` and ``distances`` per engine ({"planar": ..., "mujoco": ...}).
+        ``preactivation_limits`` and ``distances`` per engine ({"planar": ..., "mujoco": ...}); for the global
+        search also ``starts`` (distance and onsets of each start) and ``agreeing`` (starts within 1 mm of the best).
     """
+    choice("method", method, METHODS)
+    max_evaluations = DEFAULT_EVALUATIONS[method] if max_evaluations is None else max_evaluations
     onsets0 = dict(params.THESIS_OPTIMUM_ONSETS) if onsets0 is None else check_longjump_onsets(onsets0)
     distance = DistanceObjective(wobbling, variant, timestep, touchdown, ball_law, heel, se_compliance, engine)
     if engine == "planar" and executor == "process":
         executor = "rollout"  # the twin's own threads: no processes, no pickling, no GIL in the compiled loop
 
-    x0 = np.array([onsets0[m] for m in MUSCLES])
-    res = maximize(distance, x0, method=method, max_evaluations=max_evaluations, initial_step=0.05, progress=progress,
-                   desc=f"long jump onsets ({engine})", seed=seed, executor=executor, max_workers=max_workers)
+    desc = f"long jump onsets ({method}, {engine})"
+    objective = distance
+    if passive_peak_max is not None:
+        if engine != "planar":
+            raise ValueError(f"passive_peak_max = {passive_peak_max}: the constrained search runs on engine='planar' "
+                             f"(engine = {engine!r})")
+        objective = PassivePeakLimited(distance, passive_peak_max)
+    if method == "global":
+        n_starts = number("n_starts", n_starts, 1, 1000, integer=True)
+        per_start = number("max_evaluations", max_evaluations, 20 * n_starts, None, integer=True,
+                           note=f" (at least 20 per start, {n_starts} starts)") // n_starts
+        limits0 = preactivation_limits(distance.setup, timestep)
+        res = multistart(SearchObjective(objective, limits0), -np.ones(len(MUSCLES)), np.ones(len(MUSCLES)),
+                         n_starts=n_starts, evaluations_per_start=per_start - per_start // 5,
+                         polish_evaluations=per_start // 5, seed=seed, progress=progress, desc=desc,
+                         executor=executor, max_workers=max_workers, popsize=GLOBAL_POPSIZE)
+        res.starts = [(v, onsets_from_search(u, limits0)) for v, u in res.starts]
+        res.x = np.array([onsets_from_search(res.x, limits0)[m] for m in MUSCLES])
+    else:
+        x0 = np.array([onsets0[m] for m in MUSCLES])
+        # Nelder-Mead as the thesis ran it: MATLAB fmins' simplex (+5 % per coordinate) and tolerances (1e-4)
+        fmins = method == "nelder-mead"
+        res = maximize(objective, x0, method=method, max_evaluations=max_evaluations,
+                       initial_step=None if fmins else 0.05, xatol=1e-4, fatol=1e-4 if fmins else 1e-6,
+                       progress=progress, desc=desc, seed=seed, executor=executor, max_workers=max_workers)
     if res.value <= -1.0:
         raise ValueError(f"no feasible onset set found in {res.n_evaluations} simulations from onsets0 = {onsets0} "
-                         f"(every jump failed or had an infeasible preactivation)")
+                         f"(every jump failed, had an infeasible preactivation"
+                         + (f" or a passive peak above {passive_peak_max} N)" if passive_peak_max else ")"))
     best = dict(zip(MUSCLES, np.clip(res.x, -1.0, 1.0).tolist()))
     res.distances = {engine: res.value}
     if engine == "planar":
         check = DistanceObjective(wobbling, variant, timestep, touchdown, ball_law, heel, se_compliance)
         res.distances["mujoco"] = check(np.array([best[m] for m in MUSCLES]))
         res.value = res.distances["mujoco"]
+    if passive_peak_max is not None:
+        peak = objective.peak_and_distance(np.array([best[m] for m in MUSCLES]))[0]
+        res.message += f"; passive peak {peak:.0f} N (bound {passive_peak_max:.0f} N)"
     limits = preactivation_limits(replace(distance.setup, onsets=best), timestep)
     try:
         t_c = LongJumpRun(replace(distance.setup, onsets=best), timestep).run(fast=True).contact_time
@@ -214,9 +346,13 @@ def optimize(onsets0: Mapping[str, float] | None = None, *, method: str = "nelde
     res.on_bound = optimum_bounds(best, limits, t_c)
     res.preactivation_limits = limits
     if out is not None:
+        extra = {"passive_peak_max_N": passive_peak_max} if passive_peak_max is not None else {}
+        if method == "global":
+            extra |= {"n_starts": len(res.starts), "agreeing_starts": res.agreeing, "agreement_tol_m": AGREEMENT_TOL,
+                     "start_distances_m": sorted((v for v, _ in res.starts), reverse=True), "seed": seed}
         save_onsets(out, best, distance_m=res.value, method=method, n_evaluations=res.n_evaluations,
                     wobbling=wobbling, variant=variant, on_bound=res.on_bound, engine=engine,
-                    distances_m=res.distances)
+                    distances_m=res.distances, **extra)
     return res
 
 

@@ -328,7 +328,8 @@ def _ch5(out: Path, quick: bool, sec: Section):
                                                     "forces, ankle and knee rotational stiffness with R_C"))
     rc = s.get("rc_active_range")
     sec.claims.append(Claim("Fig. 8: R_C = c12/c23 during the active peak (0.3–0.9 t_C), its minimum", "well above 0.4",
-                            None if not rc else float(rc[0]), 0.4, 1e9, "", "ch. V Fig. 8"))
+                            None if not rc else float(rc[0]), 0.4, 1e9, "", "ch. V Fig. 8",
+                            "stiff leg at the q → 1 bound: the knee and ankle stiffnesses change sign during contact"))
     _lengths_plot(r, out / "ch5_fig6_lengths.png")
     sec.figures.append(("ch5_fig6_lengths.png", "Fig. 6: CE and SE lengths of SOL, VAS, RF and GLM during contact"))
     w = longjump.simulate(wobbling=True)
@@ -416,9 +417,9 @@ def vas_sensitivity(result, path):
 # Thesis ch. V targets for the default (rigid) long jumper: key, band, label, thesis value, documented reason for
 # a miss (docs/discussion.md).  tests/test_longjump.py asserts them (misses as strict xfails).
 LONGJUMP_TARGETS = (
-    ("distance_m", 5.42, 6.02, "jump distance", "5.72 m", ""),
-    ("contact_time_s", 0.090, 0.160, "contact time", "~115 ms (90–160 ms)",
-     "the optimum sits on the q ≤ 1 preactivation bound and the leg is too stiff"),
+    ("distance_m", 5.42, 6.02, "jump distance", "5.72 m",
+     "the global optimum jumps farther: SOL, GLM and HAM preactivated up to q → 1 (more initial force always pays)"),
+    ("contact_time_s", 0.090, 0.160, "contact time", "~115 ms (90–160 ms)", ""),
     ("passive_peak_N", 4000.0, 8000.0, "passive peak", "4–8 kN",
      "it is the heel strike: the preactivated SOL lifts the light foot's heel, which falls back onto the pad"),
     ("passive_peak_time_s", 0.0, 0.040, "passive peak time", "within 30–40 ms", ""),
@@ -432,7 +433,8 @@ LONGJUMP_TARGETS = (
     ("passive_fx_fy_ratio", 0.0, 0.6, "|F_X|/F_Y at the passive peak", "steeper than the two-mass model", ""),
     ("heel_loaded_in_passive_phase", 0.5, 1.5, "heel loaded in the passive phase (1 = yes)", "yes, 10–30 ms", ""),
     ("sol_peak_N", 5950.0, 8050.0, "SOL peak force", "~7 kN", ""),
-    ("vas_peak_N", 5950.0, 8050.0, "VAS peak force", "~7 kN", ""),
+    ("vas_peak_N", 5950.0, 8050.0, "VAS peak force", "~7 kN",
+     "VAS preactivated 0.62 (below its limit) while GLM and HAM, at theirs, extend the hip"),
     ("sol_peak_rel", 0.35, 0.60, "SOL peak time / t_C", "0.47", ""),
     ("vas_peak_rel", 0.35, 0.60, "VAS peak time / t_C", "0.43", ""),
 )

@@ -74,7 +74,8 @@ def sensitivity(touchdown: params.TouchDown | None = None, *, onsets: dict | Non
                 limits = longjump.preactivation_limits(longjump.LongJumpSetup(dict(base), wobbling, touchdown=case,
                                                                               heel=heel))
                 start = {m: max(v, -START_FRACTION * limits[m]) for m, v in base.items()}
-                best = longjump_opt.optimize(start, method="cma", max_evaluations=max_evaluations, wobbling=wobbling,
+                best = longjump_opt.optimize(start, method="cma", engine="mujoco", max_evaluations=max_evaluations,
+                                             wobbling=wobbling,
                                              touchdown=case, heel=heel, executor=executor, progress=progress).best
             r = longjump.simulate(best, touchdown=case, heel=heel, wobbling=wobbling)
             if r.distance is None:

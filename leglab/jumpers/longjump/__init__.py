@@ -38,6 +38,7 @@ from leglab.jumpers.longjump.model import (
 from leglab.jumpers.longjump.onsets import (
     OPTIMUM_FILE,
     OPTIMUM_FILE_WOBBLING,
+    OPTIMUM_KINDS,
     load_onsets,
     optimum_file,
     save_onsets,
@@ -55,7 +56,7 @@ from leglab.jumpers.longjump.touchdown import (
 
 __all__ = [
     "BODIES", "DEFAULT_TIMESTEP", "DEFAULT_VARIANT", "JOINTS", "MIN_CONTACT", "MODEL", "MUSCLES", "OPTIMUM_FILE",
-    "OPTIMUM_FILE_WOBBLING", "STABLE_TIMESTEP", "LongJumpRun", "LongJumpSetup", "ball_contact_law", "ball_force",
+    "OPTIMUM_FILE_WOBBLING", "OPTIMUM_KINDS", "STABLE_TIMESTEP", "LongJumpRun", "LongJumpSetup", "ball_contact_law", "ball_force",
     "build_model", "check_longjump_onsets", "grf", "heel_law", "heel_moment", "initial_muscle_state", "load_onsets",
     "make_touchdown", "mtc_velocities", "muscle_set", "optimum_file", "preactivation_limits", "save_onsets",
     "simulate", "stored_optimum", "touchdown_posture", "touchdown_velocities", "wobbling_masses",
