@@ -4,6 +4,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 
 import pytest
 
+from leglab.physics import params
 from leglab.sim import engine
 
 
@@ -14,6 +15,9 @@ def no_callbacks_leak():
     yield
     assert not engine.installed(), "the test left a MuJoCo callback installed"
 
+
+#: leglab 0.2's stored optimum (heel pad, flat foot, leglab 0.2's touch-down rates), for the tests of that configuration
+LEGLAB_0_2_OPTIMUM = dict(params.LEGLAB_0_2_OPTIMUM_ONSETS)
 
 DIVERGED_MESSAGE = r"simulation diverged at t = (\d+\.\d{6}) s: (.+) = (nan|-?inf)"
 

@@ -1,6 +1,5 @@
 """Touch-down state, heel pad and bound reporting of the ch. V long jumper (issue: grounded in human data)."""
 import math
-from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -14,11 +13,11 @@ from leglab.studies.touchdown import sensitivity
 from leglab.twins.chain import Chain
 
 PAD = {"mode": "pad"}
-SEGMENTS = replace(params.TOUCHDOWN, velocities="segments")
+SEGMENTS = params.TOUCHDOWN_LEGLAB_0_2  # leglab 0.2: segment rates derived from the thesis's velocities
 
 
 def test_segment_rates_reproduce_the_thesis_velocities():
-    """The default omega_* (segments mode) give the measured COM velocity (ch. IV Fig. 2), the measured foot
+    """leglab 0.2's omega_* (segments mode) give the measured COM velocity (ch. IV Fig. 2), the measured foot
     velocity (ch. II Tab. 1: 3.96 m/s, 30.05 deg down) and the fitted distal-mass velocity at the shank COM
     (ch. II Tab. 1: 5.31 m/s, 32.7 deg down), to the rounding of the stored rates."""
     theta = longjump.touchdown_posture(SEGMENTS)
@@ -41,7 +40,7 @@ LATE_SOL = dict(params.THESIS_OPTIMUM_ONSETS, SOL=0.03)  # loads the heel in the
 
 @pytest.fixture(scope="module")
 def padded():
-    return longjump.simulate(LATE_SOL, heel=PAD)
+    return longjump.simulate(LATE_SOL, heel=PAD, touchdown=params.TOUCHDOWN_LEGLAB_0_2)  # leglab 0.2: flat foot
 
 
 def test_heel_pad_loads_in_the_passive_phase_and_releases_smoothly(padded):
@@ -65,7 +64,7 @@ def test_heel_pad_loads_in_the_passive_phase_and_releases_smoothly(padded):
 
 def test_fixation_release_is_a_jump_the_pad_removes(padded):
     """With the thesis's fixation the heel moment snaps off in one step; with the pad it does not."""
-    fix = longjump.simulate(LATE_SOL, heel={"mode": "fixation"})
+    fix = longjump.simulate(LATE_SOL, heel={"mode": "fixation"}, touchdown=params.TOUCHDOWN_LEGLAB_0_2)
     pad = padded
     jump_fix = np.abs(np.diff(fix.ball_torque)).max() / np.abs(fix.ball_torque).max()
     jump_pad = np.abs(np.diff(pad.ball_torque)).max() / np.abs(pad.ball_torque).max()
@@ -171,12 +170,14 @@ def test_aponeurosis_option_scales_every_se_and_is_validated():
 
 
 def test_a_diverging_heel_law_stops_with_time_and_variable():
-    from conftest import assert_names_a_non_finite_state
+    from conftest import LEGLAB_0_2_OPTIMUM, assert_names_a_non_finite_state
 
     from leglab.sim import engine
     with pytest.raises(engine.SimulationDiverged) as err:
-        longjump.simulate(heel={"d": 1e13}, timestep=1e-3)  # a far too stiff pad for RK4 at 1 ms
-    t = assert_names_a_non_finite_state(err.value, longjump.build_model(heel={"d": 1e13}, timestep=1e-3))
+        longjump.simulate(LEGLAB_0_2_OPTIMUM, heel={"mode": "pad", "d": 1e13}, timestep=1e-3,  # far too stiff
+                          touchdown=params.TOUCHDOWN_LEGLAB_0_2)                          # a pad for RK4 at 1 ms
+    model = longjump.build_model(heel={"mode": "pad", "d": 1e13}, timestep=1e-3)
+    t = assert_names_a_non_finite_state(err.value, model)
     assert 0.0 < t < 0.1  # during contact, long before the window ends
 
 

@@ -9,12 +9,12 @@ from dataclasses import replace
 import mujoco
 import numpy as np
 import pytest
-from conftest import assert_names_a_non_finite_state
+from conftest import LEGLAB_0_2_OPTIMUM, assert_names_a_non_finite_state
 
 from leglab.jumpers import longjump
 from leglab.jumpers.longjump import MUSCLES
 from leglab.optimization import longjump as longjump_opt
-from leglab.physics import fibres
+from leglab.physics import fibres, params
 from leglab.sim import engine
 from leglab.studies import timestep as ts
 from leglab.twins import planar
@@ -26,7 +26,7 @@ def _setups():
     return {
         "rigid": longjump.LongJumpSetup(longjump.stored_optimum()),
         "wobbling": longjump.LongJumpSetup(longjump.stored_optimum(True), wobbling=True),
-        "fixation": longjump.LongJumpSetup(longjump.stored_optimum(), heel={"mode": "fixation"}),
+        "pad": longjump.LongJumpSetup(LEGLAB_0_2_OPTIMUM, heel={"mode": "pad"}, touchdown=params.TOUCHDOWN_LEGLAB_0_2),
     }
 
 
@@ -109,15 +109,16 @@ def longjump_peaks(res):
     return analysis.grf_peaks(res.t, res.grf[:, 1], res.contact_time, passive_until=analysis.PASSIVE_PEAK_UNTIL)
 
 
-@pytest.mark.parametrize("name", ["rigid", "wobbling", "fixation"])
+@pytest.mark.parametrize("name", ["rigid", "wobbling", "pad"])
 def test_twin_agrees_with_mujoco_at_the_optimum(name):
     setup = _setups()[name]
     _compare(setup, setup.onsets)
 
 
 def test_twin_agrees_with_mujoco_on_the_study_set(study_sets):
-    """Heel-loaded, joint-limit and other jumps of the time-step study's fixed set (every third one, for time)."""
-    setup = _setups()["rigid"]
+    """Heel-loaded, joint-limit and other jumps of the time-step study's fixed set (every third one, for time),
+    on the model of that study (leglab 0.2's heel pad)."""
+    setup = ts.study_setup()
     kinds = set()
     for label, onsets in study_sets[::3]:
         _compare(setup, onsets)
@@ -171,8 +172,8 @@ def test_compiled_fibre_state_is_the_reference_bit_for_bit():
 
 def test_cached_touchdown_and_lean_paths_are_bit_identical(study_sets):
     """Repeated resets (cached touch-down state), the lean take-off path, the recorded run and the contact-sized
-    rollout batch give the same distance bits."""
-    setup = _setups()["rigid"]
+    rollout batch give the same distance bits (the time-step study's sets, on its model)."""
+    setup = ts.study_setup()
     run = longjump.LongJumpRun(setup)
     onsets = [o for _, o in study_sets[:8]]
     recorded = []
@@ -187,7 +188,7 @@ def test_cached_touchdown_and_lean_paths_are_bit_identical(study_sets):
         assert fresh == lean == again.distance
         run.reset()
         assert run.run(fast=True).distance == fresh
-    assert longjump_opt.batch_distances(onsets, nthread=2) == recorded
+    assert longjump_opt.batch_distances(onsets, nthread=2, setup=setup) == recorded
 
 
 def test_optimiser_on_twin_and_on_mujoco_agree():
@@ -203,7 +204,7 @@ def test_optimiser_on_twin_and_on_mujoco_agree():
 
 
 def test_twin_batch_matches_single_jumps_and_threads(study_sets):
-    twin = planar.twin()
+    twin = planar.PlanarTwin(ts.study_setup())
     rows = np.array([[o[k] for k in MUSCLES] for _, o in study_sets])
     serial = twin.distances(rows, 1)
     threaded = twin.distances(rows, 2)
@@ -212,10 +213,9 @@ def test_twin_batch_matches_single_jumps_and_threads(study_sets):
 
 
 def test_twin_reports_divergence_like_mujoco():
-    # leglab 0.2's stored optimum, written out: a jump whose ball law diverges into NaN (not a CE-range stop)
-    onsets = {"SOL": -0.5493410982157043, "GAS": -0.30232476228717386, "VAS": -0.712955667214058,
-              "RF": 0.4737055447758288, "GLM": -0.5742659377302419, "HAM": 0.89996255048416}
-    setup = longjump.LongJumpSetup(onsets, ball_law={"v_unit": 1e-4})
+    # leglab 0.2's jump: its ball law diverges into NaN (not a CE-range stop)
+    setup = longjump.LongJumpSetup(LEGLAB_0_2_OPTIMUM, ball_law={"v_unit": 1e-4}, heel={"mode": "pad"},
+                                   touchdown=params.TOUCHDOWN_LEGLAB_0_2)
     with pytest.warns(RuntimeWarning):
         run = longjump.LongJumpRun(setup, 9e-4)
     with pytest.raises(engine.SimulationDiverged) as mj:
@@ -253,7 +253,7 @@ def test_bad_engine_and_timestep():
         planar.twin(timestep=0.002)
 
 
-@pytest.mark.parametrize("heel", [None, {"mode": "fixation"}])
+@pytest.mark.parametrize("heel", [None, {"mode": "pad"}])
 def test_twin_limit_constants_are_the_mjcf_models(heel):
     """The twin keeps its own copy of the joint ranges and soft-limit parameters (it is built without MuJoCo):
     they must be those of models/longjump (and the fixation's touch-down foot angle)."""
@@ -267,8 +267,9 @@ def test_twin_limit_constants_are_the_mjcf_models(heel):
 
 
 def test_a_diverging_population_scores_minus_one_on_both_engines():
-    x = np.array([longjump.stored_optimum()[k] for k in MUSCLES])
+    x = np.array([LEGLAB_0_2_OPTIMUM[k] for k in MUSCLES])
     for eng in planar.ENGINES:
         with pytest.warns(RuntimeWarning):
-            obj = longjump_opt.DistanceObjective(ball_law={"v_unit": 1e-4}, timestep=9e-4, engine=eng)
+            obj = longjump_opt.DistanceObjective(ball_law={"v_unit": 1e-4}, timestep=9e-4, engine=eng,
+                                                 heel={"mode": "pad"}, touchdown=params.TOUCHDOWN_LEGLAB_0_2)
             assert obj.batch([x, x], nthread=2) == [-1.0, -1.0] == [obj(x), obj(x)]

@@ -39,8 +39,10 @@ def test_quick_report_has_every_figure_and_a_consistent_scorecard(report):
     jd = claims["jump distance"]  # the default model's stored global optimum, scored against the thesis's 5.72 m
     assert jd["value"] == pytest.approx(json.loads(longjump.optimum_file().read_text())["distance_m"], abs=1e-9)
     assert jd["verdict"] == reproduce.verdict(jd["value"], jd["lo"], jd["hi"])
-    assert claims["passive peak"]["verdict"] == "not reproduced"
-    assert claims["active peak"]["verdict"] == "not reproduced" and claims["active peak"]["value"] is None
+    for name in ("passive peak", "active peak"):  # the default jump's peaks (kN), each scored by its band
+        c = claims[name]
+        assert c["value"] is not None and c["verdict"] == reproduce.verdict(c["value"], c["lo"], c["hi"])
+    assert claims["passive peak"]["verdict"] != "reproduced"  # 9.5 kN at the q -> 1 bound (docs/discussion.md)
 
 
 def test_verdict_rule():

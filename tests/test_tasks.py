@@ -67,7 +67,7 @@ def test_bang_bang_policy_reproduces_simulate():
     env = tasks.load("longjump", "max_distance", task_kwargs={"preactivation": {m: -v for m, v in on.items() if v < 0}})
     ret, _ = _run(env, lambda t: np.array([1.0 if on[m] < 0 or t >= on[m] else 0.0 for m in params.MUSCLES]))
     assert ret == pytest.approx(longjump.simulate(on).distance, abs=0.01)  # issue: within 1 cm
-    assert ret == pytest.approx(longjump.simulate(on).distance, abs=1e-4)  # measured: 2.5 um
+    assert ret == pytest.approx(longjump.simulate(on).distance, abs=2e-4)  # measured: 0.13 mm (pad default: 2.5 um)
 
 
 def test_actions_are_clipped_and_nan_rejected():

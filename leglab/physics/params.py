@@ -209,12 +209,12 @@ BALL_CONTACT_UNBOUNDED = MappingProxyType({**BALL_CONTACT, "mu": math.inf})  # l
 # flat, heel on the ground, at phi_1 = 180 deg - 25.784 deg.
 SOLE_ANGLE_DEG = 25.784
 
-# Heel (docs/provenance.md "heel pad").  ``mode``: "pad" (default): a compliant heel pad, an upward force
-# F_H = d_H (1 + v_H / v_unit) delta^n at a heel point ``lever`` behind the ball on the sole (the form of ch. V
-# Eq. 1a), its moment about the ball M01 = x_H F_H; or "fixation": the thesis's constraint (ch. V Methods:
-# phi_1 fixed while M01 < 0, a MuJoCo joint limit at the touch-down foot angle).
+# Heel (docs/provenance.md "heel pad").  ``mode``: "fixation" (default): the thesis's constraint (ch. V Methods:
+# phi_1 fixed while M01 < 0, a MuJoCo joint limit at the touch-down foot angle); or "pad" (leglab 0.2's default):
+# a compliant heel pad, an upward force F_H = d_H (1 + v_H / v_unit) delta^n at a heel point ``lever`` behind the
+# ball on the sole (the form of ch. V Eq. 1a), its moment about the ball M01 = x_H F_H.
 HEEL_PAD = MappingProxyType({
-    "mode": "pad",
+    "mode": "fixation",
     "d": 2.0e9,        # N/m^3: 2 kN at 1 cm static deformation (thesis ch. III: ~1 cm, Denoth 1986)
     "exponent": 3.0,   # as the ball law ch. V Eq. 1a ("highly nonlinear", thesis ch. III)
     "v_unit": 2.3,     # m/s: 40 % energy loss in a 1 m/s impact, mid of the heel pad's 33-48 % (Ker 1996)
@@ -249,22 +249,34 @@ class TouchDown:
     v0y: float = -0.4             # m/s, small downward velocity (ch. IV Fig. 2)
     alpha0_deg: float = 61.0      # angle of attack, leg (ball -> COM) to the ground (ch. V Results)
     knee_deg: float = 160.0       # inner knee angle (ch. V Results)
-    foot_deg: float = 180.0 - SOLE_ANGLE_DEG  # phi_1: foot flat, heel strike at touch-down
+    # phi_1: "almost flat" (ch. III Discussion), identified: 4.5 deg from flat (flat = 180 - SOLE_ANGLE_DEG)
+    foot_deg: float = 149.727
     trunk_deg: float = 90.0       # HATL orientation phi_4 (upright; choice, docs/provenance.md)
     foot_speed: float = 3.96      # m/s, ball velocity at touch-down: ch. II Tab. 1, video of the foot
     foot_dir_deg: float = 30.05   # deg below horizontal, ch. II Tab. 1
-    # segment angular velocities (rad/s), derived from the thesis's measured velocities (docs/provenance.md):
-    omega_foot: float = 10.52     # heel side falling onto the heel pad (ball-first, then heel: Hatze 1981a)
-    omega_shank: float = -7.39    # forward rotation over the ball
-    omega_thigh: float = -6.99    # backward sweep of the thigh ("active landing", Koh & Hay 1990)
-    omega_trunk: float = -3.89    # HATL (trunk, arms, swing leg)
+    # segment angular velocities (rad/s), identified so that the thesis's published stimulation reproduces its
+    # reported outcomes with the ball velocity it measured (scripts/identify_longjump.py, docs/identification.json,
+    # docs/provenance.md "touch-down angular velocities"); values rounded to 1e-3
+    omega_foot: float = 10.517    # heel side falling (ball-first, then heel: Hatze 1981a)
+    omega_shank: float = -13.324  # forward rotation over the ball
+    omega_thigh: float = -2.891   # backward sweep of the thigh ("active landing", Koh & Hay 1990)
+    omega_trunk: float = -0.774   # HATL (trunk, arms, swing leg)
     velocities: str = "segments"
     fibres: str = "steady"        # CE velocity at touch-down = MTC velocity (choice, docs/provenance.md)
 
 
 TOUCHDOWN = TouchDown()
+#: leglab 0.2's touch-down: segment rates derived from the thesis's foot and distal-mass velocities, foot flat
+TOUCHDOWN_LEGLAB_0_2 = TouchDown(foot_deg=180.0 - SOLE_ANGLE_DEG, omega_foot=10.52, omega_shank=-7.39,
+                                 omega_thigh=-6.99, omega_trunk=-3.89)
 #: leglab 0.1's touch-down (with HEEL_PAD mode "fixation" and BALL_CONTACT_UNBOUNDED: the 0.1 long jumper)
-TOUCHDOWN_LEGLAB_0_1 = TouchDown(velocities="least_kinetic_energy", fibres="isometric")
+TOUCHDOWN_LEGLAB_0_1 = TouchDown(velocities="least_kinetic_energy", fibres="isometric", foot_deg=180.0 - SOLE_ANGLE_DEG)
+
+#: leglab 0.2's stored optimum of its default (heel pad, TOUCHDOWN_LEGLAB_0_2; 5.920353762866406 m): the jump the
+#: time-step study (leglab.studies.timestep) and the tests of that configuration start from
+LEGLAB_0_2_OPTIMUM_ONSETS = MappingProxyType({
+    "SOL": -0.5493410982157043, "GAS": -0.30232476228717386, "VAS": -0.712955667214058, "RF": 0.4737055447758288,
+    "GLM": -0.5742659377302419, "HAM": 0.89996255048416})
 
 # Optimal stimulation reported in thesis ch. V Results: preactivation VAS 32 %, SOL 23 %, GLM 12.5 %,
 # RF 7.1 % (negative onset = preactivation level); GAS and HAM off during the whole stance.

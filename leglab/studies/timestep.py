@@ -51,6 +51,14 @@ def classify(twin: planar.PlanarTwin, onsets: dict) -> dict:
             "grazing": grazing}
 
 
+def study_setup() -> lj.LongJumpSetup:
+    """The model the time-step study was designed on and measured with: leglab 0.2's default (heel pad, flat foot,
+    derived touch-down rates) at its stored optimum.  The fixation default of leglab 0.3 puts every jump on the
+    foot's joint limit, so the heel / limit / other classes of :func:`onset_set` do not apply to it."""
+    return lj.LongJumpSetup(dict(params.LEGLAB_0_2_OPTIMUM_ONSETS), heel={"mode": "pad"},
+                            touchdown=params.TOUCHDOWN_LEGLAB_0_2)
+
+
 def onset_set(seed: int = 0, candidates: int = 400) -> list:
     """[(label, onsets)]: the stored and thesis optima, then random feasible sets (seeded) with :data:`N_HEEL` that
     load the heel pad above :data:`HEEL_HARD`, :data:`N_LIMIT` that reach a joint's range limit (MuJoCo's soft
@@ -58,10 +66,11 @@ def onset_set(seed: int = 0, candidates: int = 400) -> list:
     before take-off are left out: the foot nearly leaves and lands again, so the take-off time jumps between the
     dip and the later take-off with any parameter, the time step included (their indices:
     ``onset_set.grazing``)."""
-    twin = planar.twin()
-    limits = lj.preactivation_limits(lj.LongJumpSetup(lj.stored_optimum()))
+    setup = study_setup()
+    twin = planar.PlanarTwin(setup)
+    limits = lj.preactivation_limits(setup)
     rng = np.random.default_rng(seed)
-    out = [("stored optimum", lj.stored_optimum()), ("thesis optimum", dict(params.THESIS_OPTIMUM_ONSETS))]
+    out = [("stored optimum", dict(setup.onsets)), ("thesis optimum", dict(params.THESIS_OPTIMUM_ONSETS))]
     want = {"heel": N_HEEL, "limit": N_LIMIT, "other": N_OTHER}
     skipped = []
     for k in range(candidates):
@@ -92,7 +101,7 @@ def convergence(sets, dts=DT_GRID, ref_factor: int = 8, setup=None) -> dict:
     Returns {"dts", "reference_dt", "labels", "distances" (n_sets, n_dt), "reference" (n_sets), "error" (n_sets,
     n_dt) m, "max_error" (n_dt) m}.
     """
-    base = setup or lj.LongJumpSetup(lj.stored_optimum())
+    base = setup or study_setup()
     rows = np.array([[o[m] for m in lj.MUSCLES] for _, o in sets])
     ref_dt = min(dts) / ref_factor
     ref = planar.PlanarTwin(base, ref_dt).distances(rows, 2)
