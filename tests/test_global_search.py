@@ -126,3 +126,42 @@ def test_an_independent_search_does_not_beat_the_stored_optimum():
 def test_thesis_onsets_are_the_thesis_procedure_start():
     assert dict(params.THESIS_OPTIMUM_ONSETS) == {"SOL": -0.23, "GAS": 1.0, "VAS": -0.32, "RF": -0.071,
                                                   "GLM": -0.125, "HAM": 1.0}
+
+
+def test_the_default_touchdown_is_the_identified_one():
+    """The stored identification (docs/identification.json) is what params.TOUCHDOWN holds (rounded to 1e-3), and the
+    thesis's stimulation in the default model meets the targets the note calls met, within their precision."""
+    from pathlib import Path
+
+    from leglab.studies import identify
+    doc = json.loads((Path(__file__).resolve().parent.parent / "docs" / "identification.json").read_text())
+    fitted = doc["touchdown"]["values"]
+    for u in identify.UNKNOWNS:
+        assert getattr(params.TOUCHDOWN, u.name) == pytest.approx(fitted[u.name], abs=5e-4), u.name
+    r, out = identify.residuals({u.name: getattr(params.TOUCHDOWN, u.name) for u in identify.UNKNOWNS})
+    res = dict(zip([k for k, *_ in identify.TARGETS] + ["ball_vx", "ball_vy"], r))
+    for key in ("contact_time_s", "passive_peak_N", "passive_peak_time_s", "active_peak_N", "knee_flexion_deg",
+                "ball_vx", "ball_vy"):
+        assert abs(res[key]) <= 1.0, (key, res[key])
+    assert res["k_act_N_per_m"] > 2.5 and res["stv"] > 2.5  # the documented misses: the leg stays too stiff
+    assert longjump.simulate(dict(params.THESIS_OPTIMUM_ONSETS)).distance == pytest.approx(out["distance_m"], abs=1e-12)
+
+
+def test_an_identification_that_does_not_converge_says_so():
+    from leglab.studies import identify
+    res = identify.identify(max_evaluations=40, n_starts=1, progress=False)
+    assert res.converged is False and res.message.startswith("not every target within its precision")
+    assert "k_act_N_per_m" in res.message and res.n_evaluations <= 40
+    assert set(res.position_in_range()) == {u.name for u in identify.UNKNOWNS}
+    assert all(0.0 <= v <= 1.0 for v in res.position_in_range().values())
+
+
+@pytest.mark.parametrize("kw, match", [
+    (dict(bounds={"omega_knee": (0, 1)}), r"omega_knee"),
+    (dict(bounds={"foot_deg": (150.0, 140.0)}), r"bounds\['foot_deg'\] = \[150.0, 140.0\]: need lo < hi"),
+    (dict(max_evaluations=10, n_starts=2), r"max_evaluations = 10 is out of range"),
+])
+def test_identification_bad_input(kw, match):
+    from leglab.studies import identify
+    with pytest.raises(ValueError, match=match):
+        identify.identify(progress=False, **kw)
