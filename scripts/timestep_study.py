@@ -2,7 +2,9 @@
 twin, the largest step within 1 mm of the dt/8 reference on every set, that step checked in MuJoCo, and the stiffest
 modes of the linearised dynamics (eigenvalues) along every jump.
 
-Usage: python scripts/timestep_study.py [--out study.json]
+Usage: python scripts/timestep_study.py [--model pad|default] [--out study.json]
+(pad: leglab 0.2's heel-pad model the study was designed on, studies.timestep.study_setup; default: the current
+default model, heel fixation, at its stored optimum)
 """
 import argparse
 import time
@@ -19,10 +21,12 @@ from leglab.util import io
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--out", default=None)
+    ap.add_argument("--model", choices=["pad", "default"], default="pad")
     args = ap.parse_args()
     t0 = time.time()
-    sets = ts.onset_set()
-    conv = ts.convergence(sets)
+    setup = ts.study_setup() if args.model == "pad" else longjump.LongJumpSetup(longjump.stored_optimum())
+    sets = ts.onset_set(setup=setup)
+    conv = ts.convergence(sets, setup=setup)
     best = ts.largest_step(conv)
     print(f"{len(sets)} onset sets ({len(ts.onset_set.grazing)} grazing candidates left out: "
           f"{ts.onset_set.grazing}); reference dt {conv['reference_dt'] * 1e6:.1f} us")
@@ -35,14 +39,14 @@ def main():
           f"(default {longjump.DEFAULT_TIMESTEP * 1e3:g} ms)")
     # the chosen step in MuJoCo: the twin's numbers are the MJCF model's
     rows = [o for _, o in sets]
-    d_mj = longjump_opt.batch_distances(rows, timestep=best)
-    d_tw = planar.PlanarTwin(longjump.LongJumpSetup(rows[0]), best).distances(
+    d_mj = longjump_opt.batch_distances(rows, timestep=best, setup=setup)
+    d_tw = planar.PlanarTwin(setup, best).distances(
         np.array([[o[m] for m in longjump.MUSCLES] for o in rows]))
     agree = max(abs(a - b) for a, b in zip(d_mj, d_tw))
     print(f"MuJoCo vs twin at {best * 1e3:g} ms over the set: max |difference| {agree:.2e} m")
     stiff = []
     for lab, o in sets:
-        s = ts.stiffness(o, every=5)
+        s = ts.stiffness(o, every=5, setup=setup)
         i = int(np.argmin(s["lambda_min"]))
         stiff.append({"set": lab, "lambda_min": s["lambda_min"][i], "dominant": s["dominant"][i], "t": s["t"][i],
                       "rk4_dt_limit": s["dt_limit"][i]})

@@ -35,13 +35,15 @@ def _random_onsets(rng, limits) -> dict:
             for m in lj.MUSCLES}
 
 
-def classify(twin: planar.PlanarTwin, onsets: dict) -> dict:
-    """Peak heel-pad force (N), whether a joint left its range, and the distance of one jump on the twin."""
+def classify(twin: planar.PlanarTwin, onsets: dict, fixation: bool = False) -> dict:
+    """Peak heel-pad force (N), whether a joint left its range, and the distance of one jump on the twin.
+
+    With ``fixation`` the ball joint's limit is the heel's fixation, reached by every jump: it is not counted."""
     r = twin.simulate(onsets)
     q = r.states[:, :twin.nv]
     heel = np.array([planar._contact(x[:twin.nv], x[twin.nv:2 * twin.nv], x[2 * twin.nv:], twin.ball, twin.heel)[3]
                      for x in r.states])  # the heel pad's force, by the kernel the jump used
-    outside = [lj.JOINTS[j] for j in range(4) if np.any(q[:, 2 + j] < twin.lim[j, 0]) or
+    outside = [lj.JOINTS[j] for j in range(1 if fixation else 0, 4) if np.any(q[:, 2 + j] < twin.lim[j, 0]) or
                np.any(q[:, 2 + j] > twin.lim[j, 1])]
     fy = r.grf[:, 1]
     after = r.t > lj.MIN_CONTACT
@@ -53,32 +55,34 @@ def classify(twin: planar.PlanarTwin, onsets: dict) -> dict:
 
 def study_setup() -> lj.LongJumpSetup:
     """The model the time-step study was designed on and measured with: leglab 0.2's default (heel pad, flat foot,
-    derived touch-down rates) at its stored optimum.  The fixation default of leglab 0.3 puts every jump on the
-    foot's joint limit, so the heel / limit / other classes of :func:`onset_set` do not apply to it."""
+    derived touch-down rates) at its stored optimum.  leglab 0.3's fixation default is studied by passing its setup
+    to :func:`onset_set` and :func:`convergence` (``scripts/timestep_study.py --model default``)."""
     return lj.LongJumpSetup(dict(params.LEGLAB_0_2_OPTIMUM_ONSETS), heel={"mode": "pad"},
                             touchdown=params.TOUCHDOWN_LEGLAB_0_2)
 
 
-def onset_set(seed: int = 0, candidates: int = 400) -> list:
+def onset_set(seed: int = 0, candidates: int = 400, setup: "lj.LongJumpSetup | None" = None) -> list:
     """[(label, onsets)]: the stored and thesis optima, then random feasible sets (seeded) with :data:`N_HEEL` that
     load the heel pad above :data:`HEEL_HARD`, :data:`N_LIMIT` that reach a joint's range limit (MuJoCo's soft
     constraint acts) and :data:`N_OTHER` others (22 sets).  Candidates whose GRF dips below :data:`GRAZING_N`
     before take-off are left out: the foot nearly leaves and lands again, so the take-off time jumps between the
     dip and the later take-off with any parameter, the time step included (their indices:
-    ``onset_set.grazing``)."""
-    setup = study_setup()
+    ``onset_set.grazing``).  ``setup``: the model and its optimum (default :func:`study_setup`); with the heel
+    fixation there is no heel-pad class, its sets go to "other"."""
+    setup = setup or study_setup()
+    fixation = lj.heel_law(setup.heel)["mode"] == "fixation"
     twin = planar.PlanarTwin(setup)
     limits = lj.preactivation_limits(setup)
     rng = np.random.default_rng(seed)
     out = [("stored optimum", dict(setup.onsets)), ("thesis optimum", dict(params.THESIS_OPTIMUM_ONSETS))]
-    want = {"heel": N_HEEL, "limit": N_LIMIT, "other": N_OTHER}
+    want = {"heel": 0 if fixation else N_HEEL, "limit": N_LIMIT, "other": N_OTHER + (N_HEEL if fixation else 0)}
     skipped = []
     for k in range(candidates):
         if not any(want.values()):
             break
         onsets = _random_onsets(rng, limits)
         try:
-            c = classify(twin, onsets)
+            c = classify(twin, onsets, fixation)
         except ValueError:
             continue
         if c["distance"] is None:
