@@ -165,3 +165,15 @@ def test_identification_bad_input(kw, match):
     from leglab.studies import identify
     with pytest.raises(ValueError, match=match):
         identify.identify(progress=False, **kw)
+
+
+def test_objectives_work_where_the_thesis_onsets_are_infeasible():
+    """A touch-down state in which the thesis's SOL preactivation (0.23) is infeasible (angle of attack 56 deg): the
+    objectives do not depend on any placeholder onsets, so a feasible set is scored on both engines alike."""
+    td = longjump.make_touchdown(alpha0_deg=56.0)
+    with pytest.raises(ValueError, match=r"onsets\['SOL'\] = -0.23"):
+        longjump.simulate(dict(params.THESIS_OPTIMUM_ONSETS), touchdown=td)
+    x = np.array([0.0, 1.0, -0.1, 1.0, 0.0, 1.0])  # SOL and GLM on at touch-down, VAS slightly preactivated
+    mj, tw = (longjump_opt.DistanceObjective(touchdown=td, engine=e) for e in ("mujoco", "planar"))
+    assert mj(x) > 3.0 and mj(x) == pytest.approx(tw(x), abs=1e-9)
+    assert longjump_opt.batch_distances([dict(zip(MUSCLES, x))], setup=mj.setup)[0] == mj(x)

@@ -33,6 +33,9 @@ from leglab.sim.engine import SimulationDiverged, hill_callbacks, layout, resolv
 from leglab.twins.planar import ENGINES, PlanarTwin
 from leglab.util.validate import choice, number
 
+#: onsets with every muscle switched on after any take-off: no preactivation, so feasible in every touch-down state
+ALL_OFF = {m: 1.0 for m in MUSCLES}
+
 
 class DistanceObjective:
     """Jump distance as a function of the six onsets (clipped to [-1, 1] s); -1 for failed jumps.
@@ -59,7 +62,8 @@ class DistanceObjective:
             engine: ``"mujoco"`` or ``"planar"`` (:data:`leglab.twins.planar.ENGINES`).
         """
         self.engine = choice("engine", engine, ENGINES)
-        self.setup = LongJumpSetup(dict(params.THESIS_OPTIMUM_ONSETS), bool(wobbling), variant,
+        # placeholder onsets (every evaluation sets its own): all muscles off, feasible in every touch-down state
+        self.setup = LongJumpSetup(dict(ALL_OFF), bool(wobbling), variant,
                                    touchdown or params.TOUCHDOWN, ball_law=ball_law, heel=heel,
                                    se_compliance=se_compliance)
         self.timestep = timestep
@@ -392,7 +396,7 @@ def batch_distances(onsets_list: Sequence[Mapping[str, float]], *, engine: str =
     choice("engine", engine, ENGINES)
     nthread = number("nthread", nthread, 1, MAX_THREADS, integer=True)
     window = BATCH_WINDOW if window is None else number("window (s)", window, 0.0, 2.0, lo_open=True)
-    setup = replace(setup) if setup is not None else LongJumpSetup(dict(params.THESIS_OPTIMUM_ONSETS), wobbling, variant)
+    setup = replace(setup) if setup is not None else LongJumpSetup(dict(ALL_OFF), wobbling, variant)
     onsets_list = [check_longjump_onsets(o) for o in onsets_list]
     if engine == "planar":
         rows = np.array([[o[m] for m in MUSCLES] for o in onsets_list], float).reshape(-1, len(MUSCLES))
@@ -407,7 +411,7 @@ def _rollout_distances(onsets_list, nthread, window, setup, timestep) -> list:
     import mujoco.rollout as rollout
     if resolve_backend("native") != "native":
         return [single(o) for o in onsets_list]
-    runs = LongJumpRun(setup, timestep)
+    runs = LongJumpRun(replace(setup, onsets=dict(ALL_OFF)), timestep)  # every set gets its own onsets below
     m = runs.model
     dt = m.opt.timestep
     n_max = int(round((setup.t_max + setup.flight) / dt))

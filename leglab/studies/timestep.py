@@ -61,7 +61,7 @@ def study_setup() -> lj.LongJumpSetup:
                             touchdown=params.TOUCHDOWN_LEGLAB_0_2)
 
 
-def onset_set(seed: int = 0, candidates: int = 400, setup: "lj.LongJumpSetup | None" = None) -> list:
+def onset_set(seed: int = 0, candidates: int = 400, setup: lj.LongJumpSetup | None = None) -> list:
     """[(label, onsets)]: the stored and thesis optima, then random feasible sets (seeded) with :data:`N_HEEL` that
     load the heel pad above :data:`HEEL_HARD`, :data:`N_LIMIT` that reach a joint's range limit (MuJoCo's soft
     constraint acts) and :data:`N_OTHER` others (22 sets).  Candidates whose GRF dips below :data:`GRAZING_N`

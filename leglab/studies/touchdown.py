@@ -18,7 +18,6 @@ from leglab.sim import engine
 from leglab.studies import analysis
 
 ANGLE_FIELDS = ("alpha0_deg", "knee_deg", "trunk_deg")
-START_FRACTION = 0.97  # re-optimisations start with each preactivation at most this share of its limit
 RATE_FIELDS = {"segments": ("omega_foot", "omega_shank", "omega_thigh", "omega_trunk"),
                "least_kinetic_energy": ("foot_speed",)}
 
@@ -49,12 +48,14 @@ def cases(touchdown: params.TouchDown, angle_step: float = 5.0, rate_fraction: f
 
 
 def sensitivity(touchdown: params.TouchDown | None = None, *, onsets: dict | None = None, reoptimize: bool = True,
-                max_evaluations: int = 300, angle_step: float = 5.0, rate_fraction: float = 0.5, heel: dict | None = None,
-                wobbling: bool = False, executor="process", progress: bool = False, only=None) -> list:
+                max_evaluations: int = 3000, n_starts: int = 2, seed: int = 0, angle_step: float = 5.0,
+                rate_fraction: float = 0.5, heel: dict | None = None, wobbling: bool = False, progress: bool = False,
+                only=None) -> list:
     """Rows {case, onsets, metrics} of the touch-down sensitivity table.
 
-    Every case starts from ``onsets`` (default: the stored optimum); with ``reoptimize`` CMA-ES
-    (``max_evaluations`` simulations) re-optimises them for that touch-down state.  ``only`` restricts the
+    Without ``reoptimize`` every case jumps with ``onsets`` (default: the stored optimum); with it the global search
+    (:func:`leglab.optimization.longjump.optimize`, ``n_starts`` starts, ``max_evaluations`` simulations on the
+    planar twin) re-optimises the onsets for that touch-down state.  ``only`` restricts the
     table to the labels it names (e.g. for a test).  A case whose posture is infeasible or whose jump fails
     gets ``metrics = None`` and an ``error``.
     """
@@ -69,14 +70,11 @@ def sensitivity(touchdown: params.TouchDown | None = None, *, onsets: dict | Non
             longjump.make_touchdown(case)
             best = base
             if reoptimize:
-                # start inside the feasible region of this touch-down state: each preactivation at most 97 % of
-                # its limit (an optimum on the limit is infeasible for most neighbouring postures)
-                limits = longjump.preactivation_limits(longjump.LongJumpSetup(dict(base), wobbling, touchdown=case,
-                                                                              heel=heel))
-                start = {m: max(v, -START_FRACTION * limits[m]) for m, v in base.items()}
-                best = longjump_opt.optimize(start, method="cma", engine="mujoco", max_evaluations=max_evaluations,
-                                             wobbling=wobbling,
-                                             touchdown=case, heel=heel, executor=executor, progress=progress).best
+                # the global search in the scaled variables: each preactivation bounded by this state's own
+                # feasibility limit (raw onsets near the q -> 1 cliff left CMA-ES with no feasible sample)
+                best = longjump_opt.optimize(method="global", n_starts=n_starts, max_evaluations=max_evaluations,
+                                             wobbling=wobbling, touchdown=case, heel=heel, seed=seed,
+                                             progress=progress).best
             r = longjump.simulate(best, touchdown=case, heel=heel, wobbling=wobbling)
             if r.distance is None:
                 raise ValueError("no take-off within 0.4 s")
