@@ -177,3 +177,21 @@ def test_objectives_work_where_the_thesis_onsets_are_infeasible():
     mj, tw = (longjump_opt.DistanceObjective(touchdown=td, engine=e) for e in ("mujoco", "planar"))
     assert mj(x) > 3.0 and mj(x) == pytest.approx(tw(x), abs=1e-9)
     assert longjump_opt.batch_distances([dict(zip(MUSCLES, x))], setup=mj.setup)[0] == mj(x)
+
+
+def test_passive_peak_bound_bad_input():
+    with pytest.raises(ValueError, match=r"limit \(N\) = -1.0 is out of range"):
+        longjump_opt.optimize(method="nelder-mead", max_evaluations=2, passive_peak_max=-1.0, progress=False)
+    with pytest.raises(ValueError, match=r"passive_peak_max = 8000.0: the constrained search runs on engine='planar'"):
+        longjump_opt.optimize(method="nelder-mead", max_evaluations=2, passive_peak_max=8000.0, engine="mujoco",
+                              progress=False)
+
+
+def test_passive_peak_bound_is_honoured_by_its_objective():
+    obj = longjump_opt.PassivePeakLimited(longjump_opt.DistanceObjective(engine="planar"))
+    best = np.array([longjump.stored_optimum()[m] for m in MUSCLES])  # the unconstrained optimum: 9.5 kN
+    peak, d = obj.peak_and_distance(best)
+    assert peak > longjump_opt.MEASURED_PASSIVE_PEAK_MAX and obj(best) == pytest.approx(-1.0 - (peak - 8000.0) / 1000.0)
+    thesis = np.array([params.THESIS_OPTIMUM_ONSETS[m] for m in MUSCLES])  # 5.5 kN: within the bound
+    peak_t, d_t = obj.peak_and_distance(thesis)
+    assert peak_t < 8000.0 and obj(thesis) == d_t
