@@ -160,6 +160,7 @@ def test_an_identification_that_does_not_converge_says_so():
     (dict(bounds={"omega_knee": (0, 1)}), r"omega_knee"),
     (dict(bounds={"foot_deg": (150.0, 140.0)}), r"bounds\['foot_deg'\] = \[150.0, 140.0\]: need lo < hi"),
     (dict(max_evaluations=10, n_starts=2), r"max_evaluations = 10 is out of range"),
+    (dict(n_starts=0), r"n_starts = 0 is out of range"),
 ])
 def test_identification_bad_input(kw, match):
     from leglab.studies import identify

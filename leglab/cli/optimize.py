@@ -39,9 +39,10 @@ def run(args) -> int:
     if args.start and args.method == "global":
         raise UsageError("--start is for --method nelder-mead or cma; the global search draws its own starts")
     budget = args.max_evaluations or longjump_opt.DEFAULT_EVALUATIONS[args.method]
-    if args.method == "global" and budget < 20 * args.starts:
+    least = longjump_opt.MIN_PER_START * args.starts
+    if args.method == "global" and budget < least:
         raise UsageError(f"--max-evaluations = {budget} is too small for {args.starts} starts; expected at least "
-                         f"{20 * args.starts} (20 per start)")
+                         f"{least} ({longjump_opt.MIN_PER_START} per start)")
     try:
         start = longjump.load_onsets(args.start) if args.start else None
     except ValueError as exc:

@@ -28,6 +28,7 @@ from leglab.jumpers.longjump import (
 from leglab.optimization.search import AGREEMENT_TOL, OptimizationResult, maximize, multistart, on_bounds
 from leglab.physics import params
 from leglab.physics.ballistics import jump_distance
+from leglab.physics.grf import PASSIVE_PEAK_UNTIL, grf_peaks
 from leglab.sim import passive
 from leglab.sim.engine import SimulationDiverged, hill_callbacks, layout, resolve_backend
 from leglab.twins.planar import ENGINES, PlanarTwin
@@ -126,16 +127,17 @@ class DistanceObjective:
         return -1.0 if jd is None else float(jd)
 
 
-#: thesis ch. V Results: "a first high force peak ... within the first 30 - 40 ms"; the measured passive peaks
-#: are 4-8 kN (ch. V Fig. 2, experiment), the bound a constrained search may put on the model's
-PASSIVE_WINDOW = 0.04
+#: the measured passive peaks are 4-8 kN (thesis ch. V Fig. 2, experiment): the bound a constrained search may put
+#: on the model's
 MEASURED_PASSIVE_PEAK_MAX = 8000.0
 
 
 class PassivePeakLimited:
     """The jump distance with the passive GRF peak bounded: an exterior-penalty objective on the planar twin.
 
-    The passive peak is the largest vertical GRF in the first :data:`PASSIVE_WINDOW` s (the heel pad's included).
+    The passive peak is the one the scorecard reports (:func:`leglab.physics.grf.grf_peaks` up to
+    :data:`~leglab.physics.grf.PASSIVE_PEAK_UNTIL`); a GRF with no separate early hump is bounded by its largest
+    value in that window.
     A jump within ``limit`` scores its distance; one above scores ``-1 - excess / 1 kN``, below every feasible jump
     and ranked by how far it overshoots, so a ranking search (CMA-ES) is drawn to the feasible side.  Picklable.
     """
@@ -150,8 +152,12 @@ class PassivePeakLimited:
             r = self.distance.twin().simulate(dict(zip(MUSCLES, np.clip(np.asarray(x, float), -1, 1).tolist())))
         except (ValueError, SimulationDiverged):
             return math.nan, None
-        early = r.t <= PASSIVE_WINDOW
-        return float(np.max(r.grf[early, 1])), r.distance
+        if r.distance is None:
+            return math.nan, None
+        passive, _ = grf_peaks(r.t, r.grf[:, 1], r.contact_time, passive_until=PASSIVE_PEAK_UNTIL)
+        if passive.value is None:
+            return float(np.max(r.grf[r.t <= PASSIVE_PEAK_UNTIL, 1])), r.distance
+        return passive.value, r.distance
 
     def __call__(self, x) -> float:
         peak, d = self.peak_and_distance(x)
@@ -176,6 +182,8 @@ ONSET_SPAN = 0.2
 GLOBAL_POPSIZE = 24
 #: the simulation budget each method gets from ``leglab optimize`` when none is given (global: 8 starts x 3000)
 DEFAULT_EVALUATIONS = {"global": 24_000, "nelder-mead": 1200, "cma": 400}
+#: the least budget of one global-search start
+MIN_PER_START = 20
 
 
 def onsets_from_search(u: Sequence[float], limits: Mapping[str, float]) -> dict:
@@ -285,7 +293,7 @@ def optimize(onsets0: Mapping[str, float] | None = None, *, method: str = "globa
         engine: ``"planar"`` (default): search on the compiled planar twin (CMA-ES populations on
             ``max_workers`` threads) and re-simulate the optimum in MuJoCo; or ``"mujoco"``.
         n_starts: independent starts of the global search.
-        passive_peak_max: bound (N) on the passive GRF peak (the largest F_Y in the first 40 ms), e.g.
+        passive_peak_max: bound (N) on the passive GRF peak (as the scorecard defines it, up to 40 ms), e.g.
             :data:`MEASURED_PASSIVE_PEAK_MAX`; searched with :class:`PassivePeakLimited` on the planar twin.  None:
             unconstrained.
 
@@ -312,8 +320,8 @@ def optimize(onsets0: Mapping[str, float] | None = None, *, method: str = "globa
         objective = PassivePeakLimited(distance, passive_peak_max)
     if method == "global":
         n_starts = number("n_starts", n_starts, 1, 1000, integer=True)
-        per_start = number("max_evaluations", max_evaluations, 20 * n_starts, None, integer=True,
-                           note=f" (at least 20 per start, {n_starts} starts)") // n_starts
+        per_start = number("max_evaluations", max_evaluations, MIN_PER_START * n_starts, None, integer=True,
+                           note=f" (at least {MIN_PER_START} per start, {n_starts} starts)") // n_starts
         limits0 = preactivation_limits(distance.setup, timestep)
         res = multistart(SearchObjective(objective, limits0), -np.ones(len(MUSCLES)), np.ones(len(MUSCLES)),
                          n_starts=n_starts, evaluations_per_start=per_start - per_start // 5,

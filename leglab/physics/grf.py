@@ -9,6 +9,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+#: thesis ch. V Results: "a first high force peak ... within the first 30 - 40 ms" -- the long jumper's passive peak
+#: is the largest local maximum of F_Y up to this time (s)
+PASSIVE_PEAK_UNTIL = 0.040
+
 
 @dataclass
 class Peak:

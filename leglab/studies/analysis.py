@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from leglab.physics import grf as _grf
 from leglab.physics.grf import Peak, grf_peaks  # noqa: F401  (part of this module's API)
 from leglab.results import SimulationResult
 
@@ -30,8 +31,9 @@ def contact_phase(result: SimulationResult) -> tuple[np.ndarray, float]:
     return result.t <= t_c + 1e-12, float(t_c)
 
 
-#: the long jumper's passive peak is searched up to this time after touch-down (thesis ch. V Results)
-PASSIVE_PEAK_UNTIL = 0.040
+#: the long jumper's passive peak is searched up to this time after touch-down (thesis ch. V Results; defined in
+#: leglab.physics.grf with the peak definition)
+PASSIVE_PEAK_UNTIL = _grf.PASSIVE_PEAK_UNTIL
 
 
 def leg_length(result: SimulationResult) -> np.ndarray:

@@ -190,9 +190,10 @@ def identify(*, se: bool = False, onsets: Mapping[str, float] | None = None, max
         bounds: unknown -> (lo, hi) replacing :data:`UNKNOWNS`' ranges.
 
     Returns:
-        An :class:`Identification`; ``converged`` is False (with the last residuals in ``message``) when every
-        target is not within 1 precision.
+        An :class:`Identification`; ``converged`` is False (with the residuals beyond one precision in
+        ``message``) when any target is outside its precision.
     """
+    from leglab.optimization.longjump import MIN_PER_START
     from leglab.optimization.search import multistart
     unknowns = list(UNKNOWNS) + ([SE_UNKNOWN] if se else [])
     names = [u.name for u in unknowns]
@@ -207,7 +208,8 @@ def identify(*, se: bool = False, onsets: Mapping[str, float] | None = None, max
                 u = replace(u, lo=lo, hi=hi)
             new.append(u)
         unknowns = new
-    max_evaluations = number("max_evaluations", max_evaluations, 20 * n_starts, None, integer=True)
+    n_starts = number("n_starts", n_starts, 1, 100, integer=True)
+    max_evaluations = number("max_evaluations", max_evaluations, MIN_PER_START * n_starts, None, integer=True)
     cost = _Cost(unknowns, dict(params.THESIS_OPTIMUM_ONSETS) if onsets is None else dict(onsets))
     first = start or {u.name: u.default for u in unknowns}
     y0 = np.array([(min(max(first.get(u.name, u.default), u.lo), u.hi) - u.lo) / (u.hi - u.lo) for u in unknowns])

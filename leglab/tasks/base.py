@@ -44,7 +44,7 @@ class LeglabPhysics(dm_mujoco.Physics):
         _free_contexts_before_egl_terminates()
 
     def free_rendering_contexts(self) -> None:
-        """Free this physics' OpenGL and MuJoCo render contexts now (``close()`` of the task environments)."""
+        """Free this physics' OpenGL and MuJoCo render contexts now (run for every live physics at exit)."""
         with self._contexts_lock:
             if self._contexts:
                 self._free_rendering_contexts()

@@ -51,10 +51,10 @@ def _numba_internals():
     base = getattr(caching, "_CacheLocator", None)
     if impl is None or mixin is None or base is None or not isinstance(getattr(impl, "_locator_classes", None), list):
         return None
-    return caching, impl, mixin, base
+    return impl, mixin, base
 
 
-def _make_locator(caching, mixin, base):
+def _make_locator(mixin, base):
     class LeglabCacheLocator(mixin, base):
         """numba cache locator for leglab's own source files: the per-user cache folder."""
 
@@ -100,8 +100,8 @@ def install() -> None:
                       "puts them by default", RuntimeWarning, stacklevel=2)
         _installed = True
         return
-    caching, impl, mixin, base = found
-    impl._locator_classes.insert(0, _make_locator(caching, mixin, base))
+    impl, mixin, base = found
+    impl._locator_classes.insert(0, _make_locator(mixin, base))
     _installed = True
 
 
@@ -113,7 +113,7 @@ def _cache_folder_of(source_folder: Path) -> Path | None:
     found = _numba_internals()
     if found is None:  # pragma: no cover
         return None
-    _, _, mixin, base = found
+    _, _, base = found
     return cache_dir() / base.get_suitable_cache_subpath(str(probe))
 
 
