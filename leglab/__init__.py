@@ -23,14 +23,10 @@ Subpackages, along the data flow (parameters -> model -> simulation -> result ->
 
 ``leglab.results`` holds the typed result of each model family.
 """
-from importlib.metadata import PackageNotFoundError, version
-
 from leglab.util import jitcache as _jitcache
+from leglab.util.meta import package_version as _package_version
 
 _jitcache.install()  # before any kernel is decorated: numba's cache goes to a per-user folder, not site-packages
 
-try:
-    __version__ = version("leglab")
-except PackageNotFoundError:  # pragma: no cover - running from a checkout that was never installed
-    __version__ = "0+unknown"
+__version__ = _package_version()
 

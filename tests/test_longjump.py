@@ -137,26 +137,27 @@ def test_without_the_cone_the_ball_law_is_leglab_0_1(jump):
     assert np.max(np.abs(r.grf[st, 0]) / np.maximum(r.grf[st, 1], 1e-9)) > params.BALL_CONTACT["mu"]
 
 
-# Thesis ch. V targets for the default (rigid) model (issue "grounded in human data"), defined once in
-# leglab.studies.reproduce (its scorecard shows them); each miss carries its documented reason there and in docs/discussion.md,
-# and is kept here as a strict xfail so that a fix shows.
+# Thesis ch. V claims on the default (rigid) model, defined once in leglab.studies.chapters.ch5 (the scorecard shows
+# them, scored by the one band rule); each miss carries its measured cause there and is kept here as a strict xfail so
+# that a fix shows.
 def _targets():
-    from leglab.studies.reproduce import LONGJUMP_TARGETS
-    miss = pytest.mark.xfail(strict=True, reason="documented miss (docs/discussion.md, long jump)")
-    return [pytest.param(key, lo, hi, id=f"{label} {thesis}", marks=miss if reason else ())
-            for key, lo, hi, label, thesis, reason in LONGJUMP_TARGETS]
+    from leglab.studies.chapters.ch5 import JUMP_TARGETS
+    miss = pytest.mark.xfail(strict=True, reason="documented miss (docs/results.md, ch. V)")
+    return [pytest.param(key, stated, id=f"{label} ({stated.text})", marks=miss if reason else ())
+            for key, stated, label, unit, source, reason in JUMP_TARGETS]
 
 
 @pytest.fixture(scope="module")
 def target_values(jump):
-    from leglab.studies.reproduce import longjump_target_values
-    return longjump_target_values(jump)
+    from leglab.studies.chapters.ch5 import jump_values
+    return jump_values(jump)
 
 
-@pytest.mark.parametrize("key,lo,hi", _targets())
-def test_thesis_target(target_values, key, lo, hi):
+@pytest.mark.parametrize("key,stated", _targets())
+def test_thesis_target(target_values, key, stated):
+    from leglab.studies.scoring import verdict
     v = target_values[key]
-    assert v is not None and lo <= v <= hi, f"{key} = {v}"
+    assert v is not None and verdict(v, stated.lo, stated.hi) == "reproduced", f"{key} = {v}"
 
 
 def test_preactivation_pattern_against_the_thesis(jump):

@@ -1,12 +1,15 @@
 """`leglab reproduce --quick`: the report, its figures and scorecard; bad input; an interrupted run."""
 import json
+import math
 import os
+from pathlib import Path
 
 import pytest
 
 from leglab import cli
 from leglab.jumpers import longjump
-from leglab.studies import reproduce
+from leglab.studies import report as report_module
+from leglab.studies import reproduce, scoring
 
 pytestmark = pytest.mark.slow  # one report of every figure (~30 s) serves all its tests
 
@@ -21,35 +24,56 @@ def report(tmp_path_factory):
 def test_quick_report_has_every_figure_and_a_consistent_scorecard(report):
     card = json.loads((report / "scorecard.json").read_text())
     assert set(card["sections"]) == set(reproduce.SECTIONS)
-    n = sum(len(s["claims"]) for s in card["sections"].values())
-    assert sum(card["counts"].values()) == n > 40
-    for sec in card["sections"].values():
-        for f in sec["figures"]:
+    claims = [c for s in card["sections"].values() for c in s["claims"]]
+    thesis = [c for c in claims if c["kind"] == "thesis"]
+    assert sum(card["counts"].values()) == len(thesis) > 150   # only thesis claims are counted
+    assert all(c["kind"] == "foundation" for c in card["sections"]["vsb"]["claims"])
+    assert len(card["not_scored"]) > 25 and all(r["reason"] for r in card["not_scored"])
+    for key, sec in card["sections"].items():
+        assert sum(sec["counts"].values()) == sum(c["kind"] == "thesis" for c in sec["claims"])
+        figures = {f for f, _ in sec["figures"]}
+        for f in figures:
             assert (report / f).stat().st_size > 5000, f
         for c in sec["claims"]:
-            assert c["verdict"] in reproduce.VERDICTS
-            if c["verdict"] in ("not reproduced", "close") and sec["title"].startswith("Chapter V"):
-                assert c["reason"], c["claim"]   # every long-jump miss carries its documented reason
+            assert c["verdict"] == scoring.verdict(c["value"], -math.inf if c["lo"] is None else c["lo"],
+                                                   math.inf if c["hi"] is None else c["hi"]) or c["value"] is None
+            assert c["source"] and (not c["figure"] or c["figure"] in figures), c["claim"]
+            if c["kind"] == "thesis" and c["verdict"] in ("not reproduced", "close"):
+                assert c["reason"], f"{key}: {c['claim']} misses without a reason"
     md = (report / "index.md").read_text()
-    assert f"{card['counts']['reproduced']} reproduced" in md and "![" in md
-    assert "<table>" in (report / "index.html").read_text()
+    assert "**quick (coarse grids)**" in md and "![" in md and "](#ch3)" in md
+    page = (report / "index.html").read_text()
+    assert "<pre>" not in page and "<table>" in page and "href='#ch5'" in page and "id='not-scored'" in page
+    assert "quick (coarse grids)" in page and card["version"] in page and card["revision"] in page
     assert (report / "scorecard.md").read_text().startswith("# Scorecard")
-    claims = {c["claim"]: c for s in card["sections"].values() for c in s["claims"]}
-    assert claims["Tab. 2: φ0,Crit for ν = 2"]["verdict"] == "reproduced"
-    jd = claims["jump distance"]  # the default model's stored global optimum, scored against the thesis's 5.72 m
+    by_name = {c["claim"]: c for c in claims}
+    assert by_name["Tab. 2: φ0,Crit for ν = 2.0"]["verdict"] == "reproduced"
+    jd = by_name["jump distance"]  # the default model's stored global optimum, scored against the thesis's 5.72 m
     assert jd["value"] == pytest.approx(json.loads(longjump.optimum_file().read_text())["distance_m"], abs=1e-9)
-    assert jd["verdict"] == reproduce.verdict(jd["value"], jd["lo"], jd["hi"])
-    for name in ("passive peak", "active peak"):  # the default jump's peaks (kN), each scored by its band
-        c = claims[name]
-        assert c["value"] is not None and c["verdict"] == reproduce.verdict(c["value"], c["lo"], c["hi"])
-    assert claims["passive peak"]["verdict"] != "reproduced"  # 9.5 kN at the q -> 1 bound (docs/discussion.md)
+    assert by_name["Fig. 2 case: jump distance"]["kind"] == "calibrated"   # fitted: shown, never counted
+    assert by_name["Fig. 2 case: jump distance"]["reason"]                 # its caveat is kept
 
 
-def test_verdict_rule():
-    assert reproduce.verdict(5.0, 4.0, 6.0) == "reproduced"
-    assert reproduce.verdict(6.9, 4.0, 6.0) == "close"
-    assert reproduce.verdict(7.1, 4.0, 6.0) == "not reproduced"
-    assert reproduce.verdict(None, 4.0, 6.0) == "not comparable"
+FULL_SCORECARD = Path(__file__).resolve().parents[1] / "docs" / "scorecard.json"
+
+
+def test_quick_agrees_with_the_full_report_or_marks_the_claim(report):
+    """docs/scorecard.json is the full run (docs/results.md is its Markdown): the quick report has the same claims,
+    and every verdict that differs belongs to a claim marked as grid-dependent."""
+    quick = json.loads((report / "scorecard.json").read_text())
+    full = json.loads(FULL_SCORECARD.read_text())
+    assert not full["quick"] and quick["quick"]
+    for key in reproduce.SECTIONS:
+        q = {c["claim"]: c for c in quick["sections"][key]["claims"]}
+        f = {c["claim"]: c for c in full["sections"][key]["claims"]}
+        assert q.keys() == f.keys(), f"{key}: regenerate docs/results.md and docs/scorecard.json from a full run"
+        for name, c in f.items():
+            if c["verdict"] != q[name]["verdict"]:
+                assert q[name]["grid"], f"{key}: '{name}' is {q[name]['verdict']} (quick) / {c['verdict']} (full)"
+    marked = [c for s in quick["sections"].values() for c in s["claims"] if c["grid"]]
+    assert len(marked) > 20 and report_module.GRID_MARK in (report / "scorecard.md").read_text()
+    assert (Path(__file__).resolve().parents[1] / "docs" / "results.md").read_text() == \
+        report_module.scorecard_markdown(full), "docs/results.md is not docs/scorecard.json's Markdown"
 
 
 def test_bad_sections_and_folders_fail_before_any_work(tmp_path, capsys):

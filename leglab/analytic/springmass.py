@@ -224,7 +224,10 @@ def _simulate_twomass(k, alpha0_deg, v0, v0y, m, r0, eps, tm, rtol, atol, t_max,
         return m1 * acc1 + m2 * acc2 + np.array([0.0, m * g])
 
     def liftoff(t, s):
-        return parts(s)[0] if t > 1e-4 else 1.0
+        # the foot leaves the ground when the leg spring relaxes or when the ground would have to pull: the massless
+        # rod passes the coupling forces on to the ground, and these pull it down in the last ~10 ms before the
+        # spring relaxes (leglab <= 0.3.0 ended contact at the spring only: F_y reached -154 N, ch. II Fig. 8A)
+        return min(parts(s)[0], grf(t, s)[1]) if t > 1e-4 else 1.0
     liftoff.terminal, liftoff.direction = True, -1
 
     sol = solve_ivp(rhs, (0, t_max), state0, rtol=rtol, atol=atol, events=liftoff, dense_output=True)

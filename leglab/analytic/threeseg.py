@@ -402,11 +402,14 @@ def symmetric_bifurcation(phi0_deg: float, lambda2: float, nu: float) -> float |
     grid = np.linspace(phi0_deg - 1e-9, 1e-6, 4000)
     f = nominal_angle_at_bifurcation(grid, lambda2, nu) - phi0_deg
     f[~np.isfinite(f)] = np.nan
-    for i in range(grid.size - 1):
-        if np.isfinite(f[i]) and np.isfinite(f[i + 1]) and f[i] * f[i + 1] <= 0 and abs(f[i] - f[i + 1]) < 90:
-            return float(brentq(lambda x: float(nominal_angle_at_bifurcation(x, lambda2, nu)) - phi0_deg,
-                                grid[i + 1], grid[i], xtol=1e-12))
-    return None
+    a, b = f[:-1], f[1:]
+    with np.errstate(invalid="ignore"):
+        hit = np.flatnonzero(np.isfinite(a) & np.isfinite(b) & (a * b <= 0) & (np.abs(a - b) < 90))  # not a pole
+    if hit.size == 0:
+        return None
+    i = int(hit[0])
+    return float(brentq(lambda x: float(nominal_angle_at_bifurcation(x, lambda2, nu)) - phi0_deg,
+                        grid[i + 1], grid[i], xtol=1e-12))
 
 
 def symmetric_leg_length(phi_deg, lambda2: float):

@@ -104,15 +104,16 @@ def simulate(*, k: float = TAB1["k"], alpha0_deg: float = 61.0, v0: float = 8.2,
             engine.check_state(m, d)
             mujoco.mj_subtreeVel(m, d)
             f_leg = float(passive.twomass_leg_force(engine.layout(m), d.qpos, m.numeric_data))
-            ts.append(d.time), legf.append(f_leg)
             grf.append(d.qfrc_constraint[dofs].copy())
+            # take-off: the spring relaxes or the ground would pull (as leglab.analytic.springmass)
+            ts.append(d.time), legf.append(min(f_leg, float(grf[-1][1])))
             com.append(d.subtree_com[1, [0, 2]].copy()), vel.append(d.subtree_linvel[1, [0, 2]].copy())
-            if kstep > 0 and f_leg <= 0.0:
+            if kstep > 0 and legf[-1] <= 0.0:
                 break
             engine.advance(m, d)
     ts, grf, com, vel, legf = map(np.array, (ts, grf, com, vel, legf))
     took_off = legf[-1] <= 0.0
-    if took_off:  # the leg-spring force crosses zero between the last two samples: interpolate
+    if took_off:  # the leg force (or F_y) crosses zero between the last two samples: interpolate
         w_ = sign_change_weight(legf[-2], legf[-1])
         t_to = ts[-2] + w_ * (ts[-1] - ts[-2])
         c_to, v_to = com[-2] + w_ * (com[-1] - com[-2]), vel[-2] + w_ * (vel[-1] - vel[-2])

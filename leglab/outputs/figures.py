@@ -27,14 +27,10 @@ def _save(fig, path):
     return str(path)
 
 
-def threeseg_configuration_map(design, springs_list, path, title=""):
-    """Fig. 2 style: Q = 0 contours in (phi12, phi23), lines of constant leg length, h = 0 lines and the
-    shortening paths from each nominal configuration (bifurcations marked)."""
+def _configuration_axes(ax, design, springs_list, title):
     from leglab.analytic import threeseg as ts
-    plt = _plt()
     g = np.radians(np.linspace(1, 179, 300))
     p12, p23 = np.meshgrid(g, g)
-    fig, ax = plt.subplots(figsize=(6, 6), dpi=110)
     lam = ts.leg_length(design, p12, p23)
     cs = ax.contour(np.degrees(p12), np.degrees(p23), lam, levels=np.arange(0.2, 1.0, 0.1), colors="0.75",
                     linewidths=0.7)
@@ -53,8 +49,36 @@ def threeseg_configuration_map(design, springs_list, path, title=""):
     ax.plot([0, 180], [0, 180], color="0.5", lw=0.6)
     ax.set_xlim(0, 180), ax.set_ylim(0, 180)
     ax.set_xlabel(r"ankle angle $\varphi_{12}$ (deg)"), ax.set_ylabel(r"knee angle $\varphi_{23}$ (deg)")
-    ax.set_title(title or "torque equilibrium Q = 0")
-    ax.legend(loc="lower right", fontsize=8)
+    ax.set_title(title or "torque equilibrium Q = 0", fontsize=9)
+    ax.legend(loc="lower right", fontsize=7)
+
+
+def threeseg_configuration_map(design, springs_list, path, title=""):
+    """Fig. 2 style: Q = 0 contours in (phi12, phi23), lines of constant leg length, h = 0 lines and the
+    shortening paths from each nominal configuration (bifurcations marked)."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(6, 6), dpi=110)
+    _configuration_axes(ax, design, springs_list, title)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def threeseg_fig2(path, lam0: float = 0.94):
+    """Ch. III Fig. 2A-C: configuration spaces at the relative nominal leg length ``lam0`` for 1:1:1 (nu = 1) and
+    2:5:5 (nu = 1, 2), R_C = R_lambda, three nominal configurations around the symmetric one.  (Fig. 2D, a biarticular
+    spring, is not drawn: leglab's three-segment leg has no biarticular spring.)"""
+    from scipy.optimize import brentq
+
+    from leglab.analytic import threeseg as ts
+    plt = _plt()
+    fig, axes = plt.subplots(1, 3, figsize=(16, 5.6), dpi=100)
+    for ax, (design, nu, label) in zip(axes, ((ts.LegDesign(1 / 3, 1 / 3, 1 / 3), 1.0, "A: 1:1:1, ν = 1"),
+                                              (ts.HUMAN, 1.0, "B: 2:5:5, ν = 1"), (ts.HUMAN, 2.0, "C: 2:5:5, ν = 2"))):
+        phi0 = brentq(lambda p, d=design: float(ts.symmetric_leg_length(p, d.lambda2)) - lam0, 1.0, 179.9)
+        springs = [ts.Springs(math.radians(phi0 + d12), math.radians(phi0 + d23), design.r_lambda, nu)
+                   for d12, d23 in ((-4.0, 4.0), (0.0, 0.0), (4.0, -4.0))]
+        _configuration_axes(ax, design, springs, f"{label} (λ0 = {lam0:g}, R_C = R_λ)")
+    fig.suptitle("ch. III Fig. 2: torque equilibrium Q = 0 and shortening paths (bifurcations: red stars)")
     fig.tight_layout()
     return _save(fig, path)
 
@@ -90,23 +114,31 @@ def threeseg_working_range_curves(lambda2_grid, nus, path, progress=False):
         ax.set_xlabel(r"$\lambda_2$")
     bar.close()
     axes[0, 0].legend(fontsize=8)
+    fig.suptitle("ch. III Fig. 9: maximal working ranges (symmetric loading, Eq. A10) against λ2")
     fig.tight_layout()
     _save(fig, path)
     return data
 
 
 def threeseg_asymmetric_maps(phi12_deg, phi23_deg, maps, path, title=""):
-    """Fig. 11: maximal translational working range, R_C and the flexion angle alpha_dphi over nominal angles."""
+    """Fig. 11: maximal translational working range, R_C and the flexion angle alpha_dphi over nominal angles.
+    ``maps``: one map set (from :func:`leglab.analytic.threeseg.working_range_map`) or {nu: map set}, a row each."""
     plt = _plt()
-    fig, axes = plt.subplots(1, 3, figsize=(14, 4.4), dpi=110)
-    for ax, key, label in zip(axes, ("dlambda", "r_c", "alpha_dphi_deg"),
-                              (r"$\Delta\lambda$", r"$R_C$", r"$\alpha_{\Delta\varphi}$ (deg)")):
-        c = ax.contourf(phi12_deg, phi23_deg, maps[key], levels=14, cmap="viridis")
-        fig.colorbar(c, ax=ax, label=label)
-        ax.set_xlabel(r"$\varphi^0_{12}$ (deg)"), ax.set_ylabel(r"$\varphi^0_{23}$ (deg)")
-        ax.plot([phi12_deg[0], phi12_deg[-1]], [phi12_deg[0], phi12_deg[-1]], color="w", lw=0.6)
-    i, j = np.unravel_index(np.nanargmax(maps["dlambda"]), maps["dlambda"].shape)
-    axes[0].plot(phi12_deg[j], phi23_deg[i], "r+", ms=12)
+    rows = maps if "dlambda" not in maps else {None: maps}
+    fig, axes = plt.subplots(len(rows), 3, figsize=(14, 4.4 * len(rows)), dpi=100, squeeze=False)
+    for row, (nu, m) in zip(axes, rows.items()):
+        tag = "" if nu is None else f"ν = {nu:g}: "
+        for ax, key, label in zip(row, ("dlambda", "r_c", "alpha_dphi_deg"),
+                                  (r"$\Delta\lambda$", r"$R_C$", r"$\alpha_{\Delta\varphi}$ (deg)")):
+            c = ax.contourf(phi12_deg, phi23_deg, m[key], levels=14, cmap="viridis")
+            fig.colorbar(c, ax=ax, label=label)
+            ax.set_xlabel(r"$\varphi^0_{12}$ (deg)"), ax.set_ylabel(r"$\varphi^0_{23}$ (deg)")
+            ax.plot([phi12_deg[0], phi12_deg[-1]], [phi12_deg[0], phi12_deg[-1]], color="w", lw=0.6)
+            ax.set_title(tag + label, fontsize=9)
+        i, j = np.unravel_index(np.nanargmax(m["dlambda"]), m["dlambda"].shape)
+        row[0].plot(phi12_deg[j], phi23_deg[i], "r+", ms=18, mew=3, label="largest Δλ")
+        row[0].plot(120, 160, "wx", ms=12, mew=2, label="thesis optimum (ν = 2)")
+        row[0].legend(fontsize=7, loc="lower right")
     fig.suptitle(title)
     fig.tight_layout()
     return _save(fig, path)
@@ -176,9 +208,16 @@ def longjump_analysis_figure(result, path):
     ax[1, 1].plot(tj * 1e3, c[:, 1] * deg, label="c23 (knee)")
     ax[1, 1].set_ylim(0, 60), ax[1, 1].set_ylabel("N m / deg"), ax[1, 1].set_xlabel("time (ms)")
     r = ax[1, 1].twinx()
-    r.plot(tj * 1e3, rc, "k:", label="R_C")
-    r.set_ylim(0, 2), r.set_ylabel("R_C")
-    ax[1, 1].legend(fontsize=7, loc="upper left"), ax[1, 1].set_title("Fig. 8")
+    r.plot(tj * 1e3, rc, "k:", label="R_C (right axis)")
+    for level in (0.4, 0.8):
+        r.axhline(level, color="0.5", lw=0.8, ls="--")
+    r.axvspan(0.3 * t_c * 1e3, 0.9 * t_c * 1e3, color="0.9", zorder=0)
+    finite = rc[np.isfinite(rc) & (tj >= 0.3 * t_c) & (tj <= 0.9 * t_c)]
+    r.set_ylim(0, max(2.0, 1.1 * float(np.max(finite))) if finite.size else 2.0), r.set_ylabel("R_C")
+    lines = ax[1, 1].get_legend_handles_labels()
+    more = r.get_legend_handles_labels()
+    ax[1, 1].legend(lines[0] + more[0], lines[1] + more[1], fontsize=7, loc="upper left")
+    ax[1, 1].set_title("Fig. 8 (dashed: R_C = 0.4, 0.8; grey: 0.3-0.9 t_C)", fontsize=9)
     if not result.inputs.get("wobbling"):  # the inverse dynamics of Fig. 4 is the rigid chain's
         td, f_mus, f_pas = analysis.force_decomposition(result, Chain(params.ONE_LEG_SEGMENTS))
         ax[2, 0].plot(t, result.grf[mask, 1] / 1e3, "k", lw=1.2, label="F_Y (model)")
@@ -201,6 +240,15 @@ def longjump_analysis_figure(result, path):
     return _save(fig, path)
 
 
+def _shade_no_takeoff(ax, x, y, grid):
+    """Grey where the two-segment leg does not take off (the knee reaches full extension during contact)."""
+    missing = np.isnan(grid)
+    if missing.any():
+        ax.contourf(x, y, missing.astype(float), levels=[0.5, 1.5], colors=["0.85"])
+        ax.text(0.98, 0.02, "grey: no take-off\n(knee fully stretched)", transform=ax.transAxes, ha="right",
+                va="bottom", fontsize=7)
+
+
 def twoseg_fig5(path: str | os.PathLike, grid: np.ndarray, alphas: Sequence[float],
                 speeds: Sequence[float]) -> np.ndarray:
     """Ch. IV Fig. 5: distance, take-off / touch-down energy and take-off angle over angle of attack x speed.
@@ -219,6 +267,7 @@ def twoseg_fig5(path: str | os.PathLike, grid: np.ndarray, alphas: Sequence[floa
                                       ("take-off angle (deg)", "%.0f"))):
         c = ax[k].contour(alphas, speeds, grid[k], levels=10, cmap="viridis")
         ax[k].clabel(c, fmt=fmt, fontsize=7)
+        _shade_no_takeoff(ax[k], alphas, speeds, grid[k])
         ax[k].set_xlabel("angle of attack (deg)"), ax[k].set_ylabel("approach speed (m/s)"), ax[k].set_title(label)
     best = np.asarray(alphas)[np.nanargmax(grid[0], axis=1)]
     ax[0].plot(best, speeds, "k+", ms=10)
@@ -245,6 +294,7 @@ def twoseg_fig6(path: str | os.PathLike, grids: dict, alphas: Sequence[float]) -
     for k, (name, (values, label, g)) in enumerate(grids.items()):
         c = ax[k].contour(alphas, values, g, levels=10, cmap="viridis")
         ax[k].clabel(c, fmt="%.1f", fontsize=7)
+        _shade_no_takeoff(ax[k], alphas, values, g)
         best = np.asarray(alphas)[np.nanargmax(g, axis=1)]
         ax[k].plot(best, values, "k+", ms=10)
         ax[k].set_xlabel("angle of attack (deg)"), ax[k].set_ylabel(label)
@@ -306,11 +356,19 @@ def threeseg_fig7(path, nus=np.linspace(0.1, 3.0, 30)):
             return (np.nan, np.nan, np.nan)
     rows = np.array([crit(nu) for nu in nus])
     fig, ax = plt.subplots(1, 3, figsize=(15, 4.2), dpi=110)
-    ax[0].plot(nus, rows[:, 0])
+    tab2 = {0.5: (0.483, 36.7, 100.8), 1.0: (0.464, 54.7, 135.8), 1.5: (0.442, 71.6, 157.5),
+            2.0: (0.414, 90.0, 171.0), 2.5: (0.380, 114.1, 178.2)}  # ch. III Tab. 2 (thesis values, for the eye)
+    tn = np.array(list(tab2))
+    tv = np.array(list(tab2.values()))
+    ax[0].plot(nus, rows[:, 0], label="leglab (Eq. A13)")
+    ax[0].plot(tn, tv[:, 0], "ko", mfc="none", label="thesis Tab. 2")
+    ax[0].legend(fontsize=8)
     ax[0].set_xlabel("ν"), ax[0].set_ylabel("λ2,Crit"), ax[0].set_title("A: critical middle-segment length")
     ax[1].plot(nus, rows[:, 2], label="φ0,Crit")
     ax[1].plot(nus, rows[:, 1], label="φB,Crit")
     ax[1].plot(nus, rows[:, 2] - rows[:, 1], label="Δφ,Crit")
+    ax[1].plot(tn, tv[:, 2], "ko", mfc="none", label="Tab. 2 φ0,Crit")
+    ax[1].plot(tn, tv[:, 1], "ks", mfc="none", label="Tab. 2 φB,Crit")
     ax[1].set_xlabel("ν"), ax[1].set_ylabel("angle (deg)"), ax[1].set_title("B: critical angles"), ax[1].legend()
     lam0 = np.array([ts.symmetric_leg_length(p, l2) if np.isfinite(p) else np.nan for p, l2 in zip(rows[:, 2], rows[:, 0])])
     lamb = np.array([ts.symmetric_leg_length(p, l2) if np.isfinite(p) else np.nan for p, l2 in zip(rows[:, 1], rows[:, 0])])
@@ -318,7 +376,7 @@ def threeseg_fig7(path, nus=np.linspace(0.1, 3.0, 30)):
     ax[2].plot(nus, lam0 - lamb, label="Δλ,Crit")
     ax[2].set_xlabel("ν"), ax[2].set_ylabel("relative leg length"), ax[2].set_title("C: critical lengths")
     ax[2].legend()
-    fig.suptitle("ch. III Fig. 7: type II bifurcation (Tab. 2 values on these curves)")
+    fig.suptitle("ch. III Fig. 7: type II bifurcation (open markers: thesis Tab. 2)")
     fig.tight_layout()
     _save(fig, path)
 
@@ -330,7 +388,7 @@ def threeseg_fig6_8(path, n: int = 60):
     Returns the type II mask (n_nu, n_lambda2) and the grids."""
     from leglab.analytic import threeseg as ts
     plt = _plt()
-    l2s = np.linspace(0.02, 0.5, n, endpoint=False)
+    l2s = np.linspace(0.02, 0.95, n)
     nus = np.linspace(0.05, 3.95, n)
     pb = np.full((2, n, n), np.nan)
     p0 = np.full((2, n, n), np.nan)
@@ -352,14 +410,26 @@ def threeseg_fig6_8(path, n: int = 60):
         im = a.pcolormesh(l2s, nus, np.where((data > 0) & (data < 180), data, np.nan), shading="auto", cmap="viridis")
         fig.colorbar(im, ax=a)
         a.set_title(title, fontsize=9)
-    ax[2].pcolormesh(l2s, nus, type2.astype(float), shading="auto", cmap="Greys", vmin=0, vmax=2)
-    ax[2].set_title("Fig. 8: type II bifurcation exists (grey); type I for every λ2 < 1/2", fontsize=9)
-    ax[5].axis("off")
+    region = np.where(type2, 2.0, 0.0) + (l2s[None, :] < 0.5)
+    ax[2].pcolormesh(l2s, nus, region, shading="auto", cmap="Greys", vmin=0, vmax=4)
+    ax[2].set_title("Fig. 8: type I (λ2 < 1/2, light), type II (dark)", fontsize=9)
     crit_nu = nus[nus < 4.0]
+    nu_line = np.linspace(0.26, 3.95, 200)
     for a in ax[:5]:
         a.plot([ts.lambda2_crit(float(v)) for v in crit_nu], crit_nu, "r", lw=1, label="λ2,Crit(ν)")
+        a.plot(1.0 / nu_line, nu_line, "c--", lw=1, label="λ2 = 1/ν")
+        low = nu_line[nu_line < 1.0]
+        a.plot(1.0 / (2.0 - low), low, "m:", lw=1.2, label="λ2 = 1/(2 − ν)")
+        a.axvline(0.5, color="0.4", lw=0.8)
+        a.set_xlim(l2s[0], l2s[-1]), a.set_ylim(nus[0], nus[-1])
         a.set_xlabel("λ2"), a.set_ylabel("ν")
-    ax[2].legend(fontsize=7)
+    ax[2].legend(fontsize=7, loc="upper right")
+    # the lambda2,Crit curve of Fig. 7A with the thesis's Tab. 2 points
+    ax[5].plot([ts.lambda2_crit(float(v)) for v in crit_nu], crit_nu, "r", label="leglab (Eq. A13)")
+    ax[5].plot([0.483, 0.464, 0.442, 0.414, 0.380], [0.5, 1.0, 1.5, 2.0, 2.5], "ko", mfc="none",
+               label="thesis Tab. 2")
+    ax[5].set_xlabel("λ2,Crit"), ax[5].set_ylabel("ν"), ax[5].legend(fontsize=7)
+    ax[5].set_title("Fig. 7A: λ2,Crit(ν)", fontsize=9)
     fig.tight_layout()
     _save(fig, path)
     return type2, l2s, nus
@@ -410,7 +480,7 @@ def threeseg_fig10b(path, phi0_deg: float = 170.0, lambda2: float = 0.42, nus=np
     ax.axvline(nu_crit, color="C3", ls="--", label=f"largest increase at ν = {nu_crit:.2f}")
     ax.axvline(1.7, color="0.5", ls=":", label="thesis: ν ≈ 1.7")
     ax.set_xlabel("ν"), ax.set_ylabel("working range Δλ"), ax.legend(fontsize=8)
-    ax.set_title(f"ch. III Fig. 10B analogue: φ0 = {phi0_deg:g}°, λ2 = {lambda2:g}, symmetric loading", fontsize=9)
+    ax.set_title(f"ch. III Fig. 10B: φ0 = {phi0_deg:g}°, λ2 = {lambda2:g}, symmetric loading (Eq. A10)", fontsize=9)
     fig.tight_layout()
     _save(fig, path)
     return nus, rows[:, 1], nu_crit
@@ -471,8 +541,14 @@ def sweep_figure(sweep: SweepResult, path: str | os.PathLike) -> str:
         ax.clabel(c, fmt=fmt, fontsize=7)
         ax.plot(s.optimum["alpha0_deg"], s.optimum["k"] / 1e3, "k+", ms=12, mew=2)
         ax.set_xlabel("angle of attack (deg)"), ax.set_ylabel("leg stiffness (kN/m)"), ax.set_title(label)
+    edge = [name for name, v, grid in (("angle", s.optimum["alpha0_deg"], s.alpha0_deg), ("stiffness", s.optimum["k"], s.k))
+            if v in (grid[0], grid[-1])]
+    note = f" (on the grid's {' and '.join(edge)} edge: the maximum may lie outside)" if edge else ""
+    for ax in axes:
+        ax.axhline(s.minimal_stiffness / 1e3, color="k", lw=0.8, ls="--")
     fig.suptitle(f"{s.model}: optimum {s.optimum['distance']:.2f} m at {s.optimum['alpha0_deg']:.1f} deg, "
-                 f"{s.optimum['k'] / 1e3:.1f} kN/m")
+                 f"{s.optimum['k'] / 1e3:.1f} kN/m{note}; dashed: minimal stiffness (99 % of the optimum) "
+                 f"{s.minimal_stiffness / 1e3:.1f} kN/m", fontsize=10)
     fig.tight_layout()
     with atomic_path(path, suffix=".png") as tmp:
         fig.savefig(tmp, format="png")

@@ -124,10 +124,11 @@ def muscle_peaks(result: SimulationResult):
     return out
 
 
-def force_decomposition(result: SimulationResult, chain):
+def force_decomposition(result: SimulationResult, chain, ball_acceleration: bool = True):
     """Ch. V Fig. 4: vertical GRF recomputed from the simulated (phi, phi') with either
     only the muscle torques (M01 = 0 and ball acceleration 0: 'muscle') or only the ball torque and the
-    ball acceleration (M12 = M23 = M34 = 0: 'no muscle').  Rigid model only.  Returns (t, F_muscle, F_no_muscle).
+    ball acceleration (M12 = M23 = M34 = 0: 'no muscle'; without ``ball_acceleration`` the ball torque M01 alone).
+    Rigid model only.  Returns (t, F_muscle, F_no_muscle).
     """
     mask, _ = contact_phase(result)
     t = result.t[mask]
@@ -136,6 +137,8 @@ def force_decomposition(result: SimulationResult, chain):
     torques = result.joint_torques[mask]
     ball_torque = result.ball_torque[mask]
     acc = np.gradient(result.ball_velocity[mask], t, axis=0)
+    if not ball_acceleration:
+        acc = np.zeros_like(acc)
     f_mus, f_pas = np.empty(t.size), np.empty(t.size)
     for k in range(t.size):
         phi, dphi = np.cumsum(theta[k]), np.cumsum(dtheta[k])

@@ -1,0 +1,174 @@
+"""Report section ch. II: spring-mass models of the long-jump take-off (thesis ch. II Results, Discussion)."""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from leglab.studies.scoring import Claim, about, above, below, plus_minus, printed, span
+
+SRC = "ch. II Results"
+
+
+def twomass_claims(r, fig: str = "") -> list:
+    """Claims of the two-mass model with the Tab. 1 means (``r``: its scipy result)."""
+    from leglab.physics.grf import grf_peaks
+    t, fy = r.t, r.grf[:, 1]
+    t_c = r.contact_time
+    passive, active = grf_peaks(t, fy, t_c) if t_c else (None, None)
+    ok = passive is not None and passive.time is not None and active.time is not None
+    rise = decay = depth = None
+    share_dp = None
+    if ok:
+        between = (t >= passive.time) & (t <= active.time)
+        k_min = np.flatnonzero(between)[int(np.argmin(fy[between]))]
+        rise, decay = passive.time, float(t[k_min] - passive.time)
+        depth = float(fy[k_min] / min(passive.value, active.value))
+        early = t <= t[k_min]
+        weight = r.inputs["mass"] * 9.81
+        share_dp = 100 * np.trapezoid(fy[early] - weight, t[early]) / np.trapezoid(fy - weight, t)
+    # direction of the GRF against the leg (contact point -> body mass m1) in the first 40 ms
+    leg = r.m1
+    ang = np.degrees(np.abs(np.arctan2(r.grf[:, 0], r.grf[:, 1]) - np.arctan2(leg[:, 0], leg[:, 1])))
+    first = (t <= 0.040) & (np.hypot(*r.grf.T) > 100.0)
+    r0 = r.inputs["leg_length"]
+    share = None if r.passive_momentum_share is None else 100 * r.passive_momentum_share
+    return [
+        Claim("two-mass model: passive peak", span(4.0, 8.0, "4–8 kN (measured; ch. II: the model describes the "
+              "measured forces)"), None if not ok else passive.value / 1e3, "kN", "ch. V Results (experiment), "
+              "ch. II Fig. 8A", "the Tab. 1 means give a short, high impact (8.07 kN at 11 ms)", figure=fig),
+        Claim("two-mass model: passive peak time", below(40.0, "within the first 30–40 ms"),
+              None if not ok else passive.time * 1e3, "ms", "ch. V Results (experiment), ch. II Fig. 8A", figure=fig),
+        Claim("two-mass model: the GRF rises gradually over the first 10 ms (passive peak not before 10 ms)",
+              above(10.0, "gradual rise within the first 10 ms"), rise if rise is None else rise * 1e3, "ms",
+              "ch. II Results (requirement 1 of Eq. 6)", figure=fig),
+        Claim("two-mass model: the passive peak is symmetric in time (decay to the following minimum / rise; "
+              "'symmetric' read as 0.8–1.25)", span(0.8, 1.25, "symmetric"),
+              None if not ok else decay / rise, "", "ch. II Results (requirement 2)",
+              "" if not ok else f"rise {1e3 * rise:.1f} ms, decay to the following minimum {1e3 * decay:.1f} ms",
+              figure=fig),
+        Claim("two-mass model: passive and active peaks are clearly separated (minimum between them / the lower "
+              "peak; 'clearly' read as < 0.9)", below(0.9, "clearly separated"), depth, "",
+              "ch. II Results (requirement 3)", figure=fig),
+        Claim("two-mass model: active peak", span(2.5, 4.5, "2.5–4.5 kN (measured)"),
+              None if not ok else active.value / 1e3, "kN", "ch. V Results (experiment), ch. II Fig. 8A", figure=fig),
+        Claim("two-mass model: active peak time / t_C", about(0.5, "at about half contact time"),
+              None if not ok else active.time / t_c, "", "ch. V Results (experiment)", figure=fig),
+        Claim("two-mass model: share of the vertical impulse before the minimum after the passive peak",
+              printed("25"), share, "%", "ch. II Discussion (general significance)",
+              "leglab cuts the passive phase at the minimum between the peaks; measured as a share of the change in "
+              "momentum ∫(F_y − mg) instead it is " + ("–" if share_dp is None else f"{share_dp:.1f} %"), figure=fig),
+        Claim("two-mass model: the GRF turns away from the leg axis in the first 40 ms (largest angle; "
+              "'significant' read as > 5°)", above(5.0, "significant deviations"),
+              float(np.max(ang[first])) if first.any() else None, "°", SRC, figure=fig),
+        Claim("two-mass model: leg shortening Δr_MAX / r0", about(15.0, "about 15 %"),
+              100 * r.max_leg_shortening / r0, "%", "ch. II Discussion",
+              f"with the Tab. 1 means the two-mass leg shortens {100 * r.max_leg_shortening:.1f} cm against its rest "
+              "length; the thesis's figures may be the measured (cinematographic) shortening", figure=fig),
+        Claim("two-mass model: leg shortening Δr_MAX", about(17.0, "ca. 17 cm (jumping)"),
+              100 * r.max_leg_shortening, "cm", "ch. II Discussion", "see Δr_MAX / r0", figure=fig),
+        Claim("two-mass model (Tab. 1 means): jump distance", plus_minus(5.49, 0.86, "5.49 ± 0.86 m (the 30 jumps)"),
+              r.distance, "m", "ch. II Methods"),
+    ]
+
+
+def simple_claims(r, fig: str = "") -> list:
+    """Fig. 4B: the simple model's active peak is either too short or too high (``r``: the Tab. 1 simple model)."""
+    value, why = None, ""
+    if r.contact_time:
+        value = max(r.peak_force / 4500.0, 0.120 / r.contact_time)
+        why = (f"with k = {r.inputs['k'] / 1e3:g} kN/m the peak is {r.peak_force / 1e3:.2f} kN and the contact "
+               f"{1e3 * r.contact_time:.0f} ms: inside the measured ranges")
+    return [Claim("Fig. 4B: the simple model's peak is too short or too high: max(peak / 4.5 kN, 120 ms / t_C), "
+                  "against the measured active peak ≤ 4.5 kN and contact ≥ 120 ms", above(1.0, "too short or too "
+                  "high"), value, "", "ch. II Fig. 4B", why if value is not None and value <= 1 else "",
+                  figure=fig)]
+
+
+def sweep_claims(simple, leng, r_simple, r_leng, grid_note: str) -> list:
+    """Fig. 5 claims from the simple and lengthening sweeps and the Tab. 1 runs of both models."""
+    def best(s):
+        return float(np.nanmax(s.distance))
+
+    def edge_margin(s):  # the optimum's margin over the best jump at either end of the angle grid
+        return best(s) - max(np.nanmax(s.distance[:, 0]), np.nanmax(s.distance[:, -1]))
+    hi_k = float(np.nanmax(simple.distance[-1]))
+    src = "ch. II Fig. 5"
+    i_lo = int(np.argmin(np.abs(simple.k - simple.minimal_stiffness)))
+    k10 = int(np.argmin(np.abs(simple.k - 10e3)))
+    i_tab = int(np.argmin(np.abs(simple.k - r_simple.inputs["k"])))
+    at10 = 100 * (float(np.nanmax(simple.distance[k10])) / best(simple) - 1)
+    f_opt = leng.max_active_force[tuple(np.unravel_index(np.nanargmax(leng.distance), leng.distance.shape))]
+    return [
+        Claim("simple model: minimal stiffness for the optimum (99 % of the sweep's best)",
+              about(10.0, "about 10 kN/m"), simple.minimal_stiffness / 1e3, "kN/m", "General Discussion, ch. II "
+              "Fig. 5A", f"at {simple.k[k10] / 1e3:.1f} kN/m the best jump is {at10:.2f} % below the optimum (the 99 % "
+              "criterion is leglab's reading of 'minimal stiffness')", grid=grid_note, figure="ch2_fig5_simple.png"),
+        Claim("simple model: an optimal angle of attack exists (the optimum's margin over the best jump at either "
+              "end of the angle grid)", above(0.0, "an optimum"), edge_margin(simple), "m", src, grid=grid_note,
+              figure="ch2_fig5_simple.png"),
+        Claim("simple model: above the minimal stiffness the distance stays nearly constant or decreases slightly "
+              "(best jump at the stiffest leg against the optimum; read as −5 to 0 %)",
+              span(-5.0, 0.0, "nearly constant, even decreases slightly"), 100 * (hi_k / best(simple) - 1), "%",
+              src, grid=grid_note, figure="ch2_fig5_simple.png"),
+        Claim("simple model: a stiffer leg needs a steeper angle (best angle at the stiffest leg minus at the minimal "
+              "stiffness)", above(0.0, "steeper"), float(simple.best_alpha_per_k[-1] - simple.best_alpha_per_k[i_lo]),
+              "°", "General Discussion", grid=grid_note, figure="ch2_fig5_simple.png"),
+        Claim("leg lengthening shifts the close-to-optimum jumps to larger angles of attack (best angle at the Tab. 1 "
+              "stiffness, lengthening minus simple)", above(0.0, "larger angles"),
+              float(leng.best_alpha_per_k[i_tab] - simple.best_alpha_per_k[i_tab]), "°", "ch. II Results, Fig. 5D",
+              grid=grid_note, figure="ch2_fig5_lengthening.png"),
+        Claim("leg lengthening shifts the optimum to a low stiffness (stiffness of the lengthening optimum minus the "
+              "simple model's minimal stiffness)", below(0.0, "shifts to low stiffness"),
+              (leng.optimum["k"] - simple.minimal_stiffness) / 1e3, "kN/m", "ch. II Results, Fig. 5D",
+              f"the lengthening optimum ({leng.optimum['distance']:.2f} m at α0 = {leng.optimum['alpha0_deg']:.1f}°, "
+              f"k = {leng.optimum['k'] / 1e3:.1f} kN/m) lies on the grid's flattest angle", grid=grid_note,
+              figure="ch2_fig5_lengthening.png"),
+        Claim("leg lengthening predicts longer jumps (best distance, lengthening minus simple)",
+              above(0.0, "longer jumps"), best(leng) - best(simple), "m", "ch. II Fig. 5 caption", grid=grid_note,
+              figure="ch2_fig5_lengthening.png"),
+        Claim("very long jumps need higher active forces (peak force at the lengthening optimum minus at the Tab. 1 "
+              "jump)", above(0.0, "higher forces"), None if r_leng.peak_force is None or math.isnan(f_opt)
+              else (float(f_opt) - r_leng.peak_force) / 1e3, "kN", "ch. II Results, Fig. 5F", grid=grid_note,
+              figure="ch2_fig5_lengthening.png"),
+        Claim("leg lengthening gives longer contact times (Tab. 1 values; lengthening minus simple)",
+              above(0.0, "longer contact"), None if not (r_leng.contact_time and r_simple.contact_time)
+              else 1e3 * (r_leng.contact_time - r_simple.contact_time), "ms", "ch. II Results",
+              figure="ch2_fig6a_lengthening.png"),
+    ]
+
+
+def run(out: Path, quick: bool, sec) -> None:
+    from leglab.analytic import springmass as sm
+    from leglab.outputs import figures, render
+    n = 12 if quick else 36
+    alphas, ks = np.linspace(30, 85, n), np.linspace(4e3, 40e3, n)
+    note = f"{n} × {n} grid (α0 30–85°, k 4–40 kN/m)"
+    ex = "serial" if quick else "process"
+    simple = sm.sweep("simple", alpha0_deg=alphas, k=ks, v0=8.2, executor=ex)
+    figures.sweep_figure(simple, out / "ch2_fig5_simple.png")
+    sec.figures.append(("ch2_fig5_simple.png", "Fig. 5 A–C (simple spring-mass model, v0 = 8.2 m/s): distance, leg "
+                                               "shortening and force over stiffness and angle of attack"))
+    leng = sm.sweep("lengthening", alpha0_deg=alphas, k=ks, v0=8.2, executor=ex)
+    figures.sweep_figure(leng, out / "ch2_fig5_lengthening.png")
+    sec.figures.append(("ch2_fig5_lengthening.png", "Fig. 5 D–F (spring-mass model with leg lengthening)"))
+    m = 6 if quick else 12
+    two = sm.sweep("twomass", alpha0_deg=np.linspace(40, 80, m), k=np.linspace(5e3, 40e3, m), v0=8.2, executor=ex)
+    figures.sweep_figure(two, out / "ch2_fig5_twomass.png")
+    sec.figures.append(("ch2_fig5_twomass.png", "Fig. 5 G–I (two-mass model with the wobbling mass)"))
+    simple_r = sm.simulate("simple")
+    render.grf_figure(simple_r, out / "ch2_fig4b_simple.png", title="simple spring-mass model, Tab. 1 stiffness "
+                      "(ch. II Fig. 4B)", bands={"measured active peak 2.5–4.5 kN": (2500, 4500)})
+    sec.figures.append(("ch2_fig4b_simple.png", "Fig. 4B: GRF of the simple spring-mass model"))
+    sec.claims += simple_claims(simple_r, "ch2_fig4b_simple.png")
+    lr = sm.simulate("lengthening")
+    render.grf_figure(lr, out / "ch2_fig6a_lengthening.png", title="spring-mass model with leg lengthening "
+                      "(ch. II Fig. 6A)", bands={"measured active peak 2.5–4.5 kN": (2500, 4500)})
+    sec.figures.append(("ch2_fig6a_lengthening.png", "Fig. 6A: GRF of the spring-mass model with leg lengthening"))
+    sec.claims += sweep_claims(simple, leng, simple_r, lr, note)
+    r = sm.simulate("twomass")
+    render.grf_figure(r, out / "ch2_fig8a_twomass.png", title="two-mass model, Tab. 1 means (ch. II Fig. 8A)",
+                      bands={"passive 4–8 kN (exp.)": (4000, 8000), "active 2.5–4.5 kN": (2500, 4500)})
+    sec.figures.append(("ch2_fig8a_twomass.png", "Fig. 8A: GRF of the two-mass model with the Tab. 1 mean values"))
+    sec.claims += twomass_claims(r, "ch2_fig8a_twomass.png")

@@ -1,0 +1,272 @@
+"""Report section ch. IV: the two-segment leg with one Hill-type knee extensor (thesis ch. IV Results, Discussion)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from leglab.studies.chapters import plotting
+from leglab.studies.scoring import Claim, about, above, below, printed, span
+
+SPEEDS = (6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 12.0)   # ch. IV Fig. 7's speeds (m/s)
+
+
+def _sim(**kw):
+    from leglab.analytic import twoseg as tw
+    return tw.simulate(rtol=1e-8, atol=1e-10, **kw)
+
+
+def best_alpha(alphas, **kw):
+    """(best angle of attack in deg, its distance in m, its result) over ``alphas`` on the grid (v0y = 0 unless
+    given), or (None, None, None) if no angle takes off."""
+    kw.setdefault("v0y", 0.0)
+    runs = [(a, _sim(alpha0_deg=float(a), **kw)) for a in alphas]
+    runs = [(a, r) for a, r in runs if r.distance is not None]
+    if not runs:
+        return None, None, None
+    a, r = max(runs, key=lambda ar: ar[1].distance)
+    return float(a), float(r.distance), r
+
+
+def fig2_claims(r, fig: str = "") -> list:
+    """Claims of the Fig. 2 case (ch. IV Results, Figs. 2-4) from its two-segment result ``r``."""
+    from leglab.analytic import twoseg as tw
+    src = "ch. IV Results"
+    t, f, v = r.t, r.fse["knee_extensor"], r.v_ce
+    t_c = r.contact_time
+    w = tw.work_loops(r)
+    absorbed, net = w["absorbed"], w["work"]
+    released = {k: absorbed[k] - net[k] for k in absorbed}
+    # the SE energy that reaches the point mass: at each instant the SE's release, less what the CE takes up then
+    p_se, p_mtc = w["power"]["SE"], w["power"]["MTC"]
+    se_to_mass = float(np.trapezoid(np.clip(np.minimum(-p_se, -p_mtc), 0.0, None), t))
+    # the tendon is at slack length at touch-down and at the take-off event (both by definition): inside them
+    inside = (t > 0.001) & (t < t_c - 0.001) if t_c else np.zeros(t.size, bool)
+    # CE lengthening phase (v_CE > 0): its first start and last end; the final concentric phase's duration
+    lengthening = np.flatnonzero(v > 0)
+    l_start = float(t[lengthening[0]] * 1e3) if lengthening.size else None
+    l_end = float(t[lengthening[-1]] * 1e3) if lengthening.size else None
+    final_short = float((t_c - t[lengthening[-1]]) * 1e3) if lengthening.size and t_c else None
+    # the leg's force-length curve after maximal knee flexion (shortest leg): straight-line fit
+    k_min = int(np.argmin(r.leg_length))
+    x, y = r.leg_length[k_min:], r.f_g[k_min:]
+    r2 = None
+    if x.size > 3:
+        fit = np.polyval(np.polyfit(x, y, 1), x)
+        r2 = float(1.0 - np.sum((y - fit) ** 2) / np.sum((y - y.mean()) ** 2))
+    ke0 = 0.5 * r.inputs["mass"] * (r.inputs["v0x"] ** 2 + r.inputs["v0y"] ** 2)
+    lost = r.energy_lost
+    return [
+        Claim("Fig. 2 case: jump distance", printed("6.3"), r.distance, "m", "ch. IV Fig. 2",
+              "the patella moment arm (not given in the thesis) is calibrated to this distance "
+              "(leglab.analytic.twoseg.calibrate_moment_arm)", kind="calibrated", figure=fig),
+        Claim("Fig. 2 case: take-off angle", about(14.0, "approximately 14°"), r.takeoff_angle_deg, "°", src,
+              figure=fig),
+        Claim("Fig. 2 case: leg-force peak in the first 20 ms", about(5.0, "up to approximately 5 kN"),
+              None if r.first_peak is None else r.first_peak / 1e3, "kN", src, figure=fig),
+        Claim("Fig. 2 case: the muscle force reaches its maximum by 15 ms after touch-down", below(15.0, "by 15 ms"),
+              float(t[np.argmax(f)] * 1e3), "ms", src, figure=fig),
+        Claim("Fig. 2 case: the muscle force peaks when the fibres stretch fastest (|t(max F) − t(max v_CE)|; "
+              "'when' read as within 2 ms)", below(2.0, "same instant"), abs(float(t[np.argmax(f)] - t[np.argmax(v)]))
+              * 1e3, "ms", src, figure=fig),
+        Claim("Fig. 2B: the tendon strain stays positive during contact (its minimum before the take-off event, "
+              "where it returns to 0 by definition)", above(0.0, "positive during the whole contact"),
+              float(np.min(r.se_strain[inside])) if inside.any() else None, "", src, figure=fig),
+        Claim("Fig. 2B: duration of the final concentric phase of the fibres", span(30.0, 35.0, "last 30 (caption) "
+              "– 35 ms (text)"), final_short, "ms", src, figure=fig),
+        Claim("Fig. 2B: the fibres start lengthening at", about(10.0, "approximately 10 ms"), l_start, "ms", src,
+              "the caption's 'concentric only within the first 10 ms' holds; the text's 'approximately 10 ms' start "
+              "of lengthening does not", figure=fig),
+        Claim("Fig. 2B: the fibres stop lengthening at", about(80.0, "approximately 80 ms"), l_end, "ms", src,
+              figure=fig),
+        Claim("energy lost in contact", about(280.0, "approximately 280 J"), lost, "J", src, figure=fig),
+        Claim("energy lost / total muscle work (work absorbed + work released by the MTC)", about(44.0, "44 %"),
+              None if lost is None else 100 * lost / (absorbed["MTC"] + released["MTC"]), "%", src,
+              f"MTC work absorbed {absorbed['MTC']:.0f} J, released {released['MTC']:.0f} J; 'total muscle work' read "
+              "as their sum (280 J / 44 % = 636 J)", figure=fig),
+        Claim("energy lost / initial kinetic energy", about(9.0, "9 %"), None if lost is None else 100 * lost / ke0,
+              "%", src, figure=fig),
+        Claim("share of the energy taken up by the CE that it gives back", printed("8"),
+              100 * released["CE"] / absorbed["CE"] if absorbed["CE"] > 0 else None, "%", src, figure=fig),
+        Claim("share of the energy stored in the SE that is reused (SE release less the CE's simultaneous uptake, "
+              "over the SE's stored energy)", about(80.0, "approximately 80 %"),
+              100 * se_to_mass / absorbed["SE"] if absorbed["SE"] > 0 else None, "%", src,
+              "the thesis's 'the remainder was absorbed by the CE' is read as the CE's uptake while the SE recoils",
+              figure=fig),
+        Claim("Fig. 3B: the leg shows a negative work loop (net work done on the leg)", above(0.0, "negative loop"),
+              net["leg"], "J", src, figure=fig),
+        Claim("Fig. 3B: after maximal knee flexion the leg's force-length curve is almost linear (R² of a line; "
+              "'almost linear' read as R² ≥ 0.95)", above(0.95, "almost linear"), r2, "", src, figure=fig),
+    ]
+
+
+#: ch. IV Results (sensitivity): (label, overrides, how the thesis states the change in distance)
+SENSITIVITY = (("v_MAX × 2", dict(strain_rate_max=28.0), below(1.0, "less than 1 %")),
+               ("v_MAX × 0.5", dict(strain_rate_max=7.0), below(1.0, "less than 1 %")),
+               ("tendon compliance × 2", dict(tendon_compliance=2.0), below(3.0, "less than 3 %")),
+               ("tendon compliance × 0.5", dict(tendon_compliance=0.5), below(3.0, "less than 3 %")),
+               ("m_MTC × 0.5", dict(m_mtc=2.0), printed("−24")), ("m_MTC × 2", dict(m_mtc=8.0), printed("+25")),
+               ("σ_MAX × 0.5", dict(sigma_max=150e3), printed("−22")),
+               ("σ_MAX × 2", dict(sigma_max=600e3), printed("+35")),
+               ("N_ECC 1.4", dict(n_ecc=1.4), printed("−8")), ("N_ECC 2.2", dict(n_ecc=2.2), printed("+8")))
+
+
+def sensitivity_claims(base=None, **fixed) -> list:
+    """The distance's sensitivity to muscle properties around the Fig. 2 case (ch. IV Results); ``fixed``
+    overrides the case (a test's wrong input)."""
+    from leglab.analytic import twoseg as tw
+    d0 = (base or tw.simulate(**fixed)).distance
+    out = []
+    for label, kw, stated in SENSITIVITY:
+        d = tw.simulate(**{**fixed, **kw}).distance
+        change = None if d is None or d0 is None else 100 * (d / d0 - 1)
+        if stated.form == "inequality" and change is not None:
+            change = abs(change)   # "less than x %" bounds the size of the change
+        why = "" if change is None else (f"distances {d0:.3f} → {d:.3f} m; cause of the difference not isolated")
+        out.append(Claim(f"change of the distance for {label}" + (" (its size)" if stated.form == "inequality" else ""),
+                         stated, change, "%", "ch. IV Results (sensitivity)", why))
+    return out
+
+
+def knee_angle_claims(base=None, **fixed) -> list:
+    """Touch-down knee angle 160° and 150° against the Fig. 2 case's 170° (ch. IV Results)."""
+    from leglab.analytic import twoseg as tw
+    r0 = base or tw.simulate(**fixed)
+    out = []
+    for knee, (dd, da, de) in ((160.0, ("−19", "−2", "+1.7")), (150.0, ("−38", "−4", "+3.2"))):
+        r = tw.simulate(**{**fixed, "knee0_deg": knee})
+        ok = r.distance is not None and r0.distance is not None
+        src = "ch. IV Results (initial knee angle)"
+        why = ("" if not ok else f"distance {r0.distance:.3f} → {r.distance:.3f} m; the patella moment arm is "
+               "calibrated at φ0 = 170° only (cause of the difference not isolated)")
+        out += [Claim(f"φ0 = {knee:g}°: change of the distance", printed(dd),
+                      100 * (r.distance - r0.distance) if ok else None, "cm", src, why),
+                Claim(f"φ0 = {knee:g}°: change of the take-off angle", printed(da),
+                      r.takeoff_angle_deg - r0.takeoff_angle_deg if ok else None, "°", src, why),
+                Claim(f"φ0 = {knee:g}°: change of take-off / touch-down energy", printed(de),
+                      100 * (r.energy_ratio - r0.energy_ratio) if ok else None, "% points", src, why)]
+    return out
+
+
+def speed_claims(alphas, grid_note, fig="", **fixed) -> tuple[list, list]:
+    """Fig. 5/7: the optimal angle of attack per speed, the energy change there, low-speed behaviour and the take-off
+    angle's dependence on the angle of attack.  Returns (claims, best angle per speed of :data:`SPEEDS`)."""
+    out, best, ratio = [], [], []
+    for v in SPEEDS:
+        a, _, r = best_alpha(alphas, v0x=v, **fixed)
+        best.append(a)
+        ratio.append(None if r is None else 100 * (r.energy_ratio - 1))
+        out.append(Claim(f"Fig. 7: optimal angle of attack at {v:g} m/s", span(65.0, 70.0, "approximately 65–70°"),
+                         a, "°", "ch. IV Fig. 5, 7", grid=grid_note, figure=fig))
+    r9 = ratio[SPEEDS.index(9.0)]
+    out.append(Claim("Fig. 5B: size of the energy change at the optimal angle (9 m/s)",
+                     below(5.5, "approximately ± 5 % (about 5 → ≤ 5.5)"), None if r9 is None else abs(r9), "%",
+                     "ch. IV Fig. 5B", grid=grid_note))
+    finite = [(x, v) for x, v in zip(ratio, SPEEDS) if x is not None]
+    worst = max(finite) if finite else (None, None)
+    out.append(Claim("Fig. 5B: above 5 m/s the optimum loses energy (largest energy change at the optimum, 6–12 m/s)",
+                     below(0.0, "net loss"), worst[0], "%", "ch. IV Fig. 5B",
+                     "" if worst[0] is None else f"largest at {worst[1]:g} m/s", grid=grid_note))
+    a4, _, r4 = best_alpha(np.arange(60.0, 88.1, alphas[1] - alphas[0]), v0x=4.0, **fixed)
+    out += [Claim("Fig. 5B: at a low speed (4 m/s) the optimum gains energy (take-off / touch-down − 1)",
+                  above(0.0, "net positive work"), None if r4 is None else 100 * (r4.energy_ratio - 1), "%",
+                  "ch. IV Fig. 5B", grid=grid_note),
+            Claim("Fig. 5B: at a low speed (4 m/s) the optimal angle is steeper than 70°", above(70.0, "> 70°"), a4,
+                  "°", "ch. IV Fig. 5B", "the 4 m/s optimum already gains energy at this flatter angle",
+                  grid=grid_note)]
+    for v, stated, words in ((6.0, above(0.0, "increases for flatter angles"), "increases"),
+                             (11.0, below(1.0, "insensitive or decreasing slightly"), "does not increase (< 1°)")):
+        r60, r70 = _sim(alpha0_deg=60.0, v0x=v, v0y=0.0, **fixed), _sim(alpha0_deg=70.0, v0x=v, v0y=0.0, **fixed)
+        ok = r60.distance is not None and r70.distance is not None
+        out.append(Claim(f"Fig. 5C: at {v:g} m/s the take-off angle {words} from α0 = 70° to 60° (difference)",
+                         stated, r60.takeoff_angle_deg - r70.takeoff_angle_deg if ok else None, "°", "ch. IV Fig. 5C"))
+    return out, best
+
+
+def design_claims(alphas, grid_note, fig="", **fixed) -> list:
+    """Fig. 6: the optimal angle and distance for muscle designs the thesis names (ch. IV Results)."""
+    src = "ch. IV Fig. 6, Results"
+    out = []
+    for m in (4.0, 6.0, 8.0):
+        a, _, _ = best_alpha(alphas, **{**fixed, "m_mtc": m})
+        out.append(Claim(f"Fig. 6A: optimal angle of attack at m_MTC = {m:g} kg", about(65.0, "approximately 65°"), a,
+                         "°", src, grid=grid_note, figure=fig))
+    a, _, _ = best_alpha(alphas, **{**fixed, "area_ratio": 100.0})
+    out.append(Claim("Fig. 6B: optimal angle of attack at R_A = 100", span(65.0, 70.0, "approximately 65–70°"), a,
+                     "°", src, grid=grid_note, figure=fig))
+    a, _, _ = best_alpha(np.arange(60.0, 85.1, alphas[1] - alphas[0]), **{**fixed, "area_ratio": 25.0})
+    out.append(Claim("Fig. 6B: thick tendons (R_A = 25 < 30) shift the optimum to steeper angles",
+                     above(70.0, "more than 70°"), a, "°", src, "the optimum shifts to steeper angles but stops at "
+                     "70° (not more) on this grid", grid=grid_note, figure=fig))
+    for rl, (d_stated, a_stated) in ((0.01, (above(9.0, "more than 9 m"), span(60.0, 65.0, "60–65°"))),
+                                     (0.05, (about(9.0, "approximately 9 m"), about(60.0, "approximately 60°"))),
+                                     (0.15, (printed("6.7"), span(65.0, 70.0, "65–70°")))):
+        a, d, _ = best_alpha(np.arange(50.0, 80.1, alphas[1] - alphas[0]), **{**fixed, "fibre_ratio": rl})
+        out += [Claim(f"Fig. 6C: distance at R_ℓ = {100 * rl:g} % (best angle)", d_stated, d, "m", src,
+                      "cause of the difference not isolated (the R_ℓ trend of Fig. 6C is reproduced: shorter fibres "
+                      "jump farther)", grid=grid_note, figure=fig),
+                Claim(f"Fig. 6C: optimal angle of attack at R_ℓ = {100 * rl:g} %", a_stated, a, "°", src,
+                      grid=grid_note, figure=fig)]
+    return out
+
+
+def run(out: Path, quick: bool, sec) -> None:
+    from leglab.analytic import springmass as sm
+    from leglab.analytic import twoseg as tw
+    from leglab.outputs import figures
+    r = tw.simulate()
+    figures.twoseg_figures(r, out / "ch4_figs2-4.png")
+    sec.figures.append(("ch4_figs2-4.png", "Figs. 2–4: GRF and MTC force, CE and SE strain, work loops, power (the "
+                                           "ch. IV case)"))
+    sec.claims += fig2_claims(r, "ch4_figs2-4.png")
+    sec.claims += sensitivity_claims(r)
+    sec.claims += knee_angle_claims(r)
+    step = 2.5 if quick else 1.0
+    note = f"angle of attack grid {step:g}°"
+    alphas = np.arange(55.0, 80.1, step)
+    a5 = np.arange(50.0, 85.1, 5.0 if quick else 2.5)
+    speeds = np.arange(5.0, 12.1, 1.0)
+    figures.twoseg_fig5(out / "ch4_fig5.png", tw.speed_angle_grid(a5, speeds), a5, speeds)
+    sec.figures.append(("ch4_fig5.png", "Fig. 5: distance, energy ratio and take-off angle over angle of attack and "
+                                        "approach speed"))
+    claims, best = speed_claims(alphas, note, "ch4_fig7_alpha_opt.png")
+    sec.claims += claims
+    figures.twoseg_fig6(out / "ch4_fig6.png", tw.design_angle_grids(a5), a5)
+    sec.figures.append(("ch4_fig6.png", "Fig. 6: distance over angle of attack and muscle design (m_MTC, R_A, R_l)"))
+    sec.claims += design_claims(alphas, note, "ch4_fig6.png")
+    sm_alphas = np.arange(20.0, 80.1, step)
+    best_sm, best_fl = [], []
+    for v in SPEEDS:  # the thesis's spring-mass comparison: leg stiffness 16 kN/m (ch. IV Fig. 7, +)
+        d = [sm.simulate("simple", k=16e3, alpha0_deg=a, v0=v).distance or np.nan for a in sm_alphas]
+        best_sm.append(float(sm_alphas[int(np.nanargmax(d))]))
+        best_fl.append(best_alpha(alphas, v0x=v, fl_opt_ratio=1.4)[0])  # with force-length, l_opt = 1.4 l_f (x)
+    _fig7(SPEEDS, best, best_sm, best_fl, out / "ch4_fig7_alpha_opt.png")
+    sec.figures.append(("ch4_fig7_alpha_opt.png", "Fig. 7: optimal angle of attack against speed: two-segment leg, "
+                                                  "spring-mass model (16 kN/m), and the leg with a force-length "
+                                                  "relation (ℓ_opt = 1.4 ℓ_f)"))
+    spread = (lambda xs: None if None in xs else max(xs) - min(xs))
+    s2, s_sm, s_fl = spread(best), spread(best_sm), spread(best_fl)
+    sec.claims += [
+        Claim("Fig. 7: a force-length relation (ℓ_opt = 1.4 ℓ_f) increases the speed dependency of the optimal angle "
+              "(spread over 6–12 m/s, with minus without)", above(0.0, "slightly increased"),
+              None if None in (s2, s_fl) else s_fl - s2, "°", "ch. IV Discussion", grid=note,
+              figure="ch4_fig7_alpha_opt.png"),
+        Claim("Fig. 7: the spring-mass model's (16 kN/m) optimal angle depends more on speed than the two-segment "
+              "leg's (spread over 6–12 m/s, spring-mass minus two-segment)",
+              above(0.0, "constant stiffness: not robust"), None if None in (s2, s_sm) else s_sm - s2, "°",
+              "ch. IV Discussion, Fig. 7", grid=note, figure="ch4_fig7_alpha_opt.png"),
+    ]
+
+
+def _fig7(speeds, best, best_sm, best_fl, path):
+    plt = plotting.plt()
+    fig, ax = plt.subplots(figsize=(7.5, 4.2), dpi=110)
+    ax.axhspan(65, 70, color="C1", alpha=0.2, label="thesis (two-segment): 65–70°")
+    ax.plot(speeds, best, "o-", label="two-segment leg")
+    ax.plot(speeds, best_sm, "s--", label="spring-mass, k = 16 kN/m")
+    ax.plot(speeds, [np.nan if b is None else b for b in best_fl], "x:", label="with force-length, ℓ_opt = 1.4 ℓ_f")
+    ax.set_xlabel("approach speed (m/s)"), ax.set_ylabel("optimal angle of attack (deg)")
+    ax.set_title("ch. IV Fig. 7: optimal angle of attack", fontsize=10)
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    fig.tight_layout()
+    plotting.save(fig, path)

@@ -1,0 +1,326 @@
+"""Report section ch. V: the long jumper in MuJoCo (thesis ch. V Results, Discussion, Figs. 2-8)."""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from leglab.studies.chapters import plotting
+from leglab.studies.scoring import Claim, about, above, below, exact, printed, span
+
+_STIFF = ("the default's stimulation is the global optimum of the identified model: five preactivations near their "
+          "q → 1 feasibility bound (docs/discussion.md, docs/verdict.json)")
+
+# the measured cause of a miss, by whether the thesis's own stimulation (params.THESIS_OPTIMUM_ONSETS) reproduces
+# the claim in the same model (the report prints that run's value beside each miss)
+_OPT = "the stimulation: the thesis's own stimulation reproduces it in this model"
+_MODEL = "the model: the thesis's own stimulation misses it too in this model (cause not isolated further)"
+
+#: Thesis ch. V claims on the default (rigid) long jumper: (key of :func:`jump_values`, stated value, label, unit,
+#: source, measured cause of a miss ("" where leglab reproduces it)).  tests/test_longjump.py asserts each (misses
+#: as strict xfails, so that a fix shows).
+JUMP_TARGETS = (
+    ("distance_m", printed("5.72"), "jump distance", "m", "ch. V Fig. 2",
+     "the global optimum jumps farther (6.05 m, 23 of 24 starts within 1 mm); the thesis's own stimulation gives "
+     "5.52 m in this model (docs/discussion.md)"),
+    ("contact_time_ms", about(115.0, "about 115 ms"), "contact time", "ms", "ch. V Results", ""),
+    ("passive_peak_kN", span(4.0, 8.0, "4000–8000 N, described precisely"), "passive peak (largest local maximum "
+     "in the first half of contact)", "kN", "ch. V Results", _STIFF + " (9.5 kN); the thesis's stimulation gives 5.5 kN"),
+    ("passive_peak_ms", below(40.0, "within the first 30–40 ms"), "passive peak time", "ms", "ch. V Results", ""),
+    ("active_peak_kN", span(2.5, 4.5, "2500–4500 N"), "active peak", "kN", "ch. V Results", ""),
+    ("active_peak_rel", below(0.5, "somewhat earlier than the measured half contact time"), "active peak time / t_C",
+     "", "ch. V Results", ""),
+    ("k_act_kN_per_m", printed("17.8"), "active leg stiffness k_ACT", "kN/m", "ch. V Fig. 3",
+     _STIFF + "; the thesis's stimulation gives 28.9 kN/m"),
+    ("stv_percent", printed("15.4"), "stiffness variation STV", "%", "ch. V Fig. 3",
+     _STIFF + "; the thesis's stimulation gives 31 %, the identified aponeurosis compliance 16.1 %"),
+    ("knee_flexion_deg", printed("25"), "knee flexion", "°", "ch. V Results", _STIFF),
+    ("ankle_flexion_deg", printed("30"), "ankle flexion", "°", "ch. V Results", _STIFF),
+    ("pre_VAS", printed("32"), "preactivation N_PREACT of VAS", "%", "ch. V Results", _STIFF),
+    ("pre_SOL", printed("23"), "preactivation N_PREACT of SOL", "%", "ch. V Results", _STIFF),
+    ("pre_GLM", printed("12.5"), "preactivation N_PREACT of GLM", "%", "ch. V Results", _STIFF),
+    ("pre_RF", printed("7.1"), "preactivation N_PREACT of RF", "%", "ch. V Results", _STIFF),
+    ("stim_GAS", exact(0.0, 1e-9, "dropped out (0)"), "largest stimulation of GAS during stance", "",
+     "ch. V Results", "the optimum switches GAS on during contact (docs/discussion.md)"),
+    ("stim_HAM", exact(0.0, 1e-9, "dropped out (0)"), "largest stimulation of HAM during stance", "",
+     "ch. V Results", "the optimum preactivates HAM (docs/discussion.md)"),
+    ("pre_ratio_VAS_SOL", about(1.5, "about 50 % higher"), "preactivation VAS / SOL", "", "ch. V Discussion",
+     _STIFF + " (VAS near its bound, SOL not)"),
+    ("pre_RF_minus_GLM", below(0.0, "RF slightly less preactivated than GLM"), "preactivation RF − GLM", "%",
+     "ch. V Discussion", _STIFF + " (RF highest)"),
+    ("SOL_peak_N", about(7000.0, "almost 7000 N"), "SOL peak force", "N", "ch. V Results", ""),
+    ("VAS_peak_N", about(7000.0, "almost 7000 N"), "VAS peak force", "N", "ch. V Results", ""),
+    ("SOL_peak_fmax", printed("1.3"), "SOL peak force / F_MAX", "", "ch. V Results", _OPT),
+    ("VAS_peak_fmax", printed("1.2"), "VAS peak force / F_MAX", "", "ch. V Results", ""),
+    ("SOL_peak_rel", printed("0.47"), "SOL peak time / t_C", "", "ch. V Discussion", _MODEL),
+    ("VAS_peak_rel", printed("0.43"), "VAS peak time / t_C", "", "ch. V Discussion", _MODEL),
+    ("RF_peak_kN", printed("2.6"), "RF peak force", "kN", "ch. V Results", _OPT),
+    ("RF_peak_fmax", printed("1.33"), "RF peak force / F_MAX", "", "ch. V Results", _MODEL),
+    ("RF_peak_ms", printed("60"), "RF peak time", "ms", "ch. V Results", _MODEL),
+    ("GLM_peak_N", about(1800.0, "about 1800 N"), "GLM early peak force", "N", "ch. V Results", _OPT),
+    ("GLM_peak_fmax", about(0.55, "about 0.55 F_MAX"), "GLM peak force / F_MAX", "", "ch. V Results", _OPT),
+    ("GLM_peak_ms", about(35.0, "at about 35 ms"), "GLM peak time", "ms", "ch. V Results", ""),
+    ("GLM_vce_max", below(0.0, "shortening during the whole contact"), "GLM: largest CE lengthening velocity in "
+     "contact", "m/s", "ch. V Results, Fig. 6D", _OPT),
+    *[(f"{m}_se_stretch_cm", span(0.4, 1.0, "about 0.4–1 cm"), f"{m}: largest SE stretch l_SE − L_SE,0", "cm",
+       "ch. V Results, Fig. 6", "" if m == "VAS" else _MODEL) for m in ("SOL", "VAS", "RF")],
+    *[(f"{m}_ce_elong_cm", span(1.5, 2.0, "about 1.5–2 cm"), f"{m}: largest CE elongation from touch-down", "cm",
+       "ch. V Results, Fig. 6", _OPT if m == "VAS" else "") for m in ("SOL", "VAS", "RF")],
+    *[(f"{m}_ce_delay_ms", span(20.0, 40.0, "20–40 ms"), f"{m}: CE maximum after the SE maximum (delay)", "ms",
+       "ch. V Results, Fig. 6", _OPT if m == "SOL" else "") for m in ("SOL", "VAS", "RF")],
+    *[(f"{m}_ce_onset_ms", span(20.0, 30.0, "about 20–30 ms"), f"{m}: fibre extension starts (ℓ_CE 0.1 mm "
+       "beyond its touch-down length)", "ms", "ch. V Fig. 6 caption", _MODEL + "; the preactivated fibres are "
+       "stretched by the impact from the first millisecond") for m in ("SOL", "VAS", "RF")],
+    *[(f"{m}_lce_max_rel", below(1.0, "below ℓ_CE,OPT"), f"{m}: largest ℓ_CE / ℓ_CE,OPT in contact", "",
+       "ch. V Results", "") for m in ("SOL", "VAS", "RF", "GLM")],
+    ("m01_share_percent", about(80.0, "about 80 %"), "Fig. 4: share of the passive peak from the ball torque M01 "
+     "(inverse dynamics, M12 = M23 = M34 = 0, ball at rest)", "%", "ch. V Results, Fig. 4", _MODEL),
+    ("rc_min_active", above(0.4, "well above 0.4"), "Fig. 8: smallest R_C = c12 / c23 during 0.3–0.9 t_C", "",
+     "ch. V Fig. 8", _MODEL),
+    ("rc_min_40_100", span(0.4, 0.8, "0.4–0.8"), "Fig. 8: smallest R_C during 40–100 ms", "", "ch. V Results", _OPT),
+    ("rc_max_40_100", span(0.4, 0.8, "0.4–0.8"), "Fig. 8: largest R_C during 40–100 ms", "", "ch. V Results", ""),
+    ("rc_max_10_30", below(0.4, "< 0.4"), "Fig. 8: largest R_C during 10–30 ms", "", "ch. V Results", _MODEL),
+    ("c12_max_late", below(20.0, "less than 20 N m/deg"), "Fig. 8: largest ankle stiffness c12 after 40 ms "
+     "(until 10 ms before take-off)", "N m/deg", "ch. V Results", ""),
+    ("c23_max_late", below(20.0, "less than 20 N m/deg"), "Fig. 8: largest knee stiffness c23 after 40 ms", "N m/deg",
+     "ch. V Results", _OPT),
+    ("foot_drop_cm", about(7.0, "Δy ≈ 7 cm"), "vertical displacement of the foot (ball)", "cm", "ch. V Discussion", ""),
+    ("q_VAS_0", printed("0.31"), "Fig. 7: VAS active state q at touch-down", "", "ch. V Results",
+     _STIFF + " (q = 1); the thesis's stimulation gives 0.324, outside the printed 0.31 ± 0.005"),
+    ("q_VAS_mid", about(1.0, "q ≈ 1 at midstance"), "Fig. 7: VAS active state q at t_C / 2", "", "ch. V Results", ""),
+)
+
+
+def _first(mask):
+    k = np.flatnonzero(mask)
+    return int(k[0]) if k.size else None
+
+
+def jump_values(r) -> dict:
+    """The values :data:`JUMP_TARGETS` scores, computed from a long-jump result ``r`` (None where undefined)."""
+    from leglab.physics import params
+    from leglab.physics.grf import grf_peaks
+    from leglab.studies import analysis
+    from leglab.twins.chain import Chain
+    mask, t_c = analysis.contact_phase(r)
+    t = r.t[mask]
+    fy = r.grf[mask, 1]
+    passive, active = grf_peaks(t, fy, t_c, passive_until=0.5 * t_c)   # no 40 ms window: the time can fail
+    k_act, stv = analysis.active_stiffness(r)
+    ank, knee = analysis.flexion(r)
+    pre = {m: 100 * v for m, v in r.preactivation.items()}
+    v = dict(distance_m=r.distance, contact_time_ms=1e3 * t_c,
+             passive_peak_kN=None if passive.value is None else passive.value / 1e3,
+             passive_peak_ms=None if passive.time is None else passive.time * 1e3,
+             active_peak_kN=None if active.value is None else active.value / 1e3,
+             active_peak_rel=None if active.time is None else active.time / t_c,
+             k_act_kN_per_m=None if k_act is None else k_act / 1e3, stv_percent=None if stv is None else 100 * stv,
+             knee_flexion_deg=knee, ankle_flexion_deg=ank,
+             pre_ratio_VAS_SOL=pre["VAS"] / pre["SOL"] if pre["SOL"] > 0 else None,
+             pre_RF_minus_GLM=pre["RF"] - pre["GLM"], foot_drop_cm=100 * analysis.foot_vertical_displacement(r))
+    v.update({f"pre_{m}": pre[m] for m in ("VAS", "SOL", "GLM", "RF")})
+    v.update({f"stim_{m}": float(np.max(r.stim[m][mask])) for m in ("GAS", "HAM")})
+    for m in r.muscles:
+        f_max, l_opt, l_se0 = params.THESIS_MUSCLE_TABLE[m]
+        f = r.fse[m][mask]
+        k = int(np.argmax(f))
+        lce, lse = r.lce[m][mask], r.lse[m][mask]
+        vce = np.gradient(lce, t)
+        k_ce, k_se = int(np.argmax(lce)), int(np.argmax(lse))
+        onset = _first(lce > lce[0] + 1e-4)   # net fibre extension begins (0.1 mm beyond the touch-down length)
+        v.update({f"{m}_peak_N": float(f[k]), f"{m}_peak_kN": float(f[k]) / 1e3, f"{m}_peak_fmax": float(f[k]) / f_max,
+                  f"{m}_peak_rel": float(t[k] / t_c), f"{m}_peak_ms": float(t[k] * 1e3),
+                  f"{m}_vce_max": float(np.max(vce)), f"{m}_se_stretch_cm": 100 * float(np.max(lse) - l_se0),
+                  f"{m}_ce_elong_cm": 100 * float(lce[k_ce] - lce[0]), f"{m}_ce_delay_ms": 1e3 * float(t[k_ce] - t[k_se]),
+                  f"{m}_ce_onset_ms": None if onset is None else 1e3 * float(t[onset]),
+                  f"{m}_lce_max_rel": float(np.max(lce) / l_opt)})
+    # Fig. 4: the ball torque's share of the passive peak (inverse dynamics of the rigid chain)
+    v["m01_share_percent"] = None
+    if not r.inputs.get("wobbling") and passive.time is not None:
+        td, _, f_m01 = analysis.force_decomposition(r, Chain(params.ONE_LEG_SEGMENTS), ball_acceleration=False)
+        k = int(np.argmin(np.abs(td - passive.time)))
+        v["m01_share_percent"] = 100 * float(f_m01[k] / passive.value)
+    # Fig. 8: joint stiffness and R_C in the windows the thesis names
+    tj, c = analysis.joint_stiffness(r)
+    _, rc = analysis.stiffness_ratio(r)
+
+    def window(x, lo, hi, fn):
+        sel = (tj >= lo) & (tj <= hi) & np.isfinite(x)
+        return float(fn(x[sel])) if sel.any() else None
+    deg = math.pi / 180.0
+    v.update(rc_min_active=window(rc, 0.3 * t_c, 0.9 * t_c, np.min), rc_min_40_100=window(rc, 0.040, 0.100, np.min),
+             rc_max_40_100=window(rc, 0.040, 0.100, np.max), rc_max_10_30=window(rc, 0.010, 0.030, np.max),
+             c12_max_late=window(c[:, 0] * deg, 0.040, t_c - 0.010, np.max),
+             c23_max_late=window(c[:, 1] * deg, 0.040, t_c - 0.010, np.max))
+    q = r.q["VAS"][mask]
+    v.update(q_VAS_0=float(q[0]), q_VAS_mid=float(np.interp(0.5 * t_c, t, q)))
+    return v
+
+
+def jump_claims(r, fig: str = "", thesis_run=None) -> list:
+    """The :data:`JUMP_TARGETS` claims of a long-jump result (a missing value is *not reproduced*).  With
+    ``thesis_run`` (the same model driven by the thesis's stimulation) every miss also states that run's value."""
+    from leglab.studies.scoring import verdict
+    values = jump_values(r)
+    alt = jump_values(thesis_run) if thesis_run is not None else {}
+    out = []
+    for key, stated, label, unit, source, reason in JUMP_TARGETS:
+        c = Claim(label, stated, values[key], unit, source, reason, figure=fig, absent="not reproduced")
+        if c.verdict != "reproduced" and alt.get(key) is not None:
+            v = alt[key]
+            c.reason = (c.reason + "; " if c.reason else "") + (f"with the thesis's stimulation: {v:.4g} {unit}".strip()
+                                                                + f" ({verdict(v, stated.lo, stated.hi)})")
+        out.append(c)
+    return out
+
+
+def vas_sensitivity(result, path=None):
+    """Ch. V Fig. 7: the VAS CE force recomputed from the recorded ℓ_CE(t), q(t) of a jump with one parameter changed
+    by ±10 % (ℓ_CE,OPT, width, q, N_ECC = VSB's f_asym, curvature = a_rel, v_MAX = b_rel; VSB §5).
+
+    Returns {"peak": smallest peak-force change of A-D / largest of E-F, "descent": smallest descent change of E-F /
+    largest of A-D (descent: RMS force change after the peak, over F_MAX), "n_ecc_early": largest force change over
+    F_MAX of N_ECC ±10 % in the first 20 ms, "drift": largest difference of the recomputed baseline from the simulated
+    F_SE - F_PE, over F_MAX}.
+    """
+    from dataclasses import replace
+
+    from leglab.jumpers import longjump
+    from leglab.physics import params
+    from leglab.physics.muscle import ce_force
+    const = longjump.muscle_set().constants
+    f_max, l_opt, _ = params.THESIS_MUSCLE_TABLE["VAS"]
+    st = result.t <= result.contact_time
+    t, lce = result.t[st], result.lce["VAS"][st]
+    q = np.clip(result.q["VAS"][st], 1e-6, 1.0)
+    vel = np.gradient(lce, t)
+
+    def force(c=const, lo=l_opt, qq=q):
+        return f_max * np.maximum(ce_force(vel / lo, np.clip(qq, 1e-6, 1.0), lce / lo, c), 0.0)
+    base = force()
+    drift = float(np.max(np.abs(base - (result.fse["VAS"][st] - result.f_pe["VAS"][st]))) / f_max)
+    cases = {"ℓ_CE,OPT": lambda k: force(lo=l_opt * k), "width": lambda k: force(c=replace(const, width=const.width * k)),
+             "q(t)": lambda k: force(qq=q * k), "N_ECC": lambda k: force(c=replace(const, f_asym=const.f_asym * k)),
+             "curvature G": lambda k: force(c=replace(const, a_rel=const.a_rel * k)),
+             "v_MAX": lambda k: force(c=replace(const, b_rel=const.b_rel * k))}
+    after = t > t[int(np.argmax(base))]
+    early = t <= 0.020
+    peak, descent, n_ecc_early, curves = {}, {}, 0.0, {}
+    for name, fn in cases.items():
+        curves[name] = [(k, fn(k)) for k in (0.9, 1.1)]
+        peak[name] = max(abs(f.max() / base.max() - 1.0) for _, f in curves[name])
+        descent[name] = max(float(np.sqrt(np.mean((f[after] - base[after]) ** 2))) / f_max for _, f in curves[name])
+        if name == "N_ECC":
+            n_ecc_early = max(float(np.max(np.abs(f[early] - base[early]))) / f_max for _, f in curves[name])
+    if path is not None:
+        _sensitivity_figure(t, base, curves, peak, path)
+    a_d, e_f = ("ℓ_CE,OPT", "width", "q(t)", "N_ECC"), ("curvature G", "v_MAX")
+    last = max(peak[k] for k in e_f)
+    return {"peak": float(min(peak[k] for k in a_d) / last) if last > 0 else math.inf,
+            "descent": float(min(descent[k] for k in e_f) / max(descent[k] for k in a_d)),
+            "descent_each": descent, "n_ecc_early": n_ecc_early, "drift": drift}
+
+
+def sensitivity_claims(s: dict, fig: str = "") -> list:
+    """Fig. 7's claims from :func:`vas_sensitivity`'s result ``s``."""
+    src = "ch. V Fig. 7"
+    return [
+        Claim("Fig. 7: the peak VAS force depends more on ℓ_CE,OPT, width, q and N_ECC than on G and v_MAX (smallest "
+              "change of A–D / largest of E–F, ±10 %)", above(1.0, "mainly influenced by A–D"), s["peak"], "", src,
+              figure=fig),
+        Claim("Fig. 7: the force descent depends more on G and v_MAX than on ℓ_CE,OPT, width, q and N_ECC (smallest "
+              "RMS change after the peak of E–F / largest of A–D)", above(1.0, "descent sensitive to E–F"),
+              s["descent"], "", src + ", Discussion", "RMS changes after the peak / F_MAX: " + ", ".join(
+                  f"{k} {v:.3f}" for k, v in s.get("descent_each", {}).items()), figure=fig),
+        Claim("Fig. 7D: N_ECC has no influence in the first 20 ms (largest force change / F_MAX, ±10 %; 'no "
+              "influence' read as < 1 %)", below(0.01, "no influence"), s["n_ecc_early"], "", "ch. V Results",
+              "leglab's VAS fibres lengthen from the first millisecond (see 'fibre extension starts'), so N_ECC acts "
+              "at once; the thesis's fibres shorten for 20 ms", figure=fig),
+        Claim("Fig. 7 check: the recomputed VAS force matches the simulated F_SE − F_PE (largest difference / F_MAX)",
+              below(0.02, "(consistency)"), s["drift"], "", "leglab",
+              "the CE velocity is differentiated from the sampled ℓ_CE(t)", kind="self", figure=fig),
+    ]
+
+
+def run(out: Path, quick: bool, sec) -> None:
+    from leglab.jumpers import longjump
+    from leglab.outputs import figures, render
+    from leglab.physics import params
+    from leglab.studies import analysis
+    r = longjump.simulate()
+    s = analysis.summary(r)
+    stance = r.t <= r.contact_time + 0.005
+    render.grf_figure(r, out / "ch5_fig3_grf.png", t_max=float(r.t[stance][-1]),
+                      peaks={"passive": (s["passive_peak_N"], s["passive_peak_time_s"]),
+                             "active": (s["active_peak_N"], s["active_peak_time_s"])},
+                      bands={"thesis passive 4–8 kN": (4000, 8000), "thesis active 2.5–4.5 kN": (2500, 4500)},
+                      title="long jump take-off, rigid model, leglab's optimum")
+    sec.figures.append(("ch5_fig3_grf.png", "Figs. 2/3A: GRF of leglab's optimal long jump (rigid model)"))
+    figures.longjump_analysis_figure(r, out / "ch5_fig3b_4_analysis.png")
+    sec.figures.append(("ch5_fig3b_4_analysis.png", "Figs. 3A, 3B, 4, 5, 8: leg force against leg length, leg "
+                                                    "stiffness, the GRF split into muscle and no-muscle parts, muscle "
+                                                    "forces, ankle and knee rotational stiffness with R_C"))
+    _lengths_plot(r, out / "ch5_fig6_lengths.png")
+    sec.figures.append(("ch5_fig6_lengths.png", "Fig. 6: SE and CE displacements of SOL, VAS, RF and GLM against "
+                                                "L_SE,0 and L_CE,OPT during contact"))
+    for c in jump_claims(r, thesis_run=longjump.simulate(dict(params.THESIS_OPTIMUM_ONSETS))):
+        c.figure = ("ch5_fig6_lengths.png" if any(w in c.claim for w in ("SE stretch", "CE elong", "delay",
+                                                                         "fibre extension", "ℓ_CE /"))
+                    else "ch5_fig3b_4_analysis.png" if c.claim.startswith(("Fig. 4", "Fig. 8")) or "k_ACT" in c.claim
+                    or "STV" in c.claim or "peak force" in c.claim or "peak time" in c.claim
+                    else "ch5_fig3_grf.png")
+        sec.claims.append(c)
+    w = longjump.simulate(wobbling=True)
+    render.grf_figure(w, out / "ch5_wobbling_grf.png", title="long jump with wobbling masses (own optimum)",
+                      bands={"passive 4–8 kN": (4000, 8000), "active 2.5–4.5 kN": (2500, 4500)},
+                      t_max=w.contact_time)
+    sec.figures.append(("ch5_wobbling_grf.png", "Beyond the thesis: GRF of the long jumper with wobbling masses "
+                                                "(ch. V Discussion), its own optimum"))
+    sens = vas_sensitivity(r, out / "ch5_fig7_vas_sensitivity.png")
+    sec.figures.append(("ch5_fig7_vas_sensitivity.png", "Fig. 7: sensitivity of the VAS force pattern to ℓ_CE,OPT, "
+                                                         "width, q(t), N_ECC, curvature and v_MAX (recorded ℓ_CE(t), "
+                                                         "q(t) of the optimum)"))
+    sec.claims += sensitivity_claims(sens, "ch5_fig7_vas_sensitivity.png")
+    rows = [[m, f"{f:.0f}", f"{lo:.3f}", f"{ls:.3f}"] for m, (f, lo, ls) in params.THESIS_MUSCLE_TABLE.items()]
+    sec.tables.append(("Tab. 1: specific muscle parameters (as used; one leg)",
+                       ["MTC", "F_MAX (N)", "ℓ_CE,opt (m)", "ℓ_SE,0 (m)"], rows))
+
+
+def _sensitivity_figure(t, base, curves, peak, path):
+    plt = plotting.plt()
+    fig, axes = plt.subplots(2, 3, figsize=(12, 6), dpi=100, sharex=True, sharey=True)
+    for ax, (name, cs) in zip(axes.ravel(), curves.items()):
+        ax.plot(t * 1e3, base / 1e3, "k", label="optimum")
+        for (k, f), style in zip(cs, ("--", ":")):
+            ax.plot(t * 1e3, f / 1e3, style, label=f"× {k:g}")
+        ax.set_title(f"{name}: peak ±{100 * peak[name]:.1f} %", fontsize=9)
+        ax.legend(fontsize=7)
+    for ax in axes[1]:
+        ax.set_xlabel("time (ms)")
+    for ax in axes[:, 0]:
+        ax.set_ylabel("VAS CE force (kN)")
+    fig.suptitle("ch. V Fig. 7: VAS force sensitivity (thesis: peak set by A–D, descent by E–F)")
+    fig.tight_layout()
+    plotting.save(fig, path)
+
+
+def _lengths_plot(r, path):
+    """Ch. V Fig. 6: SE stretch l_SE − L_SE,0 and CE displacement l_CE − L_CE,OPT (cm) during contact."""
+    from leglab.physics import params
+    plt = plotting.plt()
+    st = r.t <= r.contact_time
+    fig, ax = plt.subplots(1, 4, figsize=(16, 3.8), dpi=100, sharey=True)
+    for a, m in zip(ax, ("SOL", "VAS", "RF", "GLM")):
+        _, l_opt, l_se0 = params.THESIS_MUSCLE_TABLE[m]
+        t = r.t[st] * 1e3
+        se, ce = 100 * (r.lse[m][st] - l_se0), 100 * (r.lce[m][st] - l_opt)
+        a.plot(t, se, label="SE: l_SE − L_SE,0")
+        a.plot(t, ce, label="CE: l_CE − L_CE,OPT")
+        a.plot(t[np.argmax(se)], se.max(), "o", mfc="none", color="C0")
+        a.plot(t[np.argmax(ce)], ce.max(), "o", color="C1")
+        a.axhline(0, color="0.6", lw=0.6)
+        a.set_title(f"{m} (ch. V Fig. 6)"), a.set_xlabel("time (ms)"), a.legend(fontsize=7)
+    ax[0].set_ylabel("displacement (cm)")
+    fig.tight_layout()
+    plotting.save(fig, path)

@@ -1,0 +1,171 @@
+"""The scorecard's band rule on examples, and every claim family failing on a deliberately wrong input."""
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from leglab.studies import scoring
+from leglab.studies.scoring import Claim, about, above, below, exact, plus_minus, printed, span
+
+
+# ---- the band rule --------------------------------------------------------------------------------------
+@pytest.mark.parametrize("text,lo,hi", [("0.464", 0.4635, 0.4645), ("174.3", 174.25, 174.35), ("115", 114.5, 115.5),
+                                        ("−24", -24.5, -23.5), ("+35", 34.5, 35.5), ("6.3", 6.25, 6.35),
+                                        ("12.5", 12.45, 12.55)])
+def test_a_printed_number_gets_half_a_unit_of_its_last_digit(text, lo, hi):
+    s = printed(text)
+    assert (s.lo, s.hi, s.form) == (pytest.approx(lo, abs=1e-12), pytest.approx(hi, abs=1e-12), "printed")
+
+
+def test_about_is_ten_percent_and_ranges_tolerances_inequalities_exact():
+    assert (about(10.0).lo, about(10.0).hi) == (pytest.approx(9.0), pytest.approx(11.0))
+    assert (about(-2.0).lo, about(-2.0).hi) == (pytest.approx(-2.2), pytest.approx(-1.8))
+    assert (span(4.0, 8.0).lo, span(4.0, 8.0).hi) == (4.0, 8.0)
+    assert (plus_minus(5.49, 0.86).lo, plus_minus(5.49, 0.86).hi) == (pytest.approx(4.63), pytest.approx(6.35))
+    assert above(0.4).lo == 0.4 and math.isinf(above(0.4).hi)
+    assert below(1.0).hi == 1.0 and math.isinf(below(1.0).lo)
+    assert (exact(0.4, 1e-3).lo, exact(0.4, 1e-3).hi) == (pytest.approx(0.399), pytest.approx(0.401))
+    with pytest.raises(ValueError, match="span"):
+        span(8.0, 4.0)
+
+
+def test_verdicts_close_only_for_two_sided_bands_and_strict_inequalities():
+    v = scoring.verdict
+    assert v(5.0, 4.0, 6.0) == "reproduced"
+    assert v(6.9, 4.0, 6.0) == "close" and v(3.1, 4.0, 6.0) == "close"
+    assert v(7.1, 4.0, 6.0) == "not reproduced"
+    assert v(None, 4.0, 6.0) == v(float("nan"), 4.0, 6.0) == "not comparable"
+    assert v(0.41, 0.4, math.inf) == "reproduced"
+    assert v(0.39, 0.4, math.inf) == "not reproduced"      # no "close" for an inequality
+    assert v(0.4, 0.4, math.inf) == "not reproduced"       # "more than 0.4" is strict
+    assert v(70.0, 70.0, math.inf) == "not reproduced"
+
+
+def test_reasons_are_kept_on_reproduced_claims_and_kinds_are_checked():
+    c = Claim("x", printed("6.3"), 6.3, "m", "src", "calibrated to this value", kind="calibrated")
+    assert c.verdict == "reproduced" and c.reason == "calibrated to this value"
+    assert not c.counted and c.to_dict()["reason"] == "calibrated to this value"
+    assert Claim("y", above(1.0), None, absent="not reproduced").verdict == "not reproduced"
+    with pytest.raises(ValueError, match="kind 'bogus'"):
+        Claim("z", printed("1"), 1.0, kind="bogus")
+
+
+def test_counts_take_one_kind():
+    claims = [Claim("a", printed("1"), 1.0), Claim("b", printed("1"), 3.0),
+              Claim("c", printed("1"), 1.0, kind="self"), Claim("d", printed("1"), 1.0, kind="calibrated")]
+    assert scoring.count(claims) == {"reproduced": 1, "close": 0, "not reproduced": 1, "not comparable": 0}
+    assert scoring.count(claims, "self")["reproduced"] == 1
+
+
+# ---- every claim family fails on a wrong input --------------------------------------------------------
+def _verdicts(claims):
+    return {c.claim: c.verdict for c in claims}
+
+
+def test_ch3_tables_fail_with_a_wrong_closed_form():
+    from leglab.analytic import threeseg as ts
+    from leglab.studies.chapters import ch3
+    right, _ = ch3.table_claims()
+    wrong, _ = ch3.table_claims(knee_critical_angle=lambda k: tuple(a + 1.0 for a in ts.knee_critical_angle(k)),
+                                critical_nominal_angle=lambda nu: ts.critical_nominal_angle(nu * 1.05))
+    assert sum(c.verdict == "reproduced" for c in right) >= 20
+    assert all(c.verdict != "reproduced" for c in wrong if "φ23,Crit" in c.claim or "Tab. 2" in c.claim)
+
+
+def test_ch3_regions_fail_with_a_wrong_eq_a10():
+    from leglab.analytic import threeseg as ts
+    from leglab.studies.chapters import ch3
+    right = ch3.region_claims()
+    wrong = ch3.region_claims(a10=lambda pb, l2, nu: ts.nominal_angle_at_bifurcation(pb, l2, 1.2 * nu))
+    edges = [c.claim for c in right if "edge" in c.claim]
+    assert all(_verdicts(right)[k] == "reproduced" for k in edges if "2.5" not in k)
+    assert all(_verdicts(wrong)[k] != "reproduced" for k in edges)
+
+
+def test_ch3_fig10a_fails_when_the_solver_cannot_converge(monkeypatch):
+    from leglab.analytic import threeseg as ts
+    from leglab.studies.chapters import ch3
+    assert ch3.fig10a_claim(np.linspace(0.15, 0.4, 3)).verdict == "reproduced"
+    monkeypatch.setattr(ts, "solve_bifurcation", lambda *a, **k: None)
+    c = ch3.fig10a_claim(np.linspace(0.15, 0.4, 3))
+    assert c.verdict == "not reproduced" and "9 of 9" in c.reason
+
+
+def test_ch2_twomass_and_simple_claims_fail_on_a_wrong_model():
+    from leglab.analytic import springmass as sm
+    from leglab.studies.chapters import ch2
+    right = _verdicts(ch2.twomass_claims(sm.simulate("twomass")))
+    wrong = _verdicts(ch2.twomass_claims(sm.simulate("twomass", k=40e3)))   # a leg spring 2.7 x too stiff
+    assert right["two-mass model: active peak"] == "reproduced"
+    assert wrong["two-mass model: active peak"] == "not reproduced"
+    stiff = ch2.simple_claims(sm.simulate("simple", k=40e3))[0]
+    assert stiff.verdict == "reproduced"   # a stiff spring's peak is too high: the claim's test passes ...
+    soft = ch2.simple_claims(sm.simulate("simple", k=8e3))[0]
+    assert soft.verdict != "reproduced" or soft.value > 1   # ... and its value is the measured ratio
+
+
+def test_ch2_sweep_claims_fail_when_the_models_are_swapped():
+    from leglab.analytic import springmass as sm
+    from leglab.studies.chapters import ch2
+    grid = dict(alpha0_deg=np.linspace(40, 80, 6), k=np.linspace(6e3, 30e3, 5), v0=8.2, executor="serial")
+    simple, leng = sm.sweep("simple", **grid), sm.sweep("lengthening", **grid)
+    rs, rl = sm.simulate("simple"), sm.simulate("lengthening")
+    right, wrong = _verdicts(ch2.sweep_claims(simple, leng, rs, rl, "")), _verdicts(ch2.sweep_claims(leng, simple,
+                                                                                                     rl, rs, ""))
+    for key in ("leg lengthening predicts longer jumps", "leg lengthening gives longer contact times"):
+        name = next(k for k in right if k.startswith(key))
+        assert right[name] == "reproduced" and wrong[name] == "not reproduced"
+
+
+def test_ch4_claims_fail_on_a_wrong_leg():
+    from leglab.analytic import twoseg as tw
+    from leglab.studies.chapters import ch4
+    right, wrong = _verdicts(ch4.fig2_claims(tw.simulate())), _verdicts(ch4.fig2_claims(tw.simulate(m_mtc=8.0)))
+    for key in ("Fig. 2 case: jump distance", "Fig. 2 case: leg-force peak in the first 20 ms"):
+        assert right[key] == "reproduced" and wrong[key] == "not reproduced"
+    sens = _verdicts(ch4.sensitivity_claims(n_ecc=2.6))   # around a wrong N_ECC the 1.4 / 2.2 steps are others
+    assert sens["change of the distance for N_ECC 2.2"] == "not reproduced"
+    knee = _verdicts(ch4.knee_angle_claims(m_mtc=8.0))
+    assert knee["φ0 = 160°: change of take-off / touch-down energy"] != "reproduced"
+    claims, best = ch4.speed_claims(np.arange(50.0, 80.1, 5.0), "5°", fibre_ratio=0.03)   # very short fibres
+    per_speed = [v for k, v in _verdicts(claims).items() if "optimal angle of attack at" in k]
+    assert len(per_speed) == 7 and per_speed.count("not reproduced") >= 4   # 60° from 9 m/s on (measured)
+
+
+def test_ch5_jump_claims_fail_on_a_wrong_result(jump_result):
+    from leglab.studies.chapters import ch5
+    right = _verdicts(ch5.jump_claims(jump_result))
+    wrong = _verdicts(ch5.jump_claims(dataclasses.replace(jump_result, grf=1.6 * jump_result.grf)))
+    assert right["active peak"] == "reproduced" and wrong["active peak"] == "not reproduced"
+    assert right["SOL peak force"] == "reproduced"
+    lce = {m: 1.3 * v for m, v in jump_result.lce.items()}   # fibres 30 % longer: above the optimum
+    wrong = _verdicts(ch5.jump_claims(dataclasses.replace(jump_result, lce=lce)))
+    assert right["VAS: largest ℓ_CE / ℓ_CE,OPT in contact"] == "reproduced"
+    assert wrong["VAS: largest ℓ_CE / ℓ_CE,OPT in contact"] == "not reproduced"
+
+
+def test_ch5_sensitivity_self_check_fails_on_a_wrong_result(jump_result):
+    from leglab.studies.chapters import ch5
+    ok = _verdicts(ch5.sensitivity_claims(ch5.vas_sensitivity(jump_result)))
+    fse = dict(jump_result.fse, VAS=1.1 * jump_result.fse["VAS"])
+    bad = _verdicts(ch5.sensitivity_claims(ch5.vas_sensitivity(dataclasses.replace(jump_result, fse=fse))))
+    key = next(k for k in ok if k.startswith("Fig. 7 check"))
+    assert ok[key] == "reproduced" and bad[key] == "not reproduced"
+
+
+def test_foundation_claims_fail_on_a_wrong_squat_jump():
+    from leglab.jumpers import squatjump
+    from leglab.studies.chapters import vsb
+    r = squatjump.simulate(**squatjump.reference_inputs("casius2013"))
+    right = vsb.squat_claims(r)
+    assert all(c.kind == "foundation" and not c.counted for c in right)
+    assert _verdicts(right)["apex height"] == "reproduced"
+    wrong = _verdicts(vsb.squat_claims(dataclasses.replace(r, apex_height=r.apex_height + 0.01)))
+    assert wrong["apex height"] == "not reproduced"
+
+
+@pytest.fixture(scope="module")
+def jump_result():
+    from leglab.jumpers import longjump
+    return longjump.simulate()
