@@ -169,3 +169,40 @@ def test_foundation_claims_fail_on_a_wrong_squat_jump():
 def jump_result():
     from leglab.jumpers import longjump
     return longjump.simulate()
+
+
+@pytest.mark.slow  # ~5 s
+def test_ch3_working_range_claims_fail_with_a_wrong_bifurcation(monkeypatch):
+    from leglab.analytic import threeseg as ts
+    from leglab.studies.chapters import ch3
+    right = _verdicts(ch3.working_range_claims(""))
+    true = ts.symmetric_bifurcation
+    # a wrong model: the torque exponent's effect reversed (nu -> 4 - nu), so stiffer torques bifurcate earlier
+    monkeypatch.setattr(ts, "symmetric_bifurcation", lambda p, l2, nu: true(p, l2, 4.0 - nu))
+    wrong = _verdicts(ch3.working_range_claims(""))
+    key = next(k for k in right if k.startswith("Fig. 2C"))
+    changed = [k for k in right if right[k] != wrong[k]]
+    assert right[key] == "reproduced" and len(changed) >= 2, changed
+
+
+@pytest.mark.slow  # ~5 s
+def test_ch3_map_claims_fail_on_swapped_maps():
+    from leglab.analytic import threeseg as ts
+    from leglab.studies.chapters import ch3
+    g = np.arange(100.0, 176.0, 15.0)
+    m1, m2 = ts.working_range_map(ts.HUMAN, 1.0, g, g), ts.working_range_map(ts.HUMAN, 2.0, g, g)
+    right = _verdicts(ch3.map_claims(m1, m2, g, "15°"))
+    mirrored = {k: v.T for k, v in m2.items()}   # knee and ankle swapped: the optimum flexes the knee more
+    wrong = _verdicts(ch3.map_claims(m1, mirrored, g, "15°"))
+    key = "Fig. 11: ν = 2: the optimum flexes the ankle more than the knee (φ23⁰ − φ12⁰ at the largest Δλ)"
+    assert right[key] == "reproduced" and wrong[key] == "not reproduced"
+
+
+@pytest.mark.slow  # ~5 s
+def test_ch4_design_claims_fail_on_a_wrong_leg():
+    from leglab.studies.chapters import ch4
+    alphas = np.arange(55.0, 80.1, 2.5)
+    right = _verdicts(ch4.design_claims(alphas, "2.5°"))
+    wrong = _verdicts(ch4.design_claims(alphas, "2.5°", sigma_max=60e3))   # weak fibres: the optimum steepens
+    key = "Fig. 6A: optimal angle of attack at m_MTC = 4 kg"
+    assert right[key] == "reproduced" and wrong[key] == "not reproduced"
