@@ -42,6 +42,51 @@ def test_compiling_inside_the_callbacks_fails_clearly():
             squatjump.build_model()
 
 
+def test_blocks_in_two_threads_share_the_callbacks_until_the_last_ends():
+    """The first thread to leave must not remove the callbacks under the other (issue 22: a thread executor got
+    wrong distances from this race)."""
+    import threading
+    inside, first_left, seen = threading.Event(), threading.Event(), []
+
+    def second():
+        with engine.hill_callbacks("python"):
+            inside.set()
+            first_left.wait(10)
+            seen.append(engine.installed())   # still installed after the first block ended
+    t = threading.Thread(target=second)
+    with engine.hill_callbacks("python"):
+        t.start()
+        assert inside.wait(10)
+    first_left.set()
+    t.join(10)
+    assert seen == [True] and not engine.installed()
+
+
+def test_a_compile_in_another_thread_waits_for_the_callbacks_to_go():
+    import threading
+    done, order = threading.Event(), []
+
+    def compile_now():
+        squatjump.build_model()
+        order.append("compiled")
+        done.set()
+    with engine.hill_callbacks("python"):
+        t = threading.Thread(target=compile_now)
+        t.start()
+        assert not done.wait(0.3)   # it waits: compiling with Python callbacks installed would fail
+        order.append("released")
+    t.join(30)
+    assert order == ["released", "compiled"] and not engine.installed()
+
+
+def test_two_backends_cannot_run_side_by_side():
+    with engine.hill_callbacks("python"):
+        with pytest.raises(RuntimeError, match="use one backend per process"):
+            with engine.hill_callbacks("native"):
+                pass
+    assert not engine.installed()
+
+
 def _trajectory(model, setup, n=300):
     run = squatjump.SquatJumpRun(setup, model=model)
     out = []

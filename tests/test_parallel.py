@@ -130,3 +130,21 @@ def test_an_error_inside_the_function_propagates_and_nothing_is_rerun():
         pmap(_fails_on_three, [1, 2, 3, 4], pool, chunksize=2)
     with pytest.raises(TypeError, match="user's function"):
         pmap(_fails_on_three, [3], None)
+
+
+@pytest.mark.slow
+def test_one_onset_set_gives_the_same_bits_on_serial_thread_and_process_executors():
+    """Issue 22: with a thread pool the objective once shared one MjData (three of eight calls returned -1)."""
+    from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+
+    from leglab.jumpers import longjump
+    from leglab.optimization.longjump import MUSCLES, DistanceObjective
+    onsets = longjump.stored_optimum()
+    x = np.array([onsets[m] for m in MUSCLES])
+    obj = DistanceObjective()
+    serial = [obj(x) for _ in range(2)]
+    with ThreadPoolExecutor(4) as ex:
+        threads = list(ex.map(obj, [x] * 8))
+    with ProcessPoolExecutor(2) as ex:
+        processes = list(ex.map(obj, [x] * 2))
+    assert serial[0] > 5.0 and set(serial + threads + processes) == {serial[0]}

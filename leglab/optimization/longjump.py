@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import os
+import threading
 from collections.abc import Mapping, Sequence
 from dataclasses import replace
 
@@ -43,8 +44,8 @@ class DistanceObjective:
 
     ``engine``: ``"mujoco"`` (the MJCF model, lean :meth:`LongJumpRun.distance` path) or ``"planar"`` (the
     compiled twin, :mod:`leglab.twins.planar`).  Picklable: each process builds its own model on first use, so CMA-ES
-    populations can run on any executor.  Every evaluation starts from the touch-down state, so the value does
-    not depend on history.
+    populations can run on any executor; each thread of a thread executor steps its own run.  Every evaluation starts
+    from the touch-down state, so the value depends neither on history nor on the executor.
     """
 
     def __init__(self, wobbling: bool = False, variant: str = DEFAULT_VARIANT, timestep: float | None = None,
@@ -68,17 +69,29 @@ class DistanceObjective:
                                    touchdown or params.TOUCHDOWN, ball_law=ball_law, heel=heel,
                                    se_compliance=se_compliance)
         self.timestep = timestep
-        self._run = None
+        self._local = threading.local()   # each thread steps its own run (an MjData per thread)
+        self._lock = threading.Lock()
         self._twin = None
 
     def __getstate__(self):
-        return {"setup": self.setup, "timestep": self.timestep, "engine": self.engine, "_run": None, "_twin": None}
+        return {"setup": self.setup, "timestep": self.timestep, "engine": self.engine}
+
+    def __setstate__(self, state):
+        self.__dict__.update(state)
+        self._local, self._lock, self._twin = threading.local(), threading.Lock(), None
 
     def twin(self):
-        """The planar twin of this objective's model (built once)."""
-        if self._twin is None:
-            self._twin = PlanarTwin(self.setup, self.timestep)
+        """The planar twin of this objective's model (built once; thread-safe: its batch runs on threads)."""
+        with self._lock:
+            if self._twin is None:
+                self._twin = PlanarTwin(self.setup, self.timestep)
         return self._twin
+
+    def _thread_run(self):
+        run = getattr(self._local, "run", None)
+        if run is None:
+            run = self._local.run = LongJumpRun(replace(self.setup), self.timestep)
+        return run
 
     def batch(self, xs: Sequence[np.ndarray], nthread: int | None = None) -> list:
         """Distances of a population: one threaded rollout (MuJoCo) or the twin on threads; the same values as calls.
@@ -115,9 +128,7 @@ class DistanceObjective:
         if self.engine == "planar":
             v = float(self.twin().distances(x[None, :])[0])
             return -1.0 if math.isnan(v) else v
-        if self._run is None:
-            self._run = LongJumpRun(replace(self.setup), self.timestep)
-        run = self._run
+        run = self._thread_run()
         run.set_onsets(dict(zip(MUSCLES, x.tolist())), checked=True)
         try:
             run.reset()

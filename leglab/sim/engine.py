@@ -26,6 +26,10 @@ from numba import njit
 
 from leglab.physics import muscle as mus
 from leglab.sim import passive
+from leglab.sim.hold import COND as _COND
+from leglab.sim.hold import HOLD as _HOLD
+from leglab.sim.hold import LOCAL as _HOLD_LOCAL
+from leglab.sim.hold import own_depth
 
 _structures: weakref.WeakKeyDictionary[mujoco.MjModel, _Structure] = weakref.WeakKeyDictionary()
 
@@ -152,14 +156,6 @@ def installed() -> bool:
     return any(g() is not None for g in _GETTERS)
 
 
-def assert_no_callbacks() -> None:
-    """Raise if any act_dyn/act_bias/passive callback is installed (compiling would then fail)."""
-    current = [g() for g in _GETTERS]
-    if any(c is not None for c in current):
-        names = [s.__name__.replace("set_", "") for s, c in zip(_SETTERS, current) if c is not None]
-        raise RuntimeError(f"MuJoCo callbacks {names} are installed; compile models outside hill_callbacks()")
-
-
 BACKENDS = ("native", "python")
 #: callback implementation chosen in code (None: the ``LEGLAB_BACKEND`` environment variable, read when a run
 #: starts, else ``"native"``; ``"python"`` is the pure-Python reference path)
@@ -200,7 +196,9 @@ def resolve_backend(backend: str | None = None) -> str:
 def hill_callbacks(backend: str | None = None) -> Iterator[None]:
     """Install leglab's callbacks for the duration of the block, then remove them (also on error).
 
-    Nested use is allowed.  Raises RuntimeError if a foreign callback is installed.
+    Nested use is allowed, and so are blocks in several threads at once: they share one installation, which the
+    last block to end removes (a compile in another thread waits for it, :func:`leglab.sim.hold.compile_guard`).  Raises
+    RuntimeError if a foreign callback is installed, or if a block of the other backend is running.
 
     Args:
         backend: ``"native"`` (numba cfuncs) or ``"python"`` (the reference implementation; both run the same
@@ -209,21 +207,42 @@ def hill_callbacks(backend: str | None = None) -> Iterator[None]:
     Yields:
         Nothing; step leglab models inside the block.
     """
-    ours = _callback_set(resolve_backend(backend))
-    current = tuple(g() for g in _GETTERS)
-    if all(c is o for c, o in zip(current, ours)):
-        yield
-        return
-    if any(c is not None for c in current):
-        raise RuntimeError("another MuJoCo act_dyn/act_bias/passive callback is installed; "
-                           "leglab will not replace it")
+    with _COND:
+        active = _HOLD["set"]
+    if active is not None and backend in (None, active):
+        name = active   # join the running blocks (resolving "native" would compile a probe model: not now)
+    elif active is not None:
+        raise RuntimeError(f"leglab's {active} callbacks are in use (another block or thread); a {backend} block "
+                           "cannot run beside them: use one backend per process")
+    else:
+        name = resolve_backend(backend)
+    ours = _callback_set(name)
+    with _COND:
+        _COND.wait_for(lambda: _HOLD["compiling"] == 0)
+        if _HOLD["holders"] == 0:
+            current = tuple(g() for g in _GETTERS)
+            if any(c is not None and c is not o for c, o in zip(current, ours)):
+                raise RuntimeError("another MuJoCo act_dyn/act_bias/passive callback is installed; "
+                                   "leglab will not replace it")
+            for setter, cb in zip(_SETTERS, ours):
+                setter(cb)
+            _HOLD["set"] = name
+        elif _HOLD["set"] != name:
+            raise RuntimeError(f"leglab's {_HOLD['set']} callbacks are in use (another block or thread); a "
+                               f"{name} block cannot run beside them: use one backend per process")
+        _HOLD["holders"] += 1
+    _HOLD_LOCAL.depth = own_depth() + 1
     try:
-        for setter, cb in zip(_SETTERS, ours):
-            setter(cb)
         yield
     finally:
-        for setter in _SETTERS:
-            setter(None)
+        _HOLD_LOCAL.depth = own_depth() - 1
+        with _COND:
+            _HOLD["holders"] -= 1
+            if _HOLD["holders"] == 0:   # the last block out removes them, whichever thread it is
+                for setter in _SETTERS:
+                    setter(None)
+                _HOLD["set"] = None
+            _COND.notify_all()
 
 
 # ---- stepping -----------------------------------------------------------------------------------

@@ -15,7 +15,8 @@ import mujoco
 import numpy as np
 
 from leglab.physics import muscle, params
-from leglab.sim.engine import assert_no_callbacks, write_layout
+from leglab.sim.engine import write_layout
+from leglab.sim.hold import compile_guard
 
 SEGMENT_BODIES = params.SEGMENTS  # body names in the MJCF
 MODEL_FILES = {"squatjump": "squatjump/squatjump.xml", "longjump": "longjump/longjump.xml",
@@ -89,9 +90,10 @@ def apply_muscles(model: mujoco.MjModel, muscles: MuscleSet) -> None:
 
 
 def compile_spec(spec: mujoco.MjSpec) -> mujoco.MjModel:
-    """Compile with leglab's callbacks guaranteed absent (a compile with Python callbacks installed fails)."""
-    assert_no_callbacks()
-    return spec.compile()
+    """Compile with leglab's callbacks guaranteed absent (a compile with Python callbacks installed fails); waits
+    while another thread's block holds them."""
+    with compile_guard():
+        return spec.compile()
 
 
 def center_tracking_cameras(model: mujoco.MjModel) -> None:

@@ -20,6 +20,7 @@ from numba import carray, cfunc, njit, types
 from numba.extending import intrinsic
 
 from leglab.sim import passive
+from leglab.sim.hold import compile_guard
 
 _MODEL_FIELDS = ("actuator_user", "numeric_data")
 _DATA_FIELDS = ("act", "act_dot", "ctrl", "actuator_length", "qpos", "qvel", "qfrc_passive")
@@ -105,7 +106,8 @@ _PROBE = """
 @functools.lru_cache(maxsize=1)
 def offsets() -> dict:
     """Byte offsets of the pointer fields used by the native callbacks (found on a probe model)."""
-    m = mujoco.MjModel.from_xml_string(_PROBE)
+    with compile_guard():   # not while another thread's Python callbacks are installed
+        m = mujoco.MjModel.from_xml_string(_PROBE)
     d = mujoco.MjData(m)
     out = _find(m._address, {f: getattr(m, f) for f in _MODEL_FIELDS})
     out.update(_find(d._address, {f: getattr(d, f) for f in _DATA_FIELDS}))
