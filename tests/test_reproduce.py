@@ -91,6 +91,7 @@ def test_an_interrupted_report_leaves_the_previous_one(tmp_path, monkeypatch):
     out = tmp_path / "report"
     out.mkdir()
     (out / "index.md").write_text("previous report\n")
+    (out / reproduce.MARKER).write_text(json.dumps({"files": ["index.md"]}))   # a leglab report: replaceable
 
     def boom(*a):
         raise KeyboardInterrupt
@@ -99,3 +100,43 @@ def test_an_interrupted_report_leaves_the_previous_one(tmp_path, monkeypatch):
         reproduce.run(out, ["vsb", "ch2"], quick=True, progress=False)
     assert (out / "index.md").read_text() == "previous report\n"
     assert sorted(os.listdir(tmp_path)) == ["report"]   # the half-built report is gone
+
+
+def test_a_folder_leglab_did_not_write_is_refused_before_any_work(tmp_path, monkeypatch, capsys):
+    """Issue 22: `reproduce --out mydata` deleted the user's file.  Now it refuses (exit 2) unless --force."""
+    def never(*a):
+        raise AssertionError("a section ran")
+    for key in reproduce.SECTIONS:
+        monkeypatch.setitem(reproduce.RUNNERS, key, never)
+    mine = tmp_path / "mydata"
+    mine.mkdir()
+    (mine / "notes.txt").write_text("my own\n")
+    assert cli.main(["reproduce", "--quick", "--out", str(mine)]) == 2
+    err = capsys.readouterr().err
+    assert "is not a leglab report" in err and "notes.txt" in err and "--force" in err
+    assert (mine / "notes.txt").read_text() == "my own\n"
+    # a leglab report with a file the user added is refused too
+    (mine / reproduce.MARKER).write_text(json.dumps({"files": ["index.md"]}))
+    (mine / "index.md").write_text("report\n")
+    assert cli.main(["reproduce", "--quick", "--out", str(mine)]) == 2
+    assert "holds files leglab did not write" in capsys.readouterr().err
+    monkeypatch.chdir(tmp_path)
+    for odd in (".", "..", str(tmp_path), "/", "~"):
+        assert cli.main(["reproduce", "--quick", "--out", odd]) == 2, odd
+        assert "--out" in capsys.readouterr().err
+    assert (mine / "notes.txt").exists()
+
+
+def test_force_replaces_a_foreign_folder_and_the_report_lists_its_files(tmp_path):
+    mine = tmp_path / "mydata"
+    mine.mkdir()
+    (mine / "notes.txt").write_text("my own\n")
+    with pytest.raises(ValueError, match="not a leglab report"):
+        reproduce.check_folder(mine)
+    assert reproduce.check_folder(mine, force=True) == mine
+    reproduce.run(mine, ["vsb"], quick=True, progress=False, force=True)
+    assert not (mine / "notes.txt").exists()
+    manifest = json.loads((mine / reproduce.MARKER).read_text())
+    assert set(manifest["files"]) == {str(f.relative_to(mine)) for f in mine.rglob("*") if f.is_file()} - {
+        reproduce.MARKER}
+    assert reproduce.check_folder(mine) == mine   # its own report is replaced without --force

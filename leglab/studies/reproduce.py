@@ -48,19 +48,54 @@ def check_sections(only) -> list:
     return [s for s in SECTIONS if s in only]
 
 
-def check_folder(out) -> Path:
-    """``out`` as a Path if a report can be written there (a folder or a new name in a writable folder)."""
+#: written into every report folder: the files leglab wrote there (only such a folder is replaced without --force)
+MARKER = ".leglab-report.json"
+
+
+def _manifest(folder: Path) -> set | None:
+    """The files a leglab report says it wrote, or None if ``folder`` is not a leglab report."""
+    try:
+        data = json.loads((folder / MARKER).read_text())
+        return set(data["files"]) | {MARKER}
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+
+
+def check_folder(out, force: bool = False) -> Path:
+    """``out`` as a Path if a report can be written there, else ValueError naming the reason.
+
+    A new name in a writable folder, or a previous leglab report holding only the files it wrote, is accepted.  A
+    folder with anything else in it is replaced only with ``force``.  The current folder, one above it, a filesystem
+    root and the home folder are refused always (the report replaces the whole folder).
+    """
     from leglab.util.io import check_writable
-    out = Path(out)
+    given = str(out)
+    out = Path(out).expanduser()
+    if not out.name or out.name in (".", ".."):
+        raise ValueError(f"--out {given!r} names no folder of its own; give a new folder name such as report/")
+    resolved = out.resolve()
+    cwd, home = Path.cwd().resolve(), Path.home().resolve()
+    if resolved == cwd or resolved in cwd.parents or resolved == home or resolved == Path(resolved.anchor):
+        raise ValueError(f"--out {given!r} is the current folder, a folder above it or the home folder, which the "
+                         "report would replace; give a new folder name such as report/")
     if out.exists() and not out.is_dir():
-        raise ValueError(f"--out {str(out)!r} exists and is not a folder")
+        raise ValueError(f"--out {given!r} exists and is not a folder")
     check_writable(out.parent / ".leglab-report-check")  # the report is built beside it, then moved into place
-    if out.is_dir() and not os.access(out, os.W_OK):
-        raise ValueError(f"--out {str(out)!r} is not writable")
+    if out.is_dir():
+        if not os.access(out, os.W_OK):
+            raise ValueError(f"--out {given!r} is not writable")
+        present = {str(f.relative_to(out)) for f in out.rglob("*") if f.is_file() or f.is_symlink()}
+        written = _manifest(out)
+        foreign = sorted(present - written) if written is not None else sorted(present)
+        if foreign and not force:
+            what = "is not a leglab report" if written is None else "holds files leglab did not write"
+            raise ValueError(f"--out {given!r} {what} ({len(foreign)} file(s), e.g. {foreign[0]!r}); the report "
+                             "replaces the whole folder: choose another folder, or pass --force to replace it")
     return out
 
 
-def run(out: str | os.PathLike, only: Sequence[str] = (), quick: bool = False, progress: bool = True) -> dict:
+def run(out: str | os.PathLike, only: Sequence[str] = (), quick: bool = False, progress: bool = True,
+        force: bool = False) -> dict:
     """Run the sections and write the report to ``out`` (built beside it, moved into place when complete).
 
     Args:
@@ -68,12 +103,13 @@ def run(out: str | os.PathLike, only: Sequence[str] = (), quick: bool = False, p
         only: sections to run (:data:`SECTIONS`); empty for all.
         quick: coarse grids (about a minute).
         progress: show a progress bar.
+        force: replace ``out`` even if it holds files leglab did not write (:func:`check_folder`).
 
     Returns:
         The scorecard (as written to ``scorecard.json``).
     """
     sections = check_sections(only)
-    out = check_folder(out)
+    out = check_folder(out, force)
     parent = out.resolve().parent
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.{os.getpid()}.", dir=parent))
     try:
@@ -93,6 +129,9 @@ def run(out: str | os.PathLike, only: Sequence[str] = (), quick: bool = False, p
         (tmp / "index.md").write_text(report.index_markdown(card))
         (tmp / "scorecard.md").write_text(report.scorecard_markdown(card))
         (tmp / "index.html").write_text(report.index_html(card))
+        files = sorted(str(f.relative_to(tmp)) for f in tmp.rglob("*") if f.is_file())
+        (tmp / MARKER).write_text(json.dumps({"leglab": card["version"], "date": card["date"], "files": files},
+                                             indent=1) + "\n")
         _replace(tmp, out)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
