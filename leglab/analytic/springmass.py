@@ -20,7 +20,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from leglab.physics import contact
-from leglab.physics.ballistics import jump_distance
+from leglab.physics.ballistics import forward_distance
 from leglab.physics.grf import grf_peaks
 from leglab.physics.params import GRAVITY
 from leglab.results import FitResult, SimulationResult, SpringMassResult, SweepResult
@@ -164,8 +164,8 @@ def _point_result(model, sol, force, m, inputs, n):
 def _takeoff_scalars(took_off, t_end, com, vel):
     if not took_off:
         return dict(contact_time=None, distance=None, takeoff_angle_deg=None, takeoff_velocity=None, takeoff_com=None)
-    dist = jump_distance(com[0], com[1], vel[0], vel[1], GRAVITY)  # Eq. A10, from the contact point at x = 0
-    return dict(contact_time=t_end, distance=float(dist), takeoff_angle_deg=math.degrees(math.atan2(vel[1], vel[0])),
+    dist = forward_distance(com[0], com[1], vel[0], vel[1], GRAVITY)  # Eq. A10, from the contact point (x = 0)
+    return dict(contact_time=t_end, distance=dist, takeoff_angle_deg=math.degrees(math.atan2(vel[1], vel[0])),
                 takeoff_velocity=vel, takeoff_com=com)
 
 

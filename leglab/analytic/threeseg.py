@@ -233,7 +233,8 @@ def leg_force(design: LegDesign, springs: Springs, phi12, phi23):
                                           - m23 / l3 * np.sin(p12))
     den = (l1 * (np.cos(p23) - np.cos(2 * p12 - p23)) + 2 * l2 * np.sin(p12) * np.sin(p23)
            + l3 * (np.cos(p12) - np.cos(p12 - 2 * p23)) - 2 * l1 * l3 / l2 * np.sin(p12 - p23) ** 2)
-    return num / den
+    with np.errstate(divide="ignore", invalid="ignore"):   # NaN / inf at singular configurations: callers check
+        return num / den
 
 
 def leg_force_from_torques(design: LegDesign, springs: Springs, phi12, phi23):
@@ -549,6 +550,11 @@ def simulate(setup: HopSetup = HopSetup(), *, dt: float = 1e-4, t_max: float = 1
             raise RuntimeError(f"no torque equilibrium at leg length {lam:.4f} l_max (bifurcation passed); "
                                f"the zigzag configuration was lost")
         f = float(leg_force(s.design, springs, *y)) * scale
+        if not math.isfinite(f):
+            raise RuntimeError(f"the leg force is undefined at leg length {lam:.4f} l_max (a singular joint "
+                               f"configuration, φ12 = {math.degrees(y[0]):.1f}°, φ23 = {math.degrees(y[1]):.1f}°) "
+                               f"from nominal angles {math.degrees(springs.phi12_0):.1f}° / "
+                               f"{math.degrees(springs.phi23_0):.1f}°")
         return f * p / r, y, f
 
     ts, ps, vs, fs, cf = [0.0], [pos.copy()], [vel.copy()], [np.zeros(2)], [config.copy()]
@@ -572,16 +578,27 @@ def simulate(setup: HopSetup = HopSetup(), *, dt: float = 1e-4, t_max: float = 1
         vel = vel + dt / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
         t += dt
         f, config, fmag = force(pos, config)
+        if not (np.all(np.isfinite(pos)) and np.all(np.isfinite(vel)) and math.isfinite(fmag)):
+            raise RuntimeError(f"the hop diverged at t = {t:.4g} s (non-finite state): c23 = {s.c23:g} N m/rad is too "
+                               f"stiff for dt = {dt:g} s with mass = {s.mass:g} kg; lower c23 or dt")
         ts.append(t), ps.append(pos.copy()), vs.append(vel.copy()), fs.append(f), cf.append(config.copy())
         if not first and fmag <= 0.0:
             contact = False
             break
         first = False
     ts, ps, vs, fs, cf = map(np.array, (ts, ps, vs, fs, cf))
-    energy = 0.5 * s.mass * (vs ** 2).sum(1) + s.mass * GRAVITY * ps[:, 1] + s.c23 * springs.energy(cf[:, 0], cf[:, 1])
+    with np.errstate(over="ignore", invalid="ignore"):
+        energy = (0.5 * s.mass * (vs ** 2).sum(1) + s.mass * GRAVITY * ps[:, 1]
+                  + s.c23 * springs.energy(cf[:, 0], cf[:, 1]))
+        drift = float(np.max(np.abs(energy - energy[0])) / max(abs(energy[0]), 1e-12))
+    if not math.isfinite(drift) or drift > 0.01:   # the leg is conservative: RK4 at a sane dt drifts ~1e-14
+        raise RuntimeError(("the hop diverged: its energy became non-finite" if not math.isfinite(drift) else
+                            f"the hop diverged: its energy changed by {100 * drift:.3g} % (the leg is conservative)")
+                           + " "
+                           f"with c23 = {s.c23:g} N m/rad, mass = {s.mass:g} kg and dt = {dt:g} s; lower c23 or dt")
     return HopResult(
         model="threeseg", t=ts, grf=fs, com=ps, com_velocity=vs, joint_names=("ankle", "knee"), joint_angles=cf,
-        contact_time=float(ts[-1]) if not contact else None, takeoff_velocity=vs[-1],
+        contact_time=float(ts[-1]) if not contact else None, takeoff_velocity=vs[-1] if not contact else None,
         max_leg_shortening=float(lam0 * s.leg_max - np.min(np.hypot(*ps.T))), peak_force=float(np.max(np.hypot(*fs.T))),
         inputs=dict(design=s.design.__dict__, springs=s.springs.__dict__, mass=s.mass, c23=s.c23, v0=list(s.v0),
                     alpha0_deg=s.alpha0_deg), energy=energy)

@@ -19,7 +19,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from leglab.physics import muscle as mus
-from leglab.physics.ballistics import jump_distance
+from leglab.physics.ballistics import forward_distance
 from leglab.physics.params import GRAVITY
 from leglab.results import TwoSegResult
 from leglab.util.validate import number
@@ -201,7 +201,7 @@ def simulate(params: TwoSegLeg | None = None, *, rtol: float = 1e-10, atol: floa
                    f_max=p.f_max, v_max=p.v_max)
     if took_off:
         c, v = com[-1], vel[-1]
-        scalars.update(distance=float(jump_distance(c[0], c[1], v[0], v[1], GRAVITY)),  # Eq. A10
+        scalars.update(distance=forward_distance(c[0], c[1], v[0], v[1], GRAVITY),  # Eq. A10; None: no forward jump
                        takeoff_angle_deg=math.degrees(math.atan2(v[1], v[0])), takeoff_velocity=v,
                        energy_lost=float(energy[0] - energy[-1]),
                        energy_ratio=float(energy[-1] / energy[0]))

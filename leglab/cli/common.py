@@ -124,6 +124,17 @@ def fmt(v) -> str:
     return str(v)
 
 
+def outcome(result, window: str) -> str:
+    """One line on how a stance ended: a forward jump, no forward jump (and why) or no take-off within ``window``."""
+    from leglab.physics.ballistics import no_forward_jump
+    if result.contact_time is None:
+        return f"no take-off within {window}"
+    if result.distance is None:
+        v = result.takeoff_velocity
+        return no_forward_jump(float(v[0]), float(v[1]))
+    return "forward jump"
+
+
 def print_result(obj, as_json, indent=""):
     obj = jsonable(obj)
     if as_json:

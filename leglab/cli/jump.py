@@ -9,6 +9,7 @@ from leglab.cli.common import (
     UsageError,
     jsonable,
     number,
+    outcome,
     outputs,
     say,
     table_options,
@@ -71,7 +72,7 @@ def run(args) -> int:
     except ValueError as exc:
         raise UsageError(str(exc)) from None
     if result.distance is None:
-        raise RunError("no take-off within 0.4 s of contact")
+        raise RunError(outcome(result, "0.4 s of contact"))
     stats = analysis.summary(result)
     setup = longjump.LongJumpSetup(dict(result.inputs["onsets"]), args.wobbling, touchdown=td, heel=heel)
     on_bound = longjump_opt.optimum_bounds(setup.onsets, longjump.preactivation_limits(setup), result.contact_time)

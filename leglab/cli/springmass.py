@@ -1,7 +1,7 @@
 """``leglab springmass``: one contact of a ch. II spring-mass model."""
 from __future__ import annotations
 
-from leglab.cli.common import UsageError, number, outputs, print_result
+from leglab.cli.common import UsageError, number, outcome, outputs, print_result
 
 
 def add_parser(sub) -> None:
@@ -36,6 +36,7 @@ def run(args) -> int:
     keys = ("contact_time", "distance", "takeoff_angle_deg", "max_leg_shortening", "peak_force", "passive_peak",
             "passive_peak_time", "active_peak", "active_peak_time", "passive_momentum_share")
     out = {k: r.scalars.get(k) for k in keys if k in r.scalars}
+    out["outcome"] = outcome(r, "t_max")
     if args.png:
         peaks = {}
         if r.contact_time:

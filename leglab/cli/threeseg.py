@@ -23,7 +23,8 @@ def add_parser(sub) -> None:
     ts.add_argument("--png", help="figure file (map, workrange, asymmetric)")
     ts.add_argument("--vx", type=number("--vx", -20.0, 20.0), default=0.0)
     ts.add_argument("--vy", type=number("--vy", -20.0, 20.0), default=-1.0)
-    ts.add_argument("--alpha0", type=number("--alpha0", 0.0, 180.0, lo_open=True, hi_open=True), default=90.0)
+    ts.add_argument("--alpha0", type=number("--alpha0", 0.0, 90.0, lo_open=True), default=90.0,
+                    help="hop: leg angle to the ground at touch-down (deg)")
     ts.add_argument("--c23", type=number("--c23", 0.0, None, lo_open=True), default=2000.0)
     ts.add_argument("--mass", type=number("--mass", 0.0, None, lo_open=True), default=80.0)
     ts.add_argument("--json", action="store_true")
@@ -113,7 +114,8 @@ def run(args) -> int:
             e = r.energy
             out.update(contact_time_s=r.contact_time, takeoff_velocity=r.takeoff_velocity,
                        max_leg_shortening_m=r.max_leg_shortening, peak_force_N=r.peak_force,
-                       energy_drift_rel=float((e.max() - e.min()) / e[0]))
+                       energy_drift_rel=float((e.max() - e.min()) / e[0]),
+                       outcome="take-off" if r.contact_time else "no take-off within 1 s (the mass stays on the leg)")
     except ValueError as exc:
         raise UsageError(str(exc)) from None
     except RuntimeError as exc:

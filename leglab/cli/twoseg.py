@@ -1,7 +1,7 @@
 """``leglab twoseg``: the ch. IV two-segment leg with one knee extensor."""
 from __future__ import annotations
 
-from leglab.cli.common import RunError, UsageError, number, outputs, print_result
+from leglab.cli.common import RunError, UsageError, number, outcome, outputs, print_result
 
 
 def add_parser(sub) -> None:
@@ -30,6 +30,7 @@ def run(args) -> int:
     out = {k: r.scalars.get(k) for k in ("distance", "takeoff_angle_deg", "contact_time", "first_peak",
                                          "first_peak_time", "peak_force", "energy_lost", "singular_knee", "f_max")}
     out["work_J"] = tw.work_loops(r)["work"] if r.contact_time else None
+    out["outcome"] = "knee fully stretched during contact (singular)" if r.singular_knee else outcome(r, "0.5 s")
     if args.png:
         from leglab.outputs import figures
         out["figure"] = figures.twoseg_figures(r, args.png)

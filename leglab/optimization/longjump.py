@@ -28,7 +28,7 @@ from leglab.jumpers.longjump import (
 )
 from leglab.optimization.search import AGREEMENT_TOL, OptimizationResult, maximize, multistart, on_bounds
 from leglab.physics import params
-from leglab.physics.ballistics import jump_distance
+from leglab.physics.ballistics import forward_distance
 from leglab.physics.grf import PASSIVE_PEAK_UNTIL, grf_peaks
 from leglab.sim import passive
 from leglab.sim.engine import SimulationDiverged, hill_callbacks, layout, resolve_backend
@@ -484,7 +484,7 @@ def _rollout_distances(onsets_list, nthread, window, setup, timestep) -> list:
                     alone.append(b)
                     continue
                 _, com, vel, ball = runs._crossing(traj[k - 2:k], spec, k, controls[b])
-                out[b] = jump_distance(com[0] - ball[0], com[1], vel[0], vel[1], -m.opt.gravity[2])
+                out[b] = forward_distance(com[0] - ball[0], com[1], vel[0], vel[1], -m.opt.gravity[2])
         pending = still
     for b in alone:  # outside the callbacks: a recorded run compiles its own model
         out[b] = single(feasible[b])

@@ -26,6 +26,18 @@ def jump_distance(x_e: float, y_e: float, vx: float, vy: float, g: float) -> flo
     return vx / g * (vy + math.sqrt(vy * vy + 2.0 * g * y_e)) + x_e
 
 
+def forward_distance(x_e: float, y_e: float, vx: float, vy: float, g: float) -> float | None:
+    """The jump distance of :func:`jump_distance`, or None where there is no forward jump: the COM leaves backwards
+    (v_x <= 0) or lands behind the take-off point (a negative distance is not a jump)."""
+    d = float(jump_distance(x_e, y_e, vx, vy, g))
+    return d if vx > 0.0 and d >= 0.0 and math.isfinite(d) else None
+
+
+def no_forward_jump(vx: float, vy: float) -> str:
+    """The outcome text of a take-off without a forward jump (take-off velocity angle in degrees)."""
+    return f"no forward jump: the COM leaves at {math.degrees(math.atan2(vy, vx)):.1f}° to the horizontal"
+
+
 @njit(cache=True)
 def apex_height(y: float, vy: float, g: float) -> float:
     """Apex height of the COM after take-off, y + max(v_y, 0)^2 / (2 g) (VSB §8, squat jump objective).

@@ -587,8 +587,10 @@ def _jump(x0, onsets, dt, n_max, seg, soft, P, A1, A2, ball, heel, lim, limprm, 
 
 @_jit
 def _distance(info, g):
-    """Ch. IV Eq. A10 from the take-off values in ``info``."""
-    return jump_distance(info[1] - info[5], info[2], info[3], info[4], g)
+    """Ch. IV Eq. A10 from the take-off values in ``info``; NaN without a forward jump (as
+    :func:`leglab.physics.ballistics.forward_distance`)."""
+    d = jump_distance(info[1] - info[5], info[2], info[3], info[4], g)
+    return d if info[3] > 0.0 and d >= 0.0 else np.nan
 
 
 @_jit

@@ -31,7 +31,7 @@ from leglab.jumpers.longjump.touchdown import (
 )
 from leglab.physics import fibres, params
 from leglab.physics import mtc_geometry as geo
-from leglab.physics.ballistics import crossing_weight, jump_distance
+from leglab.physics.ballistics import crossing_weight, forward_distance
 from leglab.results import LongJumpResult
 from leglab.sim import engine, mjcf, passive
 from leglab.sim.recording import Recorder, mtc_result
@@ -206,13 +206,13 @@ class LongJumpRun(JumpRun):
         """The jump distance by the lean :meth:`takeoff` path.  Call after :meth:`reset`.
 
         Returns:
-            The distance (m, ch. IV Eq. A10) from the ball at take-off; None without take-off.
+            The distance (m, ch. IV Eq. A10) from the ball at take-off; None without take-off or without a forward jump.
         """
         to = self.takeoff()
         if to is None:
             return None
         _, com, vel, ball = to
-        return jump_distance(com[0] - ball[0], com[1], vel[0], vel[1], -self.model.opt.gravity[2])
+        return forward_distance(com[0] - ball[0], com[1], vel[0], vel[1], -self.model.opt.gravity[2])
 
     def run(self, fast: bool = False) -> LongJumpResult:
         """Simulate from touch-down and record (call :meth:`reset` first to start again).
@@ -291,7 +291,7 @@ class LongJumpRun(JumpRun):
         if takeoff is not None:
             t_to, com, vel, ball = takeoff
             scalars.update(contact_time=float(t_to), takeoff_velocity=vel, takeoff_com=com, takeoff_ball=ball,
-                           distance=jump_distance(com[0] - ball[0], com[1], vel[0], vel[1], g),
+                           distance=forward_distance(com[0] - ball[0], com[1], vel[0], vel[1], g),
                            takeoff_angle_deg=math.degrees(math.atan2(vel[1], vel[0])),
                            takeoff_speed=float(np.hypot(*vel)))
         return mtc_result(LongJumpResult, MODEL, rec, self.setup.as_dict(), JOINTS,
