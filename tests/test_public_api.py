@@ -27,7 +27,7 @@ PUBLIC_API = {
     "leglab.physics.ballistics": ["jump_distance", "apex_height", "crossing_weight"],
     "leglab.physics.stimulation": ["check_onsets", "check_levels"],
     "leglab.studies.reproduce": ["run"],
-    "leglab.outputs.render": ["render_video", "render_frames", "grf_figure"],
+    "leglab.outputs.render": ["render_video", "render_frames", "iter_frames", "grf_figure"],
     "leglab.outputs.export": ["write_storage", "write_csv", "read_storage"],
     "leglab.outputs.figures": ["sweep_figure", "twoseg_fig5", "twoseg_fig6"],
     "leglab.tasks": ["load"],

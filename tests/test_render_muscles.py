@@ -86,3 +86,55 @@ def test_squat_jump_video_draws_its_muscles():
     without = render.render_frames(model, result, samples=[k], muscles=False)[0]
     _, n = _redness(with_m, without)
     assert n > 500
+
+
+def test_frames_stream_to_the_encoder_one_at_a_time(jump, tmp_path, monkeypatch):
+    """Issue 22: every frame was held in memory before encoding (17.7 GB for 19 201 frames).  Now each frame goes to
+    the writer as soon as it is drawn: never more than one frame is alive between the renderer and the encoder."""
+    model, result = jump
+    alive, most, written = [0], [0], []
+    real = render._frame
+
+    def counted(*a, **k):
+        alive[0] += 1
+        most[0] = max(most[0], alive[0])
+        return real(*a, **k)
+
+    class Writer:
+        def __init__(self, path, shape, fps):
+            self.shape = shape
+
+        def __enter__(self):
+            return self
+
+        def __exit__(self, *exc):
+            return False
+
+        def add_image(self, img):
+            assert img.shape[:2] == self.shape
+            written.append(img.shape)
+            alive[0] -= 1
+
+    class Media:
+        VideoWriter = Writer
+    monkeypatch.setattr(render, "_frame", counted)
+    monkeypatch.setattr(render, "_ffmpeg", lambda: Media)
+    render.render_video(model, result, tmp_path / "v.mp4", fps=10, speed=1.0, width=160, height=120, panel=True)
+    assert len(written) == len(render.frame_times(float(result.t[-1]), 10, 1.0)) and most[0] == 1
+    assert [f.name for f in tmp_path.iterdir()] == ["v.mp4"]   # moved into place; no temporary is left
+
+
+def test_frame_caps_are_checked_before_the_simulation(tmp_path, monkeypatch, capsys):
+    from leglab import cli
+    from leglab.jumpers import squatjump as sj
+
+    def never(*a, **k):
+        raise AssertionError("simulated")
+    monkeypatch.setattr(sj, "simulate", never)
+    monkeypatch.setattr(longjump, "simulate", never)
+    argv = ["squatjump", "--t-end", "5", "--speed", "0.01", "--fps", "240", "--out", str(tmp_path / "a.mp4")]
+    assert cli.main(argv) == 2
+    assert "frames; at most" in capsys.readouterr().err
+    assert cli.main(["jump", "--flight", "2", "--speed", "0.01", "--fps", "240", "--out", str(tmp_path / "b.mp4")]) == 2
+    err = capsys.readouterr().err
+    assert "2.4 s" in err and "ValueError" not in err

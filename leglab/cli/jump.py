@@ -58,7 +58,8 @@ def run(args) -> int:
         video_backend()
         from leglab.outputs.render import frame_times
         try:
-            frame_times(0.5, args.fps, args.speed)  # a typical jump's length: fails on a frame count out of range
+            # the longest jump simulated: contact up to LongJumpSetup.t_max, then the flight shown
+            frame_times(longjump.LongJumpSetup.t_max + args.flight, args.fps, args.speed)
         except ValueError as exc:
             raise UsageError(str(exc)) from None
     try:

@@ -42,6 +42,10 @@ def run(args) -> int:
     outputs(**{"--out": (args.out, ".mp4"), "--figure": (args.figure, ".png"), **table_outputs(args)})
     if args.out:
         video_backend()
+        try:   # every frame cap before the simulation: the video shows t_end seconds
+            render.frame_times(args.t_end, args.fps, args.speed)
+        except ValueError as exc:
+            raise UsageError(str(exc)) from None
     kwargs = squatjump.reference_inputs(args.reference)
     kwargs.update(variant=args.variant or kwargs["variant"])
     if args.onsets:

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import contextlib
 import os
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -227,26 +227,44 @@ def render_video(model: mujoco.MjModel, result: MuscleJumpResult, path: str | os
         The path written, as text.
     """
     path = check_writable(path)
-    frames = render_frames(model, result, fps=fps, speed=speed, width=width, height=height, camera=camera,
-                           grf_scale=grf_scale, grf_point=grf_point, distance=distance, progress=progress,
-                           muscles=muscles, color_by=color_by, panel=panel)
-    from leglab.util import interrupts
-    interrupts.checkpoint()
-    import sys
+    frames = iter_frames(model, result, fps=fps, speed=speed, width=width, height=height, camera=camera,
+                         grf_scale=grf_scale, grf_point=grf_point, distance=distance, progress=progress,
+                         muscles=muscles, color_by=color_by, panel=panel)
     media = _ffmpeg()
-    if progress:
-        print(f"encoding {len(frames)} frames to {path} ...", file=sys.stderr, flush=True)
-    with atomic_path(path, suffix=".mp4") as tmp:
-        media.write_video(str(tmp), frames, fps=fps)
+    shape = (height, width + (panel_width(width) if panel else 0))
+    # each frame goes to the encoder as it is rendered: memory does not grow with the video's length
+    with atomic_path(path, suffix=".mp4") as tmp, media.VideoWriter(str(tmp), shape=shape, fps=fps) as writer:
+        for img in frames:
+            writer.add_image(img)
     return str(path)
 
 
-def render_frames(model: mujoco.MjModel, result: MuscleJumpResult, *, fps: int = 30, speed: float = 0.25,
-                  width: int = 640, height: int = 480, camera: str = "follow", grf_scale: float = 8e-4,
-                  grf_point: Callable | None = None, distance: float = 4.0, progress: bool = False,
-                  muscles: bool = True, color_by: str = "activation", panel: bool = False,
-                  samples: Sequence[int] | None = None) -> list:
-    """The frames of :func:`render_video` (same arguments), without encoding.
+def panel_width(width: int) -> int:
+    """Width (pixels) of the GRF panel beside a video ``width`` pixels wide."""
+    return 2 * int(PANEL_FRACTION * width / 2)
+
+
+def render_frames(model: mujoco.MjModel, result: MuscleJumpResult, **options: object) -> list:
+    """The frames of :func:`render_video` as a list, for short clips and tests (a video streams
+    :func:`iter_frames`).
+
+    Args:
+        model: the model the result was simulated with.
+        result: the jump.
+        **options: keyword arguments of :func:`iter_frames` (fps, speed, width, height, camera, samples, ...).
+
+    Returns:
+        (height, width [+ panel], 3) uint8 arrays.
+    """
+    return list(iter_frames(model, result, **options))
+
+
+def iter_frames(model: mujoco.MjModel, result: MuscleJumpResult, *, fps: int = 30, speed: float = 0.25,
+                width: int = 640, height: int = 480, camera: str = "follow", grf_scale: float = 8e-4,
+                grf_point: Callable | None = None, distance: float = 4.0, progress: bool = False,
+                muscles: bool = True, color_by: str = "activation", panel: bool = False,
+                samples: Sequence[int] | None = None) -> Iterator[np.ndarray]:
+    """The frames of :func:`render_video` (same arguments), one at a time, without encoding.
 
     Args:
         model: the model the result was simulated with.
@@ -265,7 +283,7 @@ def render_frames(model: mujoco.MjModel, result: MuscleJumpResult, *, fps: int =
         samples: sample indices of the result to draw instead of the frame times.
 
     Returns:
-        (height, width [+ panel], 3) uint8 arrays.
+        An iterator of (height, width [+ panel], 3) uint8 arrays (the options are checked before it is returned).
     """
     import mujoco
     choice("color_by", color_by, COLOR_MODES)
@@ -282,10 +300,16 @@ def render_frames(model: mujoco.MjModel, result: MuscleJumpResult, *, fps: int =
     else:
         idx = np.asarray(samples, int)
     bodies = _segment_bodies(model) if muscles else {}
-    side = _Panel(result, 2 * int(PANEL_FRACTION * width / 2), height) if panel else None
-    frames = []
+    side = _Panel(result, panel_width(width), height) if panel else None
+    return _frames(model, data, result, qpos_traj, idx, bodies, side, width, height, camera, distance, grf_point,
+                   grf_scale, muscles, color_by, progress)
+
+
+def _frames(model, data, result, qpos_traj, idx, bodies, side, width, height, camera, distance, grf_point, grf_scale,
+            muscles, color_by, progress):
     import sys
 
+    import mujoco
     from tqdm import tqdm
     bar = tqdm(total=len(idx), desc="rendering", unit="frame", file=sys.stderr, disable=not progress, leave=False)
     cam = camera
@@ -308,12 +332,11 @@ def render_frames(model: mujoco.MjModel, result: MuscleJumpResult, *, fps: int =
                         img = _readout(img, result, k, levels, color_by)
                     if side is not None:
                         img = np.concatenate([img, side.draw(k)], axis=1)
-                    frames.append(img)
                 bar.update(1)
+                yield img
     finally:
         with interrupts.deferred():
             renderer.close()
-    return frames
 
 
 def _frame(model, data, renderer, result, qpos_traj, k, cam, camera, grf_point, grf_scale, bodies=None,
