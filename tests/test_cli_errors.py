@@ -156,3 +156,57 @@ def test_threeseg_text_output_is_tidy(capsys):
     assert cli.main(["threeseg", "bifurcation"]) == 0
     out = capsys.readouterr().out
     assert "design: 2:5:5" in out and "0.1666" not in out
+
+
+def _optimize_and_signal(tmp_path, sig, after_s, cold):
+    """``leglab optimize`` over an existing onsets file, signalled ``after_s`` seconds in; with ``cold`` a fresh numba
+    cache, so the signal lands inside the first compile (issue 22: 3 of 8 SIGINTs were swallowed there)."""
+    out = tmp_path / "onsets.json"
+    out.write_text('{"previous": true}\n')
+    env = {**os.environ, "MUJOCO_GL": "egl"}
+    if cold:
+        env["LEGLAB_CACHE_DIR"] = str(tmp_path / "cache")
+    log = tmp_path / "stderr.txt"
+    with open(log, "w") as err_fh:
+        proc = subprocess.Popen([sys.executable, "-m", "leglab", "optimize", "--method", "nelder-mead",
+                                 "--max-evaluations", "40", "--out", str(out)], stdout=subprocess.DEVNULL,
+                                stderr=err_fh, env=env, cwd=tmp_path)
+        time.sleep(after_s)
+        proc.send_signal(sig)
+        proc.wait(timeout=180)
+    return proc.returncode, log.read_text(), out
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("sig,code,after_s", [(signal.SIGINT, 130, t) for t in (1.5, 2.5, 3.5, 4.5)] +
+                         [(signal.SIGTERM, 143, t) for t in (2.0, 3.0, 4.0)])
+def test_a_signal_during_the_first_compile_ends_the_run_and_keeps_the_old_output(tmp_path, sig, code, after_s):
+    rc, err, out = _optimize_and_signal(tmp_path, sig, after_s, cold=True)
+    assert rc == code, err
+    assert out.read_text() == '{"previous": true}\n'
+    assert sorted(p.name for p in tmp_path.iterdir() if p.name != "cache") == ["onsets.json", "stderr.txt"]
+    assert "Traceback" not in err
+
+
+@pytest.mark.slow
+def test_ctrl_c_to_the_process_group_stops_a_pooled_search_quietly(tmp_path):
+    """The terminal sends SIGINT to every process of the group: pool workers ignore it and the parent ends the run
+    (the workers printed KeyboardInterrupt tracebacks before)."""
+    out = tmp_path / "onsets.json"
+    out.write_text('{"previous": true}\n')
+    log = tmp_path / "stderr.txt"
+    with open(log, "w") as err_fh:
+        proc = subprocess.Popen([sys.executable, "-m", "leglab", "optimize", "--method", "cma", "--engine", "mujoco",
+                                 "--max-evaluations", "400", "--out", str(out)], stdout=subprocess.DEVNULL,
+                                stderr=err_fh, env={**os.environ, "MUJOCO_GL": "egl"}, cwd=tmp_path,
+                                start_new_session=True)
+        deadline = time.time() + 120
+        while "cma" not in log.read_text().lower() and proc.poll() is None and time.time() < deadline:
+            time.sleep(0.2)
+        time.sleep(3.0)   # the pool is working
+        os.killpg(proc.pid, signal.SIGINT)
+        proc.wait(timeout=120)
+    err = log.read_text()
+    assert proc.returncode == 130, err
+    assert "Traceback" not in err and "KeyboardInterrupt" not in err, err
+    assert out.read_text() == '{"previous": true}\n'

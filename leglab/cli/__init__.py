@@ -61,7 +61,10 @@ def _run(argv, debug, terminated) -> int:
         args = build_parser().parse_args(argv)
         from leglab.util.jitcache import announce_compilation
         announce_compilation()  # after the usage checks: a bad option is refused at once, not after a compile note
-        return args.func(args)
+        code = args.func(args)
+        from leglab.util import interrupts
+        interrupts.checkpoint()  # a signal swallowed during the run (numba's first compile) still ends it: 130/143
+        return code
     except UsageError as exc:
         if debug:
             raise
@@ -79,6 +82,9 @@ def _run(argv, debug, terminated) -> int:
         print(f"leglab: error: {type(exc).__name__ + ': ' if not isinstance(exc, RunError) else ''}{exc}",
               file=sys.stderr)
         return 1
+    finally:
+        from leglab.util import interrupts
+        interrupts.clear()   # handled above (or the run ended): a later call in this process starts clean
 
 
 if __name__ == "__main__":

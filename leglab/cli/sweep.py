@@ -36,7 +36,9 @@ def run(args) -> int:
     executor = None
     if args.workers > 1:
         from concurrent.futures import ProcessPoolExecutor
-        executor = ProcessPoolExecutor(args.workers)
+
+        from leglab.util.parallel import quiet_worker
+        executor = ProcessPoolExecutor(args.workers, initializer=quiet_worker)
     try:
         s = sm.sweep(args.model, alpha0_deg=alphas, k=ks, v0=args.v0, executor=executor, progress=True)
     except (TypeError, ValueError) as exc:

@@ -60,6 +60,8 @@ def atomic_path(path, suffix=None):
     os.close(fd)
     try:
         yield Path(tmp)
+        from leglab.util import interrupts
+        interrupts.checkpoint()   # a Ctrl-C / SIGTERM that was swallowed on the way leaves the target untouched
         umask = os.umask(0)
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes the file private; give it the usual permissions

@@ -15,6 +15,13 @@ from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import Executor, ProcessPoolExecutor
 
 
+def quiet_worker() -> None:
+    """A pool worker ignores Ctrl-C: the terminal sends SIGINT to the whole process group, and the parent, which
+    handles it, shuts the pool down (the workers printed KeyboardInterrupt tracebacks before)."""
+    import signal
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 @contextlib.contextmanager
 def executor_context(executor="process", max_workers: int | None = None):
     """Yield an Executor (or None for serial); a pool created here is shut down on exit."""
@@ -25,7 +32,7 @@ def executor_context(executor="process", max_workers: int | None = None):
         if workers <= 1:
             yield None
             return
-        with ProcessPoolExecutor(max_workers=workers) as pool:
+        with ProcessPoolExecutor(max_workers=workers, initializer=quiet_worker) as pool:
             yield pool
     elif isinstance(executor, Executor) or hasattr(executor, "map"):
         yield executor
