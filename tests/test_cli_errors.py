@@ -2,6 +2,7 @@
 during the run; outputs never lost or half-written; signals stop cleanly."""
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -210,3 +211,72 @@ def test_ctrl_c_to_the_process_group_stops_a_pooled_search_quietly(tmp_path):
     assert proc.returncode == 130, err
     assert "Traceback" not in err and "KeyboardInterrupt" not in err, err
     assert out.read_text() == '{"previous": true}\n'
+
+
+# ---- messages name what the user gave (issue 22) ---------------------------------------------------------
+def test_messages_name_the_users_input(tmp_path, capsys, monkeypatch):
+    _fails(capsys, ["squatjump", "--t-end", "0.1", "--sto", ".sto"], "has no name before its .sto suffix")
+    _fails(capsys, ["jump", "--out", "."], "--out '.' is a folder")
+    _fails(capsys, ["squatjump", "--out", str(tmp_path) + "/"], "is a folder")
+    _fails(capsys, ["squatjump", "--sto", str(tmp_path / ("a" * 260 + ".sto"))], "bytes long; this file system")
+    _fails(capsys, ["threeseg", "hop", "--alpha0", "91"], "--alpha0 = 91.0 is out of range")
+    monkeypatch.setenv("LEGLAB_BACKEND", "bogus")
+    _fails(capsys, ["squatjump", "--t-end", "0.1"], "the environment variable LEGLAB_BACKEND = 'bogus'")
+
+
+def test_run_errors_name_the_input_that_caused_them(capsys):
+    assert cli.main(["threeseg", "hop", "--phi0", "5"]) == 1
+    err = capsys.readouterr().err
+    assert "nominal angles 5.0° / 5.0°" in err and "Traceback" not in err
+
+
+def test_a_legal_long_output_name_is_written(tmp_path, capsys):
+    name = tmp_path / ("b" * 250 + ".sto")   # its temporary beside it would be longer than 255 bytes
+    assert cli.main(["squatjump", "--t-end", "0.1", "--sto", str(name)]) == 0
+    assert name.stat().st_size > 1000 and sorted(p.name for p in tmp_path.iterdir()) == [name.name]
+
+
+def test_storage_files_that_are_not_tables_are_named_with_the_line(tmp_path):
+    from leglab.outputs import export
+    cases = {"binary.sto": (bytes(range(256)), "is not UTF-8 text"),
+             "truncated.sto": (b"x\nendheader\ntime\tq\n0\t1\n0.1\t", "line 5: an empty value (a truncated row)"),
+             "ragged.sto": (b"x\nendheader\ntime\tq\n0\t1\n0.1\n", "line 5: 1 values for 2 columns"),
+             "garbled.sto": (b"x\nendheader\ntime\tq\n0\t1x\n", "line 4: '1x' is not a number"),
+             "header.sto": (b"x\nnRows=two\nendheader\ntime\n0\n", "header nRows='two' is not a whole number"),
+             "empty.sto": (b"x\nendheader\n", "no column labels")}
+    for name, (data, expect) in cases.items():
+        (tmp_path / name).write_bytes(data)
+        with pytest.raises(ValueError, match=re.escape(expect)) as info:
+            export.read_storage(tmp_path / name)
+        assert name in str(info.value)
+
+
+@pytest.mark.skipif(sys.platform != "linux", reason="RLIMIT_FSIZE")
+def test_a_full_disk_names_the_file_the_user_asked_for(tmp_path):
+    import resource
+
+    def limit():
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+        resource.setrlimit(resource.RLIMIT_FSIZE, (2000, 2000))
+    target = tmp_path / "big.sto"
+    r = subprocess.run([sys.executable, "-m", "leglab", "squatjump", "--t-end", "0.2", "--sto", str(target)],
+                       preexec_fn=limit, capture_output=True, text=True, env={**os.environ, "MUJOCO_GL": "egl"})
+    assert r.returncode == 1
+    assert r.stderr.strip().splitlines()[-1] == f"leglab: error: file too large while writing {str(target)!r}"
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_no_warning_lines_leak_to_stderr(tmp_path):
+    from leglab.physics import params
+    onsets = {m: 1.7e308 for m in params.MUSCLES}   # far-off onsets overflowed inside the stimulation (warning)
+    f = tmp_path / "on.json"
+    f.write_text(json.dumps(onsets))
+    env = {**os.environ, "MUJOCO_GL": "egl"}
+    r = subprocess.run([sys.executable, "-m", "leglab", "squatjump", "--t-end", "0.1", "--onsets", str(f)],
+                       capture_output=True, text=True, env=env)
+    assert "Warning" not in r.stderr and ".py:" not in r.stderr, r.stderr
+    env = {k: v for k, v in env.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    r = subprocess.run([sys.executable, "-m", "leglab", "squatjump", "--t-end", "0.1", "--out",
+                        str(tmp_path / "v.mp4")], capture_output=True, text=True, env={**env, "MUJOCO_GL": "glfw"})
+    assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1, r.stderr
+    assert "MUJOCO_GL=glfw failed" in r.stderr

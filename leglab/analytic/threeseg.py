@@ -547,8 +547,9 @@ def simulate(setup: HopSetup = HopSetup(), *, dt: float = 1e-4, t_max: float = 1
             return np.zeros(2), guess, 0.0
         y = solve_configuration(s.design, springs, lam, guess)
         if y is None:
-            raise RuntimeError(f"no torque equilibrium at leg length {lam:.4f} l_max (bifurcation passed); "
-                               f"the zigzag configuration was lost")
+            raise RuntimeError(f"no torque equilibrium at leg length {lam:.4f} l_max (bifurcation passed); the "
+                               f"zigzag configuration was lost (nominal angles {math.degrees(springs.phi12_0):.1f}° / "
+                               f"{math.degrees(springs.phi23_0):.1f}°, ν = {springs.nu:g})")
         f = float(leg_force(s.design, springs, *y)) * scale
         if not math.isfinite(f):
             raise RuntimeError(f"the leg force is undefined at leg length {lam:.4f} l_max (a singular joint "

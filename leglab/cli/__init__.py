@@ -58,6 +58,12 @@ def _run(argv, debug, terminated) -> int:
         if gl not in GL_BACKENDS:  # checked before mujoco is imported: it would fail there with a traceback
             raise UsageError(f"MUJOCO_GL = {gl!r} is not a rendering backend; expected one of {list(GL_BACKENDS)} "
                              f"(egl is leglab's default)")
+        be = os.environ.get("LEGLAB_BACKEND")
+        if be is not None:   # checked before any work (the engine reads it when a run starts)
+            from leglab.sim.engine import BACKENDS
+            if be not in BACKENDS:
+                raise UsageError(f"the environment variable LEGLAB_BACKEND = {be!r} is unknown; expected one of "
+                                 f"{list(BACKENDS)} (native is the default)")
         args = build_parser().parse_args(argv)
         from leglab.util.jitcache import announce_compilation
         announce_compilation()  # after the usage checks: a bad option is refused at once, not after a compile note
@@ -79,8 +85,11 @@ def _run(argv, debug, terminated) -> int:
     except Exception as exc:
         if debug:
             raise
-        print(f"leglab: error: {type(exc).__name__ + ': ' if not isinstance(exc, RunError) else ''}{exc}",
-              file=sys.stderr)
+        if isinstance(exc, OSError) and exc.strerror:   # a file problem: say which file, without Python's wording
+            text = exc.strerror + (f": {exc.filename}" if exc.filename else "")
+        else:
+            text = f"{type(exc).__name__ + ': ' if not isinstance(exc, RunError) else ''}{exc}"
+        print(f"leglab: error: {text}", file=sys.stderr)
         return 1
     finally:
         from leglab.util import interrupts

@@ -60,6 +60,27 @@ def load_onsets(path):
         raise UsageError(f"onset file {path!r}: {exc}") from None
 
 
+def check_file_name(option: str, path: str, suffix: str) -> None:
+    """UsageError unless ``path`` names a file (not a folder) ending in ``suffix`` that the file system can hold."""
+    import os
+    p = Path(path)
+    kind = suffix[1:].upper()
+    limit = 255
+    try:
+        limit = os.pathconf(p.parent if str(p.parent) else ".", "PC_NAME_MAX")
+    except (OSError, ValueError):
+        pass
+    if len(p.name.encode()) > limit:
+        raise UsageError(f"{option}: the file name is {len(p.name.encode())} bytes long; this file system allows "
+                         f"{limit}")
+    if p.name in ("", ".", "..") or str(path).endswith(("/", os.sep)) or p.is_dir():
+        raise UsageError(f"{option} {path!r} is a folder; give a file name ending in {suffix} (leglab writes {kind})")
+    if p.name.lower() == suffix:
+        raise UsageError(f"{option} {path!r} has no name before its {suffix} suffix; give one, e.g. jump{suffix}")
+    if p.suffix.lower() != suffix:
+        raise UsageError(f"{option} {path!r} must end in {suffix} (leglab writes {kind} there)")
+
+
 def outputs(**named):
     """Check output files before any work: writable, distinct, and named for the format leglab writes.
 
@@ -70,8 +91,7 @@ def outputs(**named):
     for option, (path, suffix) in named.items():
         if not path:
             continue
-        if Path(path).suffix.lower() != suffix:
-            raise UsageError(f"{option} {path!r} must end in {suffix} (leglab writes {suffix[1:].upper()} there)")
+        check_file_name(option, path, suffix)
         try:
             resolved = check_writable(path).resolve()
         except ValueError as exc:

@@ -7,6 +7,7 @@ from pathlib import Path
 from leglab.cli.common import (
     RunError,
     UsageError,
+    check_file_name,
     jsonable,
     number,
     outcome,
@@ -50,6 +51,8 @@ def run(args) -> int:
     from leglab.outputs import render
     from leglab.studies import analysis
     video = None if args.no_video else args.out
+    if args.out:   # the figure's default name is derived from it: check it first
+        check_file_name("--out", args.out, ".mp4")
     figure = args.figure or (str(Path(args.out).with_suffix(".png")) if args.out else None)
     analysis_png = str(Path(figure).with_name(Path(figure).stem + "_analysis.png")) if figure else None
     outputs(**{"--out": (video, ".mp4"), "--figure": (figure, ".png"), "analysis figure": (analysis_png, ".png"),

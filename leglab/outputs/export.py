@@ -127,6 +127,14 @@ def _fmt(v: float) -> str:
     return repr(float(v)) if math.isfinite(v) else "nan"
 
 
+def _is_number(x: str) -> bool:
+    try:
+        float(x)
+        return True
+    except ValueError:
+        return False
+
+
 def read_storage(path: str | os.PathLike) -> tuple[dict, list, np.ndarray]:
     """Read an OpenSim Storage / motion file (this module's or OpenSim's).
 
@@ -142,8 +150,10 @@ def read_storage(path: str | os.PathLike) -> tuple[dict, list, np.ndarray]:
     Raises:
         ValueError: naming the file when the table does not match its header.
     """
+    from leglab.util.io import read_text
     path = Path(path)
-    text = path.read_text().splitlines()
+    name = f"storage file {str(path)!r}"
+    text = read_text(path, "storage file").splitlines()
     header, i = {}, 0
     while i < len(text) and text[i].strip() != "endheader":
         line = text[i].strip()
@@ -154,12 +164,31 @@ def read_storage(path: str | os.PathLike) -> tuple[dict, list, np.ndarray]:
             header[{"datarows": "nRows", "datacolumns": "nColumns"}[line.split()[0]]] = line.split()[1]
         i += 1
     if i == len(text):
-        raise ValueError(f"storage file {str(path)!r} has no 'endheader' line")
-    rest = [ln for ln in text[i + 1:] if ln.strip()]
-    labels = rest[0].split("\t") if "\t" in rest[0] else rest[0].split()
-    data = np.array([[float(x) for x in (ln.split("\t") if "\t" in ln else ln.split())] for ln in rest[1:]])
-    data = data.reshape(-1, len(labels))
+        raise ValueError(f"{name} has no 'endheader' line")
+    rows = [(n + 1, ln) for n, ln in enumerate(text[i + 1:], start=i + 1) if ln.strip()]
+    if not rows:
+        raise ValueError(f"{name} has no column labels after 'endheader' (line {i + 1})")
+    split = (lambda ln: ln.split("\t") if "\t" in ln else ln.split())
+    labels = split(rows[0][1])
+    values = []
+    for line_no, ln in rows[1:]:
+        cells = split(ln)
+        if len(cells) != len(labels):
+            raise ValueError(f"{name}, line {line_no}: {len(cells)} values for {len(labels)} columns "
+                             "(a truncated or garbled row)")
+        try:
+            values.append([float(x) for x in cells])
+        except ValueError:
+            bad = next(x for x in cells if not _is_number(x))
+            what = "an empty value (a truncated row)" if not bad.strip() else f"{bad[:40]!r} is not a number"
+            raise ValueError(f"{name}, line {line_no}: {what}") from None
+    data = np.array(values, float).reshape(-1, len(labels))
     for key, n in (("nRows", data.shape[0]), ("nColumns", data.shape[1])):
-        if key in header and int(header[key]) != n:
-            raise ValueError(f"storage file {str(path)!r}: header {key}={header[key]} but the table has {n}")
+        if key in header:
+            try:
+                stated = int(header[key])
+            except ValueError:
+                raise ValueError(f"{name}: header {key}={header[key][:40]!r} is not a whole number") from None
+            if stated != n:
+                raise ValueError(f"{name}: header {key}={stated} but the table has {n}")
     return header, labels, data

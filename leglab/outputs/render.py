@@ -45,17 +45,23 @@ def frame_times(t_end: float, fps: int, speed: float) -> np.ndarray:
 
 def check_backend() -> None:
     """Fail early, with one line naming MUJOCO_GL and what to try, if off-screen rendering does not work here."""
+    import warnings
     backend = os.environ.get("MUJOCO_GL", "egl")
-    try:
-        import mujoco
-        m = mujoco.MjModel.from_xml_string("<mujoco><worldbody><geom size='.1'/></worldbody></mujoco>")
-        with mujoco.Renderer(m, 32, 32) as r:
-            r.render()
-    except Exception as exc:
-        first = (str(exc).strip().splitlines() or [type(exc).__name__])[0][:160]
-        raise RuntimeError(f"off-screen rendering with MUJOCO_GL={backend} failed ({type(exc).__name__}: {first}); "
-                           f"use MUJOCO_GL=egl (leglab's default, needs libEGL/Mesa) or MUJOCO_GL=osmesa with "
-                           f"OSMesa installed") from None
+    with warnings.catch_warnings(record=True) as caught:   # GLFW warns (DISPLAY missing ...) before it fails
+        warnings.simplefilter("always")
+        try:
+            import mujoco
+            m = mujoco.MjModel.from_xml_string("<mujoco><worldbody><geom size='.1'/></worldbody></mujoco>")
+            with mujoco.Renderer(m, 32, 32) as r:
+                r.render()
+            return
+        except Exception as exc:
+            first = (str(exc).strip().splitlines() or [type(exc).__name__])[0][:160]
+            cause = f"{type(exc).__name__}: {first}"
+    if caught:   # the first warning names the real cause (e.g. "X11: The DISPLAY environment variable is missing")
+        cause = str(caught[0].message).strip()[:160]
+    raise RuntimeError(f"off-screen rendering with MUJOCO_GL={backend} failed ({cause}); use MUJOCO_GL=egl "
+                       f"(leglab's default, needs libEGL/Mesa) or MUJOCO_GL=osmesa with OSMesa installed") from None
 
 
 def _add_arrow(scene, start, vec, rgba, scale):
@@ -233,9 +239,16 @@ def render_video(model: mujoco.MjModel, result: MuscleJumpResult, path: str | os
     media = _ffmpeg()
     shape = (height, width + (panel_width(width) if panel else 0))
     # each frame goes to the encoder as it is rendered: memory does not grow with the video's length
-    with atomic_path(path, suffix=".mp4") as tmp, media.VideoWriter(str(tmp), shape=shape, fps=fps) as writer:
-        for img in frames:
-            writer.add_image(img)
+    with atomic_path(path, suffix=".mp4") as tmp:
+        try:
+            with media.VideoWriter(str(tmp), shape=shape, fps=fps) as writer:
+                for img in frames:
+                    writer.add_image(img)
+        except (RuntimeError, BrokenPipeError) as exc:   # ffmpeg failed: name the target, not the temporary
+            first = (str(exc).strip().splitlines() or [type(exc).__name__])[0].replace(str(tmp), str(path))
+            import errno
+            raise OSError(errno.EIO, f"writing the video {str(path)!r} failed: ffmpeg reported {first[:200]!r} "
+                                     "(a full disk or a file-size limit?)") from None
     return str(path)
 
 

@@ -65,5 +65,6 @@ def stim_step_average(t0: float, dt: float, onsets: np.ndarray, stim0: np.ndarra
     Hatze's gamma' = m (STIM - gamma) is linear in STIM, so the step mean keeps the switch time
     exact to first order instead of rounding it to the step grid.
     """
-    frac = np.clip((t0 + dt - onsets) / dt, 0.0, 1.0)
+    with np.errstate(over="ignore"):   # a far-off onset overflows to +-inf, which the clip maps to 0 or 1
+        frac = np.clip((t0 + dt - onsets) / dt, 0.0, 1.0)
     return stim0 + (1.0 - stim0) * frac

@@ -177,10 +177,12 @@ _warned = []
 def resolve_backend(backend: str | None = None) -> str:
     """The backend to use: the argument, else :data:`BACKEND`, else ``LEGLAB_BACKEND`` (read now), else native;
     native falls back to Python (with one warning) where the native callbacks cannot be compiled."""
+    source = "backend"
     if backend is None:
+        source = "leglab.sim.engine.BACKEND" if BACKEND is not None else "the environment variable LEGLAB_BACKEND"
         backend = BACKEND if BACKEND is not None else os.environ.get("LEGLAB_BACKEND", "native")
     if backend not in BACKENDS:
-        raise ValueError(f"backend = {backend!r} is unknown; expected one of {list(BACKENDS)}")
+        raise ValueError(f"{source} = {backend!r} is unknown; expected one of {list(BACKENDS)}")
     if backend == "native":
         from leglab.sim import native
         if not native.available():

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import contextlib
+import errno
 import json
 import os
 import tempfile
@@ -21,10 +22,29 @@ def check_writable(path) -> Path:
     return path
 
 
+#: write errors that mean the disk or a quota is full, or the file is over a size limit
+_FULL = {errno.ENOSPC, errno.EFBIG, errno.EDQUOT}
+
+#: bytes a temporary name adds to the target's: ".", ".<pid>.", mkstemp's 8 characters and the suffix's dot
+_TEMP_EXTRA = 40
+
+
+def _temp_stem(path: Path) -> str:
+    """The target's name as it starts its temporary's (shortened with a hash where the temporary would be too long
+    for the file system: a legal 254-byte name failed after the run)."""
+    name = path.name
+    if len(name.encode()) + _TEMP_EXTRA <= 255:
+        return name
+    import hashlib
+    digest = hashlib.sha1(name.encode()).hexdigest()[:12]
+    return name.encode()[:120].decode(errors="ignore") + "~" + digest
+
+
 def _remove_stale_temporaries(path: Path, suffix: str) -> None:
     """Remove temporary files of earlier writes to ``path`` whose process no longer runs (killed by SIGKILL)."""
-    for tmp in path.parent.glob(f".{glob_escape(path.name)}.*{suffix}"):
-        parts = tmp.name[len(path.name) + 2:].split(".", 1)
+    stem = _temp_stem(path)
+    for tmp in path.parent.glob(f".{glob_escape(stem)}.*{suffix}"):
+        parts = tmp.name[len(stem) + 2:].split(".", 1)
         if not parts[0].isdigit():
             continue
         pid = int(parts[0])
@@ -56,7 +76,7 @@ def atomic_path(path, suffix=None):
     path = check_writable(path)
     suffix = suffix or path.suffix
     _remove_stale_temporaries(path, suffix)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.{os.getpid()}.", suffix=suffix, dir=path.parent)
+    fd, tmp = tempfile.mkstemp(prefix=f".{_temp_stem(path)}.{os.getpid()}.", suffix=suffix, dir=path.parent)
     os.close(fd)
     try:
         yield Path(tmp)
@@ -66,9 +86,11 @@ def atomic_path(path, suffix=None):
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes the file private; give it the usual permissions
         os.replace(tmp, path)
-    except BaseException:
+    except BaseException as exc:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
+        if isinstance(exc, OSError) and exc.errno in _FULL:   # name the file the user asked for, not the temporary
+            raise OSError(exc.errno, f"{os.strerror(exc.errno).lower()} while writing {str(path)!r}") from None
         raise
 
 
