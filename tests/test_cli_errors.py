@@ -220,6 +220,8 @@ def test_messages_name_the_users_input(tmp_path, capsys, monkeypatch):
     _fails(capsys, ["squatjump", "--out", str(tmp_path) + "/"], "is a folder")
     _fails(capsys, ["squatjump", "--sto", str(tmp_path / ("a" * 260 + ".sto"))], "bytes long; this file system")
     _fails(capsys, ["threeseg", "hop", "--alpha0", "91"], "--alpha0 = 91.0 is out of range")
+    _fails(capsys, ["threeseg", "map", "--phi0", "5", "--png", str(tmp_path / "m.png")],
+           "--phi0 = 5 is out of range for the map")   # was: "phi12_0 (rad) = -0.087 ..."
     monkeypatch.setenv("LEGLAB_BACKEND", "bogus")
     _fails(capsys, ["squatjump", "--t-end", "0.1"], "the environment variable LEGLAB_BACKEND = 'bogus'")
 

@@ -88,6 +88,9 @@ def run(args) -> int:
             if args.phi23 is not None:
                 out["asymmetric"] = ts.asymmetric_working_range(design, args.phi0, args.phi23, args.nu)
         elif args.what == "map":
+            if args.phi0 <= 10.0:   # the map draws paths from phi0 and from 10 deg below it (in each joint)
+                raise UsageError(f"--phi0 = {args.phi0:g} is out of range for the map, which also starts paths "
+                                 "10° below it; expected a number in (10, 180)")
             springs = [ts.Springs(math.radians(a), math.radians(b), design.r_lambda, args.nu)
                        for a, b in ((args.phi0 - 10, args.phi0), (args.phi0, args.phi0), (args.phi0, args.phi0 - 10))]
             out["figure"] = figures.threeseg_configuration_map(design, springs, png,
