@@ -220,7 +220,8 @@ def hill_callbacks(backend: str | None = None) -> Iterator[None]:
         name = resolve_backend(backend)
     ours = _callback_set(name)
     with _COND:
-        _COND.wait_for(lambda: _HOLD["compiling"] == 0)
+        if not own_depth():   # an outer block waits for compiles (a nested one holds the callbacks already)
+            _COND.wait_for(lambda: _HOLD["compiling"] == 0 and _HOLD["waiting"] == 0)
         if _HOLD["holders"] == 0:
             current = tuple(g() for g in _GETTERS)
             if any(c is not None and c is not o for c, o in zip(current, ours)):

@@ -11,8 +11,9 @@ from collections.abc import Iterator
 
 COND = threading.Condition()
 #: holders: open blocks in all threads; set: the backend installed ("native" / "python") or None; compiling: compiles
-#: in progress
-HOLD = {"holders": 0, "set": None, "compiling": 0}
+#: in progress; waiting: compiles waiting for the holders (new outer blocks wait behind them, so a compile cannot
+#: starve while other threads keep stepping)
+HOLD = {"holders": 0, "set": None, "compiling": 0, "waiting": 0}
 LOCAL = threading.local()   # per thread: how many hill_callbacks() blocks it is inside
 
 
@@ -29,7 +30,11 @@ def compile_guard() -> Iterator[None]:
     if own_depth():
         raise RuntimeError("a model is compiled inside hill_callbacks(); compile models outside it")
     with COND:
-        COND.wait_for(lambda: HOLD["holders"] == 0)
+        HOLD["waiting"] += 1
+        try:
+            COND.wait_for(lambda: HOLD["holders"] == 0)
+        finally:
+            HOLD["waiting"] -= 1
         HOLD["compiling"] += 1
     try:
         getters = (mujoco.get_mjcb_act_dyn, mujoco.get_mjcb_act_bias, mujoco.get_mjcb_passive)
