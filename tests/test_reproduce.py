@@ -31,6 +31,8 @@ def test_quick_report_has_every_figure_and_a_consistent_scorecard(report):
     assert len(card["not_scored"]) > 25 and all(r["reason"] for r in card["not_scored"])
     for key, sec in card["sections"].items():
         assert sum(sec["counts"].values()) == sum(c["kind"] == "thesis" for c in sec["claims"])
+        names = [c["claim"] for c in sec["claims"]]
+        assert len(set(names)) == len(names), f"{key}: two claims share a name (quick/full are compared by name)"
         figures = {f for f, _ in sec["figures"]}
         for f in figures:
             assert (report / f).stat().st_size > 5000, f
