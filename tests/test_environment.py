@@ -79,3 +79,20 @@ def test_cache_folder_follows_leglab_cache_dir(tmp_path):
     assert res.returncode == 0, res.stderr[-2000:]
     assert res.stdout.split() == ["False", "True"]
     assert any((tmp_path / "numba").rglob("*.nbi"))
+
+
+def test_version_is_one_number_everywhere(capsys):
+    """`leglab --version`, the package metadata, CITATION.cff and the CHANGELOG name the same version."""
+    import re
+
+    from leglab import cli
+    from leglab.util.meta import package_version
+    root = Path(__file__).resolve().parents[1]
+    version = re.search(r'^version = "([^"]+)"', (root / "pyproject.toml").read_text(), re.M).group(1)
+    assert package_version() == version
+    with pytest.raises(SystemExit) as exc:
+        cli.main(["--version"])
+    assert exc.value.code == 0 and capsys.readouterr().out.strip() == f"leglab {version}"
+    assert re.search(rf"^version: {re.escape(version)}$", (root / "CITATION.cff").read_text(), re.M)
+    assert f"## {version} (" in (root / "CHANGELOG.md").read_text()
+    assert "[project.urls]" not in (root / "pyproject.toml").read_text()   # no invented project URLs

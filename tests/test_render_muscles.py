@@ -138,3 +138,12 @@ def test_frame_caps_are_checked_before_the_simulation(tmp_path, monkeypatch, cap
     assert cli.main(["jump", "--flight", "2", "--speed", "0.01", "--fps", "240", "--out", str(tmp_path / "b.mp4")]) == 2
     err = capsys.readouterr().err
     assert "2.4 s" in err and "ValueError" not in err
+
+
+def test_the_grf_arrow_has_a_colour_no_muscle_has(jump):
+    levels = np.linspace(0.0, 1.0, 101)
+    gap = min(float(np.linalg.norm(render.muscle_color(x)[:3] - np.array(render.GRF_RGBA[:3]))) for x in levels)
+    assert gap > 0.3   # was the same red as a fully active muscle
+    result = longjump.simulate(flight=0.35)   # the video's jump: contact, then flight
+    panel = render._Panel(result, 200, 120)
+    assert result.contact_time < panel.t_end <= 1.2 * result.contact_time + 1e-12 < float(result.t[-1])

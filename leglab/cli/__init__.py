@@ -27,6 +27,9 @@ def build_parser() -> argparse.ArgumentParser:
     """
     parser = Parser(prog="leglab", description="Spring-like leg models in MuJoCo")
     parser.add_argument("--debug", action="store_true", help="show tracebacks instead of one-line errors")
+    from leglab.util.meta import package_version
+    parser.add_argument("--version", action="version", version=f"leglab {package_version()}",
+                        help="print leglab's version and exit")
     sub = parser.add_subparsers(dest="command", required=True)
     for command in SUBCOMMANDS:
         command.add_parser(sub)

@@ -92,6 +92,8 @@ COLOR_MODES = ("activation", "force")
 _REST = np.array([0.55, 0.62, 0.80])   # muscle colour at zero activation / force
 _FULL = np.array([0.92, 0.08, 0.08])   # at full activation / F_MAX
 _MUSCLE_Y = -0.07                      # drawn in front of the bones, towards the side camera
+#: the GRF arrow's colour: green, which the grey-blue to red muscle scale never uses
+GRF_RGBA = (0.1, 0.75, 0.2, 1.0)
 PANEL_FRACTION = 0.6                   # width of the --panel GRF plot relative to the video
 
 
@@ -176,13 +178,17 @@ class _Panel:
         self.w, self.h = width, height
         self.t = result.t
         self.f = result.grf
+        # the time axis spans the contact and a short margin (over the whole flight it squeezed the contact into the
+        # left fifth); after it the curves end and the cursor rests on the right edge
+        t_c = getattr(result, "contact_time", None) or getattr(result, "takeoff_time", None)
+        self.t_end = min(float(self.t[-1]), 1.2 * t_c) if t_c else float(self.t[-1])
         self.x0, self.x1, self.y0, self.y1 = 46, width - 10, 24, height - 30
         lo = min(0.0, float(np.nanmin(self.f)))
         hi = max(1.0, float(np.nanmax(self.f)))
         self.lo, self.hi = lo, hi + 0.05 * (hi - lo)
 
     def _xy(self, t, v):
-        tx = self.x0 + (self.x1 - self.x0) * t / max(self.t[-1], 1e-9)
+        tx = self.x0 + (self.x1 - self.x0) * min(t, self.t_end) / max(self.t_end, 1e-9)
         ty = self.y1 - (self.y1 - self.y0) * (v - self.lo) / (self.hi - self.lo)
         return float(tx), float(ty)
 
@@ -191,15 +197,16 @@ class _Panel:
         im = Image.new("RGB", (self.w, self.h), (255, 255, 255))
         dr = ImageDraw.Draw(im)
         dr.rectangle((self.x0, self.y0, self.x1, self.y1), outline=(120, 120, 120))
-        dr.line([self._xy(0.0, 0.0), self._xy(self.t[-1], 0.0)], fill=(180, 180, 180))
+        dr.line([self._xy(0.0, 0.0), self._xy(self.t_end, 0.0)], fill=(180, 180, 180))
+        shown = self.t[:k + 1] <= self.t_end
         for comp, col, _name in ((1, (31, 119, 180), "Fy"), (0, (255, 127, 14), "Fx")):
-            pts = [self._xy(t, v) for t, v in zip(self.t[:k + 1], self.f[:k + 1, comp])]
+            pts = [self._xy(t, v) for t, v in zip(self.t[:k + 1][shown], self.f[:k + 1, comp][shown])]
             if len(pts) > 1:
                 dr.line(pts, fill=col, width=2)
         x, _ = self._xy(self.t[k], 0.0)
         dr.line([(x, self.y0), (x, self.y1)], fill=(200, 0, 0))
         dr.text((self.x0, 6), "ground reaction force (N): Fy blue, Fx orange", fill=(0, 0, 0))
-        dr.text((self.x0, self.y1 + 8), f"0 ... {self.t[-1] * 1e3:.0f} ms", fill=(0, 0, 0))
+        dr.text((self.x0, self.y1 + 8), f"0 ... {self.t_end * 1e3:.0f} ms", fill=(0, 0, 0))
         dr.text((4, self.y0), f"{self.hi:.0f}", fill=(0, 0, 0))
         dr.text((4, self.y1 - 10), f"{self.lo:.0f}", fill=(0, 0, 0))
         return np.asarray(im)
@@ -366,7 +373,7 @@ def _frame(model, data, renderer, result, qpos_traj, k, cam, camera, grf_point, 
     start = data.xpos[1].copy() if grf_point is None else grf_point(model, data)
     start[1] -= 0.12  # in front of the leg: the GRF points almost along the shank and would hide in it
     f = result.grf[k]
-    _add_arrow(renderer.scene, start, (f[0], 0.0, f[1]), (0.9, 0.1, 0.1, 1.0), grf_scale)
+    _add_arrow(renderer.scene, start, (f[0], 0.0, f[1]), GRF_RGBA, grf_scale)
     if levels:
         _add_muscles(renderer.scene, data, bodies, levels)
     return renderer.render().copy()
