@@ -37,6 +37,25 @@ def _run(env, policy):
 
 
 @pytest.mark.parametrize("domain,task", tasks.ALL_TASKS)
+def test_observation_spec_names_elements_and_units_and_bounds_hold(domain, task):
+    """Issue 24: the observations were unnamed, unitless, unbounded arrays."""
+    from leglab.tasks.base import OBSERVATIONS
+    env = tasks.load(domain, task)
+    spec = env.observation_spec()
+    assert set(spec) == set(OBSERVATIONS)
+    for key, s in spec.items():
+        unit, _ = OBSERVATIONS[key]
+        assert s.name.startswith(f"{key} [{unit}]: ") and len(s.name.split(": ")[1].split(",")) == s.shape[0]
+    assert np.all(spec["active_state"].minimum == 0.0) and np.all(spec["active_state"].maximum == 1.0)
+    rng = np.random.default_rng(1)
+    ts = env.reset()
+    while not ts.last():
+        ts = env.step(rng.uniform(0.0, 1.0, 6))
+        for key, s in spec.items():
+            s.validate(ts.observation[key])   # raises if an observation leaves its bounds
+
+
+@pytest.mark.parametrize("domain,task", tasks.ALL_TASKS)
 def test_episode_ends_at_takeoff_and_return_is_the_objective(domain, task):
     env = tasks.load(domain, task)
     ts = env.reset()
@@ -134,7 +153,7 @@ gymnasium = pytest.importorskip("gymnasium")
 def test_gymnasium_adapter(env_id):
     from gymnasium.utils.env_checker import check_env
 
-    import leglab.tasks.gym  # noqa: F401  registers the ids
+    import leglab.tasks.gym  # registers the ids
     env = gymnasium.make(env_id)
     check_env(env.unwrapped, skip_render_check=True)
     obs, _ = env.reset(seed=0)
@@ -145,6 +164,9 @@ def test_gymnasium_adapter(env_id):
         total += r
         done = term or trunc
     assert term and total > 0.5
+    domain, task = leglab.tasks.gym.IDS[env_id]
+    control_dt = tasks.load(domain, task).control_timestep()
+    assert env.metadata["render_fps"] == round(1.0 / control_dt) > 1   # was 1.0
 
 
 def test_gymnasium_step_after_termination_raises_and_rewards_are_floats():

@@ -151,6 +151,13 @@ def _free_contexts_before_egl_terminates() -> None:
         _teardown_registered = True
 
 
+#: observation -> (unit, its elements): the task specs' names carry both (``"joints"``: the task's JOINTS)
+OBSERVATIONS = {"joint_angles": ("rad", "joints"), "joint_velocities": ("rad/s", "joints"),
+                "com_position": ("m", ("x", "z")), "com_velocity": ("m/s", ("x", "z")),
+                "active_state": ("1", MUSCLES), "ce_length": ("m", MUSCLES), "se_force": ("N", MUSCLES),
+                "grf": ("N", ("Fx", "Fy"))}
+
+
 class MuscleTask(base.Task):
     """Task with six muscle stimulations in [0, 1] as actions; reward only at take-off (the objective)."""
 
@@ -172,6 +179,23 @@ class MuscleTask(base.Task):
         from dm_env import specs
         return specs.BoundedArray((len(MUSCLES),), float, np.zeros(len(MUSCLES)), np.ones(len(MUSCLES)),
                                   name=",".join(MUSCLES))
+
+    def observation_spec(self, physics):
+        """Each observation with its elements and unit in the spec's name (e.g. ``"active_state [1]: SOL,GAS,..."``);
+        bounded where the physics bounds it: the active states in [0, 1].  Joint angles are not bounded in the spec:
+        MuJoCo's joint ranges are soft limits that an angle passes slightly."""
+        from dm_env import specs
+        out = collections.OrderedDict()
+        for key, value in self.get_observation(physics).items():
+            unit, elements = OBSERVATIONS[key]
+            names = self.JOINTS if elements == "joints" else elements
+            name = f"{key} [{unit}]: {','.join(names)}"
+            value = np.asarray(value, float)
+            if key == "active_state":
+                out[key] = specs.BoundedArray(value.shape, float, np.zeros(value.shape), np.ones(value.shape), name=name)
+            else:   # joint angles too: MuJoCo's joint limits are soft (an angle passes its range slightly)
+                out[key] = specs.Array(value.shape, float, name=name)
+        return out
 
     def get_observation(self, physics):
         obs = collections.OrderedDict()

@@ -3,8 +3,12 @@
 Importing this module registers ``leglab/LongJump-v0`` and ``leglab/SquatJump-v0``.  Spaces (from the
 dm_env specs): action Box(0, 1, (6,), float64) -- STIM of SOL, GAS, VAS, RF, GLM, HAM; observation Dict
 of joint_angles, joint_velocities, com_position (2,), com_velocity (2,), active_state (6,), ce_length (6,)
-in m, se_force (6,) in N, grf (2,) in N.  Reward: the task objective at take-off, 0.0 before.  ``step`` after
-the episode ended (or before the first ``reset``) raises ``RuntimeError``.
+in m, se_force (6,) in N, grf (2,) in N (each spec's name lists its elements and unit; active_state is bounded to
+[0, 1]).  Reward: the task objective at take-off, 0.0 before.  ``step`` after
+the episode ended (or before the first ``reset``) raises ``RuntimeError``.  ``render_fps`` is 1 / the control time
+step (one frame per step).  The long jump's preactivation is a task option:
+``gymnasium.make("leglab/LongJump-v0", task_kwargs={"preactivation": {"VAS": 0.9, ...}})`` (muscle -> N_PREACT;
+leglab's stored optimum: ``{m: -o for m, o in leglab.jumpers.longjump.stored_optimum().items() if o < 0}``).
 """
 from __future__ import annotations
 
@@ -38,7 +42,10 @@ class _EpisodeGuard(gymnasium.Wrapper):
 
 def make_env(domain, task, render_mode=None, render_kwargs=None, task_kwargs=None, environment_kwargs=None):
     env = load(domain, task, task_kwargs=task_kwargs, environment_kwargs=environment_kwargs)
-    return _EpisodeGuard(DmControlCompatibilityV0(env, render_mode=render_mode, render_kwargs=render_kwargs))
+    gym_env = DmControlCompatibilityV0(env, render_mode=render_mode, render_kwargs=render_kwargs)
+    # one rendered frame per step: real time plays at 1 / control time step (shimmy reported 1.0)
+    gym_env.metadata = {**gym_env.metadata, "render_fps": int(round(1.0 / env.control_timestep()))}
+    return _EpisodeGuard(gym_env)
 
 
 for _id, (_domain, _task) in IDS.items():
