@@ -162,3 +162,25 @@ def test_installed_package_finds_all_its_data(tmp_path):
                          env={**os.environ, "MUJOCO_GL": "egl"})
     lines = res.stdout.split()
     assert lines[0].endswith("models") and float(lines[1]) < 0 and float(lines[2]) == 0.0
+
+
+def test_readme_documents_every_subcommand_and_option():
+    """Issue 24: the README omitted four subcommands and many options.  Its command reference is generated from the
+    parser, and every option has a help text."""
+    import argparse
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    readme = (root / "README.md").read_text()
+    sub = next(a for a in cli.build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    for name, sp in sub.choices.items():
+        assert f"#### `leglab {name}`" in readme and f"leglab {name}" in readme.split("### Command reference")[0]
+        for a in sp._actions:
+            if a.option_strings and not isinstance(a, argparse._HelpAction):
+                assert a.help, f"leglab {name} {a.option_strings[-1]} has no help text"
+                assert f"`{', '.join(a.option_strings)}" in readme, (name, a.option_strings)
+    r = subprocess.run([sys.executable, str(root / "scripts" / "cli_reference.py"), "--check"], capture_output=True,
+                       text=True)
+    assert r.returncode == 0, r.stderr

@@ -8,13 +8,18 @@ def add_parser(sub) -> None:
     """Add the subcommand to the ``leglab`` parser's subparsers ``sub``."""
     ft = sub.add_parser("fit", help="fit the two-mass model to a measured GRF (CSV with columns t, Fx, Fy)")
     ft.add_argument("csv")
-    ft.add_argument("--mass", type=number("--mass", 1.0, 1000.0), required=True)
-    ft.add_argument("--v0", type=number("--v0", 0.0, 50.0, lo_open=True, hi_open=True), required=True)
-    ft.add_argument("--alpha0", type=number("--alpha0", 0.0, 90.0, lo_open=True, hi_open=True), required=True)
-    ft.add_argument("--v0y", type=number("--v0y", -20.0, 20.0, lo_open=True, hi_open=True), default=0.0)
-    ft.add_argument("--leg-length", type=number("--leg-length", 0.1, 10.0, hi_open=True), default=1.19)
-    ft.add_argument("--max-evaluations", type=number("--max-evaluations", 1, 100_000, integer=True), default=200)
-    ft.add_argument("--json", action="store_true")
+    ft.add_argument("--mass", type=number("--mass", 1.0, 1000.0), required=True, help="body mass (kg; required)")
+    ft.add_argument("--v0", type=number("--v0", 0.0, 50.0, lo_open=True, hi_open=True), required=True,
+                    help="horizontal touch-down speed (m/s; required)")
+    ft.add_argument("--alpha0", type=number("--alpha0", 0.0, 90.0, lo_open=True, hi_open=True), required=True,
+                    help="angle of attack at touch-down (deg; required)")
+    ft.add_argument("--v0y", type=number("--v0y", -20.0, 20.0, lo_open=True, hi_open=True), default=0.0,
+                    help="vertical touch-down velocity (m/s, default 0)")
+    ft.add_argument("--leg-length", type=number("--leg-length", 0.1, 10.0, hi_open=True), default=1.19,
+                    help="leg length at touch-down (m, default 1.19)")
+    ft.add_argument("--max-evaluations", type=number("--max-evaluations", 1, 100_000, integer=True), default=200,
+                    help="largest number of model runs of the fit (default 200)")
+    ft.add_argument("--json", action="store_true", help="print one JSON object instead of text")
     ft.set_defaults(func=run)
 
 

@@ -22,13 +22,14 @@ def add_parser(sub) -> None:
                     help="independent starts of the global search (default 8)")
     op.add_argument("--start", help="onset file to start from (nelder-mead, cma; default: the thesis's reported "
                                     "optimum)")
-    op.add_argument("--wobbling", action="store_true")
-    op.add_argument("--seed", type=number("--seed", 0, 2**31 - 2, integer=True), default=0)
+    op.add_argument("--wobbling", action="store_true", help="optimise the model with wobbling masses (default: rigid)")
+    op.add_argument("--seed", type=number("--seed", 0, 2**31 - 2, integer=True), default=0,
+                    help="seed of the global search's and CMA-ES's random starts (default 0)")
     op.add_argument("--engine", choices=list(ENGINES), default="planar",
                     help="simulate the search on the compiled planar twin (default; the optimum is then "
                          "re-simulated in MuJoCo, agreement ~1e-13 m) or on MuJoCo itself")
     op.add_argument("--out", default="onsets.json", help="where to write the best onsets (JSON)")
-    op.add_argument("--json", action="store_true")
+    op.add_argument("--json", action="store_true", help="print one JSON object instead of text")
     op.set_defaults(func=run)
 
 

@@ -13,13 +13,17 @@ def add_parser(sub) -> None:
                     help="leg stiffness N/m (default Tab. 1: 14.6 kN/m)")
     sm.add_argument("--alpha0", type=number("--alpha0", 0.0, 90.0, lo_open=True, hi_open=True), default=61.0,
                     help="angle of attack in deg")
-    sm.add_argument("--v0", type=number("--v0", 0.0, 50.0, lo_open=True, hi_open=True), default=8.2)
-    sm.add_argument("--v0y", type=number("--v0y", -20.0, 20.0, lo_open=True, hi_open=True), default=0.0)
-    sm.add_argument("--mass", type=number("--mass", 1.0, 1000.0), default=75.0)
-    sm.add_argument("--leg-length", type=number("--leg-length", 0.1, 10.0, hi_open=True), default=1.19)
+    sm.add_argument("--v0", type=number("--v0", 0.0, 50.0, lo_open=True, hi_open=True), default=8.2,
+                    help="horizontal touch-down speed (m/s, default 8.2)")
+    sm.add_argument("--v0y", type=number("--v0y", -20.0, 20.0, lo_open=True, hi_open=True), default=0.0,
+                    help="vertical touch-down velocity (m/s, up positive, default 0)")
+    sm.add_argument("--mass", type=number("--mass", 1.0, 1000.0), default=75.0, help="body mass (kg, default 75)")
+    sm.add_argument("--leg-length", type=number("--leg-length", 0.1, 10.0, hi_open=True), default=1.19,
+                    help="leg length at touch-down r0 (m, default 1.19)")
     sm.add_argument("--eps", type=number("--eps", -0.05, 0.05, lo_open=True, hi_open=True),
                     help="leg lengthening in m/deg (default Tab. 1; 0 for simple)")
-    sm.add_argument("--png"), sm.add_argument("--json", action="store_true")
+    sm.add_argument("--png", help="write a PNG of the ground reaction force here")
+    sm.add_argument("--json", action="store_true", help="print one JSON object instead of text")
     sm.set_defaults(func=run)
 
 

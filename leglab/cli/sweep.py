@@ -11,15 +11,21 @@ def add_parser(sub) -> None:
     sw.add_argument("model", choices=list(SPRINGMASS_MODELS))
     sw.add_argument("--n", type=number("--n", 2, 400, integer=True), default=40,
                     help="grid points per axis, 2-400 (default 40)")
-    sw.add_argument("--alpha-min", type=number("--alpha-min", 0.0, 90.0, lo_open=True, hi_open=True), default=30.0)
-    sw.add_argument("--alpha-max", type=number("--alpha-max", 0.0, 90.0, lo_open=True, hi_open=True), default=85.0)
-    sw.add_argument("--k-min", type=number("--k-min", 0.0, 1e7, lo_open=True), default=4e3)
-    sw.add_argument("--k-max", type=number("--k-max", 0.0, 1e7, lo_open=True), default=40e3)
-    sw.add_argument("--v0", type=number("--v0", 0.0, 50.0, lo_open=True, hi_open=True), default=8.2)
+    sw.add_argument("--alpha-min", type=number("--alpha-min", 0.0, 90.0, lo_open=True, hi_open=True), default=30.0,
+                    help="smallest angle of attack (deg, default 30)")
+    sw.add_argument("--alpha-max", type=number("--alpha-max", 0.0, 90.0, lo_open=True, hi_open=True), default=85.0,
+                    help="largest angle of attack (deg, default 85)")
+    sw.add_argument("--k-min", type=number("--k-min", 0.0, 1e7, lo_open=True), default=4e3,
+                    help="smallest leg stiffness (N/m, default 4000)")
+    sw.add_argument("--k-max", type=number("--k-max", 0.0, 1e7, lo_open=True), default=40e3,
+                    help="largest leg stiffness (N/m, default 40000)")
+    sw.add_argument("--v0", type=number("--v0", 0.0, 50.0, lo_open=True, hi_open=True), default=8.2,
+                    help="horizontal touch-down speed (m/s, default 8.2)")
     sw.add_argument("--workers", type=number("--workers", 1, 64, integer=True), default=1,
                     help="processes, 1-64 (default 1)")
-    sw.add_argument("--png", default="sweep.png"), sw.add_argument("--npz", default="sweep.npz")
-    sw.add_argument("--json", action="store_true")
+    sw.add_argument("--png", default="sweep.png", help="figure of the three grids (default sweep.png)")
+    sw.add_argument("--npz", default="sweep.npz", help="the grids as NumPy arrays (default sweep.npz)")
+    sw.add_argument("--json", action="store_true", help="print one JSON object instead of text")
     sw.set_defaults(func=run)
 
 

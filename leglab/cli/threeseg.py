@@ -21,13 +21,17 @@ def add_parser(sub) -> None:
     ts.add_argument("--step", type=number("--step", 0.5, 20.0), default=5.0,
                     help="grid step of the asymmetric map in deg, 0.5-20 (default 5)")
     ts.add_argument("--png", help="figure file (map, workrange, asymmetric)")
-    ts.add_argument("--vx", type=number("--vx", -20.0, 20.0), default=0.0)
-    ts.add_argument("--vy", type=number("--vy", -20.0, 20.0), default=-1.0)
+    ts.add_argument("--vx", type=number("--vx", -20.0, 20.0), default=0.0,
+                    help="hop: horizontal touch-down velocity (m/s, default 0)")
+    ts.add_argument("--vy", type=number("--vy", -20.0, 20.0), default=-1.0,
+                    help="hop: vertical touch-down velocity (m/s, default -1)")
     ts.add_argument("--alpha0", type=number("--alpha0", 0.0, 90.0, lo_open=True), default=90.0,
                     help="hop: leg angle to the ground at touch-down (deg)")
-    ts.add_argument("--c23", type=number("--c23", 0.0, None, lo_open=True), default=2000.0)
-    ts.add_argument("--mass", type=number("--mass", 0.0, None, lo_open=True), default=80.0)
-    ts.add_argument("--json", action="store_true")
+    ts.add_argument("--c23", type=number("--c23", 0.0, None, lo_open=True), default=2000.0,
+                    help="hop: knee rotational stiffness c23 (N m/rad^nu, default 2000)")
+    ts.add_argument("--mass", type=number("--mass", 0.0, None, lo_open=True), default=80.0,
+                    help="hop: body mass (kg, default 80)")
+    ts.add_argument("--json", action="store_true", help="print one JSON object instead of text")
     ts.set_defaults(func=run)
 
 

@@ -7,13 +7,19 @@ from leglab.cli.common import RunError, UsageError, number, outcome, outputs, pr
 def add_parser(sub) -> None:
     """Add the subcommand to the ``leglab`` parser's subparsers ``sub``."""
     tsg = sub.add_parser("twoseg", help="thesis ch. IV two-segment leg with one knee extensor")
-    tsg.add_argument("--moment-arm", type=number("--moment-arm", 0.0, 0.2, lo_open=True), default=0.0421)
-    tsg.add_argument("--alpha0", type=number("--alpha0", 1.0, 90.0, hi_open=True), default=60.0)
-    tsg.add_argument("--knee0", type=number("--knee0", 30.0, 180.0, hi_open=True), default=170.0)
-    tsg.add_argument("--v0x", type=number("--v0x", 0.0, 50.0, lo_open=True, hi_open=True), default=9.0)
-    tsg.add_argument("--v0y", type=number("--v0y", -20.0, 20.0, lo_open=True, hi_open=True), default=-0.4)
-    tsg.add_argument("--mass", type=number("--mass", 1.0, 1000.0), default=80.0)
-    tsg.add_argument("--png"), tsg.add_argument("--json", action="store_true")
+    tsg.add_argument("--moment-arm", type=number("--moment-arm", 0.0, 0.2, lo_open=True), default=0.0421,
+                     help="patella moment arm r (m, default 0.0421: calibrated to the thesis's 6.3 m)")
+    tsg.add_argument("--alpha0", type=number("--alpha0", 1.0, 90.0, hi_open=True), default=60.0,
+                     help="angle of attack at touch-down (deg, default 60)")
+    tsg.add_argument("--knee0", type=number("--knee0", 30.0, 180.0, hi_open=True), default=170.0,
+                     help="knee angle at touch-down (deg, 180 = straight, default 170)")
+    tsg.add_argument("--v0x", type=number("--v0x", 0.0, 50.0, lo_open=True, hi_open=True), default=9.0,
+                     help="horizontal touch-down speed (m/s, default 9)")
+    tsg.add_argument("--v0y", type=number("--v0y", -20.0, 20.0, lo_open=True, hi_open=True), default=-0.4,
+                     help="vertical touch-down velocity (m/s, default -0.4)")
+    tsg.add_argument("--mass", type=number("--mass", 1.0, 1000.0), default=80.0, help="body mass (kg, default 80)")
+    tsg.add_argument("--png", help="write a PNG of ch. IV Figs. 2-4 here")
+    tsg.add_argument("--json", action="store_true", help="print one JSON object instead of text")
     tsg.set_defaults(func=run)
 
 
