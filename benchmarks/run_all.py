@@ -1,6 +1,8 @@
 """All leglab speed figures in one run, side by side on this machine (issues 7, 11).  Not part of the tests.
 
-Usage: python benchmarks/run_all.py [--quick] [--out benchmarks/results.json]
+Usage: python benchmarks/run_all.py [--quick] [--out FILE.json] [--update] [--json]
+Progress goes to stderr, a side-by-side table (leglab against each anchor) to stdout (``--json``: the JSON instead);
+``--out`` writes the results to a file, and only ``--update`` replaces the tracked benchmarks/results.json.
 Every timing is reported with the accuracy it was measured at.
 """
 from __future__ import annotations
@@ -285,23 +287,70 @@ def dask_speedup():
     return out
 
 
+TRACKED = os.path.join(os.path.dirname(os.path.abspath(__file__)), "results.json")
+
+
+def _stage(k, n, name, fn, *a):
+    """Run one benchmark stage with a progress line on stderr (a full run takes several minutes)."""
+    print(f"[{k}/{n}] {name} ...", file=sys.stderr, flush=True)
+    t0 = time.perf_counter()
+    out = fn(*a)
+    print(f"[{k}/{n}] {name}: {time.perf_counter() - t0:.1f} s", file=sys.stderr, flush=True)
+    return out
+
+
+def table(res) -> str:
+    """leglab against each anchor, side by side: (what, leglab, anchor, ratio anchor / leglab)."""
+    s, r = res["us_per_step_rk4"], res["ratios"]
+    best = res["jumps"][r["leglab_matched_1mm"]]["wall_ms"]
+    rows = [("RK4 step, squat jumper (us)", s["hill_native"], "MuJoCo built-in muscle", s["builtin_muscle"]),
+            ("squat jump to take-off within 1 mm (ms)", best, "scipy solve_ivp, matched",
+             min(v["wall_ms"] for v in res["scipy_solve_ivp_matched_1mm"].values())),
+            ("squat jump to take-off within 1 mm (ms)", best, "OpenSim 4.6, accuracy 1e-3",
+             res["opensim_4.6_squat_0.3s"].get("acc0.001", {}).get("wall_ms", float("nan"))),
+            ("long jump, lean MuJoCo (ms)", res["jumps"]["longjump_lean_dt0.2ms"]["wall_ms"], "planar twin",
+             res["long_jump_engines"]["planar_one_jump"]["wall_ms"])]
+    lines = [f"{'what':42s} {'leglab':>10s}  {'anchor':30s} {'anchor':>10s} {'ratio':>7s}"]
+    for what, mine, name, theirs in rows:
+        if theirs != theirs:   # NaN: that anchor was not measured here (e.g. OpenSim not installed)
+            lines.append(f"{what:42s} {mine:10.3g}  {name:30s} {'not measured':>18s}")
+        else:
+            lines.append(f"{what:42s} {mine:10.3g}  {name:30s} {theirs:10.3g} {theirs / mine:7.2f}")
+    return "\n".join(lines)
+
+
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--quick", action="store_true")
-    ap.add_argument("--out", default=None)
-    ap.add_argument("--steps", type=int, default=3000)
+    ap.add_argument("--quick", action="store_true", help="fewer repeats and smaller studies")
+    ap.add_argument("--out", default=None, help="write the results (JSON) here")
+    ap.add_argument("--update", action="store_true", help="write the tracked benchmarks/results.json")
+    ap.add_argument("--json", action="store_true", help="print the JSON instead of the table")
+    ap.add_argument("--steps", type=int, default=3000, help="RK4 steps per step-cost sample")
     args = ap.parse_args()
+    if args.out and os.path.abspath(args.out) == TRACKED and not args.update:
+        ap.error(f"--out {args.out} is the tracked results file; pass --update to replace it")
+    for target in [t for t in (args.out, TRACKED if args.update else None) if t]:
+        if not os.access(os.path.dirname(os.path.abspath(target)), os.W_OK):
+            ap.error(f"cannot write {target}: its folder is not writable")
     res = {"machine": f"{platform.machine()} {platform.processor()}, {os.cpu_count()} cores, CPython "
                       f"{platform.python_version()}, mujoco {mujoco.__version__}",
            "date": time.strftime("%Y-%m-%d %H:%M")}
-    res["us_per_step_rk4"] = step_costs(args.steps, 3 if args.quick else 5)
-    res["jumps"], ode = jumps()
-    res["long_jump_engines"] = long_jump_engines(3 if args.quick else 5)
-    res["scipy_solve_ivp_matched_1mm"] = scipy_matched(ode)
-    res["opensim_4.6_squat_0.3s"] = opensim_figures()
-    res["long_jump_optimisation"] = optimisation(args.quick)
-    res["spring_mass_sweeps"] = sweeps(args.quick)
-    res["dask_localcluster"] = dask_speedup()
+    stages = [("us_per_step_rk4", "RK4 step costs", step_costs, args.steps, 3 if args.quick else 5),
+              ("jumps", "jumps against the scipy reference", jumps),
+              ("long_jump_engines", "long-jump engines", long_jump_engines, 3 if args.quick else 5),
+              ("scipy_solve_ivp_matched_1mm", "scipy at matched accuracy", None),
+              ("opensim_4.6_squat_0.3s", "OpenSim 4.6 figures", opensim_figures),
+              ("long_jump_optimisation", "long-jump optimisation", optimisation, args.quick),
+              ("spring_mass_sweeps", "spring-mass sweeps", sweeps, args.quick),
+              ("dask_localcluster", "Dask LocalCluster", dask_speedup)]
+    ode = None
+    for k, (key, name, fn, *a) in enumerate(stages, start=1):
+        if key == "jumps":
+            res[key], ode = _stage(k, len(stages), name, fn)
+        elif key == "scipy_solve_ivp_matched_1mm":
+            res[key] = _stage(k, len(stages), name, scipy_matched, ode)
+        else:
+            res[key] = _stage(k, len(stages), name, fn, *a)
     s = res["us_per_step_rk4"]
     # matched accuracy: leglab's largest step and scipy's loosest tolerance that keep the take-off COM within 1 mm
     matched = {k: v for k, v in res["jumps"].items() if k.startswith("squat_fast") and v["com_error_mm"] < 1.0}
@@ -322,12 +371,13 @@ def main():
         / best,
     }
     text = json.dumps(res, indent=1, default=float)
-    print(text)
-    if args.out:
-        tmp = f"{args.out}.{os.getpid()}.tmp"
+    print(text if args.json else table(res))
+    for target in [t for t in (args.out, TRACKED if args.update else None) if t]:
+        tmp = f"{target}.{os.getpid()}.tmp"
         with open(tmp, "w") as fh:  # atomically: an interrupted run leaves the previous results
             fh.write(text + "\n")
-        os.replace(tmp, args.out)
+        os.replace(tmp, target)
+        print(f"results written to {target}", file=sys.stderr)
 
 
 if __name__ == "__main__":
