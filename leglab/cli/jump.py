@@ -19,6 +19,10 @@ from leglab.cli.common import (
     video_options,
     write_tables,
 )
+from leglab.physics.params import GRAVITY
+
+#: the longest flight the video shows by default (s); a long jump's COM is back at take-off height after ~0.5 s
+AUTO_FLIGHT_MAX = 1.0
 
 
 def add_parser(sub) -> None:
@@ -39,8 +43,9 @@ def add_parser(sub) -> None:
     lj.add_argument("--touchdown-velocities", choices=list(TOUCHDOWN_VELOCITY_MODES), default=TOUCHDOWN.velocities,
                     help=f"touch-down segment angular velocities (default {TOUCHDOWN.velocities}; docs/provenance.md)")
     video_options(lj)
-    lj.add_argument("--flight", type=number("--flight", 0.0, 2.0), default=0.35,
-                    help="seconds of flight shown in the video, 0-2 (default 0.35)")
+    lj.add_argument("--flight", type=number("--flight", 0.0, 2.0), default=None,
+                    help="seconds of flight shown in the video, 0-2 (default: until the COM is back at its "
+                         f"take-off height, at most {AUTO_FLIGHT_MAX:g} s)")
     table_options(lj)
     lj.set_defaults(func=run)
 
@@ -62,7 +67,8 @@ def run(args) -> int:
         from leglab.outputs.render import frame_times
         try:
             # the longest jump simulated: contact up to LongJumpSetup.t_max, then the flight shown
-            frame_times(longjump.LongJumpSetup.t_max + args.flight, args.fps, args.speed)
+            flight_bound = AUTO_FLIGHT_MAX if args.flight is None else args.flight
+            frame_times(longjump.LongJumpSetup.t_max + flight_bound, args.fps, args.speed)
         except ValueError as exc:
             raise UsageError(str(exc)) from None
     try:
@@ -71,8 +77,13 @@ def run(args) -> int:
         heel = {"mode": args.heel}
         td = longjump.make_touchdown(velocities=args.touchdown_velocities)
         say(f"simulating the long jump ({'wobbling masses' if args.wobbling else 'rigid'}) ...")
-        result = longjump.simulate(onsets, wobbling=args.wobbling, flight=args.flight if video else 0.0, heel=heel,
-                                   touchdown=td)
+        result = longjump.simulate(onsets, wobbling=args.wobbling, flight=0.0, heel=heel, touchdown=td)
+        if video and result.distance is not None:
+            flight = args.flight
+            if flight is None:   # until the COM is back at its take-off height (the ballistic 2 v_y / g)
+                flight = min(max(2.0 * float(result.takeoff_velocity[1]) / GRAVITY, 0.0), AUTO_FLIGHT_MAX)
+            if flight > 0.0:
+                result = longjump.simulate(onsets, wobbling=args.wobbling, flight=flight, heel=heel, touchdown=td)
     except ValueError as exc:
         raise UsageError(str(exc)) from None
     if result.distance is None:
