@@ -22,6 +22,11 @@ Subpackages, along the data flow (parameters -> model -> simulation -> result ->
 - :mod:`leglab.cli` -- the ``leglab`` command, one module per subcommand.
 
 ``leglab.results`` holds the typed result of each model family.
+
+Front door: :func:`load` gives the run object of a MuJoCo model (``leglab.load("longjump").run()``);
+``leglab.tasks.load(domain, task)`` the dm_control environments (:data:`leglab.tasks.ALL_TASKS`), and
+``import leglab.tasks.gym`` registers the Gymnasium ids ``leglab/LongJump-v0`` and ``leglab/SquatJump-v0``.
+The analytic models are ``leglab.analytic.springmass.simulate``, ``threeseg.simulate`` and ``twoseg.simulate``.
 """
 from leglab.util import jitcache as _jitcache
 from leglab.util.meta import package_version as _package_version
@@ -30,3 +35,44 @@ _jitcache.install()  # before any kernel is decorated: numba's cache goes to a p
 
 __version__ = _package_version()
 
+
+#: the MuJoCo models :func:`load` builds
+MODELS = ("longjump", "squatjump")
+
+
+def load(name: str, **options: object):
+    """The run object of a leglab MuJoCo model: ``reset()``, ``run()`` -> a typed result.
+
+    Args:
+        name: ``"longjump"`` (thesis ch. V; default stimulation: the stored global optimum) or ``"squatjump"`` (Van
+            Soest & Bobbert; default inputs: the Casius reference).
+        **options: fields of the model's setup (long jump: ``onsets``, ``wobbling``, ``touchdown``, ``heel``,
+            ``flight`` ...; squat jump: ``onsets``, ``variant``, ``stim0``, ``lce0``, ``t_end`` ...) and ``timestep`` (s).
+
+    Returns:
+        A :class:`leglab.jumpers.longjump.LongJumpRun` or :class:`leglab.jumpers.squatjump.SquatJumpRun`.
+
+    Raises:
+        ValueError: an unknown name (the error lists :data:`MODELS`) or option.
+    """
+    options = dict(options)
+    timestep = options.pop("timestep", None)
+    if name in MODELS:
+        import dataclasses
+        import importlib
+        module = importlib.import_module(f"leglab.jumpers.{name}")
+        setup = module.LongJumpSetup if name == "longjump" else module.SquatJumpSetup
+        valid = sorted({f.name for f in dataclasses.fields(setup)} | {"timestep"})
+        unknown = sorted(set(options) - set(valid))
+        if unknown:
+            raise ValueError(f"leglab.load({name!r}): option {unknown[0]!r} is unknown; expected some of {valid}")
+    if name == "longjump":
+        from leglab.jumpers import longjump
+        onsets = options.pop("onsets", None) or longjump.stored_optimum(bool(options.get("wobbling", False)))
+        return longjump.LongJumpRun(longjump.LongJumpSetup(longjump.check_longjump_onsets(dict(onsets)), **options),
+                                    timestep)
+    if name == "squatjump":
+        from leglab.jumpers import squatjump
+        return squatjump.SquatJumpRun(squatjump.SquatJumpSetup.make(**{**squatjump.reference_inputs("casius2013"),
+                                                                       **options}), timestep=timestep)
+    raise ValueError(f"leglab.load: name = {name!r} is unknown; expected one of {list(MODELS)}")

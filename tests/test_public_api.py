@@ -2,6 +2,7 @@
 'done when'), so the API reference documents it."""
 import importlib
 import inspect
+import json
 
 import pytest
 
@@ -77,3 +78,18 @@ def test_the_checker_catches_an_undocumented_function():
         return x
     sig = inspect.signature(f)
     assert "Args:" not in inspect.getdoc(f) and sig.parameters["x"].annotation is inspect.Parameter.empty
+
+
+def test_the_front_door_loads_each_model_and_names_the_rest():
+    import leglab
+    from leglab.jumpers import longjump
+    r = leglab.load("longjump").run()
+    assert r.distance == pytest.approx(json.loads(longjump.optimum_file().read_text())["distance_m"], abs=1e-9)
+    assert leglab.load("squatjump", t_end=0.35).run(stop_at_takeoff=True).takeoff_time == pytest.approx(0.2867, abs=1e-4)
+    with pytest.raises(ValueError, match="'bogus' is unknown; expected one of"):
+        leglab.load("bogus")
+    with pytest.raises(ValueError, match="option 'colour' is unknown"):
+        leglab.load("longjump", colour=1)
+    for name in ("leglab.tasks.load", "leglab/LongJump-v0", "leglab/SquatJump-v0", "load"):
+        assert name in leglab.__doc__
+    assert not {"version", "PackageNotFoundError"} & set(dir(leglab))   # leaked before (issue 24)
