@@ -203,3 +203,13 @@ def test_rendering_from_tasks_is_headless_without_mujoco_gl():
                          timeout=120)
     assert res.returncode == 0, res.stderr[-2000:]
     assert res.stdout.strip().startswith("(") and "3)" in res.stdout
+
+
+def test_the_overview_camera_frames_the_jump_over_ground():
+    """Issue 24: the runway was a thin strip with sky below it.  Now the lower half of the frame is ground."""
+    env = tasks.load("longjump", "max_distance")
+    env.reset()
+    img = env.physics.render(120, 160, camera_id="overview").astype(int)
+    lower = img[60:]
+    sky = (lower[..., 2] > lower[..., 0] + 30) & (lower[..., 2] > 150)   # blue, bright: the sky's colour
+    assert sky.mean() < 0.02
