@@ -282,3 +282,25 @@ def test_no_warning_lines_leak_to_stderr(tmp_path):
                         str(tmp_path / "v.mp4")], capture_output=True, text=True, env={**env, "MUJOCO_GL": "glfw"})
     assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1, r.stderr
     assert "MUJOCO_GL=glfw failed" in r.stderr
+
+
+def test_warnings_are_one_line_without_source(monkeypatch, capsys):
+    """Issue 22: warnings leaked with their source file and line to stderr; now one 'leglab: warning:' line each
+    (``--debug`` shows Python's form)."""
+    import warnings
+
+    from leglab.cli import twoseg
+
+    def warn_then_run(args, run=twoseg.run):
+        warnings.warn("something to know\nsecond line", RuntimeWarning, stacklevel=1)
+        return run(args)
+    monkeypatch.setattr(cli, "build_parser", lambda real=cli.build_parser: _with_func(real(), warn_then_run))
+    assert cli.main(["twoseg", "--json"]) == 0
+    err = capsys.readouterr().err
+    assert "leglab: warning: something to know" in err and ".py:" not in err and "second line" not in err
+
+
+def _with_func(parser, func):
+    sub = next(a for a in parser._actions if a.__class__.__name__ == "_SubParsersAction")
+    sub.choices["twoseg"].set_defaults(func=func)
+    return parser

@@ -7,6 +7,7 @@ Errors: one line on stderr, ``leglab: error: <what>, <value>, <valid range>``; e
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import sys
 from collections.abc import Sequence
@@ -51,8 +52,29 @@ def main(argv: Sequence[str] | None = None) -> int:
     # the command renders off-screen unless the user chose a backend; set before mujoco is first imported
     os.environ.setdefault("MUJOCO_GL", "egl")
     from leglab.util.interrupts import Terminated, handled
-    with handled():
+    with handled(), _one_line_warnings(debug):
         return _run(argv, debug, Terminated)
+
+
+@contextlib.contextmanager
+def _one_line_warnings(debug: bool):
+    """Python warnings as one line each, ``leglab: warning: <message>``, without the source line (``--debug``: as
+    Python prints them)."""
+    import warnings
+    if debug:
+        yield
+        return
+    previous = warnings.showwarning
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        text = str(message).strip().splitlines()[0] if str(message).strip() else category.__name__
+        text = text.removeprefix("leglab: ")
+        print(f"leglab: warning: {text}", file=file or sys.stderr)
+    warnings.showwarning = show
+    try:
+        yield
+    finally:
+        warnings.showwarning = previous
 
 
 def _run(argv, debug, terminated) -> int:
