@@ -55,24 +55,19 @@ def load(name: str, **options: object):
     Raises:
         ValueError: an unknown name (the error lists :data:`MODELS`) or option.
     """
+    import dataclasses
+    if name not in MODELS:
+        raise ValueError(f"leglab.load: name = {name!r} is unknown; expected one of {list(MODELS)}")
+    from leglab.jumpers import longjump, squatjump
+    setup = longjump.LongJumpSetup if name == "longjump" else squatjump.SquatJumpSetup
     options = dict(options)
     timestep = options.pop("timestep", None)
-    if name in MODELS:
-        import dataclasses
-        import importlib
-        module = importlib.import_module(f"leglab.jumpers.{name}")
-        setup = module.LongJumpSetup if name == "longjump" else module.SquatJumpSetup
-        valid = sorted({f.name for f in dataclasses.fields(setup)} | {"timestep"})
-        unknown = sorted(set(options) - set(valid))
-        if unknown:
-            raise ValueError(f"leglab.load({name!r}): option {unknown[0]!r} is unknown; expected some of {valid}")
+    valid = sorted({f.name for f in dataclasses.fields(setup)} | {"timestep"})
+    unknown = sorted(set(options) - set(valid))
+    if unknown:
+        raise ValueError(f"leglab.load({name!r}): option {unknown[0]!r} is unknown; expected some of {valid}")
     if name == "longjump":
-        from leglab.jumpers import longjump
         onsets = options.pop("onsets", None) or longjump.stored_optimum(bool(options.get("wobbling", False)))
-        return longjump.LongJumpRun(longjump.LongJumpSetup(longjump.check_longjump_onsets(dict(onsets)), **options),
-                                    timestep)
-    if name == "squatjump":
-        from leglab.jumpers import squatjump
-        return squatjump.SquatJumpRun(squatjump.SquatJumpSetup.make(**{**squatjump.reference_inputs("casius2013"),
-                                                                       **options}), timestep=timestep)
-    raise ValueError(f"leglab.load: name = {name!r} is unknown; expected one of {list(MODELS)}")
+        return longjump.LongJumpRun(setup(longjump.check_longjump_onsets(dict(onsets)), **options), timestep)
+    return squatjump.SquatJumpRun(setup.make(**{**squatjump.reference_inputs("casius2013"), **options}),
+                                  timestep=timestep)

@@ -104,17 +104,14 @@ def backend(request, monkeypatch):
 
 
 @pytest.mark.slow
-def test_native_and_python_callbacks_give_the_same_trajectories():
+def test_native_and_python_callbacks_give_the_same_trajectories(monkeypatch):
     """Issue 7: relative difference <= 1e-9 (in fact identical: the same kernels run in both)."""
     from leglab.jumpers import longjump
     from leglab.jumpers import twomass as twomass_mujoco
     runs = {}
     for be in engine.BACKENDS:
-        engine.BACKEND = be
-        try:
-            runs[be] = (squatjump.simulate(**REF, t_end=0.35), longjump.simulate(wobbling=True), twomass_mujoco.simulate())
-        finally:
-            engine.BACKEND = "native"
+        monkeypatch.setattr(engine, "BACKEND", be)   # restored after the test (it was left at "native")
+        runs[be] = (squatjump.simulate(**REF, t_end=0.35), longjump.simulate(wobbling=True), twomass_mujoco.simulate())
     for a, b in zip(*runs.values()):
         for key in ("grf", "com", "com_velocity"):
             x, y = getattr(a, key), getattr(b, key)

@@ -175,11 +175,11 @@ def jump_result():
 def test_ch3_working_range_claims_fail_with_a_wrong_bifurcation(monkeypatch):
     from leglab.analytic import threeseg as ts
     from leglab.studies.chapters import ch3
-    right = _verdicts(ch3.working_range_claims(""))
+    right = _verdicts(ch3.working_range_claims())
     true = ts.symmetric_bifurcation
     # a wrong model: the torque exponent's effect reversed (nu -> 4 - nu), so stiffer torques bifurcate earlier
     monkeypatch.setattr(ts, "symmetric_bifurcation", lambda p, l2, nu: true(p, l2, 4.0 - nu))
-    wrong = _verdicts(ch3.working_range_claims(""))
+    wrong = _verdicts(ch3.working_range_claims())
     key = next(k for k in right if k.startswith("Fig. 2C"))
     changed = [k for k in right if right[k] != wrong[k]]
     assert right[key] == "reproduced" and len(changed) >= 2, changed

@@ -83,12 +83,11 @@ def _run(argv, debug, terminated) -> int:
         if gl not in GL_BACKENDS:  # checked before mujoco is imported: it would fail there with a traceback
             raise UsageError(f"MUJOCO_GL = {gl!r} is not a rendering backend; expected one of {list(GL_BACKENDS)} "
                              f"(egl is leglab's default)")
-        be = os.environ.get("LEGLAB_BACKEND")
-        if be is not None:   # checked before any work (the engine reads it when a run starts)
-            from leglab.sim.engine import BACKENDS
-            if be not in BACKENDS:
-                raise UsageError(f"the environment variable LEGLAB_BACKEND = {be!r} is unknown; expected one of "
-                                 f"{list(BACKENDS)} (native is the default)")
+        from leglab.sim.engine import requested_backend
+        try:   # LEGLAB_BACKEND checked before any work (the engine reads it again when a run starts)
+            requested_backend()
+        except ValueError as exc:
+            raise UsageError(str(exc)) from None
         args = build_parser().parse_args(argv)
         from leglab.util.jitcache import announce_compilation
         announce_compilation()  # after the usage checks: a bad option is refused at once, not after a compile note

@@ -29,6 +29,7 @@ from leglab.sim import passive
 from leglab.sim.hold import COND as _COND
 from leglab.sim.hold import HOLD as _HOLD
 from leglab.sim.hold import LOCAL as _HOLD_LOCAL
+from leglab.sim.hold import getters as hold_getters
 from leglab.sim.hold import own_depth
 
 _structures: weakref.WeakKeyDictionary[mujoco.MjModel, _Structure] = weakref.WeakKeyDictionary()
@@ -119,7 +120,7 @@ def _passive(m, d):
 
 
 _OURS = (_act_dyn, _act_bias, _passive)
-_GETTERS = (mujoco.get_mjcb_act_dyn, mujoco.get_mjcb_act_bias, mujoco.get_mjcb_passive)
+_GETTERS = hold_getters()
 _SETTERS = (mujoco.set_mjcb_act_dyn, mujoco.set_mjcb_act_bias, mujoco.set_mjcb_passive)
 
 
@@ -174,15 +175,23 @@ def _callback_set(backend: str):
 _warned = []
 
 
-def resolve_backend(backend: str | None = None) -> str:
-    """The backend to use: the argument, else :data:`BACKEND`, else ``LEGLAB_BACKEND`` (read now), else native;
-    native falls back to Python (with one warning) where the native callbacks cannot be compiled."""
+def requested_backend(backend: str | None = None) -> str:
+    """The backend asked for: the argument, else :data:`BACKEND`, else ``LEGLAB_BACKEND`` (read now), else native;
+    ValueError naming where an unknown name came from.  No probe: cheap enough to check before any work."""
     source = "backend"
     if backend is None:
         source = "leglab.sim.engine.BACKEND" if BACKEND is not None else "the environment variable LEGLAB_BACKEND"
         backend = BACKEND if BACKEND is not None else os.environ.get("LEGLAB_BACKEND", "native")
     if backend not in BACKENDS:
-        raise ValueError(f"{source} = {backend!r} is unknown; expected one of {list(BACKENDS)}")
+        raise ValueError(f"{source} = {backend!r} is unknown; expected one of {list(BACKENDS)} (native is the "
+                         "default)")
+    return backend
+
+
+def resolve_backend(backend: str | None = None) -> str:
+    """The backend to use (:func:`requested_backend`); native falls back to Python (with one warning) where the
+    native callbacks cannot be compiled."""
+    backend = requested_backend(backend)
     if backend == "native":
         from leglab.sim import native
         if not native.available():

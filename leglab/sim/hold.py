@@ -17,6 +17,12 @@ HOLD = {"holders": 0, "set": None, "compiling": 0, "waiting": 0}
 LOCAL = threading.local()   # per thread: how many hill_callbacks() blocks it is inside
 
 
+def getters() -> tuple:
+    """MuJoCo's getters of the three callbacks leglab installs (act_dyn, act_bias, passive)."""
+    import mujoco
+    return (mujoco.get_mjcb_act_dyn, mujoco.get_mjcb_act_bias, mujoco.get_mjcb_passive)
+
+
 def own_depth() -> int:
     """How many hill_callbacks() blocks the calling thread is inside."""
     return getattr(LOCAL, "depth", 0)
@@ -26,7 +32,6 @@ def own_depth() -> int:
 def compile_guard() -> Iterator[None]:
     """Hold off leglab's callbacks while a model compiles: waits for other threads' blocks to end (and keeps new ones
     out until the compile is done).  Inside one's own block it raises RuntimeError."""
-    import mujoco
     if own_depth():
         raise RuntimeError("a model is compiled inside hill_callbacks(); compile models outside it")
     with COND:
@@ -37,8 +42,7 @@ def compile_guard() -> Iterator[None]:
             HOLD["waiting"] -= 1
         HOLD["compiling"] += 1
     try:
-        getters = (mujoco.get_mjcb_act_dyn, mujoco.get_mjcb_act_bias, mujoco.get_mjcb_passive)
-        names = [g.__name__.replace("get_", "") for g in getters if g() is not None]
+        names = [g.__name__.replace("get_", "") for g in getters() if g() is not None]
         if names:
             raise RuntimeError(f"MuJoCo callbacks {names} are installed; compile models outside hill_callbacks()")
         yield

@@ -127,7 +127,7 @@ def crit_loss(nus):
     return np.array(out)
 
 
-def working_range_claims(grid_note: str) -> list:
+def working_range_claims() -> list:
     """Figs. 2, 5C/D, 7, 9 and the Discussion: working ranges of symmetric loading."""
     from leglab.analytic import threeseg as ts
     src = "ch. III Results"
@@ -319,7 +319,7 @@ def run(out: Path, quick: bool, sec) -> None:
     sec.figures.append(("ch3_fig9_workrange.png", "Fig. 9: maximal angular and translational working range and their "
                                                   "nominal angles against λ2"))
     note = f"nominal-angle grid {15 if quick else 5}°"
-    wr = working_range_claims(note)
+    wr = working_range_claims()
     for c in wr:
         c.figure = c.figure or ("ch3_fig7_critical.png" if "Fig. 7" in c.claim else
                                 "ch3_fig9_workrange.png" if "Fig. 9" in c.claim else
