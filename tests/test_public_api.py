@@ -9,7 +9,7 @@ import pytest
 PUBLIC_API = {
     "leglab.jumpers.squatjump": ["simulate", "reference_inputs", "build_model", "static_equilibrium",
                                  "SquatJumpSetup.make"],
-    "leglab.jumpers.base": ["JumpRun.__init__", "JumpRun.set_onsets", "JumpRun.reset", "JumpRun.run"],
+    "leglab.jumpers.base": ["JumpRun.__init__", "JumpRun.set_onsets", "JumpRun.reset", "JumpRun.run", "JumpRun.step"],
     "leglab.jumpers.longjump": ["simulate", "build_model", "make_touchdown", "preactivation_limits", "stored_optimum",
                                 "load_onsets", "save_onsets", "LongJumpRun.takeoff", "LongJumpRun.distance",
                                 "LongJumpRun.run", "check_longjump_onsets"],
@@ -25,7 +25,8 @@ PUBLIC_API = {
     "leglab.twins.planar": ["simulate", "twin", "PlanarTwin.__init__", "PlanarTwin.distances"],
     "leglab.studies.analysis": ["summary", "heel_load_interval", "contact_phase"],
     "leglab.physics.grf": ["grf_peaks"],
-    "leglab.physics.ballistics": ["jump_distance", "apex_height", "crossing_weight"],
+    "leglab.physics.ballistics": ["jump_distance", "apex_height", "forward_distance"],
+    "leglab.physics.takeoff": ["took_off", "crossing_weight", "crossing", "first_takeoff", "TakeoffDetector.push"],
     "leglab.physics.stimulation": ["check_onsets", "check_levels"],
     "leglab.studies.reproduce": ["run"],
     "leglab.outputs.render": ["render_video", "render_frames", "iter_frames", "grf_figure"],

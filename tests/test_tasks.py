@@ -55,6 +55,50 @@ def test_observation_spec_names_elements_and_units_and_bounds_hold(domain, task)
             s.validate(ts.observation[key])   # raises if an observation leaves its bounds
 
 
+def _task_return_with_run_controls(env, run, controls):
+    """The task's return when each physics step gets the run's own control row (control step = physics step)."""
+    ts = env.reset()
+    ret, k = 0.0, 0
+    while not ts.last():
+        ts = env.step(controls[k, run.act_ids])
+        ret += ts.reward or 0.0
+        k += 1
+    return ret, env.physics.takeoff
+
+
+def test_longjump_task_reward_is_the_runs_distance_for_the_same_controls():
+    """Issue 23: the task detected take-off itself (no extrapolation) and scored a raw Eq. A10 distance, 0.13 mm
+    from the number the CLI prints.  Now it steps a LongJumpRun: the same take-off and distance, bit for bit."""
+    onsets = longjump.stored_optimum()
+    pre = {m: -v for m, v in onsets.items() if v < 0}
+    run = longjump.LongJumpRun(longjump.LongJumpSetup(onsets))
+    res = run.run()
+    env = tasks.load("longjump", "max_distance", task_kwargs={"preactivation": pre,
+                                                              "control_timestep": run.model.opt.timestep})
+    # the task's stimulation is the action itself: the run's control table row of each step
+    ret, takeoff = _task_return_with_run_controls(env, run, run.control_table())
+    assert ret == res.distance
+    assert takeoff[0] == res.contact_time and np.array_equal(takeoff[1], res.takeoff_com)
+
+
+def test_squatjump_task_reward_is_the_runs_apex_height_for_the_same_controls():
+    from leglab.jumpers import squatjump as sj
+    ref = sj.reference_inputs("casius2013")
+    run = sj.SquatJumpRun(sj.SquatJumpSetup.make(**ref))
+    res = run.run(stop_at_takeoff=True)
+    env = tasks.load("squatjump", "max_height", task_kwargs={"control_timestep": run.model.opt.timestep})
+    ret, takeoff = _task_return_with_run_controls(env, run, run.control_table())
+    assert ret == res.apex_height and takeoff[0] == res.takeoff_time
+
+
+def test_a_backward_takeoff_scores_zero_not_a_negative_distance():
+    env = tasks.load("longjump", "max_distance", task_kwargs={"preactivation": {}})
+    env.reset()
+    assert env.physics.run.distance_of((0.1, np.array([0.0, 1.0]), np.array([-1.0, 1.0]), np.zeros(2))) is None
+    env.physics.run.detector.state = (0.1, np.array([0.0, 1.0]), np.array([-1.0, 1.0]), np.zeros(2))
+    assert env.task.get_reward(env.physics) == 0.0
+
+
 @pytest.mark.parametrize("domain,task", tasks.ALL_TASKS)
 def test_episode_ends_at_takeoff_and_return_is_the_objective(domain, task):
     env = tasks.load(domain, task)

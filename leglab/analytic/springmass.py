@@ -58,7 +58,9 @@ def _check(name, value, low, high=None, low_open=True):
     number(name, value, low, high, lo_open=low_open, hi_open=True)
 
 
-def _validate(model, k, alpha0_deg, v0, v0y, mass, leg_length, eps, tm):
+def validate_inputs(model, k, alpha0_deg, v0, v0y, mass, leg_length, eps, tm) -> None:
+    """Check the inputs of a spring-mass ``model`` (ch. II Tab. 1 quantities, SI; ``tm`` the two-mass coupling);
+    raises ArgumentError naming the parameter, its value and the valid range."""
     choice("model", model, MODELS)
     _check("k", k, 0.0, 1e7)  # N/m; the thesis's sweeps reach 40 kN/m, a leg is never as stiff as 10 MN/m
     _check("alpha0_deg", alpha0_deg, 0.0, 90.0)
@@ -107,7 +109,7 @@ def simulate(model: str = "simple", *, k: float = TAB1["k"], alpha0_deg: float =
     tm = twomass or TAB1["twomass"]
     if eps is None:
         eps = 0.0 if model == "simple" else TAB1["eps"]
-    _validate(model, k, alpha0_deg, v0, v0y, mass, leg_length, eps, tm)
+    validate_inputs(model, k, alpha0_deg, v0, v0y, mass, leg_length, eps, tm)
     if model == "twomass":
         return _simulate_twomass(k, alpha0_deg, v0, v0y, mass, leg_length, eps, tm, rtol, atol, t_max, n_samples)
     return _simulate_point(model, k, alpha0_deg, v0, v0y, mass, leg_length, eps, rtol, atol, t_max, n_samples)
@@ -151,7 +153,7 @@ def _point_result(model, sol, force, m, inputs, n):
     s = sol.sol(t)
     grf = np.array([force(s[:, i])[0] for i in range(n)])
     com, vel = s[:2].T, s[2:4].T
-    scalars = _takeoff_scalars(took_off, t_end, com[-1], vel[-1])
+    scalars = takeoff_scalars(took_off, t_end, com[-1], vel[-1])
     r = np.hypot(*com.T)
     ell = np.array([rest_length(_leg_angle_deg(*c), inputs["alpha0_deg"], inputs["leg_length"], inputs["eps"])
                     for c in com])
@@ -161,7 +163,9 @@ def _point_result(model, sol, force, m, inputs, n):
                             leg_length=r, rest_length=ell, **scalars)
 
 
-def _takeoff_scalars(took_off, t_end, com, vel):
+def takeoff_scalars(took_off: bool, t_end: float, com, vel) -> dict:
+    """The take-off fields of a spring-mass result: contact time (s), distance (m, Eq. A10 from the contact
+    point), take-off angle (deg), velocity and COM; all None without take-off."""
     if not took_off:
         return dict(contact_time=None, distance=None, takeoff_angle_deg=None, takeoff_velocity=None, takeoff_com=None)
     dist = forward_distance(com[0], com[1], vel[0], vel[1], GRAVITY)  # Eq. A10, from the contact point (x = 0)
@@ -242,7 +246,7 @@ def _simulate_twomass(k, alpha0_deg, v0, v0y, m, r0, eps, tm, rtol, atol, t_max,
         pos.append((m1 * p1 + m2 * p2) / m), vel.append((m1 * v1_ + m2 * v2_) / m)
         p1s.append(p1), p2s.append(p2)
     com, cvel = np.array(pos), np.array(vel)
-    scalars = _takeoff_scalars(took_off, t_end, com[-1], cvel[-1])
+    scalars = takeoff_scalars(took_off, t_end, com[-1], cvel[-1])
     r1 = S[0]
     ell = rest_length(180.0 - np.degrees(S[1]), alpha0_deg, r0, eps)
     scalars["max_leg_shortening"] = float(np.max(ell - r1))

@@ -12,8 +12,10 @@ from dataclasses import dataclass, replace
 import mujoco
 import numpy as np
 
+from leglab.physics import takeoff
 from leglab.physics.params import MUSCLES
 from leglab.results import SimulationResult
+from leglab.sim import engine
 
 
 @dataclass(frozen=True)
@@ -80,6 +82,54 @@ class JumpRun:
             The model family's result.
         """
         raise NotImplementedError
+
+    def takeoff_sample(self, t: float) -> tuple:
+        """(F_Y (N), values) of the current forward state at time ``t``: the force take-off is found from and the
+        values reported at take-off (t, COM, COM velocity, ...), as the recorded run reports them."""
+        raise NotImplementedError
+
+    def on_takeoff(self) -> None:
+        """What the model changes at take-off (e.g. release a held contact); nothing by default."""
+
+    #: s; take-off is looked for after this (:mod:`leglab.physics.takeoff`)
+    MIN_CONTACT = takeoff.MIN_CONTACT
+
+    # -- stepping one sample at a time (tasks) ---------------------------------------------------------------
+    def begin(self) -> None:
+        """Start stepping the current (reset) state with :meth:`step`: sample 0 and a fresh take-off detector."""
+        self.sample = 0
+        self.detector = takeoff.TakeoffDetector(self.MIN_CONTACT)
+
+    def step(self, ctrl: np.ndarray) -> bool:
+        """One step as the recorded run takes it: forward at t = sample x timestep with ``ctrl``, the sample fed to
+        the take-off rule (:class:`~leglab.physics.takeoff.TakeoffDetector`), then one integration step.  Callers
+        hold :func:`~leglab.sim.engine.hill_callbacks`.
+
+        Args:
+            ctrl: (nu,) controls of this step (the STIM of each muscle actuator).
+
+        Returns:
+            True once take-off has been found (its values: :attr:`takeoff_state`).
+        """
+        m, d = self.model, self.data
+        t = self.sample * m.opt.timestep
+        engine.forward_at(m, d, t, ctrl)
+        if not self.detector.done:
+            fy, values = self.takeoff_sample(t)
+            if self.detector.push(t, fy, *values):
+                self.on_takeoff()
+        engine.advance(m, d)
+        self.sample += 1
+        return self.detector.done
+
+    def settle(self, ctrl: np.ndarray) -> None:
+        """Forward at the current sample (derived quantities for observations) without stepping."""
+        engine.forward_at(self.model, self.data, self.sample * self.model.opt.timestep, ctrl)
+
+    @property
+    def takeoff_state(self) -> tuple | None:
+        """The take-off values found by :meth:`step` (see :meth:`takeoff_sample`); None while in contact."""
+        return self.detector.state
 
     # -- shared ---------------------------------------------------------------------------------------------
     @property

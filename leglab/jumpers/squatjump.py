@@ -19,6 +19,7 @@ from leglab.physics import muscle as mus
 from leglab.physics import params
 from leglab.physics.ballistics import apex_height
 from leglab.physics.stimulation import check_levels, check_onsets, stim_at, stim_step_average
+from leglab.physics.takeoff import took_off
 from leglab.results import SquatJumpResult
 from leglab.sim import engine, mjcf
 from leglab.sim.recording import Recorder, mtc_result
@@ -199,6 +200,35 @@ class SquatJumpRun(JumpRun):
         ctrl[self.act_ids] = stim_step_average(t, dt, self.onsets, self.stim0)
         return ctrl
 
+    def n_steps(self) -> int:
+        """Steps of the longest run: ``setup.t_end`` on the model's step."""
+        return int(round(self.setup.t_end / self.model.opt.timestep))
+
+    def control_table(self) -> np.ndarray:
+        """(n_max + 1, nu) controls of every step: STIM0 switching to 1 at each onset, as the step's mean."""
+        dt = self.model.opt.timestep
+        return np.array([self._ctrl(k * dt, dt) for k in range(self.n_steps() + 1)])
+
+    #: s; the toe is held from the start (its constraint force is positive), so any sample after the first counts
+    MIN_CONTACT = 0.0
+
+    def takeoff_sample(self, t: float) -> tuple:
+        """(F_Y, (t, COM, COM velocity)) of the current forward state."""
+        d = self.data
+        return float(self.grf()[1]), (t, d.subtree_com[self.root, [0, 2]].copy(),
+                                      d.subtree_linvel[self.root, [0, 2]].copy())
+
+    def on_takeoff(self) -> None:
+        """Release the toe's horizontal hold (the toe leaves the ground)."""
+        self.data.eq_active[self.eq_toe] = 0
+
+    def apex_of(self, takeoff: tuple | None) -> float | None:
+        """Apex height (m, VSB §8) of take-off values (t, COM, COM velocity); None without take-off: the one apex of
+        the recorded run and the task."""
+        if takeoff is None:
+            return None
+        return float(apex_height(takeoff[1][1], takeoff[2][1], -self.model.opt.gravity[2]))
+
     def grf(self):
         """Ground reaction force (Fx, Fy) on the body, from the toe constraint (data after mj_forward)."""
         d = self.data
@@ -215,9 +245,9 @@ class SquatJumpRun(JumpRun):
         Returns:
             The recorded jump.
         """
-        m, d, setup = self.model, self.data, self.setup
+        m, d = self.model, self.data
         dt = m.opt.timestep
-        n_max = int(round(setup.t_end / dt))
+        n_max = self.n_steps()
         rec = Recorder(n_max + 1)
         takeoff = None
         k_start = 0
@@ -225,10 +255,8 @@ class SquatJumpRun(JumpRun):
             if fast and stop_at_takeoff:
                 toe_z = mjcf.joint_qpos(m, ("toe_z",))[0]
                 margin = m.jnt_margin[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "toe_z")]
-                breaks = [int(o // dt) for o in self.onsets] + [int(o // dt) + 1 for o in self.onsets]
-                k_start = engine.fast_forward(
-                    m, d, 0, n_max, breaks, lambda k: self._ctrl(k * dt, dt),
-                    lambda m_, d_: d_.qpos[toe_z] > margin)  # the toe left its unilateral ground limit
+                k_start = engine.fast_forward(  # until the toe left its unilateral ground limit
+                    m, d, 0, n_max, self.control_table(), lambda k_, d_: d_.qpos[toe_z] > margin)
             for k in range(k_start, n_max + 1):
                 t = k * dt
                 engine.forward_at(m, d, t, self._ctrl(t, dt))
@@ -236,9 +264,9 @@ class SquatJumpRun(JumpRun):
                         com=d.subtree_com[self.root, [0, 2]], com_velocity=d.subtree_linvel[self.root, [0, 2]],
                         joint_angles=d.qpos[self.qadr], stim=stim_at(t, self.onsets, self.stim0),
                         mtc=engine.mtc_state(m, d)[:, self.act_ids], qpos=d.qpos)
-                if takeoff is None and k > k_start and rec["grf"][-1, 1] <= 0.0:
+                if takeoff is None and k > k_start and took_off(t, rec["grf"][-1, 1], self.MIN_CONTACT):
                     takeoff = rec.zero_crossing("grf", 1, "t", "com", "com_velocity")
-                    d.eq_active[self.eq_toe] = 0
+                    self.on_takeoff()
                     if stop_at_takeoff:
                         break
                 if k == n_max:
@@ -247,12 +275,11 @@ class SquatJumpRun(JumpRun):
         return self._result(rec, takeoff)
 
     def _result(self, rec: Recorder, takeoff) -> SquatJumpResult:
-        g = -self.model.opt.gravity[2]
         scalars = {"takeoff_time": None, "takeoff_com": None, "takeoff_velocity": None, "apex_height": None}
         if takeoff is not None:
             t_to, com_to, vel_to = takeoff
             scalars.update(takeoff_time=float(t_to), takeoff_com=com_to, takeoff_velocity=vel_to,
-                           apex_height=float(apex_height(com_to[1], vel_to[1], g)))
+                           apex_height=self.apex_of(takeoff))
         t, fy = rec["t"], rec["grf"][:, 1]
         k = int(np.argmax(fy))
         scalars.update(peak_grf_y=float(fy[k]), peak_grf_y_time=float(t[k]),

@@ -11,9 +11,9 @@ import math
 import mujoco
 import numpy as np
 
-from leglab.analytic.springmass import TAB1, TwoMass, _takeoff_scalars, _validate, passive_momentum_share
-from leglab.physics.ballistics import sign_change_weight
+from leglab.analytic.springmass import TAB1, TwoMass, passive_momentum_share, takeoff_scalars, validate_inputs
 from leglab.physics.grf import grf_peaks
+from leglab.physics.takeoff import lerp, sign_change_weight
 from leglab.results import SpringMassResult
 from leglab.sim import engine, mjcf, passive
 
@@ -35,7 +35,7 @@ def build_model(*, k: float = TAB1["k"], alpha0_deg: float = 61.0, mass: float =
         The compiled model.
     """
     tm = twomass or TAB1["twomass"]
-    _validate("twomass", k, alpha0_deg, 1.0, 0.0, mass, leg_length, eps, tm)  # velocities: set by simulate()
+    validate_inputs("twomass", k, alpha0_deg, 1.0, 0.0, mass, leg_length, eps, tm)  # velocities: set by simulate()
     spec = mujoco.MjSpec.from_file(str(mjcf.scene_path("twomass")))
     m1 = mass / (1.0 + tm.mu)
     spec.body("m1").mass = m1
@@ -51,11 +51,19 @@ def build_model(*, k: float = TAB1["k"], alpha0_deg: float = 61.0, mass: float =
     return model
 
 
-def _passive_section(m):
+def _addresses(m) -> dict:
+    """qpos/qvel addresses of the Eq. 8 coordinates (rod angle, r1, dq, ds) and the law's numeric."""
     q = lambda n: int(m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n)])
     v = lambda n: int(m.jnt_dofadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n)])
     nid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_NUMERIC, "twomass")
-    return [q("rod"), q("r1"), v("r1"), q("dq"), v("dq"), q("ds"), v("ds"), m.numeric_adr[nid]]
+    return dict(q_rod=q("rod"), q_r1=q("r1"), v_r1=v("r1"), q_dq=q("dq"), v_dq=v("dq"), q_ds=q("ds"), v_ds=v("ds"),
+                numeric=int(m.numeric_adr[nid]))
+
+
+def _passive_section(m):
+    """The layout section of :mod:`leglab.sim.passive` (KIND_TWOMASS), in its documented order."""
+    a = _addresses(m)
+    return [a[k] for k in ("q_rod", "q_r1", "v_r1", "q_dq", "v_dq", "q_ds", "v_ds", "numeric")]
 
 
 def simulate(*, k: float = TAB1["k"], alpha0_deg: float = 61.0, v0: float = 8.2, v0y: float = 0.0,
@@ -83,7 +91,7 @@ def simulate(*, k: float = TAB1["k"], alpha0_deg: float = 61.0, v0: float = 8.2,
     m = build_model(k=k, alpha0_deg=alpha0_deg, mass=mass, leg_length=leg_length, eps=eps, twomass=tm,
                     timestep=timestep)
     d = mujoco.MjData(m)
-    lay = _passive_section(m)
+    adr = _addresses(m)
     r0, r2 = leg_length, tm.lam * leg_length
     th0 = math.pi - math.radians(alpha0_deg)
     er, et = np.array([math.cos(th0), math.sin(th0)]), np.array([-math.sin(th0), math.cos(th0)])
@@ -91,10 +99,10 @@ def simulate(*, k: float = TAB1["k"], alpha0_deg: float = 61.0, v0: float = 8.2,
     a2 = math.radians(tm.alpha_v2_deg)
     v2 = tm.v2 * np.array([math.cos(a2), -math.sin(a2)])
     w = float(v1 @ et) / r0
-    d.qpos[lay[0]], d.qpos[lay[1]] = th0, r0
+    d.qpos[adr["q_rod"]], d.qpos[adr["q_r1"]] = th0, r0
     d.qvel[m.jnt_dofadr[m.joint("rod").id]] = w
-    d.qvel[lay[2]] = float(v1 @ er)
-    d.qvel[lay[4]], d.qvel[lay[6]] = float(v2 @ er), float(v2 @ et) - w * r2
+    d.qvel[adr["v_r1"]] = float(v1 @ er)
+    d.qvel[adr["v_dq"]], d.qvel[adr["v_ds"]] = float(v2 @ er), float(v2 @ et) - w * r2
     dofs = [m.jnt_dofadr[m.joint(n).id] for n in ("contact_x", "contact_z")]
     n_max = int(round(t_max / timestep))
     ts, grf, com, vel, legf = [], [], [], [], []
@@ -115,10 +123,9 @@ def simulate(*, k: float = TAB1["k"], alpha0_deg: float = 61.0, v0: float = 8.2,
     took_off = legf[-1] <= 0.0
     if took_off:  # the leg force (or F_y) crosses zero between the last two samples: interpolate
         w_ = sign_change_weight(legf[-2], legf[-1])
-        t_to = ts[-2] + w_ * (ts[-1] - ts[-2])
-        c_to, v_to = com[-2] + w_ * (com[-1] - com[-2]), vel[-2] + w_ * (vel[-1] - vel[-2])
+        t_to, c_to, v_to = lerp(ts[-2], ts[-1], w_), lerp(com[-2], com[-1], w_), lerp(vel[-2], vel[-1], w_)
         ts[-1], com[-1], vel[-1], grf[-1] = t_to, c_to, v_to, 0.0
-    scalars = _takeoff_scalars(took_off, float(ts[-1]), com[-1], vel[-1])
+    scalars = takeoff_scalars(took_off, float(ts[-1]), com[-1], vel[-1])
     scalars["peak_force"] = float(np.max(np.hypot(*grf.T)))
     res = SpringMassResult(model="springmass/twomass (MuJoCo)", t=ts, grf=grf, com=com, com_velocity=vel,
                            **scalars, inputs=dict(k=k, alpha0_deg=alpha0_deg, v0=v0, v0y=v0y, mass=mass,

@@ -18,7 +18,6 @@ import numpy as np
 
 from leglab.jumpers.longjump import (
     DEFAULT_VARIANT,
-    MIN_CONTACT,
     MUSCLES,
     LongJumpRun,
     LongJumpSetup,
@@ -28,8 +27,8 @@ from leglab.jumpers.longjump import (
 )
 from leglab.optimization.search import AGREEMENT_TOL, OptimizationResult, maximize, multistart, on_bounds
 from leglab.physics import params
-from leglab.physics.ballistics import forward_distance
 from leglab.physics.grf import PASSIVE_PEAK_UNTIL, grf_peaks
+from leglab.physics.takeoff import MIN_CONTACT, first_takeoff
 from leglab.sim import passive
 from leglab.sim.engine import SimulationDiverged, hill_callbacks, layout, resolve_backend
 from leglab.twins.planar import ENGINES, PlanarTwin
@@ -447,7 +446,7 @@ def _rollout_distances(onsets_list, nthread, window, setup, timestep) -> list:
         s0 = np.empty(mujoco.mj_stateSize(m, spec))
         mujoco.mj_getState(m, runs.data, s0, spec)
         trajs.append([s0[None, :]])
-        controls.append(runs._ctrl_table())
+        controls.append(runs.control_table())
     out = [None] * len(trajs)
     lay = layout(m)
     nq, nv = m.nq, m.nv
@@ -471,20 +470,17 @@ def _rollout_distances(onsets_list, nthread, window, setup, timestep) -> list:
                 traj = np.vstack([trajs[b][0], states[row]])
                 qpos, qvel = traj[:, 1:1 + nq], traj[:, 1 + nq:1 + nq + nv]
                 fy = passive.grf_y_series(lay, np.ascontiguousarray(qpos), np.ascontiguousarray(qvel), m.numeric_data)
-                t = np.arange(traj.shape[0]) * dt
-                idx = np.flatnonzero((t > MIN_CONTACT) & (fy <= 0.0))
-                if idx.size == 0 or not np.all(np.isfinite(traj)):
+                k = first_takeoff(np.arange(traj.shape[0]) * dt, fy, MIN_CONTACT)
+                if k < 0 or not np.all(np.isfinite(traj)):
                     if nstep < n_max and np.all(np.isfinite(traj)):
                         still.append(b)
                     else:  # no take-off within t_max, or diverged: the recorded run says which (below)
                         alone.append(b)
                     continue
-                k = int(idx[0])
                 if k < 3:
                     alone.append(b)
                     continue
-                _, com, vel, ball = runs._crossing(traj[k - 2:k], spec, k, controls[b])
-                out[b] = forward_distance(com[0] - ball[0], com[1], vel[0], vel[1], -m.opt.gravity[2])
+                out[b] = runs.distance_of(runs.crossing_from_states(traj[k - 2:k], k, controls[b], spec))
         pending = still
     for b in alone:  # outside the callbacks: a recorded run compiles its own model
         out[b] = single(feasible[b])

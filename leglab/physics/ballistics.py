@@ -27,8 +27,15 @@ def jump_distance(x_e: float, y_e: float, vx: float, vy: float, g: float) -> flo
 
 
 def forward_distance(x_e: float, y_e: float, vx: float, vy: float, g: float) -> float | None:
-    """The jump distance of :func:`jump_distance`, or None where there is no forward jump: the COM leaves backwards
-    (v_x <= 0) or lands behind the take-off point (a negative distance is not a jump)."""
+    """The jump distance of a forward jump.
+
+    Args:
+        x_e, y_e, vx, vy, g: as :func:`jump_distance`.
+
+    Returns:
+        The distance (m) of :func:`jump_distance`, or None where there is no forward jump: the COM leaves backwards
+        (v_x <= 0) or lands behind the take-off point (a negative distance is not a jump).
+    """
     d = float(jump_distance(x_e, y_e, vx, vy, g))
     return d if vx > 0.0 and d >= 0.0 and math.isfinite(d) else None
 
@@ -51,35 +58,3 @@ def apex_height(y: float, vy: float, g: float) -> float:
         The apex height (m).
     """
     return y + max(vy, 0.0) ** 2 / (2 * g)
-
-
-@njit(cache=True)
-def crossing_weight(f0: float, f1: float) -> float:
-    """Take-off past a released contact: samples after ``f0`` at which the line through (0, f0), (1, f1) reaches
-    zero, in (1, 2].
-
-    Used where the sample after ``f1`` reads exactly 0 (a unilateral contact that let go, so the last sample
-    carries no slope); a non-falling pair puts the crossing at that sample.
-
-    Args:
-        f0, f1: the vertical force (N) at the two samples before the first zero sample.
-
-    Returns:
-        The crossing as a fraction of samples after the ``f0`` sample.
-    """
-    return min(1.0 + (f1 / (f0 - f1) if f0 > f1 else 1.0), 2.0)
-
-
-@njit(cache=True)
-def sign_change_weight(f0: float, f1: float) -> float:
-    """Take-off inside a sampled sign change: the fraction in [0, 1] of the step from ``f0 > 0`` to ``f1 <= 0`` at
-    which the line through both reaches zero (a force law that is negative past take-off, e.g. a leg spring).
-
-    Args:
-        f0: the last positive force (N).
-        f1: the first non-positive force (N).
-
-    Returns:
-        The crossing as a fraction of the step.
-    """
-    return f0 / (f0 - f1)

@@ -271,7 +271,8 @@ def advance(m: mujoco.MjModel, d: mujoco.MjData) -> None:
         raise ValueError(f"integrator {integ} is not supported by leglab's stepping; use RK4, Euler or implicitfast")
 
 
-_STATE = mujoco.mjtState.mjSTATE_INTEGRATION
+#: the state a run saves and restores to rewind (``mj_getState``/``mj_setState``): everything integration reads
+STATE_SPEC = mujoco.mjtState.mjSTATE_INTEGRATION
 
 
 def forward_at(m: mujoco.MjModel, d: mujoco.MjData, t: float, ctrl) -> None:
@@ -283,27 +284,34 @@ def forward_at(m: mujoco.MjModel, d: mujoco.MjData, t: float, ctrl) -> None:
     mujoco.mj_subtreeVel(m, d)
 
 
-def fast_forward(m: mujoco.MjModel, d: mujoco.MjData, k0: int, k_end: int, breaks, ctrl_at, ended, chunk: int = 8):
-    """Step in C (``mj_step(m, d, n)``) from step ``k0`` towards ``k_end`` until ``ended(m, d)``.
+def control_changes(controls: np.ndarray) -> list:
+    """Step indices at which a control table's row differs from the row before (where a chunk must end)."""
+    return (np.flatnonzero(np.any(controls[1:] != controls[:-1], axis=1)) + 1).tolist()
 
-    ``ctrl_at(k)`` gives the (constant) controls of the steps between the sorted step indices ``breaks``.
-    When ``ended`` becomes true the state is rewound to the start of the chunk before, so a step-by-step
-    pass can locate the event exactly; returns that step index (or ``k_end`` if nothing ended).
-    Same arithmetic as ``mj_forward`` + :func:`advance` per step; callers hold :func:`hill_callbacks`.
+
+def fast_forward(m: mujoco.MjModel, d: mujoco.MjData, k0: int, k_end: int, controls: np.ndarray, ended,
+                 chunk: int = 8) -> int:
+    """Step in C (``mj_step(m, d, n)``) from step ``k0`` towards ``k_end`` until ``ended(k, d)``.
+
+    ``controls`` holds one row per step; a chunk never spans a change of row (:func:`control_changes`), so every
+    step gets its own row, as a step-by-step pass.  ``ended(k, d)`` is asked of the state of step k after each
+    chunk.  When it becomes true the state is rewound to the start of the chunk before, so a step-by-step pass can
+    locate the event exactly; returns that step index (or ``k_end`` if nothing ended).  Same arithmetic as
+    ``mj_forward`` + :func:`advance` per step; callers hold :func:`hill_callbacks`.
     """
-    size = mujoco.mj_stateSize(m, _STATE)
+    size = mujoco.mj_stateSize(m, STATE_SPEC)
     prev, cur = np.empty(size), np.empty(size)
     k, k_prev = k0, k0
-    mujoco.mj_getState(m, d, prev, _STATE)
-    bounds = [b for b in sorted(set(breaks)) if k0 < b < k_end] + [k_end]
+    mujoco.mj_getState(m, d, prev, STATE_SPEC)
+    bounds = [b for b in control_changes(controls) if k0 < b < k_end] + [k_end]
     while k < k_end:
         nxt = min(k + chunk, next(b for b in bounds if b > k))
-        mujoco.mj_getState(m, d, cur, _STATE)
-        d.ctrl[:] = ctrl_at(k)
+        mujoco.mj_getState(m, d, cur, STATE_SPEC)
+        d.ctrl[:] = controls[k]
         mujoco.mj_step(m, d, nxt - k)
         check_state(m, d)
-        if ended(m, d):
-            mujoco.mj_setState(m, d, prev, _STATE)
+        if ended(nxt, d):
+            mujoco.mj_setState(m, d, prev, STATE_SPEC)
             return k_prev
         prev, cur = cur, prev
         k_prev, k = k, nxt

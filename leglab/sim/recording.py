@@ -3,8 +3,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from leglab.physics.ballistics import crossing_weight
 from leglab.physics.params import MUSCLES
+from leglab.physics.takeoff import crossing
 from leglab.results import MuscleJumpResult
 
 
@@ -41,18 +41,15 @@ class Recorder:
         return self._data[name][: self.n]
 
     def zero_crossing(self, channel: str, component: int, *names):
-        """Values of ``names`` where ``channel[:, component]`` reaches zero after the last sample.
-
-        For a released unilateral contact the last sample reads exactly 0, not a negative force,
-        so the crossing is extrapolated linearly from the two samples before it (within one step).
-        """
+        """Values of ``names`` at take-off, the last sample being the first with ``channel[:, component] <= 0``
+        (:func:`leglab.physics.takeoff.crossing`: extrapolated from the two samples before it; the last sample's
+        values when fewer precede it)."""
         k = self.n - 2  # last sample with a positive value
         if k < 1:
             return tuple(self[nm][-1] for nm in names)
         f = self._data[channel]
-        f0, f1 = f[k - 1, component], f[k, component]
-        w = crossing_weight(f0, f1)
-        return tuple(self._data[nm][k - 1] + w * (self._data[nm][k] - self._data[nm][k - 1]) for nm in names)
+        return crossing(f[k - 1, component], f[k, component], tuple(self._data[nm][k - 1] for nm in names),
+                        tuple(self._data[nm][k] for nm in names))
 
 
 def mtc_result(cls: type[MuscleJumpResult], model_name: str, rec: Recorder, inputs: dict, joints,

@@ -29,13 +29,21 @@ def task_spec(domain: str) -> mujoco.MjSpec:
 
 
 class LeglabPhysics(dm_mujoco.Physics):
-    """Physics of a leglab model; domains add ``grf()`` and the take-off logic in ``_after_forward``."""
+    """Physics of a leglab model, stepped by the model's :class:`~leglab.jumpers.base.JumpRun` (:meth:`attach`): the
+    same steps, take-off rule and take-off values as the run the CLI makes; domains add ``grf()``."""
 
-    CONTACT_MIN = 0.005  # s before take-off may be detected
+    run = None   #: the attached run (set by the task at each episode)
 
     @classmethod
     def from_mujoco_model(cls, model: mujoco.MjModel):
         return cls.from_model(wrapper.MjModel(model))
+
+    def attach(self, run) -> None:
+        """Drive this physics through ``run`` (a JumpRun built on this physics' model and data), from its start."""
+        if run.model is not self.model.ptr or run.data is not self.data.ptr:
+            raise ValueError("the run must be built on this physics' model and data (JumpRun(..., model=, data=))")
+        self.run = run
+        run.begin()
 
     # -- rendering contexts --------------------------------------------------------------------
     def _make_rendering_contexts(self):
@@ -52,38 +60,21 @@ class LeglabPhysics(dm_mujoco.Physics):
 
     # -- stepping ----------------------------------------------------------------------------
     def step(self, nstep: int = 1) -> None:
-        m, d = self.model.ptr, self.data.ptr
+        """``nstep`` steps of the attached run (:meth:`leglab.jumpers.base.JumpRun.step`) with the current controls."""
+        ctrl = self.data.ptr.ctrl.copy()
         with engine.hill_callbacks():
             for _ in range(nstep):
-                mujoco.mj_forward(m, d)
-                engine.check_state(m, d)
-                self._after_forward()
-                engine.advance(m, d)
-            mujoco.mj_forward(m, d)  # observations see consistent derived quantities
-            self._after_forward()
+                self.run.step(ctrl)
+            self.run.settle(ctrl)  # observations see consistent derived quantities
 
     def forward(self) -> None:
         with engine.hill_callbacks():
             super().forward()
 
-    def reset_takeoff(self):
-        self._takeoff = None
-
     @property
     def takeoff(self):
-        """(time, base x position, COM (x, y), COM velocity) at take-off, or None while in contact."""
-        return getattr(self, "_takeoff", None)
-
-    def _after_forward(self):
-        if self.takeoff is not None or self.data.time < self.CONTACT_MIN:
-            return
-        if self.grf()[1] <= 0.0:
-            self._takeoff = (float(self.data.time), float(self.base_position()[0]), self.com().copy(),
-                             self.com_velocity().copy())
-            self._on_takeoff()
-
-    def _on_takeoff(self):
-        pass
+        """The run's take-off values (t, COM, COM velocity, ...; :meth:`JumpRun.takeoff_sample`), None in contact."""
+        return None if self.run is None else self.run.takeoff_state
 
     # -- named domain quantities ---------------------------------------------------------------
     def grf(self) -> np.ndarray:  # pragma: no cover - domains override
@@ -217,12 +208,25 @@ class MuscleTask(base.Task):
         raise NotImplementedError
 
     def get_reward(self, physics):
+        """The objective once, at the control step in which take-off happens (0 before and after)."""
         if physics.takeoff is None or getattr(self, "_rewarded", False):
             return 0.0
         self._rewarded = True
-        return float(self.objective(physics))
+        value = self.objective(physics)
+        return 0.0 if value is None else float(value)
+
+    #: the model's JumpRun class and its setup (set by each task)
+    RUN: type = None
+    _setup = None
 
     def initialize_episode(self, physics):
+        """The run's start state on this physics' model and data (one run per physics, reset each episode)."""
         self._rewarded = False
-        physics.reset_takeoff()
+        with physics.reset_context():
+            run = physics.run
+            if run is None or run.setup != self._setup:
+                run = self.RUN(self._setup, model=physics.model.ptr, data=physics.data.ptr)
+            else:
+                run.reset()
+        physics.attach(run)
         super().initialize_episode(physics)

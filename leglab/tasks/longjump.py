@@ -3,7 +3,9 @@
 Model: ``longjump.xml`` beside this file (the task scene, which includes ``models/longjump/longjump.xml``),
 compiled by :func:`leglab.jumpers.longjump.build_model` (no second copy of the model).
 Task ``max_distance``: reward = jump distance (ch. IV Eq. A10, from the ball at take-off) at the step in
-which take-off happens, 0 before, so the return is the distance.  Episodes end at take-off or after
+which take-off happens, 0 before, so the return is the distance: the number ``leglab jump`` prints for the same
+controls (the physics steps a :class:`~leglab.jumpers.longjump.LongJumpRun`).  A take-off without a forward jump
+scores 0.  Episodes end at take-off or after
 ``_DEFAULT_TIME_LIMIT``.
 """
 from __future__ import annotations
@@ -14,7 +16,6 @@ from dm_control.utils import containers
 
 from leglab.jumpers import longjump as lj
 from leglab.physics import params
-from leglab.physics.ballistics import jump_distance
 from leglab.tasks.base import MUSCLES, LeglabPhysics, MuscleTask, task_spec
 from leglab.util.validate import keys
 
@@ -31,11 +32,10 @@ class Physics(LeglabPhysics):
     def base_position(self):
         return np.array([self.named.data.qpos["ball_x"][0], self.named.data.qpos["ball_z"][0]])
 
-    def distance(self) -> float:
-        """Distance of a ballistic COM landing from the ball at take-off (Eq. A10; valid any time in flight)."""
-        _, x_ball, _, _ = self.takeoff
-        com, vel = self.com(), self.com_velocity()
-        return float(jump_distance(com[0] - x_ball, com[1], vel[0], vel[1], params.GRAVITY))
+    def distance(self) -> float | None:
+        """The run's jump distance (m, Eq. A10 from the ball at take-off; :meth:`LongJumpRun.distance_of`), the
+        number ``leglab jump`` prints; None before take-off or without a forward jump."""
+        return self.run.distance_of(self.takeoff)
 
 
 def get_model(wobbling=False):
@@ -47,16 +47,13 @@ class MaxDistance(MuscleTask):
 
     JOINTS = lj.JOINTS
 
+    RUN = lj.LongJumpRun
+
     def __init__(self, preactivation=None, touchdown=None, random=None):
         pre = keys("preactivation", preactivation or {}, MUSCLES, required=False, what="level", key="muscle")
         onsets = lj.check_longjump_onsets({m: -float(pre[m]) if pre.get(m) else 1.0 for m in MUSCLES})
         self._setup = lj.LongJumpSetup(onsets, touchdown=touchdown or params.TOUCHDOWN)
         super().__init__(random=random)
-
-    def initialize_episode(self, physics):
-        with physics.reset_context():  # the run's touch-down state, on this physics' model and data
-            lj.LongJumpRun(self._setup, model=physics.model.ptr, data=physics.data.ptr)
-        super().initialize_episode(physics)
 
     def objective(self, physics):
         return physics.distance()
@@ -64,8 +61,9 @@ class MaxDistance(MuscleTask):
 
 @SUITE.add("benchmarking")
 def max_distance(time_limit=_DEFAULT_TIME_LIMIT, random=None, environment_kwargs=None, preactivation=None,
-                 wobbling=False):
+                 wobbling=False, control_timestep=_CONTROL_TIMESTEP):
+    """``control_timestep`` (s): how long each action is held, a multiple of the physics step (0.2 ms)."""
     physics = Physics.from_mujoco_model(get_model(wobbling))
     task = MaxDistance(preactivation=preactivation, random=random)
-    return control.Environment(physics, task, time_limit=time_limit, control_timestep=_CONTROL_TIMESTEP,
+    return control.Environment(physics, task, time_limit=time_limit, control_timestep=control_timestep,
                                **(environment_kwargs or {}))

@@ -29,7 +29,8 @@ from numba import njit
 from leglab.physics import contact, fibres, params
 from leglab.physics import mtc_geometry as geo
 from leglab.physics import muscle as mus
-from leglab.physics.ballistics import crossing_weight, jump_distance
+from leglab.physics.ballistics import jump_distance
+from leglab.physics.takeoff import MIN_CONTACT, crossing_weight, lerp, took_off
 from leglab.sim.engine import SimulationDiverged
 from leglab.util.validate import number
 
@@ -40,7 +41,6 @@ _jit = njit(cache=True, nogil=True)
 NB = 4          # rigid segments: foot, shank, thigh, HATL
 NMUS = 6
 NACT = 2 * NMUS + 1  # (gamma, l_CE) per MTC, then the friction anchor
-MIN_CONTACT = 0.005  # s, as leglab.jumpers.longjump.MIN_CONTACT
 # status codes of _jump
 TOOK_OFF, NO_TAKEOFF, DIVERGED = 0, 1, 2
 # what diverged (code 2): index into the state vector, or these for a CE length out of range
@@ -552,22 +552,21 @@ def _jump(x0, onsets, dt, n_max, seg, soft, P, A1, A2, ball, heel, lim, limprm, 
             _channels(x, seg, soft, nv, smp)
             trace[k, 2:8] = smp[2:8]
             trace[k, 8:] = x
-        if t > MIN_CONTACT and fy <= 0.0:
-            # the recorder's zero crossing: extrapolated from the two samples before this one
+        if k > 0 and took_off(t, fy, MIN_CONTACT):
+            # leglab.physics.takeoff.crossing: extrapolated from the two samples before this one
             info[7] = k + 1
             if k < 2:
                 _channels(x, seg, soft, nv, smp)
                 info[0] = t
                 info[1:7] = smp[2:8]
                 return TOOK_OFF
-            f0, f1 = fyh[0], fyh[1]
-            wgt = crossing_weight(f0, f1)
-            info[0] = (k - 2) * dt + wgt * ((k - 1) * dt - (k - 2) * dt)
+            wgt = crossing_weight(fyh[0], fyh[1])
+            info[0] = lerp((k - 2) * dt, (k - 1) * dt, wgt)
             _channels(hist[0], seg, soft, nv, smp)
             s0 = smp[2:8].copy()
             _channels(hist[1], seg, soft, nv, smp)
             for j in range(6):
-                info[1 + j] = s0[j] + wgt * (smp[2 + j] - s0[j])
+                info[1 + j] = lerp(s0[j], smp[2 + j], wgt)
             return TOOK_OFF
         hist[0] = hist[1]
         hist[1] = x

@@ -22,7 +22,6 @@ from leglab.jumpers.longjump.model import (
     DEFAULT_TIMESTEP,
     DEFAULT_VARIANT,
     JOINTS,
-    MIN_CONTACT,
     MODEL,
     MUSCLES,
     STABLE_TIMESTEP,
@@ -53,6 +52,7 @@ from leglab.jumpers.longjump.touchdown import (
     touchdown_posture,
     touchdown_velocities,
 )
+from leglab.physics.takeoff import MIN_CONTACT
 
 __all__ = [
     "BODIES", "DEFAULT_TIMESTEP", "DEFAULT_VARIANT", "JOINTS", "MIN_CONTACT", "MODEL", "MUSCLES", "OPTIMUM_FILE",

@@ -20,7 +20,6 @@ JOINTS = ("ball", "ankle", "knee", "hip")
 DEFAULT_VARIANT = "vansoest1993"
 DEFAULT_TIMESTEP = 2e-4  # s, RK4; chosen by measured convergence (docs/accuracy.md)
 STABLE_TIMESTEP = 4e-4   # s; above it the default jump's distance is off by 0.25 m at 0.5 ms (docs/provenance.md)
-MIN_CONTACT = 0.005  # s; take-off is searched after this (the ball is at the surface at touch-down)
 
 
 

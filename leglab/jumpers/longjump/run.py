@@ -12,12 +12,10 @@ from leglab.jumpers.base import JumpRun, RunSetup
 from leglab.jumpers.longjump.model import (
     DEFAULT_VARIANT,
     JOINTS,
-    MIN_CONTACT,
     MODEL,
     MUSCLES,
     ball_contact_law,
     build_model,
-    grf,
     heel_law,
 )
 from leglab.jumpers.longjump.onsets import stored_optimum
@@ -31,7 +29,8 @@ from leglab.jumpers.longjump.touchdown import (
 )
 from leglab.physics import fibres, params
 from leglab.physics import mtc_geometry as geo
-from leglab.physics.ballistics import crossing_weight, forward_distance
+from leglab.physics.ballistics import forward_distance
+from leglab.physics.takeoff import MIN_CONTACT, crossing, took_off
 from leglab.results import LongJumpResult
 from leglab.sim import engine, mjcf, passive
 from leglab.sim.recording import Recorder, mtc_result
@@ -129,17 +128,31 @@ class LongJumpRun(JumpRun):
         d.act[td["actadr"] + 1] = rows[:, 2]
         self.q_td = dict(zip(MUSCLES, rows[:, 3].tolist()))
 
-    def _ctrl_table(self) -> np.ndarray:
+    def control_table(self) -> np.ndarray:
         """(n_max + 1, nu) controls of every step: step-mean STIM, preactivated muscles on from touch-down, the
         others switching 0 -> 1 at their onset (the switch enters as the step's mean, so it is not rounded to the grid)."""
-        m, s = self.model, self.setup
+        m = self.model
         dt = m.opt.timestep
-        n = int(round((s.t_max + s.flight) / dt)) + 1
-        t = np.arange(n) * dt
+        t = np.arange(self.n_steps() + 1) * dt
         frac = np.clip((t[:, None] + dt - self.onsets[None, :]) / dt, 0.0, 1.0)
-        ctrl = np.zeros((n, m.nu))
+        ctrl = np.zeros((t.size, m.nu))
         ctrl[:, self.act_ids] = np.where(self.onsets[None, :] < 0, 1.0, frac)
         return ctrl
+
+    def n_steps(self) -> int:
+        """Steps of the longest run: ``setup.t_max + setup.flight`` on the model's step."""
+        return int(round((self.setup.t_max + self.setup.flight) / self.model.opt.timestep))
+
+    def vertical_grf(self, d: mujoco.MjData | None = None) -> float:
+        """F_Y (N) of the state in ``d`` (default this run's data): ball contact plus heel pad, from qpos and qvel."""
+        d = self.data if d is None else d
+        return float(passive.grf_y(engine.layout(self.model), d.qpos, d.qvel, self.model.numeric_data))
+
+    def takeoff_sample(self, t: float) -> tuple:
+        """(F_Y, (t, COM, COM velocity, ball)) of the current forward state: what take-off is found from."""
+        d = self.data
+        return self.vertical_grf(), (t, d.subtree_com[self.root, [0, 2]].copy(),
+                                     d.subtree_linvel[self.root, [0, 2]].copy(), d.qpos[self.ball_q].copy())
 
     def takeoff(self) -> tuple | None:
         """The take-off state by the lean path (the optimiser's): C steps in chunks to just before take-off, then
@@ -150,24 +163,18 @@ class LongJumpRun(JumpRun):
             (contact time (s), COM (m), COM velocity (m/s), ball position (m)), or None without take-off within
             ``setup.t_max``.
         """
-        m, d, s = self.model, self.data, self.setup
+        m, d = self.model, self.data
         dt = m.opt.timestep
-        n_max = int(round((s.t_max + s.flight) / dt))
-        ctrl = self._ctrl_table()
-        lay = engine.layout(m)
-        numeric = m.numeric_data
-
-        def fy_of(d_):
-            return passive.grf_y(lay, d_.qpos, d_.qvel, numeric)
-        breaks = [int(o // dt) for o in self.onsets if o > 0] + [int(o // dt) + 1 for o in self.onsets if o > 0]
-        spec = engine._STATE
+        n_max = self.n_steps()
+        ctrl = self.control_table()
+        spec = engine.STATE_SPEC
         hist = np.empty((2, mujoco.mj_stateSize(m, spec)))
         with engine.hill_callbacks():
-            k = engine.fast_forward(m, d, 0, n_max, breaks, lambda j: ctrl[j],
-                                    lambda m_, d_: d_.time > MIN_CONTACT and fy_of(d_) <= 0.0)
+            k = engine.fast_forward(m, d, 0, n_max, ctrl,
+                                    lambda k_, d_: took_off(k_ * dt, self.vertical_grf(d_), MIN_CONTACT))
             kept = 0
             for j in range(k, n_max + 1):
-                if j * dt > MIN_CONTACT and fy_of(d) <= 0.0:
+                if took_off(j * dt, self.vertical_grf(), MIN_CONTACT):
                     break
                 if j == n_max:
                     return None
@@ -177,30 +184,38 @@ class LongJumpRun(JumpRun):
                 d.ctrl[:] = ctrl[j]
                 mujoco.mj_step(m, d)
                 engine.check_state(m, d)
-            if kept < 2 or j < 3:  # too little history for the recorder's extrapolation: the recorded run decides
+            if kept < 2:  # too little history for the extrapolation: the recorded run decides
                 self.reset()
                 res = self.run()
                 if res.contact_time is None:
                     return None
                 return res.contact_time, res.takeoff_com, res.takeoff_velocity, res.takeoff_ball
-            return self._crossing(hist, spec, j, ctrl)
+            return self.crossing_from_states(hist, j, ctrl)
 
-    def _crossing(self, states, spec, k, ctrl):
-        """(t, COM, COM velocity, ball) where F_Y reaches zero, extrapolated from the two samples before sample k
-        (their ``states`` in ``spec``), as the recorder does (:meth:`Recorder.zero_crossing`).  Callers hold the
-        callbacks."""
+    def crossing_from_states(self, states: np.ndarray, k: int, controls: np.ndarray,
+                             spec: int = engine.STATE_SPEC) -> tuple:
+        """(t, COM, COM velocity, ball) at take-off, sample k being the first with F_Y <= 0 and ``states`` (2, n)
+        the states (in ``spec``, ``mj_getState``'s) of samples k - 2 and k - 1: one forward pass on each, then
+        :func:`leglab.physics.takeoff.crossing`, as the recorded run.  Callers hold the callbacks."""
         m, d = self.model, self.data
         dt = m.opt.timestep
-        lay = engine.layout(m)
-        samples, fys = [], []
+        fys, samples = [], []
         for state, j in zip(states, (k - 2, k - 1)):
             mujoco.mj_setState(m, d, state, spec)
-            engine.forward_at(m, d, j * dt, ctrl[j])
-            fys.append(passive.grf_y(lay, d.qpos, d.qvel, m.numeric_data))
-            samples.append((j * dt, d.subtree_com[self.root, [0, 2]].copy(),
-                            d.subtree_linvel[self.root, [0, 2]].copy(), d.qpos[self.ball_q].copy()))
-        w = crossing_weight(fys[0], fys[1])
-        return tuple(samples[0][i] + w * (samples[1][i] - samples[0][i]) for i in range(4))
+            engine.forward_at(m, d, j * dt, controls[j])
+            fy, values = self.takeoff_sample(j * dt)
+            fys.append(fy)
+            samples.append(values)
+        return crossing(fys[0], fys[1], samples[0], samples[1])
+
+    def distance_of(self, takeoff: tuple | None) -> float | None:
+        """The jump distance (m, ch. IV Eq. A10 from the ball) of take-off values (t, COM, COM velocity, ball); None
+        without take-off or without a forward jump.  The one distance of the recorded run, the lean path, the batch
+        and the task."""
+        if takeoff is None:
+            return None
+        _, com, vel, ball = takeoff
+        return forward_distance(com[0] - ball[0], com[1], vel[0], vel[1], -self.model.opt.gravity[2])
 
     def distance(self) -> float | None:
         """The jump distance by the lean :meth:`takeoff` path.  Call after :meth:`reset`.
@@ -208,11 +223,7 @@ class LongJumpRun(JumpRun):
         Returns:
             The distance (m, ch. IV Eq. A10) from the ball at take-off; None without take-off or without a forward jump.
         """
-        to = self.takeoff()
-        if to is None:
-            return None
-        _, com, vel, ball = to
-        return forward_distance(com[0] - ball[0], com[1], vel[0], vel[1], -self.model.opt.gravity[2])
+        return self.distance_of(self.takeoff())
 
     def run(self, fast: bool = False) -> LongJumpResult:
         """Simulate from touch-down and record (call :meth:`reset` first to start again).
@@ -226,8 +237,8 @@ class LongJumpRun(JumpRun):
         """
         m, d, s = self.model, self.data, self.setup
         dt = m.opt.timestep
-        n_max = int(round((s.t_max + s.flight) / dt))
-        ctrl = self._ctrl_table()
+        n_max = self.n_steps()
+        ctrl = self.control_table()
         lay, numeric = engine.layout(m), m.numeric_data
         n_buf = n_max + 1
         qpos, qvel, act = np.empty((n_buf, m.nq)), np.empty((n_buf, m.nv)), np.empty((n_buf, m.na))
@@ -239,12 +250,9 @@ class LongJumpRun(JumpRun):
         k_start = 0
         with engine.hill_callbacks():
             if fast and s.flight == 0.0:
-                breaks = [int(o // dt) for o in self.onsets if o > 0] + [int(o // dt) + 1 for o in self.onsets if o > 0]
                 k_min = int(MIN_CONTACT / dt) + 1
-
-                def ended(m_, d_):
-                    return d_.time > MIN_CONTACT and grf(m_, d_)[1] <= 0.0
-                k_start = engine.fast_forward(m, d, 0, n_max, breaks, lambda k: ctrl[k], ended)
+                k_start = engine.fast_forward(m, d, 0, n_max, ctrl,
+                                              lambda k_, d_: took_off(k_ * dt, self.vertical_grf(d_), MIN_CONTACT))
                 k_start = max(0, min(k_start, n_max) if k_start >= k_min else 0)
                 if k_start == 0:
                     self.reset()
@@ -257,7 +265,7 @@ class LongJumpRun(JumpRun):
                 qpos[i], qvel[i], act[i] = d.qpos, d.qvel, d.act
                 com[i], com_vel[i] = d.subtree_com[root, 0:3:2], d.subtree_linvel[root, 0:3:2]
                 lengths[i], qfrc_heel[i] = d.actuator_length, d.qfrc_constraint[foot_dof]
-                if k_t_stop is None and t > MIN_CONTACT and passive.grf_y(lay, d.qpos, d.qvel, numeric) <= 0.0:
+                if k_t_stop is None and took_off(t, passive.grf_y(lay, d.qpos, d.qvel, numeric), MIN_CONTACT):
                     k_t_stop = k, t + s.flight
                 if (k_t_stop is not None and t >= k_t_stop[1] - 1e-12) or k == n_max:
                     break
@@ -283,7 +291,6 @@ class LongJumpRun(JumpRun):
         return self._result(rec, takeoff)
 
     def _result(self, rec: Recorder, takeoff) -> LongJumpResult:
-        g = -self.model.opt.gravity[2]
         scalars = dict(contact_time=None, takeoff_velocity=None, takeoff_com=None, takeoff_ball=None, distance=None,
                        takeoff_angle_deg=None, takeoff_speed=None, timestep=self.model.opt.timestep,
                        preactivation={m: float(-o) if o < 0 else 0.0 for m, o in zip(MUSCLES, self.onsets)},
@@ -291,7 +298,7 @@ class LongJumpRun(JumpRun):
         if takeoff is not None:
             t_to, com, vel, ball = takeoff
             scalars.update(contact_time=float(t_to), takeoff_velocity=vel, takeoff_com=com, takeoff_ball=ball,
-                           distance=forward_distance(com[0] - ball[0], com[1], vel[0], vel[1], g),
+                           distance=self.distance_of(takeoff),
                            takeoff_angle_deg=math.degrees(math.atan2(vel[1], vel[0])),
                            takeoff_speed=float(np.hypot(*vel)))
         return mtc_result(LongJumpResult, MODEL, rec, self.setup.as_dict(), JOINTS,
