@@ -138,36 +138,56 @@ def test_python_native_and_planar_agree(monkeypatch):
     assert abs(d_py - d_nat) < 1e-12 and abs(d_tw - d_nat) < 1e-9
 
 
-def test_compiled_fibre_state_is_the_reference_bit_for_bit():
-    """fibres.fibre_state == longjump.initial_muscle_state (same bits, same error messages) over random onsets."""
+def test_touchdown_fibre_state_satisfies_the_muscle_law():
+    """The one fibre-state implementation (physics.fibres, issue 23) checked by the law it inverts, over random
+    onsets: a preactivated MTC carries F_SE = N F_MAX; every CE then moves, by the muscle's own force-velocity law
+    (mtc_derivatives), at the prescribed speed (v_MTC for steady fibres, 0 for isometric); a muscle that is not
+    preactivated starts at gamma = 0.  Infeasible sets raise a message that names the muscle and its onset."""
+    from leglab.physics import muscle as mus
     run = longjump.LongJumpRun(_setups()["rigid"])
-    m, d = run.model, run.data
     td = run._touchdown_state()
     rng = np.random.default_rng(RNG_SEED)
-    n_ok = n_bad = 0
+    n_ok = n_bad = n_floor = 0
     for steady in (True, False):
         for _ in range(60):
-            ons = {k: (-rng.uniform(0, 0.8) if rng.random() < 0.5 else rng.uniform(0, 0.1)) for k in MUSCLES}
-            rows = np.empty((6, 4))
-            bad = fibres.fibre_states(td["P"], td["l_mtc"], td["v_mtc"], np.array([ons[k] for k in MUSCLES]), steady,
-                                      rows)
-            mujoco.mj_resetData(m, d)
-            d.qpos[run.qadr] = run.theta0
-            d.qvel[run.ball_dof], d.qvel[run.dof] = td["v_ball"], td["dtheta"]
+            ons = np.array([-rng.uniform(0, 0.8) if rng.random() < 0.5 else rng.uniform(0, 0.1) for _ in MUSCLES])
             try:
-                q = longjump.initial_muscle_state(m, d, ons, "steady" if steady else "isometric")
+                rows = fibres.touchdown_fibres(td["P"], td["l_mtc"], td["v_mtc"], ons, steady, MUSCLES)
             except ValueError as exc:
-                assert bad >= 0
-                i = bad
-                assert fibres.error_message(MUSCLES[i], ons[MUSCLES[i]], rows[i], td["P"][i], td["v_mtc"][i],
-                                            steady) == str(exc)
+                assert any(f"{m!r}] = {o!r}" in str(exc) or m in str(exc) for m, o in zip(MUSCLES, ons))
                 n_bad += 1
                 continue
-            assert bad == -1
-            assert np.array_equal(rows[:, 1], d.act[td["actadr"]]) and np.array_equal(rows[:, 2], d.act[td["actadr"] + 1])
-            assert np.array_equal(rows[:, 3], [q[k] for k in MUSCLES])
+            for i, p in enumerate(td["P"]):
+                gamma, l_ce, q = rows[i, 1:]
+                _, v_ce, f_se = mus.mtc_derivatives(p, td["l_mtc"][i], gamma, l_ce, 1.0)
+                v_target = td["v_mtc"][i] if steady else 0.0
+                f_pe = mus.mtc_forces(p, td["l_mtc"][i], l_ce)[1]
+                if abs(f_se - f_pe) < 1e-9 * p[mus.P_FMAX]:
+                    # the MTC shortens faster than an unloaded CE can: the documented floor (no CE force left)
+                    assert ons[i] >= 0 and steady and v_target < v_ce, (MUSCLES[i], v_ce, v_target)
+                    n_floor += 1
+                else:
+                    assert abs(v_ce - v_target) < 1e-7 * p[mus.P_LOPT] + 1e-9, (MUSCLES[i], v_ce, v_target)
+                assert q == pytest.approx(mus.mtc_active_state(p, gamma, l_ce), rel=1e-12)
+                if ons[i] < 0:
+                    assert f_se == pytest.approx(-ons[i] * p[mus.P_FMAX], rel=1e-12)
+                else:
+                    assert gamma == 0.0
             n_ok += 1
     assert n_ok > 20 and n_bad > 20
+
+
+def test_initial_muscle_state_is_the_runs_reset():
+    """initial_muscle_state (MjData API) and LongJumpRun.reset give the same act bits (one implementation)."""
+    setup = _setups()["rigid"]
+    run = longjump.LongJumpRun(setup)
+    act = run.data.act.copy()
+    m, d = run.model, mujoco.MjData(run.model)
+    td = run._touchdown_state()
+    d.qpos[run.qadr] = run.theta0
+    d.qvel[run.ball_dof], d.qvel[run.dof] = td["v_ball"], td["dtheta"]
+    q = longjump.initial_muscle_state(m, d, setup.onsets, setup.touchdown.fibres)
+    assert np.array_equal(d.act, act) and q == run.q_td
 
 
 def test_cached_touchdown_and_lean_paths_are_bit_identical(study_sets):

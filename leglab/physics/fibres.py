@@ -1,9 +1,9 @@
 """The onset-dependent part of the long jumper's touch-down state, compiled: each MTC's (gamma, l_CE).
 
-The same arithmetic as :func:`leglab.jumpers.longjump.initial_muscle_state` (which stays the readable reference)
-in numba, so a reset costs microseconds instead of a Python root search per muscle; used by the MuJoCo
-runs and by the planar twin (:mod:`leglab.twins.planar`).  The root finder is Brent's method exactly as SciPy's
-``brentq`` performs it (same iterates, default ``rtol`` 4 eps), so both paths give the same bits (tested).
+The one implementation of the touch-down fibre state, in numba, so a reset costs microseconds instead of a Python
+root search per muscle; used by the MuJoCo runs (:func:`leglab.jumpers.longjump.initial_muscle_state`, the reset of
+:class:`~leglab.jumpers.longjump.LongJumpRun`) and by the planar twin.  The root finder is Brent's method as SciPy's
+``brentq`` performs it (same iterates, default ``rtol`` 4 eps).
 
 Physics (thesis ch. V, VSB §5-§6): a preactivated MTC (onset < 0) carries F_SE = N F_MAX at touch-down,
 which fixes the SE and so the CE length; the active state q solves F_SE - F_PE = F_MAX f_V(v_CE, q, l_CE)
@@ -22,7 +22,6 @@ from leglab.physics import muscle as mus
 #: status codes of :func:`fibre_state`
 OK, SHORT_MTC, SHORT_CE, Q_LOW, Q_HIGH, NO_ROOT = 0, 1, 2, 3, 4, 5
 _RTOL = 4.0 * np.finfo(float).eps  # scipy.optimize.brentq's default rtol
-_HATZE_C = 1.373e-4  # mol/L (VSB §6); longjump.touchdown._constants_of round-trips rho0 through it
 _jit = njit(cache=True, nogil=True)
 
 
@@ -130,8 +129,7 @@ def fibre_state(p, l_mtc, v_mtc, onset, steady):
             q = (force - f_pe) / (f_max * mus._k_force_length(l_rel, p[mus.P_WIDTH]))
         if not q0 <= q < 1.0:
             return (Q_HIGH if q >= 1.0 else Q_LOW), math.nan, l_ce, q
-        rho0c = (p[mus.P_RHO0C] / _HATZE_C) * _HATZE_C  # as the reference's MuscleConstants view
-        gamma = mus._k_gamma_from_active_state(q, l_rel, rho0c, p[mus.P_NU], q0, p[mus.P_HATZE_K])
+        gamma = mus._k_gamma_from_active_state(q, l_rel, p[mus.P_RHO0C], p[mus.P_NU], q0, p[mus.P_HATZE_K])
         return OK, gamma, l_ce, q
     l_ce = _brentq(1 if steady else 2, 1e-3 * l_opt, l_mtc - l_se0 + 1e-9, 1e-13, p, l_mtc, v_rel, 0.0, 0.0)
     if math.isnan(l_ce):
@@ -150,8 +148,33 @@ def fibre_states(P, l_mtc, v_mtc, onsets, steady, out):
     return -1
 
 
+def touchdown_fibres(P: np.ndarray, l_mtc: np.ndarray, v_mtc: np.ndarray, onsets: np.ndarray, steady: bool,
+                     names, out: np.ndarray | None = None) -> np.ndarray:
+    """The touch-down fibre state of every MTC, or a ValueError that names the first infeasible one.
+
+    Args:
+        P: (n, k) parameter vectors (:func:`leglab.physics.muscle.parameter_vector`).
+        l_mtc, v_mtc: (n,) MTC lengths (m) and lengthening velocities (m/s) at touch-down.
+        onsets: (n,) onsets (s; negative = N_PREACT).
+        steady: steady fibres (v_CE = v_MTC) instead of isometric.
+        names: the MTCs' names (for the message).
+        out: (n, 4) array to fill (default a new one).
+
+    Returns:
+        ``out``: rows (status, gamma, l_CE m, q).
+
+    Raises:
+        ValueError: the MTC, its onset and why no state exists (:func:`error_message`).
+    """
+    out = np.empty((P.shape[0], 4)) if out is None else out
+    bad = fibre_states(P, l_mtc, v_mtc, onsets, steady, out)
+    if bad >= 0:
+        raise ValueError(error_message(names[bad], float(onsets[bad]), out[bad], P[bad], float(v_mtc[bad]), steady))
+    return out
+
+
 def error_message(name: str, onset: float, row, p, v_mtc: float, steady: bool) -> str:
-    """The reference's message for a failed :func:`fibre_state` ``row`` (status, gamma, l_CE, q) of MTC ``name``."""
+    """The message for a failed :func:`fibre_state` ``row`` (status, gamma, l_CE, q) of MTC ``name``."""
     status, _, l_ce, q = row
     l_opt = p[mus.P_LOPT]
     fibres = "steady" if steady else "isometric"

@@ -92,12 +92,12 @@ def structure(m: mujoco.MjModel) -> _Structure:
 # ---- the Python callbacks -----------------------------------------------------------------------
 def _act_dyn(m, d, i):
     lay = layout(m)
-    row = int(lay[4]) + passive.ROW * i
+    row = int(lay[passive.H_ROWS]) + passive.ROW * i
     if lay[row] == passive.ROW_ANCHOR:
         return passive.anchor_rate(lay, d.qpos, d.qvel, d.act, m.numeric_data)
     if lay[row] != passive.ROW_MTC:
         return 0.0
-    adr = int(lay[row + 1])
+    adr = int(lay[row + passive.R_ACTADR])
     dg, dl = passive.mtc_dyn(lay, i, m.actuator_user[i], d.act, d.ctrl[i], d.actuator_length[i], d.qpos)
     d.act_dot[adr] = dg      # with actdim > 1 MuJoCo ignores the return value
     d.act_dot[adr + 1] = dl
@@ -106,7 +106,7 @@ def _act_dyn(m, d, i):
 
 def _act_bias(m, d, i):
     lay = layout(m)
-    if lay[int(lay[4]) + passive.ROW * i] != passive.ROW_MTC:
+    if lay[int(lay[passive.H_ROWS]) + passive.ROW * i] != passive.ROW_MTC:
         return 0.0
     return passive.mtc_bias(lay, i, m.actuator_user[i], d.act, d.actuator_length[i], d.qpos)
 
@@ -142,7 +142,7 @@ def write_layout(m: mujoco.MjModel, kind: int = passive.KIND_NONE, section=()) -
     for i in range(m.nu):
         row_kind = passive.ROW_MTC if s.is_mtc[i] else passive.ROW_ANCHOR if s.is_anchor[i] else 0.0
         rows += [row_kind, float(s.actadr[i]), *s.qadr[i].astype(float), *s.dof[i].astype(float)]
-    start = 8
+    start = 8   # the header's size (passive.H_*, two spare entries)
     sec = start + len(rows)
     vec = [passive.VERSION, float(m.nu), float(m.nuser_actuator), float(kind), float(start), float(sec), 0.0, 0.0]
     vec += rows + [float(x) for x in section]
@@ -399,6 +399,11 @@ def state_name(m, label, idx):
     return f"{label}[{idx}]"
 
 
+#: rows of :func:`mtc_state`: l_MTC (m), gamma, active state q, l_CE (m), F_SE (N), F_PE (N)
+MTC_ROWS = ("l_mtc", "gamma", "q", "l_ce", "f_se", "f_pe")
+MTC_LENGTH, MTC_GAMMA, MTC_Q, MTC_LCE, MTC_FSE, MTC_FPE = range(6)
+
+
 @njit(cache=True)
 def _mtc_state(lay, user, act, actadr, lengths, qpos, ids, out):
     for i in ids:
@@ -406,12 +411,12 @@ def _mtc_state(lay, user, act, actadr, lengths, qpos, ids, out):
         adr = actadr[i]
         l_mtc = passive.mtc_length(lay, i, p, lengths[i], qpos)
         fse, fpe = mus.mtc_forces(p, l_mtc, act[adr + 1])
-        out[0, i] = l_mtc
-        out[1, i] = act[adr]
-        out[2, i] = mus.mtc_active_state(p, act[adr], act[adr + 1])
-        out[3, i] = act[adr + 1]
-        out[4, i] = fse
-        out[5, i] = fpe
+        out[MTC_LENGTH, i] = l_mtc
+        out[MTC_GAMMA, i] = act[adr]
+        out[MTC_Q, i] = mus.mtc_active_state(p, act[adr], act[adr + 1])
+        out[MTC_LCE, i] = act[adr + 1]
+        out[MTC_FSE, i] = fse
+        out[MTC_FPE, i] = fpe
 
 
 @njit(cache=True)
@@ -432,7 +437,8 @@ def mtc_state_series(m: mujoco.MjModel, act, actuator_length, qpos) -> np.ndarra
 
 
 def mtc_state(m: mujoco.MjModel, d: mujoco.MjData) -> np.ndarray:
-    """(6, nu) array with rows l_MTC, gamma, q, l_CE, F_SE, F_PE per actuator (NaN for non-MTC actuators).
+    """(6, nu) array with rows l_MTC, gamma, q, l_CE, F_SE, F_PE per actuator (NaN for non-MTC actuators); index
+    the rows by :data:`MTC_LENGTH` ... :data:`MTC_FPE`.
 
     Call on data after ``mj_forward`` (it uses ``actuator_length``).
     """

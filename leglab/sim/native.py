@@ -55,9 +55,9 @@ def _f64(base, offset, n):
 @njit
 def _mtc_row(lay, i):
     """Layout row of actuator ``i`` if it is a leglab Hill MTC of this layout version, else -1."""
-    if lay[0] != passive.VERSION:
+    if lay[passive.H_VERSION] != passive.VERSION:
         return -1
-    row = int(lay[4]) + passive.ROW * i
+    row = int(lay[passive.H_ROWS]) + passive.ROW * i
     if lay[row] != passive.ROW_MTC:
         return -1
     return row
@@ -65,7 +65,7 @@ def _mtc_row(lay, i):
 
 @njit
 def _is_anchor(lay, i):
-    return lay[0] == passive.VERSION and lay[int(lay[4]) + passive.ROW * i] == passive.ROW_ANCHOR
+    return lay[passive.H_VERSION] == passive.VERSION and lay[int(lay[passive.H_ROWS]) + passive.ROW * i] == passive.ROW_ANCHOR
 
 
 def _find(struct_address: int, arrays: dict, limit: int = 1 << 20, chunk: int = 4096) -> dict:
@@ -137,8 +137,8 @@ def callbacks():
                 return passive.anchor_rate(lay, f64(d, off_qpos, big), f64(d, off_qvel, big), f64(d, off_act, big),
                                            f64(m, off_numeric, big))
             return 0.0
-        nu, nuser = int(lay[1]), int(lay[2])
-        adr = int(lay[row + 1])
+        nu, nuser = int(lay[passive.H_NU]), int(lay[passive.H_NUSER])
+        adr = int(lay[row + passive.R_ACTADR])
         act_dot = f64(d, off_act_dot, adr + 2)
         dg, dl = passive.mtc_dyn(lay, i, f64(m, off_user, nu * nuser)[i * nuser:(i + 1) * nuser],
                                  f64(d, off_act, adr + 2), f64(d, off_ctrl, nu)[i], f64(d, off_len, nu)[i],
@@ -153,16 +153,17 @@ def callbacks():
         row = _mtc_row(lay, i)
         if row < 0:
             return 0.0
-        nu, nuser = int(lay[1]), int(lay[2])
+        nu, nuser = int(lay[passive.H_NU]), int(lay[passive.H_NUSER])
         return passive.mtc_bias(lay, i, f64(m, off_user, nu * nuser)[i * nuser:(i + 1) * nuser],
-                                f64(d, off_act, int(lay[row + 1]) + 2), f64(d, off_len, nu)[i], f64(d, off_qpos, big))
+                                f64(d, off_act, int(lay[row + passive.R_ACTADR]) + 2), f64(d, off_len, nu)[i],
+                                f64(d, off_qpos, big))
 
     @cfunc(types.void(types.voidptr, types.voidptr), nopython=True)
     def passive_cb(m, d):
         lay = f64(m, off_numeric, size)
-        if lay[0] != passive.VERSION:
+        if lay[passive.H_VERSION] != passive.VERSION:
             return
-        nu, nuser = int(lay[1]), int(lay[2])
+        nu, nuser = int(lay[passive.H_NU]), int(lay[passive.H_NUSER])
         numeric = f64(m, off_numeric, big)
         qpos = f64(d, off_qpos, big)
         qvel = f64(d, off_qvel, big)

@@ -25,6 +25,15 @@ from leglab.physics import muscle as mus
 SIZE = 96
 VERSION = 1.0
 ROW = 8
+#: header entries of the layout
+H_VERSION, H_NU, H_NUSER, H_KIND, H_ROWS, H_SECTION = range(6)
+#: offsets in an actuator row: its kind, act address, then 3 joint qpos addresses and their 3 dofs
+R_KIND, R_ACTADR, R_QPOS, R_DOF = 0, 1, 2, 5
+#: offsets in the long jumper's section (KIND_LONGJUMP); slides follow as (qpos, dof, numeric) triples
+(LJ_BALL_QX, LJ_BALL_QZ, LJ_BALL_VX, LJ_BALL_VZ, LJ_BALL_LAW, LJ_FOOT_Q, LJ_FOOT_V, LJ_HEEL_LAW, LJ_ANCHOR,
+ LJ_NSLIDES, LJ_SLIDES) = range(11)
+#: offsets in the two-mass section (KIND_TWOMASS)
+TM_Q_ROD, TM_Q_R1, TM_V_R1, TM_Q_DQ, TM_V_DQ, TM_Q_DS, TM_V_DS, TM_LAW = range(8)
 KIND_NONE, KIND_LONGJUMP, KIND_TWOMASS = 0, 1, 2
 ROW_MTC, ROW_ANCHOR = 1.0, 2.0  # actuator row kinds
 ANCHOR = "ball_anchor"  # name of the long jumper's friction-anchor actuator
@@ -33,10 +42,10 @@ ANCHOR = "ball_anchor"  # name of the long jumper's friction-anchor actuator
 @njit(cache=True)
 def mtc_length(lay, i, p, l_tendon, qpos):
     """MTC length of actuator i: a0 sum + fixed-tendon length + quadratic terms (VSB §3)."""
-    row = int(lay[4]) + ROW * i
+    row = int(lay[H_ROWS]) + ROW * i
     length = p[mus.P_LMTC0] + l_tendon
     for k in range(3):
-        q = int(lay[row + 2 + k])
+        q = int(lay[row + R_QPOS + k])
         if q >= 0:
             th = qpos[q]
             length += p[mus.P_A2_0 + k] * th * th
@@ -46,31 +55,31 @@ def mtc_length(lay, i, p, l_tendon, qpos):
 @njit(cache=True)
 def quadratic_torques(lay, user, nuser, act, lengths, qpos, qfrc):
     """-F_SE * 2 a2 theta on each joint with a quadratic length-angle term (exact moment arm, VSB §3)."""
-    nu = int(lay[1])
+    nu = int(lay[H_NU])
     for i in range(nu):
-        row = int(lay[4]) + ROW * i
+        row = int(lay[H_ROWS]) + ROW * i
         if lay[row] != ROW_MTC:
             continue
         p = user[i * nuser:(i + 1) * nuser]
         fse = -1.0
         for k in range(3):
-            q = int(lay[row + 2 + k])
+            q = int(lay[row + R_QPOS + k])
             a2 = p[mus.P_A2_0 + k]
             if q < 0 or a2 == 0.0:
                 continue
             if fse < 0.0:
-                fse, _ = mus.mtc_forces(p, mtc_length(lay, i, p, lengths[i], qpos), act[int(lay[row + 1]) + 1])
-            qfrc[int(lay[row + 5 + k])] -= fse * 2.0 * a2 * qpos[q]
+                fse, _ = mus.mtc_forces(p, mtc_length(lay, i, p, lengths[i], qpos), act[int(lay[row + R_ACTADR]) + 1])
+            qfrc[int(lay[row + R_DOF + k])] -= fse * 2.0 * a2 * qpos[q]
 
 
 @njit(cache=True)
 def _ball(lay, qpos, qvel, act, numeric):
     """(F_X, F_Y, anchor rate) of the long jumper's ball contact (thesis ch. V Eq. 1, leglab's horizontal law)."""
-    s = int(lay[5])
-    a = int(lay[s + 4])
-    dx, vx = qpos[int(lay[s])], qvel[int(lay[s + 2])]
-    dy, vy = qpos[int(lay[s + 1])], qvel[int(lay[s + 3])]
-    adr = int(lay[s + 8])
+    s = int(lay[H_SECTION])
+    a = int(lay[s + LJ_BALL_LAW])
+    dx, vx = qpos[int(lay[s + LJ_BALL_QX])], qvel[int(lay[s + LJ_BALL_VX])]
+    dy, vy = qpos[int(lay[s + LJ_BALL_QZ])], qvel[int(lay[s + LJ_BALL_VZ])]
+    adr = int(lay[s + LJ_ANCHOR])
     anchor = act[adr] if adr >= 0 else 0.0
     fx, fy = contact.ball_contact_force(dx - anchor, vx, dy, vy, numeric[a], numeric[a + 1], numeric[a + 2],
                                         numeric[a + 3], numeric[a + 4], numeric[a + 5])
@@ -95,9 +104,10 @@ def anchor_rate(lay, qpos, qvel, act, numeric):
 @njit(cache=True)
 def ball_force_y(lay, qpos, qvel, numeric):
     """F_Y of the ball contact (independent of the friction anchor)."""
-    s = int(lay[5])
-    a = int(lay[s + 4])
-    return contact.ball_contact_force(0.0, 0.0, qpos[int(lay[s + 1])], qvel[int(lay[s + 3])], numeric[a],
+    s = int(lay[H_SECTION])
+    a = int(lay[s + LJ_BALL_LAW])
+    return contact.ball_contact_force(0.0, 0.0, qpos[int(lay[s + LJ_BALL_QZ])], qvel[int(lay[s + LJ_BALL_VZ])],
+                                      numeric[a],
                                       numeric[a + 1], numeric[a + 2], numeric[a + 3], numeric[a + 4],
                                       numeric[a + 5])[1]
 
@@ -111,12 +121,12 @@ def heel_state(lay, qpos, qvel, numeric):
     delta = -lever sin(phi_1 + beta) (the thesis's heel fixes phi_1 relative to the ground, ch. V Methods);
     x_H = lever cos(phi_1 + beta) < 0 is its horizontal position relative to the ball.
     """
-    s = int(lay[5])
-    a = int(lay[s + 7])
-    phi = qpos[int(lay[s + 5])] + numeric[a + 5]
+    s = int(lay[H_SECTION])
+    a = int(lay[s + LJ_HEEL_LAW])
+    phi = qpos[int(lay[s + LJ_FOOT_Q])] + numeric[a + 5]
     lever = numeric[a + 4]
     x_h = lever * math.cos(phi)
-    return -lever * math.sin(phi), -x_h * qvel[int(lay[s + 6])], x_h
+    return -lever * math.sin(phi), -x_h * qvel[int(lay[s + LJ_FOOT_V])], x_h
 
 
 @njit(cache=True)
@@ -124,8 +134,8 @@ def heel_force(lay, qpos, qvel, numeric):
     """(F_H, x_H): upward ground force (N) of the heel pad at the heel point and the point's horizontal lever
     (m, < 0) relative to the ball; F_H = 0 when the heel pad is switched off (the thesis's fixation constraint
     is then a MuJoCo joint limit).  The heel's moment about the ball is M01 = x_H F_H (thesis ch. V Fig. 4)."""
-    s = int(lay[5])
-    a = int(lay[s + 7])
+    s = int(lay[H_SECTION])
+    a = int(lay[s + LJ_HEEL_LAW])
     if numeric[a] == 0.0:
         return 0.0, 0.0
     depth, rate, x_h = heel_state(lay, qpos, qvel, numeric)
@@ -142,33 +152,35 @@ def heel_torque(lay, qpos, qvel, numeric):
 @njit(cache=True)
 def twomass_leg_force(lay, qpos, numeric):
     """Leg-spring force k (l(alpha) - r1) of the two-mass model (ch. II Eqs. 2, 5)."""
-    s = int(lay[5])
-    a = int(lay[s + 7])
-    alpha = 180.0 - qpos[int(lay[s])] * 180.0 / math.pi
-    return numeric[a] * (numeric[a + 1] + numeric[a + 2] * (alpha - numeric[a + 3]) - qpos[int(lay[s + 1])])
+    s = int(lay[H_SECTION])
+    a = int(lay[s + TM_LAW])
+    alpha = 180.0 - qpos[int(lay[s + TM_Q_ROD])] * 180.0 / math.pi
+    return numeric[a] * (numeric[a + 1] + numeric[a + 2] * (alpha - numeric[a + 3]) - qpos[int(lay[s + TM_Q_R1])])
 
 
 @njit(cache=True)
 def apply_laws(lay, qpos, qvel, act, qfrc, numeric):
     """Add the model's contact, soft-tissue and spring forces to ``qfrc`` (generalised forces)."""
-    kind = int(lay[3])
-    s = int(lay[5])
+    kind = int(lay[H_KIND])
+    s = int(lay[H_SECTION])
     if kind == KIND_LONGJUMP:
         fx, fy = ball_force(lay, qpos, qvel, act, numeric)
         # the ball is the root body's origin on the axes of both slides: the force maps 1:1 onto them
         fh, x_h = heel_force(lay, qpos, qvel, numeric)
-        qfrc[int(lay[s + 2])] += fx
-        qfrc[int(lay[s + 3])] += fy + fh
-        qfrc[int(lay[s + 6])] += x_h * fh  # a vertical force at the heel point: its moment on phi_1 (absolute)
-        for k in range(int(lay[s + 9])):
-            q, v, a = int(lay[s + 10 + 3 * k]), int(lay[s + 11 + 3 * k]), int(lay[s + 12 + 3 * k])
+        qfrc[int(lay[s + LJ_BALL_VX])] += fx
+        qfrc[int(lay[s + LJ_BALL_VZ])] += fy + fh
+        qfrc[int(lay[s + LJ_FOOT_V])] += x_h * fh  # a vertical force at the heel point: its moment on phi_1
+        for k in range(int(lay[s + LJ_NSLIDES])):
+            j = s + LJ_SLIDES + 3 * k
+            q, v, a = int(lay[j]), int(lay[j + 1]), int(lay[j + 2])
             qfrc[v] += contact.coupling_force(qpos[q], qvel[v], numeric[a], numeric[a + 1], numeric[a + 2])
     elif kind == KIND_TWOMASS:
-        a = int(lay[s + 7])
-        qfrc[int(lay[s + 2])] += twomass_leg_force(lay, qpos, numeric)
+        a = int(lay[s + TM_LAW])
+        qfrc[int(lay[s + TM_V_R1])] += twomass_leg_force(lay, qpos, numeric)
         c, d, nu = numeric[a + 4], numeric[a + 5], numeric[a + 6]
-        qfrc[int(lay[s + 4])] += contact.coupling_force(qpos[int(lay[s + 3])], qvel[int(lay[s + 4])], c, d, nu)
-        qfrc[int(lay[s + 6])] += contact.coupling_force(qpos[int(lay[s + 5])], qvel[int(lay[s + 6])], c, d, nu)
+        for qk, vk in ((TM_Q_DQ, TM_V_DQ), (TM_Q_DS, TM_V_DS)):
+            q, v = int(lay[s + qk]), int(lay[s + vk])
+            qfrc[v] += contact.coupling_force(qpos[q], qvel[v], c, d, nu)
 
 
 @njit(cache=True)
@@ -205,7 +217,7 @@ def grf_series(lay, qpos, qvel, act, numeric):
 def mtc_dyn(lay, i, p, act, ctrl_i, l_tendon, qpos):
     """(d gamma/dt, d l_CE/dt) of MTC actuator i (VSB §5-§6); STIM = ctrl clamped to [0, 1], as MuJoCo's
     ctrlrange does for built-in actuators (user dynamics receive ctrl unclamped)."""
-    adr = int(lay[int(lay[4]) + ROW * i + 1])
+    adr = int(lay[int(lay[H_ROWS]) + ROW * i + R_ACTADR])
     stim = min(max(ctrl_i, 0.0), 1.0)
     dg, dl, _ = mus.mtc_derivatives(p, mtc_length(lay, i, p, l_tendon, qpos), act[adr], act[adr + 1], stim)
     return dg, dl
@@ -214,6 +226,6 @@ def mtc_dyn(lay, i, p, act, ctrl_i, l_tendon, qpos):
 @njit(cache=True)
 def mtc_bias(lay, i, p, act, l_tendon, qpos):
     """Actuator force -F_SE of MTC actuator i (muscles pull)."""
-    adr = int(lay[int(lay[4]) + ROW * i + 1])
+    adr = int(lay[int(lay[H_ROWS]) + ROW * i + R_ACTADR])
     fse, _ = mus.mtc_forces(p, mtc_length(lay, i, p, l_tendon, qpos), act[adr + 1])
     return -fse

@@ -6,6 +6,7 @@ import numpy as np
 from leglab.physics.params import MUSCLES
 from leglab.physics.takeoff import crossing
 from leglab.results import MuscleJumpResult
+from leglab.sim import engine
 
 
 class Recorder:
@@ -62,5 +63,7 @@ def mtc_result(cls: type[MuscleJumpResult], model_name: str, rec: Recorder, inpu
         model=model_name, t=rec["t"].copy(), grf=rec["grf"].copy(), com=rec["com"].copy(),
         com_velocity=rec["com_velocity"].copy(), joint_names=tuple(joints), joint_angles=rec["joint_angles"].copy(),
         muscles=MUSCLES, stim={m: stim[:, i].copy() for i, m in enumerate(MUSCLES)},
-        q=trace(2), lce=trace(3), lse={m: mtc[:, 0, i] - mtc[:, 3, i] for i, m in enumerate(MUSCLES)},
-        fse=trace(4), inputs=inputs, l_mtc=trace(0), gamma=trace(1), f_pe=trace(5), qpos=rec["qpos"].copy(), **fields)
+        q=trace(engine.MTC_Q), lce=trace(engine.MTC_LCE),
+        lse={m: mtc[:, engine.MTC_LENGTH, i] - mtc[:, engine.MTC_LCE, i] for i, m in enumerate(MUSCLES)},
+        fse=trace(engine.MTC_FSE), inputs=inputs, l_mtc=trace(engine.MTC_LENGTH), gamma=trace(engine.MTC_GAMMA),
+        f_pe=trace(engine.MTC_FPE), qpos=rec["qpos"].copy(), **fields)

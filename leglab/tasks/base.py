@@ -106,15 +106,15 @@ class LeglabPhysics(dm_mujoco.Physics):
 
     def muscle_forces(self) -> np.ndarray:
         """F_SE per muscle (N), order SOL, GAS, VAS, RF, GLM, HAM."""
-        return self.mtc_state()[4]
+        return self.mtc_state()[engine.MTC_FSE]
 
     def active_state(self) -> np.ndarray:
         """Active state q per muscle (VSB §3), order SOL ... HAM."""
-        return self.mtc_state()[2]
+        return self.mtc_state()[engine.MTC_Q]
 
     def ce_length(self) -> np.ndarray:
         """CE length l_CE per muscle (m), order SOL ... HAM."""
-        return self.mtc_state()[3]
+        return self.mtc_state()[engine.MTC_LCE]
 
     def joint_angles(self, names) -> np.ndarray:
         return np.array([self.named.data.qpos[n][0] for n in names])
@@ -195,9 +195,9 @@ class MuscleTask(base.Task):
         obs["com_position"] = physics.com()
         obs["com_velocity"] = physics.com_velocity()
         mtc = physics.mtc_state()
-        obs["active_state"] = mtc[2].copy()
-        obs["ce_length"] = mtc[3].copy()
-        obs["se_force"] = mtc[4].copy()
+        obs["active_state"] = mtc[engine.MTC_Q].copy()
+        obs["ce_length"] = mtc[engine.MTC_LCE].copy()
+        obs["se_force"] = mtc[engine.MTC_FSE].copy()
         obs["grf"] = physics.grf()
         return obs
 

@@ -102,7 +102,7 @@ class LongJumpRun(JumpRun):
             v_ball, dtheta = touchdown_velocities(s.touchdown, self.theta0)
             d.qvel[self.ball_dof], d.qvel[self.dof] = v_ball, dtheta
             mujoco.mj_fwdPosition(m, d)
-            lengths = engine.mtc_state(m, d)[0][self.act_ids]
+            lengths = engine.mtc_state(m, d)[engine.MTC_LENGTH][self.act_ids]
             v_mtc = mtc_velocities(m, d)
             self._touchdown = dict(v_ball=v_ball, dtheta=dtheta, l_mtc=np.ascontiguousarray(lengths),
                                    v_mtc=np.array([v_mtc[n] for n in MUSCLES]),
@@ -111,19 +111,15 @@ class LongJumpRun(JumpRun):
         return self._touchdown
 
     def reset(self) -> None:
-        """Back to the touch-down state with the current ``setup.onsets`` (the onset-dependent muscle state in
-        compiled code, :mod:`leglab.physics.fibres`; the same bits as :func:`initial_muscle_state`)."""
+        """Back to the touch-down state with the current ``setup.onsets`` (the onset-dependent muscle state by
+        :func:`leglab.physics.fibres.touchdown_fibres`, as :func:`initial_muscle_state`, on cached MTC lengths)."""
         m, d, s = self.model, self.data, self.setup
         td = self._touchdown_state()
         mujoco.mj_resetData(m, d)
         d.qpos[self.qadr] = self.theta0
         d.qvel[self.ball_dof], d.qvel[self.dof] = td["v_ball"], td["dtheta"]
-        steady = s.touchdown.fibres == "steady"
-        rows = td["fibres"]
-        bad = fibres.fibre_states(td["P"], td["l_mtc"], td["v_mtc"], self.onsets, steady, rows)
-        if bad >= 0:
-            raise ValueError(fibres.error_message(MUSCLES[bad], s.onsets[MUSCLES[bad]], rows[bad], td["P"][bad],
-                                                  td["v_mtc"][bad], steady))
+        rows = fibres.touchdown_fibres(td["P"], td["l_mtc"], td["v_mtc"], self.onsets, s.touchdown.fibres == "steady",
+                                       MUSCLES, td["fibres"])
         d.act[td["actadr"]] = rows[:, 1]
         d.act[td["actadr"] + 1] = rows[:, 2]
         self.q_td = dict(zip(MUSCLES, rows[:, 3].tolist()))
@@ -277,7 +273,7 @@ class LongJumpRun(JumpRun):
         force, m01 = passive.grf_series(lay, qpos, qvel, act, numeric)
         mtc = engine.mtc_state_series(m, act, lengths[:n], qpos)[:, :, self.act_ids]
         theta = qpos[:, self.qadr]
-        torque = -np.einsum("km,kmj->kj", mtc[:, 4, :], geo.moment_arms(self.coeffs, theta[:, None, :]))
+        torque = -np.einsum("km,kmj->kj", mtc[:, engine.MTC_FSE, :], geo.moment_arms(self.coeffs, theta[:, None, :]))
         stim = np.where(self.onsets[None, :] < 0, 1.0, (t[:, None] >= self.onsets[None, :]).astype(float))
         rec = Recorder.from_arrays(
             t=t, grf=force, com=com[:n], com_velocity=com_vel[:n], ball=qpos[:, self.ball_q],

@@ -10,8 +10,8 @@ import numpy as np
 from scipy.optimize import brentq
 
 from leglab.jumpers.longjump.model import JOINTS, MUSCLES
+from leglab.physics import fibres as fibre_state
 from leglab.physics import mtc_geometry as geo
-from leglab.physics import muscle as mus
 from leglab.physics import params
 from leglab.physics.stimulation import check_onsets
 from leglab.sim import engine, mjcf
@@ -134,73 +134,20 @@ def initial_muscle_state(model: mujoco.MjModel, data: mujoco.MjData, onsets: dic
     Preactivated (onset < 0): F_SE = N F_MAX (thesis ch. V: N_PREACT = F_TD / F_MAX), which fixes the SE and
     so the CE length; q solves F_SE - F_PE = F_MAX q f_L f_V(v_CE) (VSB §5); STIM = 1.
     Otherwise gamma = 0 (q = q0) and l_CE solves F_SE = F_MAX q0 f_L f_V(v_CE) + F_PE.
+    The state is :func:`leglab.physics.fibres.touchdown_fibres` (the one implementation, compiled).
     Returns {muscle: q at touch-down}.
     """
-    if fibres not in params.FIBRE_STATES:
-        raise ValueError(f"fibres = {fibres!r} is unknown; expected one of {list(params.FIBRE_STATES)}")
+    choice("fibres", fibres, params.FIBRE_STATES)
     mujoco.mj_fwdPosition(model, data)
-    lengths = engine.mtc_state(model, data)[0]
-    v_mtc = mtc_velocities(model, data) if fibres == "steady" else dict.fromkeys(MUSCLES, 0.0)
-    q_td = {}
-    for name in MUSCLES:
-        i = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, name)
-        p = model.actuator_user[i]
-        const = _constants_of(p)
-        adr = model.actuator_actadr[i]
-        l_mtc = lengths[i]
-        f_max, l_opt, l_se0 = p[mus.P_FMAX], p[mus.P_LOPT], p[mus.P_LSE0]
-        v_rel = v_mtc[name] / l_opt
-        if l_mtc - l_se0 <= 0.05 * l_opt:
-            raise ValueError(f"touch-down posture leaves {name} an MTC length of {l_mtc:.4f} m, no longer than its "
-                             f"tendon slack length {l_se0} m; no CE length exists")
-        if onsets[name] < 0:
-            force = -onsets[name] * f_max
-            l_ce = l_mtc - l_se0 * (1.0 + p[mus.P_SE_STRAIN] * math.sqrt(force / f_max))
-            l_rel = l_ce / l_opt
-            if l_rel <= 0.05:
-                raise ValueError(f"onsets[{name!r}] = {onsets[name]!r}: touch-down posture and preactivation of {name} = "
-                                 f"{-onsets[name]:.3f} F_MAX leave a "
-                                 f"CE length of {l_rel:.3f} l_opt; feasible is l_CE > 0.05 l_opt")
-            f_pe = mus.pe_force(l_rel, l_opt, f_max, const.width, const.pe_slack, const.pe_stress)
-            if fibres == "isometric":  # leglab 0.1's arithmetic, kept bit for bit
-                q = (force - f_pe) / (f_max * mus.force_length(l_rel, const.width))
-                bad = f"{q:.3f}"
-            else:
-                need = (force - f_pe) / f_max
-                def excess(q_):
-                    return float(mus.ce_force(v_rel, q_, l_rel, const)) - need
-                lo, hi = excess(const.q0), excess(1.0 - 1e-12)
-                q = brentq(excess, const.q0, 1.0 - 1e-12, xtol=1e-14) if lo <= 0.0 <= hi else math.nan
-                bad = f"> 1 (q = 1 gives {hi + need:.3f} F_MAX)" if hi < 0.0 else f"< q0 (q0 gives {lo + need:.3f} F_MAX)"
-            if not const.q0 <= q < 1.0:
-                raise ValueError(f"onsets[{name!r}] = {onsets[name]!r}: touch-down posture and preactivation of {name} = "
-                                 f"{-onsets[name]:.3f} F_MAX needs active "
-                                 f"state {bad} at l_CE = {l_rel:.3f} l_opt, v_CE = {v_rel:.2f} l_opt/s ({fibres} "
-                                 f"fibres); feasible is {const.q0} <= q < 1")
-            gamma = float(mus.gamma_from_active_state(q, l_rel, const))
-        else:
-            q, gamma = const.q0, 0.0
-
-            def residual(l_ce):
-                f_se, f_pe = mus.mtc_forces(p, l_mtc, l_ce)
-                if fibres == "isometric":
-                    return f_se - f_pe - q * f_max * mus.force_length(l_ce / l_opt, const.width)
-                # beyond v_max the concentric law has no force left (VSB §5): floor at 0
-                return f_se - f_pe - f_max * max(0.0, float(mus.ce_force(v_rel, q, l_ce / l_opt, const)))
-            l_ce = brentq(residual, 1e-3 * l_opt, l_mtc - l_se0 + 1e-9, xtol=1e-13)
-        data.act[adr] = gamma
-        data.act[adr + 1] = l_ce
-        q_td[name] = float(q)
-    return q_td
-
-
-def _constants_of(p) -> params.MuscleConstants:
-    """MuscleConstants view of a parameter vector (for the numpy helpers)."""
-    base = params.VARIANTS["casius2013"]
-    return replace(base, width=p[mus.P_WIDTH], a_rel=p[mus.P_AREL], b_rel=p[mus.P_BREL], pe_slack=p[mus.P_PE_SLACK],
-                   pe_stress=p[mus.P_PE_STRESS], nu=p[mus.P_NU], rho0=p[mus.P_RHO0C] / base.hatze_c,
-                   q0=p[mus.P_Q0], hatze_k=p[mus.P_HATZE_K], fv_version=int(p[mus.P_FV]))
-
+    ids = np.array([mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, n) for n in MUSCLES])
+    l_mtc = np.ascontiguousarray(engine.mtc_state(model, data)[engine.MTC_LENGTH][ids])
+    v = mtc_velocities(model, data)
+    rows = fibre_state.touchdown_fibres(np.ascontiguousarray(model.actuator_user[ids]), l_mtc,
+                                        np.array([v[n] for n in MUSCLES]), np.array([float(onsets[n]) for n in MUSCLES]),
+                                        fibres == "steady", MUSCLES)
+    adr = model.actuator_actadr[ids]
+    data.act[adr], data.act[adr + 1] = rows[:, 1], rows[:, 2]
+    return dict(zip(MUSCLES, rows[:, 3].tolist()))
 
 
 def make_touchdown(touchdown: params.TouchDown | None = None, **overrides: object) -> params.TouchDown:
