@@ -26,26 +26,16 @@ _jit = njit(cache=True, nogil=True)
 
 
 @_jit
-def _ce_force(p, v, q, l_rel):
-    """f_V(v, q, l_rel) of the MTC's force-velocity version (VSB §5B/§5C), relative to F_MAX."""
-    if p[mus.P_FV] == 1993.0:
-        return mus._k_ce_force_1993(v, q, l_rel, p[mus.P_WIDTH], p[mus.P_AREL], p[mus.P_BREL], p[mus.P_FASYM],
-                                    p[mus.P_SLOPFAC], p[mus.P_SLIN], p[mus.P_QCRIT])
-    return mus._k_ce_force_2003(v, q, l_rel, p[mus.P_WIDTH], p[mus.P_AREL], p[mus.P_BREL], p[mus.P_FASYM],
-                                p[mus.P_SLOPFAC], p[mus.P_VFACTMIN], p[mus.P_Q0], p[mus.P_QCRIT])
-
-
-@_jit
 def _residual(kind, x, p, l_mtc, v_rel, l_rel, need):
     """kind 0: excess CE force at active state x (preactivated, steady fibres);
     kind 1: SE - PE - CE force at CE length x (not preactivated, steady); kind 2: the same, isometric."""
     if kind == 0:
-        return _ce_force(p, v_rel, x, l_rel) - need
+        return mus.k_ce_force(p, v_rel, x, l_rel) - need
     q0 = p[mus.P_Q0]
     fse, fpe = mus.mtc_forces(p, l_mtc, x)
     if kind == 2:
-        return fse - fpe - q0 * p[mus.P_FMAX] * mus._k_force_length(x / p[mus.P_LOPT], p[mus.P_WIDTH])
-    return fse - fpe - p[mus.P_FMAX] * max(0.0, _ce_force(p, v_rel, q0, x / p[mus.P_LOPT]))
+        return fse - fpe - q0 * p[mus.P_FMAX] * mus.k_force_length(x / p[mus.P_LOPT], p[mus.P_WIDTH])
+    return fse - fpe - p[mus.P_FMAX] * max(0.0, mus.k_ce_force(p, v_rel, q0, x / p[mus.P_LOPT]))
 
 
 @_jit
@@ -114,7 +104,7 @@ def fibre_state(p, l_mtc, v_mtc, onset, steady):
         l_rel = l_ce / l_opt
         if l_rel <= 0.05:
             return SHORT_CE, math.nan, l_ce, math.nan
-        f_pe = mus._k_pe_force(l_rel, l_opt, f_max, p[mus.P_WIDTH], p[mus.P_PE_SLACK], p[mus.P_PE_STRESS])
+        f_pe = mus.k_pe_force(l_rel, l_opt, f_max, p[mus.P_WIDTH], p[mus.P_PE_SLACK], p[mus.P_PE_STRESS])
         if steady:
             need = (force - f_pe) / f_max
             hi_q = 1.0 - 1e-12
@@ -126,10 +116,10 @@ def fibre_state(p, l_mtc, v_mtc, onset, steady):
                 return Q_LOW, math.nan, l_ce, lo + need
             q = _brentq(0, q0, hi_q, 1e-14, p, l_mtc, v_rel, l_rel, need)
         else:
-            q = (force - f_pe) / (f_max * mus._k_force_length(l_rel, p[mus.P_WIDTH]))
+            q = (force - f_pe) / (f_max * mus.k_force_length(l_rel, p[mus.P_WIDTH]))
         if not q0 <= q < 1.0:
             return (Q_HIGH if q >= 1.0 else Q_LOW), math.nan, l_ce, q
-        gamma = mus._k_gamma_from_active_state(q, l_rel, p[mus.P_RHO0C], p[mus.P_NU], q0, p[mus.P_HATZE_K])
+        gamma = mus.k_gamma_from_active_state(q, l_rel, p[mus.P_RHO0C], p[mus.P_NU], q0, p[mus.P_HATZE_K])
         return OK, gamma, l_ce, q
     l_ce = _brentq(1 if steady else 2, 1e-3 * l_opt, l_mtc - l_se0 + 1e-9, 1e-13, p, l_mtc, v_rel, 0.0, 0.0)
     if math.isnan(l_ce):

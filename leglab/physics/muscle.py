@@ -8,8 +8,9 @@ Conventions: lengths in m, forces in N, relative CE length ``l_rel = l_CE / l_CE
 velocity ``v`` in l_CE,opt/s with *positive = lengthening*, relative CE force ``f = F_CE / F_MAX``.
 ``gamma`` is the relative free Ca2+ concentration gamma/c (VSB §6), so STIM and gamma share a scale.
 
-Each law is a scalar kernel compiled with numba (``_k_*``; used inside the MuJoCo callbacks) and is
-exposed to users as a broadcasting numpy ufunc of the same name without the prefix.
+Each law is a scalar kernel compiled with numba (``k_*``: the public seam for compiled code elsewhere -- the MuJoCo
+callbacks, the fibre state, the twins) and is exposed to users as a broadcasting numpy ufunc of the same name without
+the prefix.  The 1993/2003 force-velocity switch is written once, in :func:`fv_law`.
 """
 from __future__ import annotations
 
@@ -32,14 +33,14 @@ _jit = njit(cache=True, fastmath=False)
 
 # ---- elastic elements and force-length (VSB §5A) ------------------------------------------------
 @_jit
-def _k_force_length(l_rel, width):
+def k_force_length(l_rel, width):
     """Parabolic CE force-length relation, floored at 1e-5 (VSB §5A)."""
     x = (l_rel - 1.0) / width
     return max(1.0 - x * x, 1e-5)
 
 
 @_jit
-def _k_se_force(l_se, f_max, l_se0, strain):
+def k_se_force(l_se, f_max, l_se0, strain):
     """Quadratic SE: F = k (l_SE - l_SE,0)^2 above slack, k = F_MAX / (strain l_SE,0)^2 (VSB §5A)."""
     d = l_se - l_se0
     if d <= 0.0:
@@ -49,7 +50,7 @@ def _k_se_force(l_se, f_max, l_se0, strain):
 
 
 @_jit
-def _k_pe_force(l_rel, l_opt, f_max, width, slack, stress):
+def k_pe_force(l_rel, l_opt, f_max, width, slack, stress):
     """Quadratic PE above slack, F_PE = stress F_MAX at l_rel = 1 + width (VSB §5A)."""
     if l_rel <= slack:
         return 0.0
@@ -60,7 +61,7 @@ def _k_pe_force(l_rel, l_opt, f_max, width, slack, stress):
 
 # ---- Hatze activation (VSB §6) ------------------------------------------------------------------
 @_jit
-def _k_rho(l_rel, rho0c, k):
+def k_rho(l_rel, rho0c, k):
     """Length dependence rho(l_rel) * c of Hatze's model with exponent i = 1 (VSB §6); NaN outside (0, k)."""
     if l_rel <= 0.0 or l_rel >= k:
         return math.nan
@@ -68,40 +69,40 @@ def _k_rho(l_rel, rho0c, k):
 
 
 @_jit
-def _k_active_state(gamma, l_rel, rho0c, nu, q0, k):
+def k_active_state(gamma, l_rel, rho0c, nu, q0, k):
     """Active state q = (q0 + (rho gamma)^nu) / (1 + (rho gamma)^nu) (VSB §6)."""
     if gamma < 0.0:
         return math.nan
-    x = (_k_rho(l_rel, rho0c, k) * gamma) ** nu
+    x = (k_rho(l_rel, rho0c, k) * gamma) ** nu
     return (q0 + x) / (1.0 + x)
 
 
 @_jit
-def _k_gamma_from_active_state(q, l_rel, rho0c, nu, q0, k):
+def k_gamma_from_active_state(q, l_rel, rho0c, nu, q0, k):
     """Inverse of the active state: gamma = [(q - q0) / (rho^nu (1 - q))]^(1/nu) (VSB §6, [JW17] equilibriumOpt.m)."""
     if q < q0 or q >= 1.0:
         return math.nan
-    return ((q - q0) / (1.0 - q)) ** (1.0 / nu) / _k_rho(l_rel, rho0c, k)
+    return ((q - q0) / (1.0 - q)) ** (1.0 / nu) / k_rho(l_rel, rho0c, k)
 
 
 # ---- force-velocity, 2003 version (VSB §5C) -----------------------------------------------------
 @_jit
-def _k_fv2003_coeffs(q, fl, l_rel, a_rel, b_rel, slopfac, vfactmin, q0, q_crit, width):
+def k_fv2003_coeffs(q, fl, l_rel, a_rel, b_rel, slopfac, vfactmin, q0, q_crit, width):
     a = a_rel if l_rel <= 1.0 else a_rel * fl
     if q < q_crit:
         r = (q - q_crit) / (q0 - q_crit)
         b = b_rel * (1.0 - (1.0 - vfactmin) * r * r)
     else:
         b = b_rel
-    s_lin = vfactmin * b_rel / (slopfac * q0 * _k_force_length(1.0 + 0.95 * width, width) * (1.0 + a_rel))
+    s_lin = vfactmin * b_rel / (slopfac * q0 * k_force_length(1.0 + 0.95 * width, width) * (1.0 + a_rel))
     return a, b, s_lin
 
 
 @_jit
-def _k_ce_velocity_2003(f, q, l_rel, width, a_rel, b_rel, f_asym, slopfac, vfactmin, q0, q_crit):
+def k_ce_velocity_2003(f, q, l_rel, width, a_rel, b_rel, f_asym, slopfac, vfactmin, q0, q_crit):
     """CE velocity (l_opt/s) from relative CE force f, 2003 law (VSB §5C)."""
-    fl = _k_force_length(l_rel, width)
-    a, b, s_lin = _k_fv2003_coeffs(q, fl, l_rel, a_rel, b_rel, slopfac, vfactmin, q0, q_crit, width)
+    fl = k_force_length(l_rel, width)
+    a, b, s_lin = k_fv2003_coeffs(q, fl, l_rel, a_rel, b_rel, slopfac, vfactmin, q0, q_crit, width)
     f_iso = q * fl
     if f < 0.0:
         return -b / a
@@ -122,10 +123,10 @@ def _k_ce_velocity_2003(f, q, l_rel, width, a_rel, b_rel, f_asym, slopfac, vfact
 
 
 @_jit
-def _k_ce_force_2003(v, q, l_rel, width, a_rel, b_rel, f_asym, slopfac, vfactmin, q0, q_crit):
+def k_ce_force_2003(v, q, l_rel, width, a_rel, b_rel, f_asym, slopfac, vfactmin, q0, q_crit):
     """Relative CE force from CE velocity (l_opt/s), the forward form of the 2003 law (VSB §5C)."""
-    fl = _k_force_length(l_rel, width)
-    a, b, s_lin = _k_fv2003_coeffs(q, fl, l_rel, a_rel, b_rel, slopfac, vfactmin, q0, q_crit, width)
+    fl = k_force_length(l_rel, width)
+    a, b, s_lin = k_fv2003_coeffs(q, fl, l_rel, a_rel, b_rel, slopfac, vfactmin, q0, q_crit, width)
     f_iso = q * fl
     if b / (q * (fl + a)) > s_lin:
         if v <= 0.0:
@@ -141,7 +142,7 @@ def _k_ce_force_2003(v, q, l_rel, width, a_rel, b_rel, f_asym, slopfac, vfactmin
 
 # ---- force-velocity, 1993 version (VSB §5B) -----------------------------------------------------
 @_jit
-def _k_fv1993_coeffs(q, fl, l_rel, a_rel, b_rel, f_asym, slopfac, s_lin, q_crit):
+def k_fv1993_coeffs(q, fl, l_rel, a_rel, b_rel, f_asym, slopfac, s_lin, q_crit):
     a = a_rel if l_rel <= 1.0 else a_rel * fl
     vf = min(1.0, q / q_crit)
     kk = vf * b_rel * fl * (f_asym - 1.0) / (slopfac * (fl + a))
@@ -153,10 +154,10 @@ def _k_fv1993_coeffs(q, fl, l_rel, a_rel, b_rel, f_asym, slopfac, s_lin, q_crit)
 
 
 @_jit
-def _k_ce_velocity_1993(f, q, l_rel, width, a_rel, b_rel, f_asym, slopfac, s_lin, q_crit):
+def k_ce_velocity_1993(f, q, l_rel, width, a_rel, b_rel, f_asym, slopfac, s_lin, q_crit):
     """CE velocity (l_opt/s) from relative CE force, 1993 law with its linear eccentric branch (VSB §5B)."""
-    fl = _k_force_length(l_rel, width)
-    a, vf, kk, n_star, v_star = _k_fv1993_coeffs(q, fl, l_rel, a_rel, b_rel, f_asym, slopfac, s_lin, q_crit)
+    fl = k_force_length(l_rel, width)
+    a, vf, kk, n_star, v_star = k_fv1993_coeffs(q, fl, l_rel, a_rel, b_rel, f_asym, slopfac, s_lin, q_crit)
     n = f / q
     if n <= fl:
         return -vf * b_rel * (fl - n) / (n + a)
@@ -166,10 +167,10 @@ def _k_ce_velocity_1993(f, q, l_rel, width, a_rel, b_rel, f_asym, slopfac, s_lin
 
 
 @_jit
-def _k_ce_force_1993(v, q, l_rel, width, a_rel, b_rel, f_asym, slopfac, s_lin, q_crit):
+def k_ce_force_1993(v, q, l_rel, width, a_rel, b_rel, f_asym, slopfac, s_lin, q_crit):
     """Relative CE force from CE velocity, forward form of the 1993 law (VSB §5B)."""
-    fl = _k_force_length(l_rel, width)
-    a, vf, kk, n_star, v_star = _k_fv1993_coeffs(q, fl, l_rel, a_rel, b_rel, f_asym, slopfac, s_lin, q_crit)
+    fl = k_force_length(l_rel, width)
+    a, vf, kk, n_star, v_star = k_fv1993_coeffs(q, fl, l_rel, a_rel, b_rel, f_asym, slopfac, s_lin, q_crit)
     if v <= 0.0:
         n = (vf * b_rel * fl + a * v) / (vf * b_rel - v)
     elif v < v_star:
@@ -179,22 +180,45 @@ def _k_ce_force_1993(v, q, l_rel, width, a_rel, b_rel, f_asym, slopfac, s_lin, q
     return q * n
 
 
+@_jit
+def fv_law(inverse, version, x, q, l_rel, width, a_rel, b_rel, f_asym, slopfac, s_lin, vfactmin, q0, q_crit):
+    """The one 1993/2003 force-velocity switch (VSB §5B / §5C): ``inverse`` gives the CE velocity v (l_opt/s) from
+    the relative force ``x``, else the relative force from the velocity ``x``; ``version`` 1993 or 2003 (the 1993
+    law uses ``s_lin``, the 2003 law ``vfactmin`` and ``q0``)."""
+    if version == 1993.0:
+        if inverse:
+            return k_ce_velocity_1993(x, q, l_rel, width, a_rel, b_rel, f_asym, slopfac, s_lin, q_crit)
+        return k_ce_force_1993(x, q, l_rel, width, a_rel, b_rel, f_asym, slopfac, s_lin, q_crit)
+    if inverse:
+        return k_ce_velocity_2003(x, q, l_rel, width, a_rel, b_rel, f_asym, slopfac, vfactmin, q0, q_crit)
+    return k_ce_force_2003(x, q, l_rel, width, a_rel, b_rel, f_asym, slopfac, vfactmin, q0, q_crit)
+
+
 # ---- the complete MTC right-hand side, on a parameter vector (used by every model) ---------------
 @_jit
-def _k_ce_velocity(p, f, q, l_rel):
-    if p[P_FV] == 1993.0:
-        return _k_ce_velocity_1993(f, q, l_rel, p[P_WIDTH], p[P_AREL], p[P_BREL], p[P_FASYM],
-                                   p[P_SLOPFAC], p[P_SLIN], p[P_QCRIT])
-    return _k_ce_velocity_2003(f, q, l_rel, p[P_WIDTH], p[P_AREL], p[P_BREL], p[P_FASYM],
-                               p[P_SLOPFAC], p[P_VFACTMIN], p[P_Q0], p[P_QCRIT])
+def _fv_of(p, inverse, x, q, l_rel):
+    return fv_law(inverse, p[P_FV], x, q, l_rel, p[P_WIDTH], p[P_AREL], p[P_BREL], p[P_FASYM], p[P_SLOPFAC],
+                  p[P_SLIN], p[P_VFACTMIN], p[P_Q0], p[P_QCRIT])
+
+
+@_jit
+def k_ce_velocity(p, f, q, l_rel):
+    """CE velocity (l_opt/s) of the MTC with parameter vector ``p`` from the relative CE force ``f``."""
+    return _fv_of(p, True, f, q, l_rel)
+
+
+@_jit
+def k_ce_force(p, v, q, l_rel):
+    """Relative CE force of the MTC with parameter vector ``p`` at CE velocity ``v`` (l_opt/s)."""
+    return _fv_of(p, False, v, q, l_rel)
 
 
 @_jit
 def mtc_forces(p, l_mtc, lce):
     """(F_SE, F_PE) in N for MTC length ``l_mtc`` and CE length ``lce`` (m) (VSB §5A)."""
     l_rel = lce / p[P_LOPT]
-    fse = _k_se_force(l_mtc - lce, p[P_FMAX], p[P_LSE0], p[P_SE_STRAIN])
-    fpe = _k_pe_force(l_rel, p[P_LOPT], p[P_FMAX], p[P_WIDTH], p[P_PE_SLACK], p[P_PE_STRESS])
+    fse = k_se_force(l_mtc - lce, p[P_FMAX], p[P_LSE0], p[P_SE_STRAIN])
+    fpe = k_pe_force(l_rel, p[P_LOPT], p[P_FMAX], p[P_WIDTH], p[P_PE_SLACK], p[P_PE_STRESS])
     return fse, fpe
 
 
@@ -207,15 +231,15 @@ def mtc_derivatives(p, l_mtc, gamma, lce, stim):
     """
     l_rel = lce / p[P_LOPT]
     fse, fpe = mtc_forces(p, l_mtc, lce)
-    q = _k_active_state(gamma, l_rel, p[P_RHO0C], p[P_NU], p[P_Q0], p[P_HATZE_K])
+    q = k_active_state(gamma, l_rel, p[P_RHO0C], p[P_NU], p[P_Q0], p[P_HATZE_K])
     f = max(fse - fpe, 0.0) / p[P_FMAX]
-    v = _k_ce_velocity(p, f, q, l_rel)
+    v = k_ce_velocity(p, f, q, l_rel)
     return p[P_HATZE_M] * (stim - gamma), v * p[P_LOPT], fse
 
 
 @_jit
 def mtc_active_state(p, gamma, lce):
-    return _k_active_state(gamma, lce / p[P_LOPT], p[P_RHO0C], p[P_NU], p[P_Q0], p[P_HATZE_K])
+    return k_active_state(gamma, lce / p[P_LOPT], p[P_RHO0C], p[P_NU], p[P_Q0], p[P_HATZE_K])
 
 
 # ---- public numpy (ufunc) interface -------------------------------------------------------------
@@ -226,49 +250,40 @@ def _ufunc(nargs):
 @_ufunc(2)
 def force_length(l_rel, width):
     """Parabolic CE force-length relation f_L(l_rel), floored at 1e-5 (VSB §5A)."""
-    return _k_force_length(l_rel, width)
+    return k_force_length(l_rel, width)
 
 
 @_ufunc(4)
 def se_force(l_se, f_max, l_se0, strain):
     """SE force (N): F_MAX ((l_SE - l_SE,0) / (strain l_SE,0))^2 above slack, else 0 (VSB §5A)."""
-    return _k_se_force(l_se, f_max, l_se0, strain)
+    return k_se_force(l_se, f_max, l_se0, strain)
 
 
 @_ufunc(6)
 def pe_force(l_rel, l_opt, f_max, width, slack, stress):
     """PE force (N), quadratic above ``slack`` l_opt, ``stress`` F_MAX at l_rel = 1 + width (VSB §5A)."""
-    return _k_pe_force(l_rel, l_opt, f_max, width, slack, stress)
+    return k_pe_force(l_rel, l_opt, f_max, width, slack, stress)
 
 
 @_ufunc(6)
 def _active_state(g, l, r, nu, q0, k):
-    return _k_active_state(g, l, r, nu, q0, k)
+    return k_active_state(g, l, r, nu, q0, k)
 
 
 @_ufunc(6)
 def _gamma_from_q(q, l, r, nu, q0, k):
-    return _k_gamma_from_active_state(q, l, r, nu, q0, k)
+    return k_gamma_from_active_state(q, l, r, nu, q0, k)
 
 
-@_ufunc(11)
-def _v2003(f, q, l, w, a, b, fa, s, vm, q0, qc):
-    return _k_ce_velocity_2003(f, q, l, w, a, b, fa, s, vm, q0, qc)
+@_ufunc(14)
+def _fv(inverse, version, x, q, l_rel, width, a_rel, b_rel, f_asym, slopfac, s_lin, vfactmin, q0, q_crit):
+    return fv_law(inverse != 0.0, version, x, q, l_rel, width, a_rel, b_rel, f_asym, slopfac, s_lin, vfactmin, q0,
+                  q_crit)
 
 
-@_ufunc(11)
-def _f2003(v, q, l, w, a, b, fa, s, vm, q0, qc):
-    return _k_ce_force_2003(v, q, l, w, a, b, fa, s, vm, q0, qc)
-
-
-@_ufunc(10)
-def _v1993(f, q, l, w, a, b, fa, s, sl, qc):
-    return _k_ce_velocity_1993(f, q, l, w, a, b, fa, s, sl, qc)
-
-
-@_ufunc(10)
-def _f1993(v, q, l, w, a, b, fa, s, sl, qc):
-    return _k_ce_force_1993(v, q, l, w, a, b, fa, s, sl, qc)
+def _fv_const(inverse, x, q, l_rel, c: MuscleConstants):
+    return _fv(1.0 if inverse else 0.0, float(c.fv_version), x, q, l_rel, c.width, c.a_rel, c.b_rel, c.f_asym,
+               c.slopfac, c.s_lin, c.vfactmin, c.q0, c.q_crit)
 
 
 def _check(name, value, low=None, high=None, low_open=True):
@@ -304,10 +319,7 @@ def ce_velocity(f, q, l_rel, const: MuscleConstants):
     _check("f", f, 0.0, low_open=False)
     _check("q", q, 0.0, 1.0)
     _check("l_rel", l_rel, 0.0)
-    c = const
-    if c.fv_version == 1993:
-        return _v1993(f, q, l_rel, c.width, c.a_rel, c.b_rel, c.f_asym, c.slopfac, c.s_lin, c.q_crit)
-    return _v2003(f, q, l_rel, c.width, c.a_rel, c.b_rel, c.f_asym, c.slopfac, c.vfactmin, c.q0, c.q_crit)
+    return _fv_const(True, f, q, l_rel, const)
 
 
 def ce_force(v, q, l_rel, const: MuscleConstants):
@@ -317,23 +329,12 @@ def ce_force(v, q, l_rel, const: MuscleConstants):
     """
     _check("q", q, 0.0, 1.0)
     _check("l_rel", l_rel, 0.0)
-    c = const
-    if c.fv_version == 1993:
-        return _f1993(v, q, l_rel, c.width, c.a_rel, c.b_rel, c.f_asym, c.slopfac, c.s_lin, c.q_crit)
-    return _f2003(v, q, l_rel, c.width, c.a_rel, c.b_rel, c.f_asym, c.slopfac, c.vfactmin, c.q0, c.q_crit)
+    return _fv_const(False, v, q, l_rel, const)
 
 
 def max_shortening_velocity(q, l_rel, const: MuscleConstants):
-    """v_max (l_opt/s, positive) at which the concentric force vanishes."""
-    q = np.asarray(q, float)
-    l_rel = np.asarray(l_rel, float)
-    fl = force_length(l_rel, const.width)
-    a = np.where(l_rel <= 1.0, const.a_rel, const.a_rel * fl)
-    if const.fv_version == 1993:
-        return np.minimum(1.0, q / const.q_crit) * const.b_rel * fl / a
-    r = (q - const.q_crit) / (const.q0 - const.q_crit)
-    b = np.where(q < const.q_crit, const.b_rel * (1.0 - (1.0 - const.vfactmin) * r * r), const.b_rel)
-    return b * fl / a
+    """v_max (l_opt/s, positive) at which the concentric force vanishes: minus the inverse law at zero force."""
+    return -_fv_const(True, 0.0, q, l_rel, const)
 
 
 def parameter_vector(f_max, l_opt, l_se0, const: MuscleConstants, l_mtc0=0.0, quadratic=(0.0, 0.0, 0.0)):
@@ -367,7 +368,7 @@ K_ECC = 7.56  # constant of ch. IV Eq. A2
 
 
 @_jit
-def _k_ce_force_ch4(v, v_max, g, n_ecc):
+def k_ce_force_ch4(v, v_max, g, n_ecc):
     """Relative CE force F_CE/F_MAX at velocity v (m/s, + = lengthening): ch. IV Eqs. A1 (v <= 0), A2 (v >= 0).
 
     A2 is written with N_ECC = 1.8 as F = F_MAX (1.8 + 0.8 (v - v_max) / (7.56 G v + v_max)); leglab keeps
@@ -379,8 +380,8 @@ def _k_ce_force_ch4(v, v_max, g, n_ecc):
 
 
 @_jit
-def _k_ce_velocity_ch4(f, v_max, g, n_ecc):
-    """Exact inverse of :func:`_k_ce_force_ch4`; above 99.9 % of the eccentric asymptote the velocity grows
+def k_ce_velocity_ch4(f, v_max, g, n_ecc):
+    """Exact inverse of :func:`k_ce_force_ch4`; above 99.9 % of the eccentric asymptote the velocity grows
     linearly with the slope at that point (the asymptote itself would need an infinite velocity)."""
     if f <= 1.0:
         return v_max * (f - 1.0) / (1.0 + g * f)
@@ -395,7 +396,7 @@ def _k_ce_velocity_ch4(f, v_max, g, n_ecc):
 
 
 @_jit
-def _k_stress_strain(eps, c2, c3, eps_c):
+def k_stress_strain(eps, c2, c3, eps_c):
     """Elastic element stress (Pa): c1 eps^c2 up to eps_c, then c3 eps + c4 (ch. IV Eq. A4), zero in compression.
 
     c1 and c4 follow from continuity of stress and stiffness at eps_c: c1 = c3 / (c2 eps_c^(c2-1)),
@@ -411,16 +412,16 @@ def _k_stress_strain(eps, c2, c3, eps_c):
 @_ufunc(4)
 def ce_force_ch4(v, v_max, g, n_ecc):
     """Relative CE force of the ch. IV knee extensor (Eqs. A1, A2) at velocity v (m/s)."""
-    return _k_ce_force_ch4(v, v_max, g, n_ecc)
+    return k_ce_force_ch4(v, v_max, g, n_ecc)
 
 
 @_ufunc(4)
 def ce_velocity_ch4(f, v_max, g, n_ecc):
     """CE velocity (m/s) of the ch. IV knee extensor at relative force f (inverse of Eqs. A1, A2)."""
-    return _k_ce_velocity_ch4(f, v_max, g, n_ecc)
+    return k_ce_velocity_ch4(f, v_max, g, n_ecc)
 
 
 @_ufunc(4)
 def stress_strain(eps, c2, c3, eps_c):
     """Stress (Pa) of a ch. IV elastic element at strain eps (Eq. A4)."""
-    return _k_stress_strain(eps, c2, c3, eps_c)
+    return k_stress_strain(eps, c2, c3, eps_c)
