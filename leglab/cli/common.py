@@ -43,21 +43,13 @@ def number(name, lo=None, hi=None, *, lo_open=False, hi_open=False, integer=Fals
     return parse
 
 
-def load_onsets(path):
-    from leglab.physics.params import MUSCLES
-    from leglab.physics.stimulation import check_onsets
-    from leglab.util.io import read_text
+def load_onsets(path, check=None):
+    """The onset file at ``path`` (:func:`leglab.physics.stimulation.read_onset_file`); its errors as UsageError."""
+    from leglab.physics.stimulation import read_onset_file
     try:
-        obj = json.loads(read_text(path, "onset file"))
-    except json.JSONDecodeError as exc:
-        raise UsageError(f"onset file {path!r} is not valid JSON ({exc})") from None
+        return read_onset_file(path, check)
     except ValueError as exc:
         raise UsageError(str(exc)) from None
-    onsets = obj.get("onsets", obj) if isinstance(obj, dict) else obj
-    try:
-        return check_onsets(onsets, MUSCLES)
-    except ValueError as exc:
-        raise UsageError(f"onset file {path!r}: {exc}") from None
 
 
 def check_file_name(option: str, path: str, suffix: str) -> None:

@@ -68,3 +68,36 @@ def stim_step_average(t0: float, dt: float, onsets: np.ndarray, stim0: np.ndarra
     with np.errstate(over="ignore"):   # a far-off onset overflows to +-inf, which the clip maps to 0 or 1
         frac = np.clip((t0 + dt - onsets) / dt, 0.0, 1.0)
     return stim0 + (1.0 - stim0) * frac
+
+
+def read_onset_file(path, check=None) -> dict:
+    """Onsets from a JSON onset file (``{"onsets": {...}, ...}`` as ``leglab optimize`` writes, or a plain
+    {muscle: value} object): the one reader of the format.
+
+    Args:
+        path: the JSON file.
+        check: the model's onset validator (muscle -> value dict in, validated dict out); None for
+            :func:`check_onsets` over the six muscles (switch times >= 0).
+
+    Returns:
+        muscle -> onset (s), validated.
+
+    Raises:
+        ValueError: the file is missing, unreadable or not JSON, or its onsets are invalid (naming the file).
+    """
+    import json
+
+    from leglab.util.io import read_text
+    if check is None:
+        from leglab.physics.params import MUSCLES
+        check = lambda o: check_onsets(o, MUSCLES)
+    try:
+        obj = json.loads(read_text(path, "onset file"))
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"onset file {str(path)!r} is not valid JSON: {exc}") from None
+    onsets = obj.get("onsets", obj) if isinstance(obj, dict) else obj
+    try:
+        return check(onsets)
+    except ValueError as exc:
+        raise ValueError(f"onset file {str(path)!r}: {exc}") from None
+

@@ -1,13 +1,13 @@
 """leglab's stored long-jump optima and the onset file format (written by ``leglab optimize``)."""
 from __future__ import annotations
 
-import json
 import os
 from collections.abc import Mapping
 from pathlib import Path
 
 from leglab.jumpers.longjump.model import MODEL
 from leglab.jumpers.longjump.touchdown import check_longjump_onsets
+from leglab.physics.stimulation import read_onset_file
 
 DATA = Path(__file__).resolve().parents[2] / "data"
 OPTIMUM_FILE = DATA / "longjump_optimum.json"
@@ -59,17 +59,7 @@ def load_onsets(path: str | os.PathLike) -> dict:
     Returns:
         muscle -> onset (s), validated (:func:`check_longjump_onsets`).
     """
-    from leglab.util.io import read_text
-    path = Path(path)
-    try:
-        obj = json.loads(read_text(path, "onset file"))
-    except json.JSONDecodeError as exc:
-        raise ValueError(f"onset file {str(path)!r} is not valid JSON: {exc}") from None
-    onsets = obj.get("onsets", obj) if isinstance(obj, dict) else obj
-    try:
-        return check_longjump_onsets(onsets)
-    except ValueError as exc:
-        raise ValueError(f"onset file {str(path)!r}: {exc}") from None
+    return read_onset_file(path, check_longjump_onsets)
 
 
 def save_onsets(path: str | os.PathLike, onsets: Mapping[str, float], **info: object) -> Path:
