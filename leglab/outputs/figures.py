@@ -9,22 +9,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from leglab.results import SweepResult
-from leglab.util.io import atomic_path
-
-
-def _plt():
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    return plt
-
-
-def _save(fig, path):
-    plt = _plt()
-    with atomic_path(path, suffix=".png") as tmp:
-        fig.savefig(tmp, format="png")
-    plt.close(fig)
-    return str(path)
+from leglab.util.figure import save_png, subplots
 
 
 def _configuration_axes(ax, design, springs_list, title):
@@ -56,11 +41,10 @@ def _configuration_axes(ax, design, springs_list, title):
 def threeseg_configuration_map(design, springs_list, path, title=""):
     """Fig. 2 style: Q = 0 contours in (phi12, phi23), lines of constant leg length, h = 0 lines and the
     shortening paths from each nominal configuration (bifurcations marked)."""
-    plt = _plt()
-    fig, ax = plt.subplots(figsize=(6, 6), dpi=110)
+    fig, ax = subplots(figsize=(6, 6), dpi=110)
     _configuration_axes(ax, design, springs_list, title)
     fig.tight_layout()
-    return _save(fig, path)
+    return save_png(fig, path)
 
 
 def threeseg_fig2(path, lam0: float = 0.94):
@@ -70,8 +54,7 @@ def threeseg_fig2(path, lam0: float = 0.94):
     from scipy.optimize import brentq
 
     from leglab.analytic import threeseg as ts
-    plt = _plt()
-    fig, axes = plt.subplots(1, 3, figsize=(16, 5.6), dpi=100)
+    fig, axes = subplots(1, 3, figsize=(16, 5.6), dpi=100)
     for ax, (design, nu, label) in zip(axes, ((ts.LegDesign(1 / 3, 1 / 3, 1 / 3), 1.0, "A: 1:1:1, ν = 1"),
                                               (ts.HUMAN, 1.0, "B: 2:5:5, ν = 1"), (ts.HUMAN, 2.0, "C: 2:5:5, ν = 2"))):
         phi0 = brentq(lambda p, d=design: float(ts.symmetric_leg_length(p, d.lambda2)) - lam0, 1.0, 179.9)
@@ -80,7 +63,7 @@ def threeseg_fig2(path, lam0: float = 0.94):
         _configuration_axes(ax, design, springs, f"{label} (λ0 = {lam0:g}, R_C = R_λ)")
     fig.suptitle("ch. III Fig. 2: torque equilibrium Q = 0 and shortening paths (bifurcations: red stars)")
     fig.tight_layout()
-    return _save(fig, path)
+    return save_png(fig, path)
 
 
 def threeseg_working_range_curves(lambda2_grid, nus, path, progress=False):
@@ -90,8 +73,7 @@ def threeseg_working_range_curves(lambda2_grid, nus, path, progress=False):
     from tqdm import tqdm
 
     from leglab.analytic import threeseg as ts
-    plt = _plt()
-    fig, axes = plt.subplots(2, 2, figsize=(9, 7), dpi=110, sharex=True)
+    fig, axes = subplots(2, 2, figsize=(9, 7), dpi=110, sharex=True)
     data = {}
     bar = tqdm(total=len(nus) * len(lambda2_grid), desc="working range", unit="case", file=sys.stderr,
                disable=not progress, leave=False)
@@ -116,16 +98,15 @@ def threeseg_working_range_curves(lambda2_grid, nus, path, progress=False):
     axes[0, 0].legend(fontsize=8)
     fig.suptitle("ch. III Fig. 9: maximal working ranges (symmetric loading, Eq. A10) against λ2")
     fig.tight_layout()
-    _save(fig, path)
+    save_png(fig, path)
     return data
 
 
 def threeseg_asymmetric_maps(phi12_deg, phi23_deg, maps, path, title=""):
     """Fig. 11: maximal translational working range, R_C and the flexion angle alpha_dphi over nominal angles.
     ``maps``: one map set (from :func:`leglab.analytic.threeseg.working_range_map`) or {nu: map set}, a row each."""
-    plt = _plt()
     rows = maps if "dlambda" not in maps else {None: maps}
-    fig, axes = plt.subplots(len(rows), 3, figsize=(14, 4.4 * len(rows)), dpi=100, squeeze=False)
+    fig, axes = subplots(len(rows), 3, figsize=(14, 4.4 * len(rows)), dpi=100, squeeze=False)
     for row, (nu, m) in zip(axes, rows.items()):
         tag = "" if nu is None else f"ν = {nu:g}: "
         for ax, key, label in zip(row, ("dlambda", "r_c", "alpha_dphi_deg"),
@@ -141,16 +122,15 @@ def threeseg_asymmetric_maps(phi12_deg, phi23_deg, maps, path, title=""):
         row[0].legend(fontsize=7, loc="lower right")
     fig.suptitle(title)
     fig.tight_layout()
-    return _save(fig, path)
+    return save_png(fig, path)
 
 
 def twoseg_figures(result, path):
     """Ch. IV Figs. 2-4 in one PNG: GRF and MTC force, CE and SE strain, work loops, power."""
     from leglab.analytic import twoseg
-    plt = _plt()
     t = result.t * 1e3
     loops = twoseg.work_loops(result)
-    fig, ax = plt.subplots(2, 2, figsize=(10, 7), dpi=110)
+    fig, ax = subplots(2, 2, figsize=(10, 7), dpi=110)
     ax[0, 0].plot(t, result.f_g / 1e3, label="GRF $F_G$")
     ax[0, 0].plot(t, result.fse["knee_extensor"] / 1e3, label="MTC force")
     ax[0, 0].set_ylabel("force (kN)"), ax[0, 0].legend(fontsize=8), ax[0, 0].set_title("Fig. 2A")
@@ -174,7 +154,7 @@ def twoseg_figures(result, path):
     for a in (ax[0, 0], ax[0, 1]):
         a.set_xlabel("time (ms)")
     fig.tight_layout()
-    return _save(fig, path)
+    return save_png(fig, path)
 
 
 def longjump_analysis_figure(result, path):
@@ -183,10 +163,9 @@ def longjump_analysis_figure(result, path):
     from leglab.physics import params
     from leglab.studies import analysis
     from leglab.twins.chain import Chain
-    plt = _plt()
     mask, t_c = analysis.contact_phase(result)
     t = result.t[mask] * 1e3
-    fig, ax = plt.subplots(3, 2, figsize=(10, 10), dpi=110)
+    fig, ax = subplots(3, 2, figsize=(10, 10), dpi=110)
     tk, k, short = analysis.leg_stiffness(result)
     ax[0, 0].plot(1e3 * short, np.hypot(*result.grf[mask].T) / 1e3)
     ax[0, 0].set_xlabel("leg shortening l0 - l (mm)"), ax[0, 0].set_ylabel("|GRF| (kN)"), ax[0, 0].set_title("Fig. 3A")
@@ -237,7 +216,7 @@ def longjump_analysis_figure(result, path):
     ax[2, 1].set_xlabel("time (ms)"), ax[2, 1].set_ylabel("M01 (N m)")
     fig.suptitle(f"long jump: {result.distance:.2f} m, contact {t_c * 1e3:.0f} ms")
     fig.tight_layout()
-    return _save(fig, path)
+    return save_png(fig, path)
 
 
 def _shade_no_takeoff(ax, x, y, grid):
@@ -261,8 +240,7 @@ def twoseg_fig5(path: str | os.PathLike, grid: np.ndarray, alphas: Sequence[floa
     Returns:
         The best angle (deg) per speed.
     """
-    plt = _plt()
-    fig, ax = plt.subplots(1, 3, figsize=(14, 4.2), dpi=110)
+    fig, ax = subplots(1, 3, figsize=(14, 4.2), dpi=110)
     for k, (label, fmt) in enumerate((("jump distance (m)", "%.1f"), ("take-off / touch-down energy (%)", "%.0f"),
                                       ("take-off angle (deg)", "%.0f"))):
         c = ax[k].contour(alphas, speeds, grid[k], levels=10, cmap="viridis")
@@ -273,7 +251,7 @@ def twoseg_fig5(path: str | os.PathLike, grid: np.ndarray, alphas: Sequence[floa
     ax[0].plot(best, speeds, "k+", ms=10)
     fig.suptitle("two-segment leg, ch. IV Fig. 5")
     fig.tight_layout()
-    _save(fig, path)
+    save_png(fig, path)
     return best
 
 
@@ -288,9 +266,8 @@ def twoseg_fig6(path: str | os.PathLike, grids: dict, alphas: Sequence[float]) -
     Returns:
         {name: (values, best angle per value, best distance per value)}.
     """
-    plt = _plt()
     out = {}
-    fig, ax = plt.subplots(1, len(grids), figsize=(14, 4.2), dpi=110)
+    fig, ax = subplots(1, len(grids), figsize=(14, 4.2), dpi=110)
     for k, (name, (values, label, g)) in enumerate(grids.items()):
         c = ax[k].contour(alphas, values, g, levels=10, cmap="viridis")
         ax[k].clabel(c, fmt="%.1f", fontsize=7)
@@ -301,7 +278,7 @@ def twoseg_fig6(path: str | os.PathLike, grids: dict, alphas: Sequence[float]) -
         out[name] = (values, best, np.nanmax(g, axis=1))
     fig.suptitle("two-segment leg, ch. IV Fig. 6: jump distance (m)")
     fig.tight_layout()
-    _save(fig, path)
+    save_png(fig, path)
     return out
 
 
@@ -309,9 +286,8 @@ def threeseg_fig3(path, ratios=(1.25, 1.5, 2.0, 2.5, 3.0)):
     """Ch. III Fig. 3A, B: the h1 = 0 (ankle on the leg axis) and h3 = 0 (knee on the leg axis) lines in
     (phi12, phi23) for several segment length ratios (Eq. 12a, b)."""
     from leglab.analytic import threeseg as ts
-    plt = _plt()
     p12 = np.radians(np.linspace(1.0, 179.0, 179))
-    fig, ax = plt.subplots(1, 2, figsize=(10, 4.4), dpi=110)
+    fig, ax = subplots(1, 2, figsize=(10, 4.4), dpi=110)
     for k in ratios:
         # h3 = 0 for lambda2/lambda1 = k (Eq. 12b); h1 = 0 for lambda2/lambda3 = k is the same curve with the roles
         # of phi12 and phi23 swapped (Eq. 12a)
@@ -323,15 +299,14 @@ def threeseg_fig3(path, ratios=(1.25, 1.5, 2.0, 2.5, 3.0)):
         a.set_ylabel("knee angle φ23 (deg)"), a.set_title(name, fontsize=9), a.legend(fontsize=7)
     fig.suptitle("ch. III Fig. 3 (the minimum of h3 = 0 is Tab. 1's φ23,Crit)")
     fig.tight_layout()
-    _save(fig, path)
+    save_png(fig, path)
 
 
 def threeseg_fig5(path, lambda2s=(0.3, 0.4, 0.45), nus=(1.0, 2.0)):
     """Ch. III Fig. 5: the nominal angle phi0 at which a symmetric bifurcation lies at phi_B (Eq. A10)."""
     from leglab.analytic import threeseg as ts
-    plt = _plt()
     pb = np.linspace(0.5, 179.5, 719)
-    fig, ax = plt.subplots(1, len(nus), figsize=(5 * len(nus), 4.2), dpi=110)
+    fig, ax = subplots(1, len(nus), figsize=(5 * len(nus), 4.2), dpi=110)
     for a, nu in zip(np.atleast_1d(ax), nus):
         for l2 in lambda2s:
             p0 = ts.nominal_angle_at_bifurcation(pb, l2, nu)
@@ -342,20 +317,19 @@ def threeseg_fig5(path, lambda2s=(0.3, 0.4, 0.45), nus=(1.0, 2.0)):
         a.set_ylabel("nominal angle φ0 (deg)"), a.set_title(f"ν = {nu:g}"), a.legend(fontsize=7)
     fig.suptitle("ch. III Fig. 5: φ0(φB), symmetric loading (Eq. A10)")
     fig.tight_layout()
-    _save(fig, path)
+    save_png(fig, path)
 
 
 def threeseg_fig7(path, nus=np.linspace(0.1, 3.0, 30)):
     """Ch. III Fig. 7A, B: lambda2,Crit(nu) (Eq. A13) and the critical nominal and bifurcation angles (Tab. 2)."""
     from leglab.analytic import threeseg as ts
-    plt = _plt()
     def crit(nu):
         try:
             return ts.critical_nominal_angle(float(nu))
         except ValueError:  # no type II bifurcation (cos phi_B,Crit outside [-1, 1], nu near 3)
             return (np.nan, np.nan, np.nan)
     rows = np.array([crit(nu) for nu in nus])
-    fig, ax = plt.subplots(1, 3, figsize=(15, 4.2), dpi=110)
+    fig, ax = subplots(1, 3, figsize=(15, 4.2), dpi=110)
     tab2 = {0.5: (0.483, 36.7, 100.8), 1.0: (0.464, 54.7, 135.8), 1.5: (0.442, 71.6, 157.5),
             2.0: (0.414, 90.0, 171.0), 2.5: (0.380, 114.1, 178.2)}  # ch. III Tab. 2 (thesis values, for the eye)
     tn = np.array(list(tab2))
@@ -378,7 +352,7 @@ def threeseg_fig7(path, nus=np.linspace(0.1, 3.0, 30)):
     ax[2].legend()
     fig.suptitle("ch. III Fig. 7: type II bifurcation (open markers: thesis Tab. 2)")
     fig.tight_layout()
-    _save(fig, path)
+    save_png(fig, path)
 
 
 def threeseg_fig6_8(path, n: int = 60):
@@ -387,7 +361,6 @@ def threeseg_fig6_8(path, n: int = 60):
     exists (the upper extreme and its nominal angle within [0, 180 deg]), with lambda2,Crit(nu) (Eq. A13).
     Returns the type II mask (n_nu, n_lambda2) and the grids."""
     from leglab.analytic import threeseg as ts
-    plt = _plt()
     l2s = np.linspace(0.02, 0.95, n)
     nus = np.linspace(0.05, 3.95, n)
     pb = np.full((2, n, n), np.nan)
@@ -400,7 +373,7 @@ def threeseg_fig6_8(path, n: int = 60):
                     pb[k, i, j] = e
                     p0[k, i, j] = float(ts.nominal_angle_at_bifurcation(e, float(l2), float(nu)))
     type2 = np.isfinite(pb[1]) & (p0[1] > 0) & (p0[1] < 180)
-    fig, axes = plt.subplots(2, 3, figsize=(15, 8.4), dpi=100)
+    fig, axes = subplots(2, 3, figsize=(15, 8.4), dpi=100)
     ax = axes.ravel()
     panels = ((ax[0], p0[0], "Fig. 6A: φ0 at the extreme A + √B (deg)"),
               (ax[1], np.where(type2, p0[1], np.nan), "Fig. 6B: φ0 at the upper extreme A − √B (deg)"),
@@ -431,7 +404,7 @@ def threeseg_fig6_8(path, n: int = 60):
     ax[5].set_xlabel("λ2,Crit"), ax[5].set_ylabel("ν"), ax[5].legend(fontsize=7)
     ax[5].set_title("Fig. 7A: λ2,Crit(ν)", fontsize=9)
     fig.tight_layout()
-    _save(fig, path)
+    save_png(fig, path)
     return type2, l2s, nus
 
 
@@ -440,7 +413,6 @@ def threeseg_fig4(path, n: int = 60):
     of a triangle, coloured by the critical knee angle phi23,Crit (Tab. 1; defined where lambda2 >= lambda1) with the
     equal (1:1:1) and the human-like (2:5:5) designs marked."""
     from leglab.analytic import threeseg as ts
-    plt = _plt()
     xs, ys, cs = [], [], []
     for i in range(1, n):
         for j in range(1, n - i):
@@ -452,7 +424,7 @@ def threeseg_fig4(path, n: int = 60):
             xs.append(l3 + 0.5 * l2)
             ys.append(math.sqrt(3) / 2 * l2)
             cs.append(ts.knee_critical_angle(l2 / l1)[0] if l2 >= l1 else np.nan)
-    fig, ax = plt.subplots(figsize=(6, 5.2), dpi=110)
+    fig, ax = subplots(figsize=(6, 5.2), dpi=110)
     sc = ax.scatter(xs, ys, c=cs, s=12, cmap="viridis", vmin=90, vmax=180)
     fig.colorbar(sc, ax=ax, label="φ23,Crit (deg); blank: λ2 < λ1, no focus-free limit")
     for (_l1, l2, l3), name in (((1 / 3, 1 / 3, 1 / 3), "1:1:1"), ((2 / 12, 5 / 12, 5 / 12), "2:5:5 (human)")):
@@ -464,25 +436,24 @@ def threeseg_fig4(path, n: int = 60):
     ax.set_aspect("equal"), ax.axis("off")
     ax.set_title("ch. III Fig. 4A: segment-length design triangle", fontsize=10)
     fig.tight_layout()
-    _save(fig, path)
+    save_png(fig, path)
 
 
 def threeseg_fig10b(path, phi0_deg: float = 170.0, lambda2: float = 0.42, nus=np.linspace(1.0, 2.6, 33)):
     """Ch. III Fig. 10B analogue: the symmetric working range at nominal angle ``phi0_deg`` against the exponent nu.
     Returns (nus, dlambda) and the nu of the largest increase (where the range extends)."""
     from leglab.analytic import threeseg as ts
-    plt = _plt()
     rows = np.array([ts.symmetric_working_range(phi0_deg, lambda2, float(nu)) for nu in nus])
     jump = int(np.argmax(np.diff(rows[:, 1])))
     nu_crit = float(0.5 * (nus[jump] + nus[jump + 1]))
-    fig, ax = plt.subplots(figsize=(6, 4), dpi=110)
+    fig, ax = subplots(figsize=(6, 4), dpi=110)
     ax.plot(nus, rows[:, 1], "o-", ms=3, label="Δλ (translational)")
     ax.axvline(nu_crit, color="C3", ls="--", label=f"largest increase at ν = {nu_crit:.2f}")
     ax.axvline(1.7, color="0.5", ls=":", label="thesis: ν ≈ 1.7")
     ax.set_xlabel("ν"), ax.set_ylabel("working range Δλ"), ax.legend(fontsize=8)
     ax.set_title(f"ch. III Fig. 10B: φ0 = {phi0_deg:g}°, λ2 = {lambda2:g}, symmetric loading (Eq. A10)", fontsize=9)
     fig.tight_layout()
-    _save(fig, path)
+    save_png(fig, path)
     return nus, rows[:, 1], nu_crit
 
 
@@ -492,8 +463,7 @@ def threeseg_fig10a(path, lambda2: float = 0.42, nu: float = 2.0, phi0s=(130.0, 
     solver (Q = 0, grad Q = 0, R_C free; Eqs. 6, A8) for legs of equal lambda2 and different R_lambda, against the
     closed-form symmetric value (Eq. A10).  Returns the largest difference (deg) over designs and nominal angles."""
     from leglab.analytic import threeseg as ts
-    plt = _plt()
-    fig, ax = plt.subplots(figsize=(6, 4.2), dpi=110)
+    fig, ax = subplots(figsize=(6, 4.2), dpi=110)
     worst = 0.0
     for phi0 in phi0s:
         pb_sym = ts.symmetric_bifurcation(phi0, lambda2, nu)
@@ -514,7 +484,7 @@ def threeseg_fig10a(path, lambda2: float = 0.42, nu: float = 2.0, phi0s=(130.0, 
     ax.set_title(f"ch. III Fig. 10A: φB independent of R_λ (λ2 = {lambda2:g}, ν = {nu:g}); lines: Eq. A10", fontsize=9)
     ax.legend(fontsize=7)
     fig.tight_layout()
-    _save(fig, path)
+    save_png(fig, path)
     return worst
 
 
@@ -529,11 +499,8 @@ def sweep_figure(sweep: SweepResult, path: str | os.PathLike) -> str:
     Returns:
         The path as text.
     """
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     s = sweep
-    fig, axes = plt.subplots(1, 3, figsize=(14, 4.2), dpi=110)
+    fig, axes = subplots(1, 3, figsize=(14, 4.2), dpi=110)
     for ax, key, label, fmt in zip(axes, ("distance", "max_leg_shortening", "max_active_force"),
                                    ("jump distance (m)", "max. leg shortening (m)", "max. active force (N)"),
                                    ("%.2f", "%.2f", "%.0f")):
@@ -550,7 +517,4 @@ def sweep_figure(sweep: SweepResult, path: str | os.PathLike) -> str:
                  f"{s.optimum['k'] / 1e3:.1f} kN/m{note}; dashed: minimal stiffness (99 % of the optimum) "
                  f"{s.minimal_stiffness / 1e3:.1f} kN/m", fontsize=10)
     fig.tight_layout()
-    with atomic_path(path, suffix=".png") as tmp:
-        fig.savefig(tmp, format="png")
-    plt.close(fig)
-    return str(path)
+    return save_png(fig, path)

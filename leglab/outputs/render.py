@@ -394,11 +394,9 @@ def grf_figure(result: SimulationResult, path: str | os.PathLike, *, title: str 
     Returns:
         The path written, as text.
     """
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from leglab.util.figure import save_png, subplots
     path = check_writable(path)
-    fig, ax = plt.subplots(figsize=(7, 4), dpi=120)
+    fig, ax = subplots(figsize=(7, 4), dpi=120)
     sel = np.ones(result.t.size, bool) if t_max is None else result.t <= t_max
     ax.plot(result.t[sel] * 1e3, result.grf[sel, 1], label="$F_y$", color="tab:blue")
     ax.plot(result.t[sel] * 1e3, result.grf[sel, 0], label="$F_x$", color="tab:orange")
@@ -416,7 +414,4 @@ def grf_figure(result: SimulationResult, path: str | os.PathLike, *, title: str 
     ax.set_title(title or result.model)
     ax.legend(loc="upper right", fontsize=7 if bands else None)
     fig.tight_layout()
-    with atomic_path(path, suffix=".png") as tmp:
-        fig.savefig(tmp, format="png")
-    plt.close(fig)
-    return str(path)
+    return save_png(fig, path)

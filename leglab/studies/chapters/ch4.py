@@ -5,8 +5,8 @@ from pathlib import Path
 
 import numpy as np
 
-from leglab.studies.chapters import plotting
 from leglab.studies.scoring import Claim, about, above, below, printed, span
+from leglab.util.figure import save_png, subplots
 
 SPEEDS = (6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 12.0)   # ch. IV Fig. 7's speeds (m/s)
 
@@ -259,8 +259,7 @@ def run(out: Path, quick: bool, sec) -> None:
 
 
 def _fig7(speeds, best, best_sm, best_fl, path):
-    plt = plotting.plt()
-    fig, ax = plt.subplots(figsize=(7.5, 4.2), dpi=110)
+    fig, ax = subplots(figsize=(7.5, 4.2), dpi=110)
     ax.axhspan(65, 70, color="C1", alpha=0.2, label="thesis (two-segment): 65–70°")
     ax.plot(speeds, best, "o-", label="two-segment leg")
     ax.plot(speeds, best_sm, "s--", label="spring-mass, k = 16 kN/m")
@@ -269,4 +268,4 @@ def _fig7(speeds, best, best_sm, best_fl, path):
     ax.set_title("ch. IV Fig. 7: optimal angle of attack", fontsize=10)
     ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     fig.tight_layout()
-    plotting.save(fig, path)
+    save_png(fig, path)

@@ -6,8 +6,8 @@ from pathlib import Path
 
 import numpy as np
 
-from leglab.studies.chapters import plotting
 from leglab.studies.scoring import Claim, about, above, below, exact, printed, span
+from leglab.util.figure import save_png, subplots
 
 _STIFF = ("the default's stimulation is the global optimum of the identified model: five preactivations near their "
           "q → 1 feasibility bound (docs/discussion.md, docs/verdict.json)")
@@ -288,8 +288,7 @@ def run(out: Path, quick: bool, sec) -> None:
 
 
 def _sensitivity_figure(t, base, curves, peak, path):
-    plt = plotting.plt()
-    fig, axes = plt.subplots(2, 3, figsize=(12, 6), dpi=100, sharex=True, sharey=True)
+    fig, axes = subplots(2, 3, figsize=(12, 6), dpi=100, sharex=True, sharey=True)
     for ax, (name, cs) in zip(axes.ravel(), curves.items()):
         ax.plot(t * 1e3, base / 1e3, "k", label="optimum")
         for (k, f), style in zip(cs, ("--", ":")):
@@ -302,15 +301,14 @@ def _sensitivity_figure(t, base, curves, peak, path):
         ax.set_ylabel("VAS CE force (kN)")
     fig.suptitle("ch. V Fig. 7: VAS force sensitivity (thesis: peak set by A–D, descent by E–F)")
     fig.tight_layout()
-    plotting.save(fig, path)
+    save_png(fig, path)
 
 
 def _lengths_plot(r, path):
     """Ch. V Fig. 6: SE stretch l_SE − L_SE,0 and CE displacement l_CE − L_CE,OPT (cm) during contact."""
     from leglab.physics import params
-    plt = plotting.plt()
     st = r.t <= r.contact_time
-    fig, ax = plt.subplots(1, 4, figsize=(16, 3.8), dpi=100, sharey=True)
+    fig, ax = subplots(1, 4, figsize=(16, 3.8), dpi=100, sharey=True)
     for a, m in zip(ax, ("SOL", "VAS", "RF", "GLM")):
         _, l_opt, l_se0 = params.THESIS_MUSCLE_TABLE[m]
         t = r.t[st] * 1e3
@@ -323,4 +321,4 @@ def _lengths_plot(r, path):
         a.set_title(f"{m} (ch. V Fig. 6)"), a.set_xlabel("time (ms)"), a.legend(fontsize=7)
     ax[0].set_ylabel("displacement (cm)")
     fig.tight_layout()
-    plotting.save(fig, path)
+    save_png(fig, path)
