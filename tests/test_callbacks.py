@@ -19,10 +19,9 @@ def test_callbacks_removed_after_simulation():
 def test_callbacks_removed_after_an_exception(monkeypatch):
     def boom(*args):
         raise ZeroDivisionError("injected")
-    monkeypatch.setattr(engine, "BACKEND", "python")
     monkeypatch.setattr(engine.passive, "mtc_dyn", boom)
     with pytest.raises(ZeroDivisionError, match="injected"):
-        squatjump.simulate(**REF, t_end=0.05)
+        squatjump.simulate(**REF, t_end=0.05, backend="python")
     assert not engine.installed()
 
 
@@ -87,10 +86,10 @@ def test_two_backends_cannot_run_side_by_side():
     assert not engine.installed()
 
 
-def _trajectory(model, setup, n=300):
-    run = squatjump.SquatJumpRun(setup, model=model)
+def _trajectory(model, setup, backend, n=300):
+    run = squatjump.SquatJumpRun(setup, model=model, backend=backend)
     out = []
-    with engine.hill_callbacks():
+    with run.callbacks():
         for _ in range(n):
             mujoco.mj_step(run.model, run.data)
             out.append(np.concatenate([run.data.qpos, run.data.act]))
@@ -98,20 +97,19 @@ def _trajectory(model, setup, n=300):
 
 
 @pytest.fixture(params=engine.BACKENDS)
-def backend(request, monkeypatch):
-    monkeypatch.setattr(engine, "BACKEND", request.param)
+def backend(request):
     return request.param
 
 
 @pytest.mark.slow
-def test_native_and_python_callbacks_give_the_same_trajectories(monkeypatch):
+def test_native_and_python_callbacks_give_the_same_trajectories():
     """Issue 7: relative difference <= 1e-9 (in fact identical: the same kernels run in both)."""
     from leglab.jumpers import longjump
     from leglab.jumpers import twomass as twomass_mujoco
     runs = {}
     for be in engine.BACKENDS:
-        monkeypatch.setattr(engine, "BACKEND", be)   # restored after the test (it was left at "native")
-        runs[be] = (squatjump.simulate(**REF, t_end=0.35), longjump.simulate(wobbling=True), twomass_mujoco.simulate())
+        runs[be] = (squatjump.simulate(**REF, t_end=0.35, backend=be), longjump.simulate(wobbling=True, backend=be),
+                    twomass_mujoco.simulate(backend=be))
     for a, b in zip(*runs.values()):
         for key in ("grf", "com", "com_velocity"):
             x, y = getattr(a, key), getattr(b, key)
@@ -121,7 +119,7 @@ def test_native_and_python_callbacks_give_the_same_trajectories(monkeypatch):
 
 
 def test_native_callbacks_are_removed_and_other_models_still_compile(backend):
-    squatjump.simulate(**REF, t_end=0.05)
+    squatjump.simulate(**REF, t_end=0.05, backend=backend)
     assert not engine.installed()
     squatjump.build_model()  # compiling a model works again
 
@@ -129,13 +127,13 @@ def test_native_callbacks_are_removed_and_other_models_still_compile(backend):
 def test_two_models_with_different_parameters_do_not_disturb_each_other(backend):
     setup_a = squatjump.SquatJumpSetup.make(**REF)
     setup_b = squatjump.SquatJumpSetup.make(REF["onsets"], variant="vansoest1993", segments=2, posture="B")
-    _, alone_a = _trajectory(squatjump.build_model("casius2013", 1), setup_a)
-    _, alone_b = _trajectory(squatjump.build_model("vansoest1993", 2), setup_b)
+    _, alone_a = _trajectory(squatjump.build_model("casius2013", 1), setup_a, backend)
+    _, alone_b = _trajectory(squatjump.build_model("vansoest1993", 2), setup_b, backend)
     assert not np.allclose(alone_a[-1], alone_b[-1])
-    run_a = squatjump.SquatJumpRun(setup_a)
-    run_b = squatjump.SquatJumpRun(setup_b)
+    run_a = squatjump.SquatJumpRun(setup_a, backend=backend)
+    run_b = squatjump.SquatJumpRun(setup_b, backend=backend)
     mixed_a, mixed_b = [], []
-    with engine.hill_callbacks():
+    with engine.hill_callbacks(backend):
         for _ in range(300):  # interleaved stepping in one process
             mujoco.mj_step(run_a.model, run_a.data)
             mujoco.mj_step(run_b.model, run_b.data)
@@ -146,7 +144,7 @@ def test_two_models_with_different_parameters_do_not_disturb_each_other(backend)
 
 
 def test_other_mujoco_models_compile_and_step_after_leglab(backend):
-    squatjump.simulate(**REF, t_end=0.05)
+    squatjump.simulate(**REF, t_end=0.05, backend=backend)
     from dm_control import suite
     env = suite.load("hopper", "stand")
     ts = env.reset()
@@ -168,8 +166,8 @@ def test_callbacks_read_parameters_from_the_model(backend):
     m2.actuator_user[vas, 0] *= 2.0
     forces = []
     for m in (m1, m2):
-        run = squatjump.SquatJumpRun(squatjump.SquatJumpSetup.make(**REF), model=m)
-        with engine.hill_callbacks():
+        run = squatjump.SquatJumpRun(squatjump.SquatJumpSetup.make(**REF), model=m, backend=backend)
+        with run.callbacks():
             mujoco.mj_forward(m, run.data)
         forces.append(run.data.actuator_force[vas])
     assert forces[1] == pytest.approx(2.0 * forces[0], rel=1e-12)

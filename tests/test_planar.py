@@ -126,14 +126,10 @@ def test_twin_agrees_with_mujoco_on_the_study_set(study_sets):
     assert {"heel", "limit", "other"} <= kinds
 
 
-def test_python_native_and_planar_agree(monkeypatch):
+def test_python_native_and_planar_agree():
     setup = _setups()["rigid"]
-    run = longjump.LongJumpRun(setup)
-    monkeypatch.setattr(engine, "BACKEND", "python")
-    d_py = run.run().distance
-    monkeypatch.setattr(engine, "BACKEND", "native")
-    run.reset()
-    d_nat = run.run().distance
+    d_py = longjump.LongJumpRun(setup, backend="python").run().distance
+    d_nat = longjump.LongJumpRun(setup, backend="native").run().distance
     d_tw = planar.PlanarTwin(setup).simulate(setup.onsets).distance
     assert abs(d_py - d_nat) < 1e-12 and abs(d_tw - d_nat) < 1e-9
 

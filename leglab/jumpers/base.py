@@ -36,7 +36,7 @@ class JumpRun:
     """
 
     def __init__(self, setup: RunSetup, timestep: float | None = None, model: mujoco.MjModel | None = None,
-                 data: mujoco.MjData | None = None):
+                 data: mujoco.MjData | None = None, backend: str | None = None):
         """Build (or take) the model and put the data in the start state of ``setup``.
 
         Args:
@@ -44,7 +44,10 @@ class JumpRun:
             timestep: integration step (s); None for the model's default.  Ignored when ``model`` is given.
             model: an already compiled model of this kind (e.g. a dm_control task's), instead of building one.
             data: the ``MjData`` to drive (a task's physics data); default a new one for ``model``.
+            backend: the callbacks, ``"native"`` or ``"python"`` (:data:`leglab.sim.engine.BACKENDS`); None for
+                ``LEGLAB_BACKEND``, else native.  Held by this run (:attr:`backend`).
         """
+        self.backend = engine.resolve_backend(backend)
         self._setup = setup
         self._onsets = self._onset_array(setup.onsets)
         self.model = model if model is not None else self.build(setup, timestep)
@@ -103,7 +106,7 @@ class JumpRun:
     def step(self, ctrl: np.ndarray) -> bool:
         """One step as the recorded run takes it: forward at t = sample x timestep with ``ctrl``, the sample fed to
         the take-off rule (:class:`~leglab.physics.takeoff.TakeoffDetector`), then one integration step.  Callers
-        hold :func:`~leglab.sim.engine.hill_callbacks`.
+        hold :meth:`callbacks`.
 
         Args:
             ctrl: (nu,) controls of this step (the STIM of each muscle actuator).
@@ -130,6 +133,10 @@ class JumpRun:
     def takeoff_state(self) -> tuple | None:
         """The take-off values found by :meth:`step` (see :meth:`takeoff_sample`); None while in contact."""
         return self.detector.state
+
+    def callbacks(self):
+        """:func:`~leglab.sim.engine.hill_callbacks` of this run's backend (a context manager)."""
+        return engine.hill_callbacks(self.backend)
 
     # -- shared ---------------------------------------------------------------------------------------------
     @property

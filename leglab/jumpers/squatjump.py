@@ -251,7 +251,7 @@ class SquatJumpRun(JumpRun):
         rec = Recorder(n_max + 1)
         takeoff = None
         k_start = 0
-        with engine.hill_callbacks():
+        with self.callbacks():
             if fast and stop_at_takeoff:
                 toe_z = mjcf.joint_qpos(m, ("toe_z",))[0]
                 margin = m.jnt_margin[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "toe_z")]
@@ -306,7 +306,8 @@ def _limits_hit(angles, model, qadr, takeoff):
 
 def simulate(onsets: Mapping[str, float], *, variant: str = "casius2013", segments: int = 1, posture: str = "A",
              stim0: Mapping[str, float] | None = None, lce0: Mapping[str, float] | None = None, t_end: float = 0.6,
-             timestep: float | None = None, stop_at_takeoff: bool = False) -> SquatJumpResult:
+             timestep: float | None = None, stop_at_takeoff: bool = False,
+             backend: str | None = None) -> SquatJumpResult:
     """Simulate a squat jump from a static start (VSB §1-§9).
 
     Args:
@@ -320,6 +321,7 @@ def simulate(onsets: Mapping[str, float], *, variant: str = "casius2013", segmen
         t_end: simulated time (s), flight included.
         timestep: RK4 step (s); None for :data:`DEFAULT_TIMESTEP`.
         stop_at_takeoff: end at take-off.
+        backend: the callbacks (``"native"``/``"python"``); None for ``LEGLAB_BACKEND``, else native.
 
     Returns:
         A :class:`~leglab.results.SquatJumpResult` (take-off time, COM, velocity, apex height, traces).
@@ -330,7 +332,7 @@ def simulate(onsets: Mapping[str, float], *, variant: str = "casius2013", segmen
         1.479
     """
     setup = SquatJumpSetup.make(onsets, variant, segments, posture, stim0, lce0, t_end)
-    return SquatJumpRun(setup, timestep).run(stop_at_takeoff=stop_at_takeoff)
+    return SquatJumpRun(setup, timestep, backend=backend).run(stop_at_takeoff=stop_at_takeoff)
 
 
 def reference_inputs(name: str = "casius2013") -> dict:

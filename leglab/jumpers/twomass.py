@@ -68,7 +68,7 @@ def _passive_section(m):
 
 def simulate(*, k: float = TAB1["k"], alpha0_deg: float = 61.0, v0: float = 8.2, v0y: float = 0.0,
              mass: float = 75.0, leg_length: float = 1.19, eps: float = TAB1["eps"], twomass: TwoMass | None = None,
-             timestep: float = 1e-4, t_max: float = 0.5) -> SpringMassResult:
+             timestep: float = 1e-4, t_max: float = 0.5, backend: str | None = None) -> SpringMassResult:
     """One stance of the two-mass model in MuJoCo (RK4): the independent check of the scipy model.
 
     Args:
@@ -82,6 +82,7 @@ def simulate(*, k: float = TAB1["k"], alpha0_deg: float = 61.0, v0: float = 8.2,
         twomass: the coupling parameters; None for Tab. 1's.
         timestep: RK4 step (s).
         t_max: longest stance simulated (s).
+        backend: the callbacks (``"native"``/``"python"``); None for ``LEGLAB_BACKEND``, else native.
 
     Returns:
         A :class:`~leglab.results.SpringMassResult` with the fields of
@@ -106,7 +107,7 @@ def simulate(*, k: float = TAB1["k"], alpha0_deg: float = 61.0, v0: float = 8.2,
     dofs = [m.jnt_dofadr[m.joint(n).id] for n in ("contact_x", "contact_z")]
     n_max = int(round(t_max / timestep))
     ts, grf, com, vel, legf = [], [], [], [], []
-    with engine.hill_callbacks():
+    with engine.hill_callbacks(backend):
         for kstep in range(n_max + 1):
             mujoco.mj_forward(m, d)
             engine.check_state(m, d)

@@ -157,10 +157,10 @@ def installed() -> bool:
     return any(g() is not None for g in _GETTERS)
 
 
+#: callback implementations: ``"native"`` (numba cfuncs, the default) and ``"python"`` (the reference path).  A run
+#: takes its backend as an argument (``JumpRun(..., backend=)``, the ``simulate`` functions); None means the
+#: ``LEGLAB_BACKEND`` environment variable, read when the run starts, else native.  No module-level switch.
 BACKENDS = ("native", "python")
-#: callback implementation chosen in code (None: the ``LEGLAB_BACKEND`` environment variable, read when a run
-#: starts, else ``"native"``; ``"python"`` is the pure-Python reference path)
-BACKEND: str | None = None
 
 
 def _callback_set(backend: str):
@@ -172,16 +172,13 @@ def _callback_set(backend: str):
     raise ValueError(f"backend = {backend!r} is unknown; expected one of {list(BACKENDS)}")
 
 
-_warned = []
-
-
 def requested_backend(backend: str | None = None) -> str:
-    """The backend asked for: the argument, else :data:`BACKEND`, else ``LEGLAB_BACKEND`` (read now), else native;
-    ValueError naming where an unknown name came from.  No probe: cheap enough to check before any work."""
+    """The backend asked for: the argument, else ``LEGLAB_BACKEND`` (read now), else native; ValueError naming where
+    an unknown name came from.  No probe: cheap enough to check before any work."""
     source = "backend"
     if backend is None:
-        source = "leglab.sim.engine.BACKEND" if BACKEND is not None else "the environment variable LEGLAB_BACKEND"
-        backend = BACKEND if BACKEND is not None else os.environ.get("LEGLAB_BACKEND", "native")
+        source = "the environment variable LEGLAB_BACKEND"
+        backend = os.environ.get("LEGLAB_BACKEND", "native")
     if backend not in BACKENDS:
         raise ValueError(f"{source} = {backend!r} is unknown; expected one of {list(BACKENDS)} (native is the "
                          "default)")
@@ -189,16 +186,14 @@ def requested_backend(backend: str | None = None) -> str:
 
 
 def resolve_backend(backend: str | None = None) -> str:
-    """The backend to use (:func:`requested_backend`); native falls back to Python (with one warning) where the
-    native callbacks cannot be compiled."""
+    """The backend to use (:func:`requested_backend`); native falls back to Python, with a RuntimeWarning (shown once
+    per calling line by Python's warning filter), where the native callbacks cannot be compiled."""
     backend = requested_backend(backend)
     if backend == "native":
         from leglab.sim import native
         if not native.available():
-            if not _warned:
-                warnings.warn("leglab: native callbacks unavailable here, using the Python callbacks", RuntimeWarning,
-                              stacklevel=2)
-                _warned.append(True)
+            warnings.warn("leglab: native callbacks unavailable here, using the Python callbacks", RuntimeWarning,
+                          stacklevel=2)
             return "python"
     return backend
 

@@ -62,13 +62,13 @@ class LeglabPhysics(dm_mujoco.Physics):
     def step(self, nstep: int = 1) -> None:
         """``nstep`` steps of the attached run (:meth:`leglab.jumpers.base.JumpRun.step`) with the current controls."""
         ctrl = self.data.ptr.ctrl.copy()
-        with engine.hill_callbacks():
+        with self.run.callbacks():
             for _ in range(nstep):
                 self.run.step(ctrl)
             self.run.settle(ctrl)  # observations see consistent derived quantities
 
     def forward(self) -> None:
-        with engine.hill_callbacks():
+        with engine.hill_callbacks(None if self.run is None else self.run.backend):
             super().forward()
 
     @property

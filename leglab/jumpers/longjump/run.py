@@ -165,7 +165,7 @@ class LongJumpRun(JumpRun):
         ctrl = self.control_table()
         spec = engine.STATE_SPEC
         hist = np.empty((2, mujoco.mj_stateSize(m, spec)))
-        with engine.hill_callbacks():
+        with self.callbacks():
             k = engine.fast_forward(m, d, 0, n_max, ctrl,
                                     lambda k_, d_: took_off(k_ * dt, self.vertical_grf(d_), MIN_CONTACT))
             kept = 0
@@ -244,7 +244,7 @@ class LongJumpRun(JumpRun):
         root = self.root
         k_t_stop = None
         k_start = 0
-        with engine.hill_callbacks():
+        with self.callbacks():
             if fast and s.flight == 0.0:
                 k_min = int(MIN_CONTACT / dt) + 1
                 k_start = engine.fast_forward(m, d, 0, n_max, ctrl,
@@ -306,7 +306,8 @@ class LongJumpRun(JumpRun):
 def simulate(onsets: Mapping[str, float] | None = None, *, wobbling: bool = False, variant: str = DEFAULT_VARIANT,
              touchdown: params.TouchDown | None = None, timestep: float | None = None, flight: float = 0.0,
              wobble_fraction: float = params.WOBBLING["fraction"], ball_law: Mapping | None = None,
-             heel: Mapping | None = None, se_compliance: float = 1.0, **overrides: object) -> LongJumpResult:
+             heel: Mapping | None = None, se_compliance: float = 1.0, backend: str | None = None,
+             **overrides: object) -> LongJumpResult:
     """Simulate the long-jump take-off from touch-down to take-off (plus ``flight`` s for videos).
 
     Args:
@@ -321,6 +322,7 @@ def simulate(onsets: Mapping[str, float] | None = None, *, wobbling: bool = Fals
         ball_law: overrides of :data:`leglab.physics.params.BALL_CONTACT`.
         heel: overrides of :data:`leglab.physics.params.HEEL_PAD`.
         se_compliance: scale of every MTC's SE strain at F_MAX (:func:`muscle_set`).
+        backend: the callbacks (``"native"``/``"python"``); None for ``LEGLAB_BACKEND``, else native.
         **overrides: fields of :class:`~leglab.physics.params.TouchDown` (v0x, v0y, alpha0_deg, knee_deg,
             foot_deg, trunk_deg, omega_*, velocities).
 
@@ -338,7 +340,7 @@ def simulate(onsets: Mapping[str, float] | None = None, *, wobbling: bool = Fals
     number("flight (s)", flight, 0.0, 2.0)
     setup = LongJumpSetup(onsets, wobbling, variant, td, wobble_fraction, flight=flight, ball_law=ball_law, heel=heel,
                           se_compliance=se_compliance)
-    return LongJumpRun(setup, timestep).run()
+    return LongJumpRun(setup, timestep, backend=backend).run()
 
 
 def preactivation_limits(setup: LongJumpSetup, timestep: float | None = None) -> dict:
