@@ -7,7 +7,7 @@ Arrays share the time axis ``t`` (s).  ``grf`` is the ground reaction force on t
 outcomes (the fields named in its ``SCALARS``) as a dict, for tables and JSON.
 
 Outputs of a result (video, figures, OpenSim files) live in :mod:`leglab.outputs`; analysis in
-:mod:`leglab.studies.analysis`.
+:mod:`leglab.analysis`.
 """
 from __future__ import annotations
 

@@ -1,6 +1,6 @@
 """Regenerate tests/data/longjump_reference.json (leglab's own GRF regression values for the default jump)."""
+from leglab import analysis
 from leglab.jumpers import longjump
-from leglab.studies import analysis
 from leglab.util import io
 
 if __name__ == "__main__":

@@ -11,10 +11,10 @@ import argparse
 import json
 import time
 
+from leglab import analysis
 from leglab.jumpers import longjump
 from leglab.optimization import longjump as longjump_opt
 from leglab.physics import params
-from leglab.studies import analysis
 from leglab.util import io
 
 

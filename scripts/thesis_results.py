@@ -7,13 +7,13 @@ import json
 
 import numpy as np
 
+from leglab import analysis
 from leglab.analytic import threeseg as ts
 from leglab.jumpers import longjump, squatjump
 from leglab.optimization import squatjump as squatjump_opt
 from leglab.physics import params
-from leglab.studies import analysis
+from leglab.physics.chain import Chain
 from leglab.twins import squatjump_ode as reference
-from leglab.twins.chain import Chain
 
 
 def squat():

@@ -17,7 +17,7 @@ def test_api_reference_builds(tmp_path):
     assert res.returncode == 0, res.stderr[-2000:]
     pages = {p.relative_to(tmp_path).as_posix() for p in tmp_path.rglob("*.html")}
     for module in ("jumpers/longjump", "jumpers/squatjump", "jumpers/base", "twins/planar", "physics/muscle",
-                   "physics/contact", "physics/ballistics", "outputs/export", "outputs/render", "studies/analysis",
+                   "physics/contact", "physics/ballistics", "outputs/export", "outputs/render", "analysis",
                    "analytic/springmass", "analytic/threeseg", "analytic/twoseg", "optimization/longjump", "results",
                    "tasks", "cli"):
         assert f"leglab/{module}.html" in pages, module

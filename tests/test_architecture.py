@@ -17,7 +17,7 @@ LAYERS = [
     {"leglab.physics"},
     {"leglab.results", "leglab.sim"},
     {"leglab.jumpers", "leglab.analytic", "leglab.twins"},
-    {"leglab.optimization"},
+    {"leglab.optimization", "leglab.analysis"},
     {"leglab.studies", "leglab.outputs"},
     {"leglab.tasks", "leglab.cli", "leglab.__main__", "leglab"},
 ]
@@ -106,6 +106,52 @@ def _layer(module):
 def test_layers_import_downwards_only(graph):
     upward = sorted(f"{a} -> {b}" for a, deps in graph.items() for b in deps if _layer(b) > _layer(a))
     assert upward == []
+
+
+def _subpackage(module: str) -> str:
+    return ".".join(module.split(".")[:2])
+
+
+def _two_way(graph) -> list:
+    """Pairs of subpackages (or top-level modules) that import each other, anywhere in their sources."""
+    edges = {(_subpackage(a), _subpackage(b)) for a, deps in graph.items() for b in deps
+             if _subpackage(a) != _subpackage(b)}
+    return sorted(f"{a} <-> {b}" for a, b in edges if (b, a) in edges and a < b)
+
+
+def test_no_two_subpackages_import_each_other(graph):
+    """Issue 23: jumpers <-> twins and studies <-> outputs imported each other; the layer test allows imports within a
+    layer, so this one checks every pair, same layer included."""
+    assert _two_way(graph) == []
+
+
+def test_the_two_way_finder_finds_a_pair():
+    assert _two_way({"leglab.a.x": {"leglab.b.y"}, "leglab.b.y": {"leglab.a.z"}, "leglab.a.z": set()}) == [
+        "leglab.a <-> leglab.b"]
+
+
+def _reachable(graph, start: str) -> set:
+    seen, todo = set(), [start]
+    while todo:
+        for n in graph[todo.pop()]:
+            if n not in seen:
+                seen.add(n)
+                todo.append(n)
+    return seen
+
+
+def test_the_planar_twin_is_independent_of_the_model_it_checks(graph):
+    """The twin builds itself from physics (params, the MuJoCo-free long-jumper inputs, the force laws) and its own
+    equations: nothing it imports, directly or through others, is the MuJoCo model, the MuJoCo engine or MuJoCo."""
+    twin = {n for n in graph if n.startswith("leglab.twins.planar")}
+    reach = set().union(*(_reachable(graph, n) for n in twin))
+    assert sorted(n for n in reach if not n.startswith(("leglab.physics", "leglab.util", "leglab.twins.planar"))) == []
+    code = ("import sys, leglab.twins.planar; "
+            "print(sorted(m for m in sys.modules if m.split('.')[0] in ('mujoco', 'dm_control') "
+            "or m.startswith(('leglab.jumpers', 'leglab.sim'))))")
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr[-2000:]
+    assert res.stdout.strip().splitlines()[-1] == "[]"
 
 
 def _changed_env(skip: tuple, env: dict) -> list:

@@ -6,12 +6,12 @@ import mujoco
 import numpy as np
 import pytest
 
+from leglab import analysis
 from leglab.jumpers import longjump
 from leglab.physics import params
 from leglab.physics.ballistics import jump_distance
+from leglab.physics.chain import Chain
 from leglab.sim import engine
-from leglab.studies import analysis
-from leglab.twins.chain import Chain
 
 
 @pytest.fixture(scope="module")

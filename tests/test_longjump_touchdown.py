@@ -4,13 +4,13 @@ import math
 import numpy as np
 import pytest
 
+from leglab import analysis
 from leglab.jumpers import longjump
 from leglab.optimization import longjump as longjump_opt
 from leglab.optimization.search import maximize, on_bounds
 from leglab.physics import params
-from leglab.studies import analysis
+from leglab.physics.chain import Chain
 from leglab.studies.touchdown import sensitivity
-from leglab.twins.chain import Chain
 
 PAD = {"mode": "pad"}
 SEGMENTS = params.TOUCHDOWN_LEGLAB_0_2  # leglab 0.2: segment rates derived from the thesis's velocities

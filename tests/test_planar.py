@@ -57,7 +57,7 @@ def test_mass_matrix_and_bias_match_mujoco(name):
         M_j, f_j = np.empty((nv, nv)), np.empty(nv)
         planar.mass_matrix_and_bias(q, v, twin.seg, twin.soft, twin.g, M_j, f_j)
         M_s, f_s = np.empty((nv, nv)), np.empty(nv)
-        planar._dynamics(q, v, twin.seg, twin.soft, twin.g, M_s, f_s, np.empty((planar.NB + twin.soft.shape[0], 16)))
+        planar.dynamics(q, v, twin.seg, twin.soft, twin.g, M_s, f_s, np.empty((planar.NB + twin.soft.shape[0], 16)))
         scale = np.abs(M_mj).max()
         assert np.allclose(M_j, M_mj, rtol=0, atol=1e-12 * scale)
         assert np.allclose(M_s, M_mj, rtol=0, atol=1e-12 * scale)
@@ -105,7 +105,7 @@ def _compare(setup, onsets, dt=None):
 
 
 def longjump_peaks(res):
-    from leglab.studies import analysis
+    from leglab import analysis
     return analysis.grf_peaks(res.t, res.grf[:, 1], res.contact_time, passive_until=analysis.PASSIVE_PEAK_UNTIL)
 
 

@@ -51,10 +51,10 @@ def add_parser(sub) -> None:
 
 
 def run(args) -> int:
+    from leglab import analysis
     from leglab.jumpers import longjump
     from leglab.optimization import longjump as longjump_opt
     from leglab.outputs import render
-    from leglab.studies import analysis
     video = None if args.no_video else args.out
     if args.out:   # the figure's default name is derived from it: check it first
         check_file_name("--out", args.out, ".mp4")

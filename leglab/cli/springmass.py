@@ -28,9 +28,9 @@ def add_parser(sub) -> None:
 
 
 def run(args) -> int:
+    from leglab import analysis
     from leglab.analytic import springmass as sm
     from leglab.outputs import render
-    from leglab.studies import analysis
     outputs(**{"--png": (args.png, ".png")})
     try:
         r = sm.simulate(args.model, k=args.k, alpha0_deg=args.alpha0, v0=args.v0, v0y=args.v0y, mass=args.mass,

@@ -18,12 +18,12 @@ from leglab.physics import mtc_geometry as geo
 from leglab.physics import muscle as mus
 from leglab.physics import params
 from leglab.physics.ballistics import apex_height
+from leglab.physics.chain import Chain
 from leglab.physics.stimulation import check_levels, check_onsets, stim_at, stim_step_average
 from leglab.physics.takeoff import took_off
 from leglab.results import SquatJumpResult
 from leglab.sim import engine, mjcf
 from leglab.sim.recording import Recorder, mtc_result
-from leglab.twins.chain import Chain
 from leglab.util.validate import choice, number
 
 MODEL = "squatjump"

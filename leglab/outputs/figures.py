@@ -160,9 +160,9 @@ def twoseg_figures(result, path):
 def longjump_analysis_figure(result, path):
     """Ch. V Figs. 3, 5, 8 and 4: leg force-length, k_LEG(t), muscle forces, joint stiffness and R_C, the
     'muscle' / 'no muscle' split of F_Y and the heel's moment M01 with the interval in which the heel is loaded."""
+    from leglab import analysis
     from leglab.physics import params
-    from leglab.studies import analysis
-    from leglab.twins.chain import Chain
+    from leglab.physics.chain import Chain
     mask, t_c = analysis.contact_phase(result)
     t = result.t[mask] * 1e3
     fig, ax = subplots(3, 2, figsize=(10, 10), dpi=110)

@@ -1,7 +1,7 @@
 """The passive and active peaks of a vertical ground reaction force (thesis ch. II and ch. V definitions).
 
 A definition, not an analysis of one model: the spring-mass models fill their results with it and
-:mod:`leglab.studies.analysis` uses it for every model.
+:mod:`leglab.analysis` uses it for every model.
 """
 from __future__ import annotations
 

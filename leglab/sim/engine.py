@@ -31,23 +31,9 @@ from leglab.sim.hold import HOLD as _HOLD
 from leglab.sim.hold import LOCAL as _HOLD_LOCAL
 from leglab.sim.hold import getters as hold_getters
 from leglab.sim.hold import own_depth
+from leglab.util.errors import SimulationDiverged
 
 _structures: weakref.WeakKeyDictionary[mujoco.MjModel, _Structure] = weakref.WeakKeyDictionary()
-
-
-class SimulationDiverged(RuntimeError):
-    """A state became NaN, infinite or left its physical range.
-
-    Besides the message (time and variable), where the engine found a non-finite state: ``time`` (s), ``variable``
-    (``(array name, index)``, e.g. ``("qvel", 3)``), ``value`` and ``state`` (copies of ``qpos``, ``qvel``, ``act``
-    at that time), so a caller can check what was reported without parsing the text.  Several states usually turn
-    NaN in the same step; which one is named first follows the check order and may change with MuJoCo's release.
-    """
-
-    def __init__(self, message: str, *, time: float | None = None, variable: tuple | None = None,
-                 value: float | None = None, state: dict | None = None):
-        super().__init__(message)
-        self.time, self.variable, self.value, self.state = time, variable, value, state
 
 
 class _Structure:

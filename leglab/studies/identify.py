@@ -90,7 +90,7 @@ HEEL = {"mode": "fixation"}
 
 def outcomes(result) -> dict:
     """The fitted and held-out quantities of one jump (None where the jump has no such quantity)."""
-    from leglab.studies import analysis
+    from leglab import analysis
     s = analysis.summary(result)
     tc = result.contact_time
     mp = s["muscle_peaks"]

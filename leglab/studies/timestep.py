@@ -41,8 +41,7 @@ def classify(twin: planar.PlanarTwin, onsets: dict, fixation: bool = False) -> d
     With ``fixation`` the ball joint's limit is the heel's fixation, reached by every jump: it is not counted."""
     r = twin.simulate(onsets)
     q = r.states[:, :twin.nv]
-    heel = np.array([planar._contact(x[:twin.nv], x[twin.nv:2 * twin.nv], x[2 * twin.nv:], twin.ball, twin.heel)[3]
-                     for x in r.states])  # the heel pad's force, by the kernel the jump used
+    heel = twin.heel_forces(r.states)  # the heel pad's force, by the kernel the jump used
     outside = [lj.JOINTS[j] for j in range(1 if fixation else 0, 4) if np.any(q[:, 2 + j] < twin.lim[j, 0]) or
                np.any(q[:, 2 + j] > twin.lim[j, 1])]
     fy = r.grf[:, 1]

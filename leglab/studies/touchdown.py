@@ -11,11 +11,11 @@ from dataclasses import replace
 
 import numpy as np
 
+from leglab import analysis
 from leglab.jumpers import longjump
 from leglab.optimization import longjump as longjump_opt
 from leglab.physics import params
 from leglab.sim import engine
-from leglab.studies import analysis
 
 ANGLE_FIELDS = ("alpha0_deg", "knee_deg", "trunk_deg")
 RATE_FIELDS = {"segments": ("omega_foot", "omega_shank", "omega_thigh", "omega_trunk"),

@@ -1,6 +1,6 @@
 """Plain scipy integration of the squat jump, independent of MuJoCo (the check on the MJCF model).
 
-Skeleton: :class:`leglab.twins.chain.Chain` (hand-written Lagrange equations, exact toe hinge).
+Skeleton: :class:`leglab.physics.chain.Chain` (hand-written Lagrange equations, exact toe hinge).
 Transmission: the VSB polynomials of :mod:`leglab.physics.mtc_geometry`.  Muscle law: :mod:`leglab.physics.muscle`.
 Switch times are integration boundaries and take-off is an event (vertical toe reaction = 0), so
 neither is rounded to a time grid.
@@ -16,7 +16,7 @@ from leglab.physics import mtc_geometry as geo
 from leglab.physics import muscle as mus
 from leglab.physics import params
 from leglab.physics.ballistics import apex_height
-from leglab.twins.chain import Chain
+from leglab.physics.chain import Chain
 
 
 @dataclass

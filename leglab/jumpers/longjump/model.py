@@ -3,81 +3,32 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import replace
 
 import mujoco
 import numpy as np
 
 from leglab.physics import params
+from leglab.physics.longjumper import (  # noqa: F401  (the MuJoCo-free inputs, re-exported with the model)
+    BODIES,
+    DEFAULT_TIMESTEP,
+    DEFAULT_VARIANT,
+    JOINTS,
+    MUSCLES,
+    STABLE_TIMESTEP,
+    ball_contact_law,
+    check_timestep,
+    heel_law,
+    muscle_constants,
+    wobbling_masses,
+)
 from leglab.sim import engine, mjcf, passive
-from leglab.util import validate
-from leglab.util.validate import choice, number
 
 MODEL = "longjump"
-MUSCLES = params.MUSCLES
-BODIES = ("foot", "shank", "thigh", "hatl")
-JOINTS = ("ball", "ankle", "knee", "hip")
-DEFAULT_VARIANT = "vansoest1993"
-DEFAULT_TIMESTEP = 2e-4  # s, RK4; chosen by measured convergence (docs/accuracy.md)
-STABLE_TIMESTEP = 4e-4   # s; above it the default jump's distance is off by 0.25 m at 0.5 ms (docs/provenance.md)
-
-
-
 # ---- model construction -------------------------------------------------------------------------
 def muscle_set(variant: str = DEFAULT_VARIANT, se_compliance: float = 1.0) -> mjcf.MuscleSet:
-    """The six MTCs of ch. V Tab. 1 with one variant's constants.
-
-    ``se_compliance`` scales the SE strain at F_MAX of every MTC (VSB §4b: 4 %); values above 1 add the
-    compliance of the aponeurosis, which the thesis names as a cause of its high STV (ch. V Discussion;
-    :data:`leglab.physics.params.APONEUROSIS_COMPLIANCE` is ch. IV's VAS series elasticity relative to Tab. 1's).
-    """
-    choice("variant", variant, params.VARIANTS)
-    number("se_compliance", se_compliance, 0.25, 5.0)
-    const = params.VARIANTS[variant]
-    if se_compliance != 1.0:
-        const = replace(const, se_strain=const.se_strain * se_compliance)
-    return mjcf.MuscleSet(table=dict(params.THESIS_MUSCLE_TABLE), constants=const, geometry=dict(params.MTC_GEOMETRY))
-
-
-def wobbling_masses(fraction: float = params.WOBBLING["fraction"]):
-    """Soft-tissue masses of shank and thigh and their coupling constants (thesis ch. II Eqs. 6, 9).
-
-    Ch. II's d (Tab. 1) belongs to the lumped distal mass m2 = mu/(1+mu) * 75 kg; each segment's soft
-    mass gets c and d scaled by m_i / m2 so its coupling has the same acceleration response.
-    """
-    number("wobble fraction", fraction, 0.0, 1.0, lo_open=True, hi_open=True)
-    w = params.WOBBLING
-    m2 = w["mu"] / (1.0 + w["mu"]) * w["body_mass"]
-    d_ref = 10.0 ** w["log10_d"]
-    seg = params.ONE_LEG_SEGMENTS
-    out = {}
-    for k, name in ((1, "shank"), (2, "thigh")):
-        m = fraction * seg.mass[k]
-        d = d_ref * m / m2
-        out[name] = {"mass": m, "c": d * w["c_over_d"], "d": d, "nu": w["nu"], "com": seg.com[k],
-                     "inertia": fraction * seg.inertia[k], "length": seg.length[k]}
-    return out
-
-
-def ball_contact_law(overrides: dict | None = None) -> dict:
-    """The ball-contact law (:data:`leglab.physics.params.BALL_CONTACT`) with ``overrides`` applied and checked."""
-    law = validate.overrides("ball_law", params.BALL_CONTACT, overrides)
-    for key, v in law.items():
-        if key == "mu":
-            number("ball_law['mu']", v, 0.0, None, finite=False, note=" (inf: no friction cone)")
-        else:
-            number(f"ball_law[{key!r}]", v, 0.0, None, lo_open=key in ("d_y", "v_unit", "exponent"))
-    return law
-
-
-def heel_law(overrides: dict | None = None) -> dict:
-    """The heel law (:data:`leglab.physics.params.HEEL_PAD`) with ``overrides`` applied and checked."""
-    law = validate.overrides("heel", params.HEEL_PAD, overrides)
-    choice("heel mode", law["mode"], params.HEEL_MODES)
-    ranges = {"d": (0.0, 1e13), "exponent": (1.0, 5.0), "v_unit": (1e-3, 100.0), "lever": (0.05, 0.3)}
-    for key, (lo, hi) in ranges.items():
-        number(f"heel {key}", law[key], lo, hi, lo_open=True)
-    return law
+    """The six MTCs of ch. V Tab. 1 with one variant's constants (:func:`leglab.physics.longjumper.muscle_constants`)."""
+    return mjcf.MuscleSet(table=dict(params.THESIS_MUSCLE_TABLE), constants=muscle_constants(variant, se_compliance),
+                          geometry=dict(params.MTC_GEOMETRY))
 
 
 def _add_soft_masses(spec: mujoco.MjSpec, seg: params.SegmentSet, fraction: float) -> None:
@@ -153,13 +104,7 @@ def build_model(*, wobbling: bool = False, variant: str = DEFAULT_VARIANT, times
     ball = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, "ball")
     # fixation: the heel is the limit phi_1 <= phi_1(touch-down); pad: the limit is out of reach (the pad holds)
     model.jnt_range[ball] = (0.0, math.pi if pad else math.radians(td.foot_deg))
-    dt = DEFAULT_TIMESTEP if timestep is None else number("timestep (s)", timestep, 0.0, 1e-3, lo_open=True)
-    if dt > STABLE_TIMESTEP:
-        import warnings
-        warnings.warn(f"timestep = {dt} s is near RK4's stability limit for the long jumper (measured: 0.4 ms is "
-                      f"within 0.14 mm, 0.5 ms off by 0.25 m; docs/provenance.md); results may be wrong",
-                      RuntimeWarning, stacklevel=3)
-    model.opt.timestep = dt
+    model.opt.timestep = check_timestep(timestep)
     return model
 
 

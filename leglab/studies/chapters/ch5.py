@@ -99,10 +99,10 @@ def _first(mask):
 
 def jump_values(r) -> dict:
     """The values :data:`JUMP_TARGETS` scores, computed from a long-jump result ``r`` (None where undefined)."""
+    from leglab import analysis
     from leglab.physics import params
+    from leglab.physics.chain import Chain
     from leglab.physics.grf import grf_peaks
-    from leglab.studies import analysis
-    from leglab.twins.chain import Chain
     mask, t_c = analysis.contact_phase(r)
     t = r.t[mask]
     fy = r.grf[mask, 1]
@@ -244,10 +244,10 @@ def sensitivity_claims(s: dict, fig: str = "") -> list:
 
 
 def run(out: Path, quick: bool, sec) -> None:
+    from leglab import analysis
     from leglab.jumpers import longjump
     from leglab.outputs import figures, render
     from leglab.physics import params
-    from leglab.studies import analysis
     r = longjump.simulate()
     s = analysis.summary(r)
     stance = r.t <= r.contact_time + 0.005

@@ -1,0 +1,253 @@
+"""The ch. V long jumper as MuJoCo-free inputs: names, steps, soft masses, contact laws, touch-down state, onsets.
+
+Everything here is derived from :mod:`leglab.physics.params` by the thesis's (and VSB's) equations, without MuJoCo:
+the MJCF model (:mod:`leglab.jumpers.longjump`) and its independent check, the planar twin
+(:mod:`leglab.twins.planar`), both build themselves from these inputs and nothing else of each other.
+"""
+from __future__ import annotations
+
+import math
+import warnings
+from collections.abc import Mapping
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+from scipy.optimize import brentq
+
+from leglab.physics import params
+from leglab.physics.chain import Chain
+from leglab.physics.stimulation import check_onsets, read_onset_file
+from leglab.util import validate
+from leglab.util.validate import choice, number
+
+MUSCLES = params.MUSCLES
+BODIES = ("foot", "shank", "thigh", "hatl")
+JOINTS = ("ball", "ankle", "knee", "hip")
+DEFAULT_VARIANT = "vansoest1993"
+DEFAULT_TIMESTEP = 2e-4  # s, RK4; chosen by measured convergence (docs/accuracy.md)
+STABLE_TIMESTEP = 4e-4   # s; above it the default jump's distance is off by 0.25 m at 0.5 ms (docs/provenance.md)
+
+
+def check_timestep(timestep: float | None) -> float:
+    """The RK4 step (s): None for :data:`DEFAULT_TIMESTEP`, else in (0, 0.001]; above :data:`STABLE_TIMESTEP` a
+    RuntimeWarning says the results may be wrong (measured: 0.4 ms is within 0.14 mm, 0.5 ms off by 0.25 m)."""
+    dt = DEFAULT_TIMESTEP if timestep is None else number("timestep (s)", timestep, 0.0, 1e-3, lo_open=True)
+    if dt > STABLE_TIMESTEP:
+        warnings.warn(f"timestep = {dt} s is near RK4's stability limit for the long jumper (measured: 0.4 ms is "
+                      f"within 0.14 mm, 0.5 ms off by 0.25 m; docs/provenance.md); results may be wrong",
+                      RuntimeWarning, stacklevel=3)
+    return float(dt)
+
+
+def muscle_constants(variant: str = DEFAULT_VARIANT, se_compliance: float = 1.0) -> params.MuscleConstants:
+    """One variant's muscle constants (VSB §6) with every MTC's SE strain at F_MAX scaled by ``se_compliance``.
+
+    ``se_compliance`` scales the SE strain at F_MAX of every MTC (VSB §4b: 4 %); values above 1 add the
+    compliance of the aponeurosis, which the thesis names as a cause of its high STV (ch. V Discussion;
+    :data:`leglab.physics.params.APONEUROSIS_COMPLIANCE` is ch. IV's VAS series elasticity relative to Tab. 1's).
+    """
+    choice("variant", variant, params.VARIANTS)
+    number("se_compliance", se_compliance, 0.25, 5.0)
+    const = params.VARIANTS[variant]
+    if se_compliance != 1.0:
+        const = replace(const, se_strain=const.se_strain * se_compliance)
+    return const
+
+
+def wobbling_masses(fraction: float = params.WOBBLING["fraction"]):
+    """Soft-tissue masses of shank and thigh and their coupling constants (thesis ch. II Eqs. 6, 9).
+
+    Ch. II's d (Tab. 1) belongs to the lumped distal mass m2 = mu/(1+mu) * 75 kg; each segment's soft
+    mass gets c and d scaled by m_i / m2 so its coupling has the same acceleration response.
+    """
+    number("wobble fraction", fraction, 0.0, 1.0, lo_open=True, hi_open=True)
+    w = params.WOBBLING
+    m2 = w["mu"] / (1.0 + w["mu"]) * w["body_mass"]
+    d_ref = 10.0 ** w["log10_d"]
+    seg = params.ONE_LEG_SEGMENTS
+    out = {}
+    for k, name in ((1, "shank"), (2, "thigh")):
+        m = fraction * seg.mass[k]
+        d = d_ref * m / m2
+        out[name] = {"mass": m, "c": d * w["c_over_d"], "d": d, "nu": w["nu"], "com": seg.com[k],
+                     "inertia": fraction * seg.inertia[k], "length": seg.length[k]}
+    return out
+
+
+def ball_contact_law(overrides: dict | None = None) -> dict:
+    """The ball-contact law (:data:`leglab.physics.params.BALL_CONTACT`) with ``overrides`` applied and checked."""
+    law = validate.overrides("ball_law", params.BALL_CONTACT, overrides)
+    for key, v in law.items():
+        if key == "mu":
+            number("ball_law['mu']", v, 0.0, None, finite=False, note=" (inf: no friction cone)")
+        else:
+            number(f"ball_law[{key!r}]", v, 0.0, None, lo_open=key in ("d_y", "v_unit", "exponent"))
+    return law
+
+
+def heel_law(overrides: dict | None = None) -> dict:
+    """The heel law (:data:`leglab.physics.params.HEEL_PAD`) with ``overrides`` applied and checked."""
+    law = validate.overrides("heel", params.HEEL_PAD, overrides)
+    choice("heel mode", law["mode"], params.HEEL_MODES)
+    ranges = {"d": (0.0, 1e13), "exponent": (1.0, 5.0), "v_unit": (1e-3, 100.0), "lever": (0.05, 0.3)}
+    for key, (lo, hi) in ranges.items():
+        number(f"heel {key}", law[key], lo, hi, lo_open=True)
+    return law
+
+
+def touchdown_posture(td: params.TouchDown = params.TOUCHDOWN, segments: params.SegmentSet | None = None):
+    """Joint angles (ball, ankle, knee, hip) in rad for the touch-down state.
+
+    Foot angle, inner knee angle and trunk orientation are given; the ankle angle is solved so that the
+    leg (ball -> COM) makes the angle of attack ``alpha0_deg`` with the ground, COM behind the ball.
+    """
+    check_touchdown(td)
+    chain = Chain(segments or params.ONE_LEG_SEGMENTS)
+    phi1 = math.radians(td.foot_deg)
+    knee = math.radians(180.0 - td.knee_deg)
+
+    def phi(ankle):
+        p = np.cumsum([phi1, ankle, knee, 0.0])
+        p[3] = math.radians(td.trunk_deg)
+        return p
+
+    def angle(ankle):
+        c = chain.com_position(phi(ankle))
+        return math.degrees(math.atan2(c[1], -c[0])) - td.alpha0_deg
+
+    lo, hi = -2.2, -0.1  # the ankle's range
+    if angle(lo) * angle(hi) > 0:
+        raise ValueError(f"no ankle angle in [{lo}, {hi}] rad gives alpha0_deg = {td.alpha0_deg} with knee_deg = "
+                         f"{td.knee_deg}, foot_deg = {td.foot_deg}, trunk_deg = {td.trunk_deg}")
+    p = phi(brentq(angle, lo, hi, xtol=1e-14))
+    pts = chain.joint_positions(p)
+    if np.any(pts[1:, 1] < 0.0):
+        raise ValueError(f"touch-down posture starts under the ground: joint heights {np.round(pts[:, 1], 3)} m")
+    return np.diff(p, prepend=0.0)
+
+
+def touchdown_velocities(td: params.TouchDown, theta, segments: params.SegmentSet | None = None):
+    """Ball velocity and joint angular velocities at touch-down.
+
+    ``td.velocities == "segments"`` (default): the absolute segment angular velocities ``td.omega_*`` are
+    given (docs/provenance.md: derived from the thesis's measured velocities) and the ball moves so that the
+    whole-body COM has the velocity (v0x, v0y).
+    ``"least_kinetic_energy"`` (leglab 0.1): the ball moves with the measured foot velocity (``foot_speed``
+    at ``foot_dir_deg`` downward, thesis ch. II Tab. 1), the foot does not rotate, and the shank, thigh and
+    HATL angular velocities are those of least kinetic energy of the motion relative to the ball,
+    min 1/2 phi'^T M(phi) phi', that give the COM velocity (v0x, v0y).
+    Returns ((v_ball_x, v_ball_y), joint angular velocities (ball, ankle, knee, hip)).
+    """
+    chain = Chain(segments or params.ONE_LEG_SEGMENTS)
+    phi = np.cumsum(theta)
+    jac = np.column_stack([chain.com_velocity(phi, e) for e in np.eye(4)])  # COM velocity per phi'_k
+    v_com = np.array([td.v0x, td.v0y])
+    if td.velocities == "segments":
+        dphi = np.array([td.omega_foot, td.omega_shank, td.omega_thigh, td.omega_trunk])
+        return v_com - jac @ dphi, np.diff(dphi, prepend=0.0)
+    a = math.radians(td.foot_dir_deg)
+    v_ball = np.array([td.foot_speed * math.cos(a), -td.foot_speed * math.sin(a)])
+    rel = v_com - v_ball
+    free = slice(1, 4)  # phi'_1 = 0: the foot does not rotate at touch-down
+    jf = jac[:, free]
+    m_inv_jt = np.linalg.solve(chain.mass_matrix(phi)[free, free], jf.T)
+    dphi = np.zeros(4)
+    dphi[free] = m_inv_jt @ np.linalg.solve(jf @ m_inv_jt, rel)
+    return v_ball, np.diff(dphi, prepend=0.0)
+
+
+def check_touchdown(td: params.TouchDown) -> None:
+    """Raise ArgumentError naming the first touch-down field outside its range (SI / degrees at the interface)."""
+    checks = (("v0x", td.v0x, 0.0, 15.0), ("v0y", td.v0y, -3.0, 3.0), ("alpha0_deg", td.alpha0_deg, 30.0, 90.0),
+              ("knee_deg", td.knee_deg, 90.0, 180.0), ("foot_deg", td.foot_deg, 90.0, 180.0),
+              ("trunk_deg", td.trunk_deg, 45.0, 135.0), ("foot_speed", td.foot_speed, 0.0, 15.0),
+              ("foot_dir_deg", td.foot_dir_deg, -30.0, 90.0), ("omega_foot", td.omega_foot, -40.0, 40.0),
+              ("omega_shank", td.omega_shank, -40.0, 40.0), ("omega_thigh", td.omega_thigh, -40.0, 40.0),
+              ("omega_trunk", td.omega_trunk, -40.0, 40.0))
+    for name, v, lo, hi in checks:
+        unit = " (rad/s)" if name.startswith("omega") else " (deg)" if name.endswith("_deg") else ""
+        note = " (180 is full knee extension: larger is beyond full knee extension)" if name == "knee_deg" else ""
+        number(f"touch-down {name}{unit}", v, lo, hi, note=note)
+    choice("touch-down fibres", td.fibres, params.FIBRE_STATES)
+    choice("touch-down velocities", td.velocities, params.TOUCHDOWN_VELOCITY_MODES)
+
+
+def check_longjump_onsets(onsets: Mapping[str, float]) -> dict:
+    """Validate the long jumper's onsets: values >= 0 are switch times (s, STIM 0 -> 1), values in [-1, 0)
+    preactivation levels N_PREACT = -onset (F_TD / F_MAX, ch. V).
+
+    Args:
+        onsets: muscle -> onset for all six muscles.
+
+    Returns:
+        A plain dict of floats in muscle order.
+
+    Raises:
+        ArgumentError: naming the muscle and its value.
+    """
+    out = check_onsets(onsets, MUSCLES, allow_negative=True)
+    for m, v in out.items():
+        number(f"onsets[{m!r}]", v, -1.0, None, note=" (a preactivation level N_PREACT = -onset is at most 1)")
+    return out
+
+
+def make_touchdown(touchdown: params.TouchDown | None = None, **overrides: object) -> params.TouchDown:
+    """A touch-down state with some fields changed, checked.
+
+    Args:
+        touchdown: the state to start from; None for :data:`leglab.physics.params.TOUCHDOWN`.
+        **overrides: fields of :class:`~leglab.physics.params.TouchDown` (v0x, v0y, alpha0_deg, knee_deg,
+            foot_deg, trunk_deg, omega_*, velocities, fibres).
+
+    Returns:
+        The new touch-down state.
+    """
+    td = touchdown or params.TOUCHDOWN
+    unknown = sorted(set(overrides) - set(td.__dataclass_fields__))
+    if unknown:
+        raise ValueError(f"unknown touch-down override(s) {unknown}; allowed: {sorted(td.__dataclass_fields__)}")
+    td = replace(td, **overrides)
+    check_touchdown(td)
+    return td
+
+
+# ---- leglab's stored optima (package data, written by ``leglab optimize``) ----------------------------------
+DATA = Path(__file__).resolve().parents[1] / "data"
+OPTIMUM_FILE = DATA / "longjump_optimum.json"
+OPTIMUM_FILE_WOBBLING = DATA / "longjump_optimum_wobbling.json"
+#: the stored optima: ``"global"`` -- the best of many independent global searches (the default everywhere);
+#: ``"thesis_procedure"`` -- Nelder-Mead with MATLAB fmins' defaults from the thesis's reported onsets, as ch. V ran it
+OPTIMUM_KINDS = ("global", "thesis_procedure")
+
+
+def optimum_file(wobbling: bool = False, kind: str = "global") -> Path:
+    """Where leglab's stored optimum of the rigid (or wobbling-mass) long jumper lives.
+
+    Args:
+        wobbling: the wobbling-mass model's optimum.
+        kind: one of :data:`OPTIMUM_KINDS`.
+
+    Returns:
+        The JSON file inside the package.
+    """
+    kind = choice("kind", kind, OPTIMUM_KINDS)
+    if kind == "global":
+        return OPTIMUM_FILE_WOBBLING if wobbling else OPTIMUM_FILE
+    return DATA / f"longjump_thesis_procedure{'_wobbling' if wobbling else ''}.json"
+
+
+def stored_optimum(wobbling: bool = False, kind: str = "global") -> dict:
+    """leglab's optimised onsets of the rigid or wobbling-mass model, shipped with the package
+    (``scripts/optimize_longjump.py`` made them; ``leglab optimize`` writes this format).
+
+    Args:
+        wobbling: the wobbling-mass model's optimum.
+        kind: ``"global"`` (the best of independent global searches, several agreeing within 1 mm) or
+            ``"thesis_procedure"`` (Nelder-Mead with fmins' defaults from the thesis's onsets); see
+            :data:`OPTIMUM_KINDS`.
+
+    Returns:
+        muscle -> onset (s; negative = preactivation level).
+    """
+    return read_onset_file(optimum_file(wobbling, kind), check_longjump_onsets)
