@@ -59,33 +59,34 @@ def graph():
 
 def _cycles(graph):
     """Strongly connected components with more than one module (Tarjan)."""
-    index, low, stack, on, out = {}, {}, [], set(), []
-
-    def visit(v):
-        index[v] = low[v] = len(index)
-        stack.append(v)
-        on.add(v)
-        for w in graph[v]:
-            if w not in index:
-                visit(w)
-                low[v] = min(low[v], low[w])
-            elif w in on:
-                low[v] = min(low[v], index[w])
-        if low[v] == index[v]:
-            comp = []
-            while True:
-                w = stack.pop()
-                on.discard(w)
-                comp.append(w)
-                if w == v:
-                    break
-            if len(comp) > 1:
-                out.append(sorted(comp))
-
+    state = {"index": {}, "low": {}, "stack": [], "on": set(), "out": []}
     for v in sorted(graph):
-        if v not in index:
-            visit(v)
-    return out
+        if v not in state["index"]:
+            _visit(graph, v, state)
+    return state["out"]
+
+
+def _visit(graph, v, st):
+    index, low, stack, on = st["index"], st["low"], st["stack"], st["on"]
+    index[v] = low[v] = len(index)
+    stack.append(v)
+    on.add(v)
+    for w in graph[v]:
+        if w not in index:
+            _visit(graph, w, st)
+            low[v] = min(low[v], low[w])
+        elif w in on:
+            low[v] = min(low[v], index[w])
+    if low[v] == index[v]:
+        comp = []
+        while True:
+            w = stack.pop()
+            on.discard(w)
+            comp.append(w)
+            if w == v:
+                break
+        if len(comp) > 1:
+            st["out"].append(sorted(comp))
 
 
 def test_no_import_cycle(graph):

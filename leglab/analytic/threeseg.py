@@ -516,6 +516,34 @@ class HopSetup:
     alpha0_deg: float = 90.0  # leg angle to the ground at touch-down
 
 
+def _rk4_point_mass(acc, pos, vel, dt):
+    """One classic RK4 step of (position, velocity) under the acceleration ``acc(p, v)``."""
+    k1v = acc(pos, vel)
+    k1x = vel
+    k2v = acc(pos + 0.5 * dt * k1x, vel + 0.5 * dt * k1v)
+    k2x = vel + 0.5 * dt * k1v
+    k3v = acc(pos + 0.5 * dt * k2x, vel + 0.5 * dt * k2v)
+    k3x = vel + 0.5 * dt * k2v
+    k4v = acc(pos + dt * k3x, vel + dt * k3v)
+    k4x = vel + dt * k3v
+    return (pos + dt / 6 * (k1x + 2 * k2x + 2 * k3x + k4x), vel + dt / 6 * (k1v + 2 * k2v + 2 * k3v + k4v))
+
+
+def _hop_energy(s, springs, ps, vs, cf, dt):
+    """Kinetic + potential + spring energy (J) per sample; RuntimeError if it drifts by more than 1 % (the leg is
+    conservative: RK4 at a sane dt drifts ~1e-14) or becomes non-finite."""
+    with np.errstate(over="ignore", invalid="ignore"):
+        energy = (0.5 * s.mass * (vs ** 2).sum(1) + s.mass * GRAVITY * ps[:, 1]
+                  + s.c23 * springs.energy(cf[:, 0], cf[:, 1]))
+        drift = float(np.max(np.abs(energy - energy[0])) / max(abs(energy[0]), 1e-12))
+    if not math.isfinite(drift) or drift > 0.01:
+        raise RuntimeError(("the hop diverged: its energy became non-finite" if not math.isfinite(drift) else
+                            f"the hop diverged: its energy changed by {100 * drift:.3g} % (the leg is conservative)")
+                           + " "
+                           f"with c23 = {s.c23:g} N m/rad, mass = {s.mass:g} kg and dt = {dt:g} s; lower c23 or dt")
+    return energy
+
+
 def simulate(setup: HopSetup = HopSetup(), *, dt: float = 1e-4, t_max: float = 1.0) -> HopResult:
     """A point mass on the massless three-segment leg: m r'' = F_leg + m g with the static torque equilibrium
     solved at every step (Eq. 1, Eqs. A7b-e, M01 = 0); RK4 at fixed ``dt``; contact ends when F_leg = 0.
@@ -562,21 +590,12 @@ def simulate(setup: HopSetup = HopSetup(), *, dt: float = 1e-4, t_max: float = 1
     t = 0.0
     contact = True
     first = True
+    def acc(p, v):
+        nonlocal config
+        f, _, _ = force(p, config)
+        return f / s.mass + np.array([0.0, -GRAVITY])
     while t < t_max:
-        def acc(p, v):
-            nonlocal config
-            f, _, _ = force(p, config)
-            return f / s.mass + np.array([0.0, -GRAVITY])
-        k1v = acc(pos, vel)
-        k1x = vel
-        k2v = acc(pos + 0.5 * dt * k1x, vel + 0.5 * dt * k1v)
-        k2x = vel + 0.5 * dt * k1v
-        k3v = acc(pos + 0.5 * dt * k2x, vel + 0.5 * dt * k2v)
-        k3x = vel + 0.5 * dt * k2v
-        k4v = acc(pos + dt * k3x, vel + dt * k3v)
-        k4x = vel + dt * k3v
-        pos = pos + dt / 6 * (k1x + 2 * k2x + 2 * k3x + k4x)
-        vel = vel + dt / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
+        pos, vel = _rk4_point_mass(acc, pos, vel, dt)
         t += dt
         f, config, fmag = force(pos, config)
         if not (np.all(np.isfinite(pos)) and np.all(np.isfinite(vel)) and math.isfinite(fmag)):
@@ -588,15 +607,7 @@ def simulate(setup: HopSetup = HopSetup(), *, dt: float = 1e-4, t_max: float = 1
             break
         first = False
     ts, ps, vs, fs, cf = map(np.array, (ts, ps, vs, fs, cf))
-    with np.errstate(over="ignore", invalid="ignore"):
-        energy = (0.5 * s.mass * (vs ** 2).sum(1) + s.mass * GRAVITY * ps[:, 1]
-                  + s.c23 * springs.energy(cf[:, 0], cf[:, 1]))
-        drift = float(np.max(np.abs(energy - energy[0])) / max(abs(energy[0]), 1e-12))
-    if not math.isfinite(drift) or drift > 0.01:   # the leg is conservative: RK4 at a sane dt drifts ~1e-14
-        raise RuntimeError(("the hop diverged: its energy became non-finite" if not math.isfinite(drift) else
-                            f"the hop diverged: its energy changed by {100 * drift:.3g} % (the leg is conservative)")
-                           + " "
-                           f"with c23 = {s.c23:g} N m/rad, mass = {s.mass:g} kg and dt = {dt:g} s; lower c23 or dt")
+    energy = _hop_energy(s, springs, ps, vs, cf, dt)
     return HopResult(
         model="threeseg", t=ts, grf=fs, com=ps, com_velocity=vs, joint_names=("ankle", "knee"), joint_angles=cf,
         contact_time=float(ts[-1]) if not contact else None, takeoff_velocity=vs[-1] if not contact else None,

@@ -52,9 +52,21 @@ def add_parser(sub) -> None:
 
 def run(args) -> int:
     from leglab import analysis
-    from leglab.jumpers import longjump
-    from leglab.optimization import longjump as longjump_opt
-    from leglab.outputs import render
+    video, figure, analysis_png = _check_outputs(args)
+    result, setup = _simulate(args, video)
+    stats = analysis.summary(result)
+    summary = _summary(args, result, setup, stats)
+    _write_pictures(args, result, stats, summary, video, figure, analysis_png)
+    summary.update(write_tables(args, result))
+    if args.json:
+        print(json.dumps(jsonable(summary), sort_keys=True))
+    else:
+        _print(args, result, stats, summary)
+    return 0
+
+
+def _check_outputs(args):
+    """(video, figure, analysis figure) paths, every output checked before any work."""
     video = None if args.no_video else args.out
     if args.out:   # the figure's default name is derived from it: check it first
         check_file_name("--out", args.out, ".mp4")
@@ -64,6 +76,7 @@ def run(args) -> int:
                 **table_outputs(args)})
     if video:
         video_backend()
+        from leglab.jumpers import longjump
         from leglab.outputs.render import frame_times
         try:
             # the longest jump simulated: contact up to LongJumpSetup.t_max, then the flight shown
@@ -71,6 +84,12 @@ def run(args) -> int:
             frame_times(longjump.LongJumpSetup.t_max + flight_bound, args.fps, args.speed)
         except ValueError as exc:
             raise UsageError(str(exc)) from None
+    return video, figure, analysis_png
+
+
+def _simulate(args, video):
+    """The jump (with the flight the video shows) and its setup; a jump without take-off is a RunError."""
+    from leglab.jumpers import longjump
     try:
         onsets = (longjump.load_onsets(args.onsets) if args.onsets
                   else longjump.stored_optimum(args.wobbling, kind=args.optimum))
@@ -78,20 +97,25 @@ def run(args) -> int:
         td = longjump.make_touchdown(velocities=args.touchdown_velocities)
         say(f"simulating the long jump ({'wobbling masses' if args.wobbling else 'rigid'}) ...")
         result = longjump.simulate(onsets, wobbling=args.wobbling, flight=0.0, heel=heel, touchdown=td)
-        if video and result.distance is not None:
-            flight = args.flight
-            if flight is None:   # until the COM is back at its take-off height (the ballistic 2 v_y / g)
-                flight = min(max(2.0 * float(result.takeoff_velocity[1]) / GRAVITY, 0.0), AUTO_FLIGHT_MAX)
-            if flight > 0.0:
-                result = longjump.simulate(onsets, wobbling=args.wobbling, flight=flight, heel=heel, touchdown=td)
+        flight = args.flight
+        if video and result.distance is not None and flight is None:
+            # until the COM is back at its take-off height (the ballistic 2 v_y / g)
+            flight = min(max(2.0 * float(result.takeoff_velocity[1]) / GRAVITY, 0.0), AUTO_FLIGHT_MAX)
+        if video and result.distance is not None and flight > 0.0:
+            result = longjump.simulate(onsets, wobbling=args.wobbling, flight=flight, heel=heel, touchdown=td)
     except ValueError as exc:
         raise UsageError(str(exc)) from None
     if result.distance is None:
         raise RunError(outcome(result, "0.4 s of contact"))
-    stats = analysis.summary(result)
-    setup = longjump.LongJumpSetup(dict(result.inputs["onsets"]), args.wobbling, touchdown=td, heel=heel)
+    return result, longjump.LongJumpSetup(dict(result.inputs["onsets"]), args.wobbling, touchdown=td, heel=heel)
+
+
+def _summary(args, result, setup, stats) -> dict:
+    from leglab import analysis
+    from leglab.jumpers import longjump
+    from leglab.optimization import longjump as longjump_opt
     on_bound = longjump_opt.optimum_bounds(setup.onsets, longjump.preactivation_limits(setup), result.contact_time)
-    summary = {
+    return {
         "distance_m": result.distance, "contact_time_s": result.contact_time,
         "takeoff_angle_deg": result.takeoff_angle_deg, "takeoff_speed_m_s": result.takeoff_speed,
         **{k: stats[k] for k in ("passive_peak_N", "passive_peak_time_s", "active_peak_N", "active_peak_time_s",
@@ -103,8 +127,14 @@ def run(args) -> int:
         "wobbling": args.wobbling, "onsets": result.inputs["onsets"], "video": None, "figure": None,
         "analysis_figure": None,
     }
+
+
+def _write_pictures(args, result, stats, summary, video, figure, analysis_png) -> None:
+    """The video and the two figures, their paths into ``summary``."""
+    from leglab.jumpers import longjump
+    from leglab.outputs import figures, render
     if video:
-        model = longjump.build_model(wobbling=args.wobbling, heel=heel)
+        model = longjump.build_model(wobbling=args.wobbling, heel={"mode": args.heel})
         ball = model.site("ball").id
         summary["video"] = render.render_video(model, result, video, speed=args.speed, fps=args.fps,
                                                grf_point=lambda m, d: d.site_xpos[ball].copy(), progress=True,
@@ -115,30 +145,27 @@ def run(args) -> int:
         stance = result.t <= result.contact_time + 0.005
         summary["figure"] = render.grf_figure(result, figure, peaks=peaks, t_max=float(result.t[stance][-1]),
                                               title=f"long jump take-off ({'wobbling' if args.wobbling else 'rigid'})")
-        from leglab.outputs import figures
         summary["analysis_figure"] = figures.longjump_analysis_figure(result, analysis_png)
-    summary.update(write_tables(args, result))
-    if args.json:
-        print(json.dumps(jsonable(summary), sort_keys=True))
-    else:
-        print(f"long jump take-off ({'with' if args.wobbling else 'no'} wobbling masses)")
-        print(f"  distance        {result.distance:7.3f} m (from the ball at take-off, ch. IV Eq. A10)")
-        print(f"  contact time    {result.contact_time * 1e3:7.1f} ms")
-        print(f"  take-off        {result.takeoff_speed:7.3f} m/s at {result.takeoff_angle_deg:.1f} deg")
-        for name in ("passive", "active"):
-            v, t = stats[f"{name}_peak_N"], stats[f"{name}_peak_time_s"]
-            print(f"  {name} peak    " + ("   none" if v is None else f"{v:7.0f} N at {t * 1e3:.1f} ms"))
-        if stats["k_act_N_per_m"] is not None:
-            print(f"  k_ACT, STV      {stats['k_act_N_per_m'] / 1e3:7.1f} kN/m, {stats['stv'] * 100:.1f} %")
-        print(f"  knee, ankle     {stats['knee_flexion_deg']:7.1f} deg, {stats['ankle_flexion_deg']:.1f} deg flexion")
-        heel_iv = summary["heel_load_interval_s"]
-        print("  heel loaded     " + ("  never" if heel_iv is None else
-                                      f"{heel_iv[0] * 1e3:7.1f} to {heel_iv[1] * 1e3:.1f} ms"))
-        pre = {m: n for m, n in summary["preactivation"].items() if n > 0}
-        print("  preactivation   " + (", ".join(f"{m} {n:.3f}" for m, n in pre.items()) or "none"))
-        for line in on_bound:
-            print(f"  warning: optimum on a bound: {line}")
-        for key in ("video", "figure", "analysis_figure", "sto", "mot", "csv"):
-            if summary[key]:
-                print(f"  {key:15s} {summary[key]}")
-    return 0
+
+
+def _print(args, result, stats, summary) -> None:
+    print(f"long jump take-off ({'with' if args.wobbling else 'no'} wobbling masses)")
+    print(f"  distance        {result.distance:7.3f} m (from the ball at take-off, ch. IV Eq. A10)")
+    print(f"  contact time    {result.contact_time * 1e3:7.1f} ms")
+    print(f"  take-off        {result.takeoff_speed:7.3f} m/s at {result.takeoff_angle_deg:.1f} deg")
+    for name in ("passive", "active"):
+        v, t = stats[f"{name}_peak_N"], stats[f"{name}_peak_time_s"]
+        print(f"  {name} peak    " + ("   none" if v is None else f"{v:7.0f} N at {t * 1e3:.1f} ms"))
+    if stats["k_act_N_per_m"] is not None:
+        print(f"  k_ACT, STV      {stats['k_act_N_per_m'] / 1e3:7.1f} kN/m, {stats['stv'] * 100:.1f} %")
+    print(f"  knee, ankle     {stats['knee_flexion_deg']:7.1f} deg, {stats['ankle_flexion_deg']:.1f} deg flexion")
+    heel_iv = summary["heel_load_interval_s"]
+    print("  heel loaded     " + ("  never" if heel_iv is None else
+                                  f"{heel_iv[0] * 1e3:7.1f} to {heel_iv[1] * 1e3:.1f} ms"))
+    pre = {m: n for m, n in summary["preactivation"].items() if n > 0}
+    print("  preactivation   " + (", ".join(f"{m} {n:.3f}" for m, n in pre.items()) or "none"))
+    for line in summary["optimum_on_bound"]:
+        print(f"  warning: optimum on a bound: {line}")
+    for key in ("video", "figure", "analysis_figure", "sto", "mot", "csv"):
+        if summary[key]:
+            print(f"  {key:15s} {summary[key]}")

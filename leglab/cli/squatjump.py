@@ -39,19 +39,8 @@ def add_parser(sub) -> None:
 def run(args) -> int:
     from leglab.jumpers import squatjump
     from leglab.outputs import render
-    outputs(**{"--out": (args.out, ".mp4"), "--figure": (args.figure, ".png"), **table_outputs(args)})
-    if args.out:
-        video_backend()
-        try:   # every frame cap before the simulation: the video shows t_end seconds
-            render.frame_times(args.t_end, args.fps, args.speed)
-        except ValueError as exc:
-            raise UsageError(str(exc)) from None
-    kwargs = squatjump.reference_inputs(args.reference)
-    kwargs.update(variant=args.variant or kwargs["variant"])
-    if args.onsets:
-        kwargs["onsets"] = load_onsets(args.onsets)
-    if args.static_start:
-        kwargs.pop("stim0"), kwargs.pop("lce0")
+    _check_outputs(args)
+    kwargs = _inputs(args)
     say(f"simulating the squat jump ({kwargs['variant']}) ...")
     try:
         result = squatjump.simulate(**kwargs, t_end=args.t_end)
@@ -71,18 +60,44 @@ def run(args) -> int:
     if args.json:
         print(json.dumps(summary, sort_keys=True))
     else:
-        print(f"squat jump ({kwargs['variant']}, segment set {kwargs['segments']}, posture {kwargs['posture']})")
-        if result.takeoff_time is None:
-            print(f"  no take-off before t = {args.t_end} s")
-        else:
-            print(f"  take-off        {result.takeoff_time * 1e3:8.1f} ms")
-            print(f"  take-off COM y  {result.takeoff_com[1]:8.4f} m, v_y {result.takeoff_velocity[1]:.4f} m/s")
-            print(f"  apex height     {result.apex_height:8.4f} m (COM above the toe level)")
-        print(f"  peak Fy         {result.peak_grf_y:8.1f} N at {result.peak_grf_y_time * 1e3:.1f} ms")
-        if result.scalars.get("limit_active_in_stance"):
-            print("  warning: a joint reached its range limit before take-off (the joint stops carried load); the "
-                  "jump is not a muscle-driven one")
-        for key in ("video", "figure", "sto", "mot", "csv"):
-            if summary[key]:
-                print(f"  {key:15s} {summary[key]}")
+        _print(args, kwargs, result, summary)
     return 0
+
+
+def _check_outputs(args) -> None:
+    from leglab.outputs import render
+    outputs(**{"--out": (args.out, ".mp4"), "--figure": (args.figure, ".png"), **table_outputs(args)})
+    if args.out:
+        video_backend()
+        try:   # every frame cap before the simulation: the video shows t_end seconds
+            render.frame_times(args.t_end, args.fps, args.speed)
+        except ValueError as exc:
+            raise UsageError(str(exc)) from None
+
+
+def _inputs(args) -> dict:
+    from leglab.jumpers import squatjump
+    kwargs = squatjump.reference_inputs(args.reference)
+    kwargs.update(variant=args.variant or kwargs["variant"])
+    if args.onsets:
+        kwargs["onsets"] = load_onsets(args.onsets)
+    if args.static_start:
+        kwargs.pop("stim0"), kwargs.pop("lce0")
+    return kwargs
+
+
+def _print(args, kwargs, result, summary) -> None:
+    print(f"squat jump ({kwargs['variant']}, segment set {kwargs['segments']}, posture {kwargs['posture']})")
+    if result.takeoff_time is None:
+        print(f"  no take-off before t = {args.t_end} s")
+    else:
+        print(f"  take-off        {result.takeoff_time * 1e3:8.1f} ms")
+        print(f"  take-off COM y  {result.takeoff_com[1]:8.4f} m, v_y {result.takeoff_velocity[1]:.4f} m/s")
+        print(f"  apex height     {result.apex_height:8.4f} m (COM above the toe level)")
+    print(f"  peak Fy         {result.peak_grf_y:8.1f} N at {result.peak_grf_y_time * 1e3:.1f} ms")
+    if result.scalars.get("limit_active_in_stance"):
+        print("  warning: a joint reached its range limit before take-off (the joint stops carried load); the "
+              "jump is not a muscle-driven one")
+    for key in ("video", "figure", "sto", "mot", "csv"):
+        if summary[key]:
+            print(f"  {key:15s} {summary[key]}")

@@ -328,24 +328,9 @@ def optimize(onsets0: Mapping[str, float] | None = None, *, method: str = "globa
             raise ValueError(f"passive_peak_max = {passive_peak_max}: the constrained search runs on engine='planar' "
                              f"(engine = {engine!r})")
         objective = PassivePeakLimited(distance, passive_peak_max)
-    if method == "global":
-        n_starts = number("n_starts", n_starts, 1, 1000, integer=True)
-        per_start = number("max_evaluations", max_evaluations, MIN_PER_START * n_starts, None, integer=True,
-                           note=f" (at least {MIN_PER_START} per start, {n_starts} starts)") // n_starts
-        limits0 = preactivation_limits(distance.setup, timestep)
-        res = multistart(SearchObjective(objective, limits0), -np.ones(len(MUSCLES)), np.ones(len(MUSCLES)),
-                         n_starts=n_starts, evaluations_per_start=per_start - per_start // 5,
-                         polish_evaluations=per_start // 5, seed=seed, progress=progress, desc=desc,
-                         executor=executor, max_workers=max_workers, popsize=GLOBAL_POPSIZE)
-        res.starts = [(v, onsets_from_search(u, limits0)) for v, u in res.starts]
-        res.x = np.array([onsets_from_search(res.x, limits0)[m] for m in MUSCLES])
-    else:
-        x0 = np.array([onsets0[m] for m in MUSCLES])
-        # Nelder-Mead as the thesis ran it: MATLAB fmins' simplex (+5 % per coordinate) and tolerances (1e-4)
-        fmins = method == "nelder-mead"
-        res = maximize(objective, x0, method=method, max_evaluations=max_evaluations,
-                       initial_step=None if fmins else 0.05, xatol=1e-4, fatol=1e-4 if fmins else 1e-6,
-                       progress=progress, desc=desc, seed=seed, executor=executor, max_workers=max_workers)
+    run_search = _global_search if method == "global" else _local_search
+    res = run_search(objective, distance, onsets0, method, max_evaluations, timestep, seed, executor, max_workers,
+                     n_starts, progress, desc)
     if res.value <= -1.0:
         raise ValueError(f"no feasible onset set found in {res.n_evaluations} simulations from onsets0 = {onsets0} "
                          f"(every jump failed, had an infeasible preactivation"
@@ -378,12 +363,41 @@ def optimize(onsets0: Mapping[str, float] | None = None, *, method: str = "globa
     return res
 
 
+def _global_search(objective, distance, onsets0, method, max_evaluations, timestep, seed, executor, max_workers,
+                   n_starts, progress, desc):
+    """:func:`~leglab.optimization.search.multistart` in the scaled variables; ``res.x`` and the starts as onsets."""
+    n_starts = number("n_starts", n_starts, 1, 1000, integer=True)
+    per_start = number("max_evaluations", max_evaluations, MIN_PER_START * n_starts, None, integer=True,
+                       note=f" (at least {MIN_PER_START} per start, {n_starts} starts)") // n_starts
+    limits0 = preactivation_limits(distance.setup, timestep)
+    res = multistart(SearchObjective(objective, limits0), -np.ones(len(MUSCLES)), np.ones(len(MUSCLES)),
+                     n_starts=n_starts, evaluations_per_start=per_start - per_start // 5,
+                     polish_evaluations=per_start // 5, seed=seed, progress=progress, desc=desc,
+                     executor=executor, max_workers=max_workers, popsize=GLOBAL_POPSIZE)
+    res.starts = [(v, onsets_from_search(u, limits0)) for v, u in res.starts]
+    res.x = np.array([onsets_from_search(res.x, limits0)[m] for m in MUSCLES])
+    return res
+
+
+def _local_search(objective, distance, onsets0, method, max_evaluations, timestep, seed, executor, max_workers,
+                  n_starts, progress, desc):
+    """Nelder-Mead as the thesis ran it (MATLAB fmins' simplex, +5 % per coordinate, tolerances 1e-4) or CMA-ES on
+    the raw switch times from ``onsets0``."""
+    x0 = np.array([onsets0[m] for m in MUSCLES])
+    fmins = method == "nelder-mead"
+    return maximize(objective, x0, method=method, max_evaluations=max_evaluations,
+                    initial_step=None if fmins else 0.05, xatol=1e-4, fatol=1e-4 if fmins else 1e-6,
+                    progress=progress, desc=desc, seed=seed, executor=executor, max_workers=max_workers)
+
+
 #: first rollout window (s) of :func:`batch_distances`: a little above the stored optimum's 90 ms contact; jumps
 #: still in contact at its end are rolled out again from touch-down over windows 1.5x longer, up to t_max
 #: (continuing from the saved state would lose MuJoCo's constraint warm start and change the last bits)
 BATCH_WINDOW = 0.11
 #: the most threads a batch may use
 MAX_THREADS = 256
+#: the state ``mujoco.rollout`` takes and returns
+ROLLOUT_STATE = mujoco.mjtState.mjSTATE_FULLPHYSICS
 
 
 def batch_distances(onsets_list: Sequence[Mapping[str, float]], *, engine: str = "mujoco", nthread: int = 2,
@@ -424,16 +438,36 @@ def batch_distances(onsets_list: Sequence[Mapping[str, float]], *, engine: str =
 
 
 def _rollout_distances(onsets_list, nthread, window, setup, timestep) -> list:
-    def single(onsets):
-        return LongJumpRun(replace(setup, onsets=onsets), timestep).run().distance
-    import mujoco.rollout as rollout
     if resolve_backend("native") != "native":
-        return [single(o) for o in onsets_list]
+        return [_single_distance(setup, o, timestep) for o in onsets_list]
     runs = LongJumpRun(replace(setup, onsets=dict(ALL_OFF)), timestep)  # every set gets its own onsets below
     m = runs.model
-    dt = m.opt.timestep
-    n_max = int(round((setup.t_max + setup.flight) / dt))
-    spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
+    n_max = runs.n_steps()
+    valid, trajs, controls = _touchdown_states(runs, onsets_list)
+    out = [None] * len(trajs)
+    datas = [mujoco.MjData(m) for _ in range(max(1, nthread))]
+    pending, alone = list(range(len(trajs))), []
+    first = max(3, int(round(window / m.opt.timestep)))
+    windows = sorted({min(n_max, int(first * 1.5 ** i)) for i in range(12)})  # growing, up to t_max
+    for nstep in windows:
+        if not pending:
+            break
+        pending = _rollout_window(runs, datas, pending, trajs, controls, nstep, n_max, out, alone)
+    feasible = [o for o, v in zip(onsets_list, valid) if v]
+    for b in alone:  # outside the callbacks: a recorded run compiles its own model
+        out[b] = _single_distance(setup, feasible[b], timestep)
+    it = iter(out)
+    return [next(it) if v else None for v in valid]
+
+
+def _single_distance(setup, onsets, timestep):
+    """The recorded run's distance of one onset set (the batch's fallback)."""
+    return LongJumpRun(replace(setup, onsets=onsets), timestep).run().distance
+
+
+def _touchdown_states(runs, onsets_list):
+    """(valid flags, touch-down state rows, control tables) of the feasible sets (``FULLPHYSICS`` states)."""
+    m = runs.model
     trajs, controls, valid = [], [], []
     for onsets in onsets_list:
         runs.set_onsets(onsets, checked=True)
@@ -443,46 +477,37 @@ def _rollout_distances(onsets_list, nthread, window, setup, timestep) -> list:
             valid.append(False)
             continue
         valid.append(True)
-        s0 = np.empty(mujoco.mj_stateSize(m, spec))
-        mujoco.mj_getState(m, runs.data, s0, spec)
-        trajs.append([s0[None, :]])
+        s0 = np.empty(mujoco.mj_stateSize(m, ROLLOUT_STATE))
+        mujoco.mj_getState(m, runs.data, s0, ROLLOUT_STATE)
+        trajs.append(s0[None, :])
         controls.append(runs.control_table())
-    out = [None] * len(trajs)
-    lay = layout(m)
-    nq, nv = m.nq, m.nv
-    datas = [mujoco.MjData(m) for _ in range(max(1, nthread))]
-    feasible = [o for o, v in zip(onsets_list, valid) if v]
-    pending = list(range(len(trajs)))
-    alone = []
-    first = max(3, int(round(window / dt)))
-    windows = sorted({min(n_max, int(first * 1.5 ** i)) for i in range(12)})  # growing, up to t_max
-    for nstep in windows:
-        if not pending:
-            break
-        state0 = np.array([trajs[b][0][0] for b in pending])
-        ctrl = np.array([controls[b][:nstep] for b in pending])
-        with hill_callbacks("native"):
-            states, _ = rollout.rollout(m, datas, state0, ctrl, nstep=nstep)
-        still = []
-        with hill_callbacks("native"):
-            for row, b in enumerate(pending):
-                # sample k of the recorded run is the state at time k dt: sample 0 = the touch-down state
-                traj = np.vstack([trajs[b][0], states[row]])
-                qpos, qvel = traj[:, 1:1 + nq], traj[:, 1 + nq:1 + nq + nv]
-                fy = passive.grf_y_series(lay, np.ascontiguousarray(qpos), np.ascontiguousarray(qvel), m.numeric_data)
-                k = first_takeoff(np.arange(traj.shape[0]) * dt, fy, MIN_CONTACT)
-                if k < 0 or not np.all(np.isfinite(traj)):
-                    if nstep < n_max and np.all(np.isfinite(traj)):
-                        still.append(b)
-                    else:  # no take-off within t_max, or diverged: the recorded run says which (below)
-                        alone.append(b)
-                    continue
-                if k < 3:
-                    alone.append(b)
-                    continue
-                out[b] = runs.distance_of(runs.crossing_from_states(traj[k - 2:k], k, controls[b], spec))
-        pending = still
-    for b in alone:  # outside the callbacks: a recorded run compiles its own model
-        out[b] = single(feasible[b])
-    it = iter(out)
-    return [next(it) if v else None for v in valid]
+    return valid, trajs, controls
+
+
+def _rollout_window(runs, datas, pending, trajs, controls, nstep, n_max, out, alone) -> list:
+    """Roll the pending sets out for ``nstep`` steps from touch-down; fill ``out`` where take-off was found, append
+    to ``alone`` those the recorded run must decide; return those still in contact."""
+    import mujoco.rollout as rollout
+    m = runs.model
+    dt = m.opt.timestep
+    lay, nq, nv = layout(m), m.nq, m.nv
+    state0 = np.array([trajs[b][0] for b in pending])
+    ctrl = np.array([controls[b][:nstep] for b in pending])
+    with hill_callbacks("native"):
+        states, _ = rollout.rollout(m, datas, state0, ctrl, nstep=nstep)
+    still = []
+    with hill_callbacks("native"):
+        for row, b in enumerate(pending):
+            # sample k of the recorded run is the state at time k dt: sample 0 = the touch-down state
+            traj = np.vstack([trajs[b], states[row]])
+            finite = bool(np.all(np.isfinite(traj)))
+            qpos, qvel = traj[:, 1:1 + nq], traj[:, 1 + nq:1 + nq + nv]
+            fy = passive.grf_y_series(lay, np.ascontiguousarray(qpos), np.ascontiguousarray(qvel), m.numeric_data)
+            k = first_takeoff(np.arange(traj.shape[0]) * dt, fy, MIN_CONTACT) if finite else -1
+            if k < 0:   # still in contact, or no take-off within t_max / diverged: the recorded run says which
+                (still if finite and nstep < n_max else alone).append(b)
+            elif k < 3:
+                alone.append(b)
+            else:
+                out[b] = runs.distance_of(runs.crossing_from_states(traj[k - 2:k], k, controls[b], ROLLOUT_STATE))
+    return still

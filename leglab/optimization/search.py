@@ -162,67 +162,78 @@ def maximize(objective: Callable[[np.ndarray], float], x0: np.ndarray, *, method
     if not np.all(np.isfinite(x0)):
         raise ValueError(f"x0 = {x0.tolist()} must be finite")
     max_evaluations = number("max_evaluations", max_evaluations, 1, None, integer=True)
+    choice("method", method, METHODS)
     track = _Tracker(objective, max_evaluations, progress, desc)
     try:
         if method == "nelder-mead":
-            from scipy.optimize import minimize
-            if initial_step is None:  # fmins' (and scipy's) own simplex: +5 % of each non-zero coordinate, 0.00025
-                simplex = np.vstack([x0] + [x0 + (0.05 * x0[i] if x0[i] != 0 else 0.00025) * e
-                                            for i, e in enumerate(np.eye(x0.size))])
-            else:
-                simplex = np.vstack([x0] + [x0 + initial_step * e for e in np.eye(x0.size)])
-            nm_bounds = None
-            if bounds is not None:
-                lo, hi = (np.broadcast_to(np.asarray(b, float), x0.shape) for b in bounds)
-                # a vertex outside the box is reflected inside (scipy would clip it onto the bound, collapsing it)
-                simplex = np.where(simplex > hi, 2 * x0 - simplex, simplex)
-                simplex = np.where(simplex < lo, 2 * x0 - simplex, simplex)
-                nm_bounds = list(zip(lo, hi))
-            try:
-                res = minimize(lambda x: -track(x), x0, method="Nelder-Mead", bounds=nm_bounds,
-                               options=dict(maxfev=max_evaluations, xatol=xatol, fatol=fatol, initial_simplex=simplex))
-                message = str(res.message)
-            except _BudgetReached:
-                message = f"evaluation budget of {max_evaluations} reached"
-        elif method == "cma":
-            try:
-                import cma
-            except ImportError as exc:  # pragma: no cover - cma is an optional dependency
-                raise ImportError("method='cma' needs the 'cma' package: pip install cma") from exc
-            from leglab.util.parallel import executor_context
-            # cma samples from numpy's global RNG by default, which anything else in the process (the objective,
-            # another library's thread) can advance; a private stream with the same seed keeps runs reproducible
-            # (the same numbers as np.random.seed(seed + 1) followed by np.random.randn).
-            rng = np.random.RandomState(seed + 1)
-            opts = {"seed": math.nan, "randn": rng.randn, "maxfevals": max_evaluations, "verbose": -9, "tolx": xatol}
-            if popsize:
-                opts["popsize"] = popsize
-            if bounds is not None:
-                opts["bounds"] = [np.broadcast_to(np.asarray(b, float), x0.shape).tolist() for b in bounds]
-            es = cma.CMAEvolutionStrategy(x0, initial_step, opts)
-            if executor == "rollout":
-                if not hasattr(objective, "batch"):
-                    raise ValueError("executor='rollout' needs an objective with a batch() method")
-                ctx = contextlib.nullcontext("rollout")
-            else:
-                ctx = executor_context(executor, max_workers)
-            message = ""
-            with ctx as ex:
-                while not es.stop():
-                    xs = es.ask()
-                    remaining = max_evaluations - track.n
-                    if len(xs) > remaining:  # the budget is a hard limit: evaluate what it allows, then stop
-                        if remaining > 0:
-                            track.batch(xs[:remaining], ex, nthread=max_workers)
-                        message = f"evaluation budget of {max_evaluations} reached"
-                        break
-                    es.tell(xs, [-v for v in track.batch(xs, ex, nthread=max_workers)])
-            message = message or str(es.stop())
+            message = _nelder_mead(track, x0, max_evaluations, initial_step, xatol, fatol, bounds)
         else:
-            choice("method", method, METHODS)
+            message = _cma(track, objective, x0, max_evaluations, initial_step, xatol, seed, executor, max_workers,
+                           popsize, bounds)
     finally:
         track.close()
     return OptimizationResult(track.best_x, track.best, track.n, method, track.history, message)
+
+
+def _nelder_mead(track, x0, max_evaluations, initial_step, xatol, fatol, bounds) -> str:
+    """scipy's Nelder-Mead on -objective from the simplex :func:`maximize` describes; returns its message."""
+    from scipy.optimize import minimize
+    if initial_step is None:  # fmins' (and scipy's) own simplex: +5 % of each non-zero coordinate, 0.00025
+        simplex = np.vstack([x0] + [x0 + (0.05 * x0[i] if x0[i] != 0 else 0.00025) * e
+                                    for i, e in enumerate(np.eye(x0.size))])
+    else:
+        simplex = np.vstack([x0] + [x0 + initial_step * e for e in np.eye(x0.size)])
+    nm_bounds = None
+    if bounds is not None:
+        lo, hi = (np.broadcast_to(np.asarray(b, float), x0.shape) for b in bounds)
+        # a vertex outside the box is reflected inside (scipy would clip it onto the bound, collapsing it)
+        simplex = np.where(simplex > hi, 2 * x0 - simplex, simplex)
+        simplex = np.where(simplex < lo, 2 * x0 - simplex, simplex)
+        nm_bounds = list(zip(lo, hi))
+    try:
+        res = minimize(lambda x: -track(x), x0, method="Nelder-Mead", bounds=nm_bounds,
+                       options=dict(maxfev=max_evaluations, xatol=xatol, fatol=fatol, initial_simplex=simplex))
+        return str(res.message)
+    except _BudgetReached:
+        return f"evaluation budget of {max_evaluations} reached"
+
+
+def _cma(track, objective, x0, max_evaluations, sigma0, xatol, seed, executor, max_workers, popsize, bounds) -> str:
+    """CMA-ES (the ``cma`` package) on -objective, populations on ``executor``; returns its stop message."""
+    try:
+        import cma
+    except ImportError as exc:  # pragma: no cover - cma is an optional dependency
+        raise ImportError("method='cma' needs the 'cma' package: pip install cma") from exc
+    # cma samples from numpy's global RNG by default, which anything else in the process (the objective,
+    # another library's thread) can advance; a private stream with the same seed keeps runs reproducible
+    # (the same numbers as np.random.seed(seed + 1) followed by np.random.randn).
+    rng = np.random.RandomState(seed + 1)
+    opts = {"seed": math.nan, "randn": rng.randn, "maxfevals": max_evaluations, "verbose": -9, "tolx": xatol}
+    if popsize:
+        opts["popsize"] = popsize
+    if bounds is not None:
+        opts["bounds"] = [np.broadcast_to(np.asarray(b, float), x0.shape).tolist() for b in bounds]
+    es = cma.CMAEvolutionStrategy(x0, sigma0, opts)
+    with _population_executor(objective, executor, max_workers) as ex:
+        while not es.stop():
+            xs = es.ask()
+            remaining = max_evaluations - track.n
+            if len(xs) > remaining:  # the budget is a hard limit: evaluate what it allows, then stop
+                if remaining > 0:
+                    track.batch(xs[:remaining], ex, nthread=max_workers)
+                return f"evaluation budget of {max_evaluations} reached"
+            es.tell(xs, [-v for v in track.batch(xs, ex, nthread=max_workers)])
+    return str(es.stop())
+
+
+def _population_executor(objective, executor, max_workers):
+    """Where CMA-ES populations run: ``"rollout"`` (the objective's own ``batch``) or an executor context."""
+    from leglab.util.parallel import executor_context
+    if executor == "rollout":
+        if not hasattr(objective, "batch"):
+            raise ValueError("executor='rollout' needs an objective with a batch() method")
+        return contextlib.nullcontext("rollout")
+    return executor_context(executor, max_workers)
 
 
 def multistart(objective: Callable[[np.ndarray], float], lower: np.ndarray, upper: np.ndarray, *, n_starts: int = 6,

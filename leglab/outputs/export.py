@@ -154,6 +154,26 @@ def read_storage(path: str | os.PathLike) -> tuple[dict, list, np.ndarray]:
     path = Path(path)
     name = f"storage file {str(path)!r}"
     text = read_text(path, "storage file").splitlines()
+    header, i = _storage_header(text, name)
+    rows = [(n + 1, ln) for n, ln in enumerate(text[i + 1:], start=i + 1) if ln.strip()]
+    if not rows:
+        raise ValueError(f"{name} has no column labels after 'endheader' (line {i + 1})")
+    labels = _cells(rows[0][1])
+    data = np.array([_storage_row(name, line_no, ln, len(labels)) for line_no, ln in rows[1:]],
+                    float).reshape(-1, len(labels))
+    for key, n in (("nRows", data.shape[0]), ("nColumns", data.shape[1])):
+        if key in header:
+            try:
+                stated = int(header[key])
+            except ValueError:
+                raise ValueError(f"{name}: header {key}={header[key][:40]!r} is not a whole number") from None
+            if stated != n:
+                raise ValueError(f"{name}: header {key}={stated} but the table has {n}")
+    return header, labels, data
+
+
+def _storage_header(text: list, name: str) -> tuple[dict, int]:
+    """(``key=value`` header, index of the ``endheader`` line); the legacy ``datarows N`` / ``datacolumns N`` too."""
     header, i = {}, 0
     while i < len(text) and text[i].strip() != "endheader":
         line = text[i].strip()
@@ -165,30 +185,22 @@ def read_storage(path: str | os.PathLike) -> tuple[dict, list, np.ndarray]:
         i += 1
     if i == len(text):
         raise ValueError(f"{name} has no 'endheader' line")
-    rows = [(n + 1, ln) for n, ln in enumerate(text[i + 1:], start=i + 1) if ln.strip()]
-    if not rows:
-        raise ValueError(f"{name} has no column labels after 'endheader' (line {i + 1})")
-    split = (lambda ln: ln.split("\t") if "\t" in ln else ln.split())
-    labels = split(rows[0][1])
-    values = []
-    for line_no, ln in rows[1:]:
-        cells = split(ln)
-        if len(cells) != len(labels):
-            raise ValueError(f"{name}, line {line_no}: {len(cells)} values for {len(labels)} columns "
-                             "(a truncated or garbled row)")
-        try:
-            values.append([float(x) for x in cells])
-        except ValueError:
-            bad = next(x for x in cells if not _is_number(x))
-            what = "an empty value (a truncated row)" if not bad.strip() else f"{bad[:40]!r} is not a number"
-            raise ValueError(f"{name}, line {line_no}: {what}") from None
-    data = np.array(values, float).reshape(-1, len(labels))
-    for key, n in (("nRows", data.shape[0]), ("nColumns", data.shape[1])):
-        if key in header:
-            try:
-                stated = int(header[key])
-            except ValueError:
-                raise ValueError(f"{name}: header {key}={header[key][:40]!r} is not a whole number") from None
-            if stated != n:
-                raise ValueError(f"{name}: header {key}={stated} but the table has {n}")
-    return header, labels, data
+    return header, i
+
+
+def _cells(line: str) -> list:
+    return line.split("\t") if "\t" in line else line.split()
+
+
+def _storage_row(name: str, line_no: int, line: str, n_labels: int) -> list:
+    """One data row as floats, or a ValueError naming the file, the line and what is wrong."""
+    cells = _cells(line)
+    if len(cells) != n_labels:
+        raise ValueError(f"{name}, line {line_no}: {len(cells)} values for {n_labels} columns "
+                         "(a truncated or garbled row)")
+    try:
+        return [float(x) for x in cells]
+    except ValueError:
+        bad = next(x for x in cells if not _is_number(x))
+        what = "an empty value (a truncated row)" if not bad.strip() else f"{bad[:40]!r} is not a number"
+        raise ValueError(f"{name}, line {line_no}: {what}") from None

@@ -39,16 +39,30 @@ def _residual(kind, x, p, l_mtc, v_rel, l_rel, need):
 
 
 @_jit
+def _brent_step(xpre, xcur, xblk, fpre, fcur, fblk, spre, scur, delta, sbis):
+    """(spre, scur): Brent's next step -- inverse quadratic / secant interpolation where it is safe, else
+    bisection (SciPy's brentq, step for step)."""
+    if abs(spre) > delta and abs(fcur) < abs(fpre):
+        if xpre == xblk:
+            stry = -fcur * (xcur - xpre) / (fcur - fpre)
+        else:
+            dpre = (fpre - fcur) / (xpre - xcur)
+            dblk = (fblk - fcur) / (xblk - xcur)
+            stry = -fcur * (fblk * dblk - fpre * dpre) / (dblk * dpre * (fblk - fpre))
+        if 2.0 * abs(stry) < min(abs(spre), 3.0 * abs(sbis) - delta):
+            return scur, stry
+    return sbis, sbis
+
+
+@_jit
 def _brentq(kind, xa, xb, xtol, p, l_mtc, v_rel, l_rel, need):
     """Root of :func:`_residual` in [xa, xb]: SciPy's brentq, step for step (maxiter 100); NaN without a sign change."""
     xpre, xcur = xa, xb
     xblk, fblk, spre, scur = 0.0, 0.0, 0.0, 0.0
     fpre = _residual(kind, xpre, p, l_mtc, v_rel, l_rel, need)
     fcur = _residual(kind, xcur, p, l_mtc, v_rel, l_rel, need)
-    if fpre == 0.0:
-        return xpre
-    if fcur == 0.0:
-        return xcur
+    if fpre == 0.0 or fcur == 0.0:
+        return xpre if fpre == 0.0 else xcur
     if (fpre < 0.0) == (fcur < 0.0):
         return math.nan
     for _ in range(100):
@@ -62,24 +76,9 @@ def _brentq(kind, xa, xb, xtol, p, l_mtc, v_rel, l_rel, need):
         sbis = (xblk - xcur) / 2.0
         if fcur == 0.0 or abs(sbis) < delta:
             return xcur
-        if abs(spre) > delta and abs(fcur) < abs(fpre):
-            if xpre == xblk:
-                stry = -fcur * (xcur - xpre) / (fcur - fpre)
-            else:
-                dpre = (fpre - fcur) / (xpre - xcur)
-                dblk = (fblk - fcur) / (xblk - xcur)
-                stry = -fcur * (fblk * dblk - fpre * dpre) / (dblk * dpre * (fblk - fpre))
-            if 2.0 * abs(stry) < min(abs(spre), 3.0 * abs(sbis) - delta):
-                spre, scur = scur, stry
-            else:
-                spre, scur = sbis, sbis
-        else:
-            spre, scur = sbis, sbis
+        spre, scur = _brent_step(xpre, xcur, xblk, fpre, fcur, fblk, spre, scur, delta, sbis)
         xpre, fpre = xcur, fcur
-        if abs(scur) > delta:
-            xcur += scur
-        else:
-            xcur += delta if sbis > 0.0 else -delta
+        xcur += scur if abs(scur) > delta else (delta if sbis > 0.0 else -delta)
         fcur = _residual(kind, xcur, p, l_mtc, v_rel, l_rel, need)
     return xcur
 
