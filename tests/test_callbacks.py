@@ -10,12 +10,6 @@ from leglab.sim import engine
 REF = squatjump.reference_inputs("casius2013")
 
 
-@pytest.mark.slow
-def test_callbacks_removed_after_simulation():
-    squatjump.simulate(**REF, t_end=0.05)
-    assert not engine.installed()
-
-
 def test_callbacks_removed_after_an_exception(monkeypatch):
     def boom(*args):
         raise ZeroDivisionError("injected")
@@ -119,6 +113,8 @@ def test_native_and_python_callbacks_give_the_same_trajectories():
 
 
 def test_native_callbacks_are_removed_and_other_models_still_compile(backend):
+    """After a simulation of either backend nothing is installed (conftest checks that after every test) and, what
+    only this test shows, a model compiles again (a compile with leglab's callbacks installed fails)."""
     squatjump.simulate(**REF, t_end=0.05, backend=backend)
     assert not engine.installed()
     squatjump.build_model()  # compiling a model works again

@@ -117,8 +117,15 @@ def test_longjump_simulate(field, value, muscle):
 @SLOW
 @given(key=st.sampled_from(["d_x", "d_y", "mu", "x_tau", "friction"]), value=BAD)
 def test_longjump_contact_laws(key, value):
-    _check(lambda: longjump.ball_contact_law({key: value}), "ball_law")
-    _check(lambda: longjump.heel_law({"mode": "pad", key.replace("d_x", "d").replace("d_y", "lever"): value}), "heel")
+    """A bad value is refused naming the law; one that is accepted is kept as given (nothing silently clipped or
+    replaced) and lies in the law's range (ball: >= 0, inf allowed only for mu; heel: > 0)."""
+    law = _check(lambda: longjump.ball_contact_law({key: value}), "ball_law")
+    if law is not None:
+        assert law[key] == value and value >= 0.0 and (math.isfinite(value) or key == "mu")
+    heel_key = key.replace("d_x", "d").replace("d_y", "lever")
+    heel = _check(lambda: longjump.heel_law({"mode": "pad", heel_key: value}), "heel")
+    if heel is not None:
+        assert heel[heel_key] == value and 0.0 < value < math.inf
 
 
 @FAST

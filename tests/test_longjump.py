@@ -11,7 +11,6 @@ from leglab.jumpers import longjump
 from leglab.physics import params
 from leglab.physics.ballistics import jump_distance
 from leglab.physics.chain import Chain
-from leglab.sim import engine
 
 
 @pytest.fixture(scope="module")
@@ -230,10 +229,6 @@ def test_bad_onset_file(tmp_path):
         longjump.load_onsets(p)
     with pytest.raises(ValueError, match="does not exist"):
         longjump.load_onsets(tmp_path / "nope.json")
-
-
-def test_callbacks_clean_after_longjump(jump):
-    assert not engine.installed()
 
 
 def test_fast_path_gives_identical_distance(jump):

@@ -141,7 +141,7 @@ def test_touchdown_fibre_state_satisfies_the_muscle_law():
     preactivated starts at gamma = 0.  Infeasible sets raise a message that names the muscle and its onset."""
     from leglab.physics import muscle as mus
     run = longjump.LongJumpRun(_setups()["rigid"])
-    td = run._touchdown_state()
+    td = run.touchdown_state()
     rng = np.random.default_rng(RNG_SEED)
     n_ok = n_bad = n_floor = 0
     for steady in (True, False):
@@ -179,7 +179,7 @@ def test_initial_muscle_state_is_the_runs_reset():
     run = longjump.LongJumpRun(setup)
     act = run.data.act.copy()
     m, d = run.model, mujoco.MjData(run.model)
-    td = run._touchdown_state()
+    td = run.touchdown_state()
     d.qpos[run.qadr] = run.theta0
     d.qvel[run.ball_dof], d.qvel[run.dof] = td["v_ball"], td["dtheta"]
     q = longjump.initial_muscle_state(m, d, setup.onsets, setup.touchdown.fibres)

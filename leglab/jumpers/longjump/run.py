@@ -92,7 +92,7 @@ class LongJumpRun(JumpRun):
         self.coeffs = geo.coefficient_arrays(params.MTC_GEOMETRY, MUSCLES)
         self._touchdown = None
 
-    def _touchdown_state(self):
+    def touchdown_state(self):
         """The onset-independent part of the touch-down state, computed once: joint angles and rates, and each
         MTC's length and lengthening velocity there (with the parameter rows the compiled fibre state needs)."""
         if self._touchdown is None:
@@ -114,7 +114,7 @@ class LongJumpRun(JumpRun):
         """Back to the touch-down state with the current ``setup.onsets`` (the onset-dependent muscle state by
         :func:`leglab.physics.fibres.touchdown_fibres`, as :func:`initial_muscle_state`, on cached MTC lengths)."""
         m, d, s = self.model, self.data, self.setup
-        td = self._touchdown_state()
+        td = self.touchdown_state()
         mujoco.mj_resetData(m, d)
         d.qpos[self.qadr] = self.theta0
         d.qvel[self.ball_dof], d.qvel[self.dof] = td["v_ball"], td["dtheta"]

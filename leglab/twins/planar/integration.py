@@ -27,6 +27,16 @@ NACT = 2 * NMUS + 1  # (gamma, l_CE) per MTC, then the friction anchor
 TOOK_OFF, NO_TAKEOFF, DIVERGED = 0, 1, 2
 # what diverged (code 2): index into the state vector, or these for a CE length out of range
 CE_RANGE = -1
+#: entries of the ball-law array: ch. V Eq. 1 constants (d_x, d_y, exponent, v_unit, x_exponent, x_tau) and the
+#: friction coefficient (-1: no friction cone)
+BALL_DX, BALL_DY, BALL_EXP, BALL_VUNIT, BALL_XEXP, BALL_XTAU, BALL_MU = range(7)
+#: entries of the heel array: pad on (1) / off, its d, exponent, v_unit, lever (m) and the sole angle beta (rad)
+HEEL_ON, HEEL_D, HEEL_EXP, HEEL_VUNIT, HEEL_LEVER, HEEL_SOLE = range(6)
+#: entries of a jump's ``info`` array: take-off time, COM (x, y), COM velocity (x, y), ball (x, y), samples,
+#: divergence step and variable, limit solves that did not settle
+(INFO_T, INFO_COM_X, INFO_COM_Y, INFO_VX, INFO_VY, INFO_BALL_X, INFO_BALL_Y, INFO_SAMPLES, INFO_DIV_STEP,
+ INFO_DIV_VAR, INFO_UNSETTLED) = range(11)
+INFO_SIZE = 11
 
 
 @_jit
@@ -44,14 +54,16 @@ def contact_forces(q, v, act, ball, heel):
     """(F_X, F_Y of the ball, anchor rate, F_H of the heel pad, its lever x_H): the ball of the foot (thesis ch. V
     Eq. 1, friction-limited; the anchor is act[12]) and leglab's heel pad, a vertical force at the heel point."""
     anchor = act[2 * NMUS]
-    fx, fy = contact.ball_contact_force(q[0] - anchor, v[0], q[1], v[1], ball[0], ball[1], ball[2], ball[3],
-                                        ball[4], ball[5])
-    fx, rate = contact.ball_friction_force(fx, fy, q[0], anchor, v[0], q[1], ball[0], ball[4], ball[5], ball[6])
+    fx, fy = contact.ball_contact_force(q[0] - anchor, v[0], q[1], v[1], ball[BALL_DX], ball[BALL_DY],
+                                        ball[BALL_EXP], ball[BALL_VUNIT], ball[BALL_XEXP], ball[BALL_XTAU])
+    fx, rate = contact.ball_friction_force(fx, fy, q[0], anchor, v[0], q[1], ball[BALL_DX], ball[BALL_XEXP],
+                                           ball[BALL_XTAU], ball[BALL_MU])
     fh, x_h = 0.0, 0.0
-    if heel[0] != 0.0:
-        phi = q[2] + heel[5]
-        x_h = heel[4] * math.cos(phi)
-        fh = contact.heel_pad_force(-heel[4] * math.sin(phi), -x_h * v[2], heel[1], heel[2], heel[3])
+    if heel[HEEL_ON] != 0.0:
+        phi = q[2] + heel[HEEL_SOLE]
+        x_h = heel[HEEL_LEVER] * math.cos(phi)
+        fh = contact.heel_pad_force(-heel[HEEL_LEVER] * math.sin(phi), -x_h * v[2], heel[HEEL_D], heel[HEEL_EXP],
+                                    heel[HEEL_VUNIT])
     return fx, fy, rate, fh, x_h
 
 
@@ -169,7 +181,7 @@ def jump(x0, onsets, dt, n_max, seg, soft, P, A1, A2, ball, heel, lim, limprm, i
     """
     w = _workspace((x0.shape[0] - NACT) // 2, x0.shape[0], soft.shape[0])
     status = _jump_loop(x0, onsets, dt, n_max, seg, soft, P, A1, A2, ball, heel, lim, limprm, invw, g, trace, info, w)
-    info[10] = w[9][0]
+    info[INFO_UNSETTLED] = w[9][0]
     return status
 
 
@@ -187,7 +199,7 @@ def _jump_loop(x0, onsets, dt, n_max, seg, soft, P, A1, A2, ball, heel, lim, lim
         t = k * dt
         bad = _check(x, P, nv)
         if bad != -2:
-            info[7], info[8], info[9] = k, k, bad
+            info[INFO_SAMPLES], info[INFO_DIV_STEP], info[INFO_DIV_VAR] = k, k, bad
             return DIVERGED
         fx, fy = _grf(x, ball, heel, nv)
         if rec:
@@ -197,19 +209,19 @@ def _jump_loop(x0, onsets, dt, n_max, seg, soft, P, A1, A2, ball, heel, lim, lim
             trace[k, 8:] = x
         if k > 0 and took_off(t, fy, MIN_CONTACT):
             # leglab.physics.takeoff.crossing: extrapolated from the two samples before this one
-            info[7] = k + 1
+            info[INFO_SAMPLES] = k + 1
             if k < 2:
                 _channels(x, seg, soft, nv, smp)
-                info[0] = t
-                info[1:7] = smp[2:8]
+                info[INFO_T] = t
+                info[INFO_COM_X:INFO_BALL_Y + 1] = smp[2:8]
                 return TOOK_OFF
             wgt = crossing_weight(fyh[0], fyh[1])
-            info[0] = lerp((k - 2) * dt, (k - 1) * dt, wgt)
+            info[INFO_T] = lerp((k - 2) * dt, (k - 1) * dt, wgt)
             _channels(hist[0], seg, soft, nv, smp)
             s0 = smp[2:8].copy()
             _channels(hist[1], seg, soft, nv, smp)
             for j in range(6):
-                info[1 + j] = lerp(s0[j], smp[2 + j], wgt)
+                info[INFO_COM_X + j] = lerp(s0[j], smp[2 + j], wgt)
             return TOOK_OFF
         hist[0] = hist[1]
         hist[1] = x
@@ -223,7 +235,7 @@ def _jump_loop(x0, onsets, dt, n_max, seg, soft, P, A1, A2, ball, heel, lim, lim
             else:
                 stim[i] = min(max((t + dt - o) / dt, 0.0), 1.0)
         _step(x, stim, dt, seg, soft, P, A1, A2, ball, heel, lim, limprm, invw, g, w)
-    info[7] = n_max + 1
+    info[INFO_SAMPLES] = n_max + 1
     return NO_TAKEOFF
 
 
@@ -231,15 +243,15 @@ def _jump_loop(x0, onsets, dt, n_max, seg, soft, P, A1, A2, ball, heel, lim, lim
 def distance(info, g):
     """Ch. IV Eq. A10 from the take-off values in ``info``; NaN without a forward jump (as
     :func:`leglab.physics.ballistics.forward_distance`)."""
-    d = jump_distance(info[1] - info[5], info[2], info[3], info[4], g)
-    return d if info[3] > 0.0 and d >= 0.0 else np.nan
+    d = jump_distance(info[INFO_COM_X] - info[INFO_BALL_X], info[INFO_COM_Y], info[INFO_VX], info[INFO_VY], g)
+    return d if info[INFO_VX] > 0.0 and d >= 0.0 else np.nan
 
 
 @_jit
 def batch(x0s, onsets, dt, n_max, seg, soft, P, A1, A2, ball, heel, lim, limprm, invw, g, out):
     """Distances (NaN: no take-off or diverged) of jumps from the rows of ``x0s`` (NaN rows: infeasible)."""
     trace = np.empty((0, 8 + x0s.shape[1]))
-    info = np.empty(11)
+    info = np.empty(INFO_SIZE)
     for b in range(x0s.shape[0]):
         if math.isnan(x0s[b, 0]):
             out[b] = math.nan

@@ -15,6 +15,10 @@ from numba import njit
 
 _jit = njit(cache=True, nogil=True)
 NB = 4          # rigid segments: foot, shank, thigh, HATL
+#: columns of :func:`dynamics`' work rows: segment origin (x, y), cos / sin of its absolute angle, its rate, the
+#: origin's acceleration J' q' (x, y); then the segment's (later the subtree's) mass, first moments S, second moment
+#: Q, inertia I, force F (x, y) and moment T of the inertial and gravity forces
+(W_OX, W_OY, W_COS, W_SIN, W_RATE, W_AX, W_AY, W_M, W_SX, W_SY, W_Q, W_I, W_FX, W_FY, W_T) = range(15)
 
 
 @_jit
@@ -122,7 +126,8 @@ def dynamics(q, v, seg, soft, g, M, f, wd):
     T = sum p x F_b over D_i (F_b = -m_b (J_b' q' + g)): M_xx = M_yy = m_0, M_x,i = -(S_i,y - m_i o_i,y),
     M_y,i = S_i,x - m_i o_i,x, M_ij = Q_j - (o_i + o_j) . S_j + m_j o_i . o_j + I_j (i <= j),
     f_i = T_i - o_i x F_i; a soft mass adds its slide rows m_s e . J_b.
-    ``wd``: work array (NB + nsoft, 16).
+    ``wd``: work array (NB + nsoft, 16), columns :data:`W_OX` ... :data:`W_T` (segment origin, cos/sin of its
+    angle, its rate, origin acceleration; then the sums over the segment: m, S, Q, I, F, T).
     """
     nv = q.shape[0]
     nsoft = soft.shape[0]
@@ -135,16 +140,16 @@ def dynamics(q, v, seg, soft, g, M, f, wd):
         w += v[2 + k]
         c, s = math.cos(phi), math.sin(phi)
         # segment row: origin, angle cos/sin, rate, origin accel J' q'
-        wd[k, 0], wd[k, 1], wd[k, 2], wd[k, 3], wd[k, 4], wd[k, 5], wd[k, 6] = ox, oy, c, s, w, cx, cy
+        wd[k, W_OX], wd[k, W_OY], wd[k, W_COS], wd[k, W_SIN], wd[k, W_RATE], wd[k, W_AX], wd[k, W_AY] = ox, oy, c, s, w, cx, cy
         r = seg[k, 1]
         m = seg[k, 2]
         px, py = ox + r * c, oy + r * s
         fx = -m * (cx - r * w * w * c)
         fy = -m * (cy - r * w * w * s + g)
         # per-segment sums (its soft masses are added below): m, Sx, Sy, Q, I, Fx, Fy, T
-        wd[k, 7], wd[k, 8], wd[k, 9] = m, m * px, m * py
-        wd[k, 10], wd[k, 11] = m * (px * px + py * py), seg[k, 3]
-        wd[k, 12], wd[k, 13], wd[k, 14] = fx, fy, px * fy - py * fx
+        wd[k, W_M], wd[k, W_SX], wd[k, W_SY] = m, m * px, m * py
+        wd[k, W_Q], wd[k, W_I] = m * (px * px + py * py), seg[k, 3]
+        wd[k, W_FX], wd[k, W_FY], wd[k, W_T] = fx, fy, px * fy - py * fx
         ox += seg[k, 0] * c
         oy += seg[k, 0] * s
         cx -= seg[k, 0] * w * w * c
@@ -159,20 +164,20 @@ def dynamics(q, v, seg, soft, g, M, f, wd):
         sx, sz, vx, vz = q[iq], q[iq + 1], v[iq], v[iq + 1]
         r = soft[si, 1] + sx
         m = soft[si, 2]
-        c, s, wk_ = wd[k, 2], wd[k, 3], wd[k, 4]
-        px = wd[k, 0] + r * c - sz * s
-        py = wd[k, 1] + r * s + sz * c
-        ax = wd[k, 5] - r * wk_ * wk_ * c - 2.0 * vx * wk_ * s - 2.0 * vz * wk_ * c + sz * wk_ * wk_ * s
-        ay = wd[k, 6] - r * wk_ * wk_ * s + 2.0 * vx * wk_ * c - 2.0 * vz * wk_ * s - sz * wk_ * wk_ * c
+        c, s, wk_ = wd[k, W_COS], wd[k, W_SIN], wd[k, W_RATE]
+        px = wd[k, W_OX] + r * c - sz * s
+        py = wd[k, W_OY] + r * s + sz * c
+        ax = wd[k, W_AX] - r * wk_ * wk_ * c - 2.0 * vx * wk_ * s - 2.0 * vz * wk_ * c + sz * wk_ * wk_ * s
+        ay = wd[k, W_AY] - r * wk_ * wk_ * s + 2.0 * vx * wk_ * c - 2.0 * vz * wk_ * s - sz * wk_ * wk_ * c
         fx, fy = -m * ax, -m * (ay + g)
-        wd[k, 7] += m
-        wd[k, 8] += m * px
-        wd[k, 9] += m * py
-        wd[k, 10] += m * (px * px + py * py)
-        wd[k, 11] += soft[si, 3]
-        wd[k, 12] += fx
-        wd[k, 13] += fy
-        wd[k, 14] += px * fy - py * fx
+        wd[k, W_M] += m
+        wd[k, W_SX] += m * px
+        wd[k, W_SY] += m * py
+        wd[k, W_Q] += m * (px * px + py * py)
+        wd[k, W_I] += soft[si, 3]
+        wd[k, W_FX] += fx
+        wd[k, W_FY] += fy
+        wd[k, W_T] += px * fy - py * fx
         # slide rows: along (c, s) and normal (-s, c) to the segment
         M[iq, iq] = m
         M[iq + 1, iq + 1] = m
@@ -180,25 +185,25 @@ def dynamics(q, v, seg, soft, g, M, f, wd):
         f[iq] = c * fx + s * fy
         f[iq + 1] = -s * fx + c * fy
         for i in range(k + 1):
-            dx, dy = px - wd[i, 0], py - wd[i, 1]
+            dx, dy = px - wd[i, W_OX], py - wd[i, W_OY]
             M[iq, 2 + i] = M[2 + i, iq] = m * (dx * s - dy * c)
             M[iq + 1, 2 + i] = M[2 + i, iq + 1] = m * (dx * c + dy * s)
         M[0, iq], M[1, iq], M[0, iq + 1], M[1, iq + 1] = M[iq, 0], M[iq, 1], M[iq + 1, 0], M[iq + 1, 1]
     # suffix sums over the chain: row k then holds the sums over D_k
     for k in range(NB - 2, -1, -1):
-        for col in range(7, 15):
+        for col in range(W_M, W_T + 1):
             wd[k, col] += wd[k + 1, col]
-    M[0, 0] = M[1, 1] = wd[0, 7]
-    f[0], f[1] = wd[0, 12], wd[0, 13]
+    M[0, 0] = M[1, 1] = wd[0, W_M]
+    f[0], f[1] = wd[0, W_FX], wd[0, W_FY]
     for i in range(NB):
-        oix, oiy = wd[i, 0], wd[i, 1]
-        M[0, 2 + i] = M[2 + i, 0] = -(wd[i, 9] - wd[i, 7] * oiy)
-        M[1, 2 + i] = M[2 + i, 1] = wd[i, 8] - wd[i, 7] * oix
-        f[2 + i] = wd[i, 14] - (oix * wd[i, 13] - oiy * wd[i, 12])
+        oix, oiy = wd[i, W_OX], wd[i, W_OY]
+        M[0, 2 + i] = M[2 + i, 0] = -(wd[i, W_SY] - wd[i, W_M] * oiy)
+        M[1, 2 + i] = M[2 + i, 1] = wd[i, W_SX] - wd[i, W_M] * oix
+        f[2 + i] = wd[i, W_T] - (oix * wd[i, W_FY] - oiy * wd[i, W_FX])
         for j in range(i, NB):
-            ojx, ojy = wd[j, 0], wd[j, 1]
-            M[2 + i, 2 + j] = M[2 + j, 2 + i] = (wd[j, 10] - (oix + ojx) * wd[j, 8] - (oiy + ojy) * wd[j, 9]
-                                                 + wd[j, 7] * (oix * ojx + oiy * ojy) + wd[j, 11])
+            ojx, ojy = wd[j, W_OX], wd[j, W_OY]
+            M[2 + i, 2 + j] = M[2 + j, 2 + i] = (wd[j, W_Q] - (oix + ojx) * wd[j, W_SX] - (oiy + ojy) * wd[j, W_SY]
+                                                 + wd[j, W_M] * (oix * ojx + oiy * ojy) + wd[j, W_I])
 
 
 @_jit

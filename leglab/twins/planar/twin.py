@@ -18,6 +18,7 @@ from leglab.physics import fibres, params
 from leglab.physics import longjumper as lj
 from leglab.physics import mtc_geometry as geo
 from leglab.physics import muscle as mus
+from leglab.twins.planar import integration as ig
 from leglab.twins.planar.integration import (
     CE_RANGE,
     DIVERGED,
@@ -137,12 +138,15 @@ class PlanarTwin:
             P.append(mus.parameter_vector(f_max, l_opt, l_se0, const, sum(c[0] for c in geom.values())))
         self.P = np.array(P)
         law = lj.ball_contact_law(setup.ball_law)
-        self.ball = np.array([law["d_x"], law["d_y"], law["exponent"], law["v_unit"], law["x_exponent"],
-                              law["x_tau"], law["mu"] if math.isfinite(law["mu"]) else -1.0])
+        self.ball = np.empty(ig.BALL_MU + 1)   # in the order of integration.BALL_*
+        self.ball[[ig.BALL_DX, ig.BALL_DY, ig.BALL_EXP, ig.BALL_VUNIT, ig.BALL_XEXP, ig.BALL_XTAU, ig.BALL_MU]] = (
+            law["d_x"], law["d_y"], law["exponent"], law["v_unit"], law["x_exponent"], law["x_tau"],
+            law["mu"] if math.isfinite(law["mu"]) else -1.0)
         hl = lj.heel_law(setup.heel)
         pad = hl["mode"] == "pad"
-        self.heel = np.array([float(pad), hl["d"], hl["exponent"], hl["v_unit"], hl["lever"],
-                              math.radians(params.SOLE_ANGLE_DEG)])
+        self.heel = np.empty(ig.HEEL_SOLE + 1)   # in the order of integration.HEEL_*
+        self.heel[[ig.HEEL_ON, ig.HEEL_D, ig.HEEL_EXP, ig.HEEL_VUNIT, ig.HEEL_LEVER, ig.HEEL_SOLE]] = (
+            float(pad), hl["d"], hl["exponent"], hl["v_unit"], hl["lever"], math.radians(params.SOLE_ANGLE_DEG))
         td = setup.touchdown
         lim = np.array(self.RANGES, float)
         if not pad:  # the thesis's heel: a limit of the foot angle at its touch-down value
@@ -198,14 +202,15 @@ class PlanarTwin:
             mtc_kinematics(self.q0, self.v0, self.P, self.A1, self.A2, l_mtc, v_mtc)
             fibres.touchdown_fibres(self.P, l_mtc, v_mtc, row, self.steady, lj.MUSCLES)
         trace = np.empty((self.n_max + 1, 8 + self.nx))
-        info = np.zeros(11)
+        info = np.zeros(ig.INFO_SIZE)
         st = jump(x0s[0], row, self.timestep, self.n_max, *self._args(), trace, info)
-        n = int(info[7])
+        n = int(info[ig.INFO_SAMPLES])
         if st == DIVERGED:
-            raise SimulationDiverged(f"planar twin diverged at t = {info[8] * self.timestep:.6f} s: "
-                                     f"{self.state_name(int(info[9]))}")
-        if info[10] > 0:
-            warnings.warn(f"planar twin: the joint-limit solve did not settle in {int(info[10])} stage(s) of this jump "
+            raise SimulationDiverged(f"planar twin diverged at t = {info[ig.INFO_DIV_STEP] * self.timestep:.6f} s: "
+                                     f"{self.state_name(int(info[ig.INFO_DIV_VAR]))}")
+        unsettled = int(info[ig.INFO_UNSETTLED])
+        if unsettled > 0:
+            warnings.warn(f"planar twin: the joint-limit solve did not settle in {unsettled} stage(s) of this jump "
                           f"(active set still changing after {MAX_ACTIVE_SET_ITERATIONS} iterations; the last iterate "
                           f"was used)", RuntimeWarning, stacklevel=2)
         tr = trace[:n]
@@ -213,10 +218,11 @@ class PlanarTwin:
         return PlanarResult(
             t=np.arange(n) * self.timestep, grf=tr[:, 0:2].copy(), com=tr[:, 2:4].copy(),
             com_velocity=tr[:, 4:6].copy(), ball=tr[:, 6:8].copy(), joint_angles=tr[:, 8 + 2:8 + 6].copy(),
-            states=tr[:, 8:].copy(), contact_time=float(info[0]) if took else None,
+            states=tr[:, 8:].copy(), contact_time=float(info[ig.INFO_T]) if took else None,
             distance=float(distance(info, self.g)) if took else None,
-            takeoff_com=info[1:3].copy() if took else None, takeoff_velocity=info[3:5].copy() if took else None,
-            takeoff_ball=info[5:7].copy() if took else None, timestep=self.timestep)
+            takeoff_com=info[ig.INFO_COM_X:ig.INFO_COM_Y + 1].copy() if took else None,
+            takeoff_velocity=info[ig.INFO_VX:ig.INFO_VY + 1].copy() if took else None,
+            takeoff_ball=info[ig.INFO_BALL_X:ig.INFO_BALL_Y + 1].copy() if took else None, timestep=self.timestep)
 
     def heel_forces(self, states: np.ndarray) -> np.ndarray:
         """The heel pad's vertical force F_H (N) at each row of ``states`` (n, nx), by the kernel the jump uses."""
