@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 import warnings
 from collections.abc import Mapping
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -27,6 +27,30 @@ JOINTS = ("ball", "ankle", "knee", "hip")
 DEFAULT_VARIANT = "vansoest1993"
 DEFAULT_TIMESTEP = 2e-4  # s, RK4; chosen by measured convergence (docs/accuracy.md)
 STABLE_TIMESTEP = 4e-4   # s; above it the default jump's distance is off by 0.25 m at 0.5 ms (docs/provenance.md)
+
+
+@dataclass(frozen=True)
+class LongJumperInputs:
+    """The inputs that define one long jumper and its touch-down, written once for both engines (the MJCF model's
+    :class:`leglab.jumpers.longjump.LongJumpSetup` and the planar twin's setup are this class).
+
+    Fields: ``onsets`` muscle -> switch time (s), negative = preactivation N_PREACT (:func:`check_longjump_onsets`);
+    ``wobbling`` the soft-tissue model; ``variant`` the VSB §6 muscle variant; ``touchdown`` the touch-down state
+    (:class:`~leglab.physics.params.TouchDown`); ``wobble_fraction`` the wobbling share of the shank and thigh
+    masses; ``t_max`` the longest contact simulated (s); ``flight`` the time simulated after take-off (s, for
+    videos); ``ball_law`` and ``heel`` overrides of the contact laws; ``se_compliance`` the SE strain scale.
+    """
+
+    onsets: dict
+    wobbling: bool = False
+    variant: str = DEFAULT_VARIANT
+    touchdown: params.TouchDown = params.TOUCHDOWN
+    wobble_fraction: float = params.WOBBLING["fraction"]
+    t_max: float = 0.4
+    flight: float = 0.0
+    ball_law: dict | None = None
+    heel: dict | None = None
+    se_compliance: float = 1.0
 
 
 def check_timestep(timestep: float | None) -> float:

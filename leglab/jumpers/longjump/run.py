@@ -30,6 +30,7 @@ from leglab.jumpers.longjump.touchdown import (
 from leglab.physics import fibres, params
 from leglab.physics import mtc_geometry as geo
 from leglab.physics.ballistics import forward_distance
+from leglab.physics.longjumper import LongJumperInputs
 from leglab.physics.takeoff import MIN_CONTACT, crossing, took_off
 from leglab.results import LongJumpResult
 from leglab.sim import engine, mjcf, passive
@@ -39,25 +40,9 @@ from leglab.util.validate import flag, number
 
 # ---- simulation ---------------------------------------------------------------------------------
 @dataclass(frozen=True)
-class LongJumpSetup(RunSetup):
-    """Inputs of one long-jump take-off.
-
-    Fields: ``onsets`` muscle -> switch time (s), negative = preactivation N_PREACT (:func:`check_longjump_onsets`);
-    ``wobbling`` the soft-tissue model; ``variant`` the VSB §6 muscle variant; ``touchdown`` the touch-down state
-    (:class:`~leglab.physics.params.TouchDown`); ``wobble_fraction`` the wobbling share of the shank and thigh
-    masses; ``t_max`` the longest contact simulated (s); ``flight`` the time simulated after take-off (s, for
-    videos); ``ball_law`` and ``heel`` overrides of the contact laws; ``se_compliance`` the SE strain scale.
-    """
-
-    wobbling: bool = False
-    variant: str = DEFAULT_VARIANT
-    touchdown: params.TouchDown = params.TOUCHDOWN
-    wobble_fraction: float = params.WOBBLING["fraction"]
-    t_max: float = 0.4
-    flight: float = 0.0
-    ball_law: dict | None = None
-    heel: dict | None = None
-    se_compliance: float = 1.0
+class LongJumpSetup(LongJumperInputs, RunSetup):
+    """Inputs of one long-jump take-off: the fields of :class:`~leglab.physics.longjumper.LongJumperInputs` (the
+    definition both engines share) on the run base."""
 
     def as_dict(self) -> dict:
         return dict(onsets=self.onsets, wobbling=self.wobbling, variant=self.variant,

@@ -10,7 +10,7 @@ import math
 import warnings
 from collections.abc import Mapping
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -40,26 +40,8 @@ from leglab.util.errors import SimulationDiverged
 ENGINES = ("mujoco", "planar")
 
 
-@dataclass(frozen=True)
-class PlanarSetup:
-    """What the twin reads of a long jumper's setup, with the same defaults (a
-    :class:`leglab.jumpers.longjump.LongJumpSetup` has these fields too and can be passed instead).
-
-    Fields: ``onsets`` muscle -> s (negative = N_PREACT; not used to build the twin), ``wobbling``, ``variant``
-    (VSB §6), ``touchdown`` (:class:`~leglab.physics.params.TouchDown`), ``wobble_fraction``, ``t_max`` and
-    ``flight`` (s), ``ball_law`` / ``heel`` overrides, ``se_compliance``.
-    """
-
-    onsets: dict = field(default_factory=lambda: dict(params.THESIS_OPTIMUM_ONSETS))
-    wobbling: bool = False
-    variant: str = lj.DEFAULT_VARIANT
-    touchdown: params.TouchDown = params.TOUCHDOWN
-    wobble_fraction: float = params.WOBBLING["fraction"]
-    t_max: float = 0.4
-    flight: float = 0.0
-    ball_law: dict | None = None
-    heel: dict | None = None
-    se_compliance: float = 1.0
+#: the twin's setup: the long jumper's inputs (a :class:`leglab.jumpers.longjump.LongJumpSetup` is one too)
+PlanarSetup = lj.LongJumperInputs
 
 
 @dataclass
@@ -324,7 +306,7 @@ def twin(setup: PlanarSetup | None = None, timestep: float | None = None, **setu
     Returns:
         A :class:`PlanarTwin`.
     """
-    base = setup if setup is not None else PlanarSetup()
+    base = setup if setup is not None else PlanarSetup(dict(params.THESIS_OPTIMUM_ONSETS))
     return PlanarTwin(replace(base, **setup_fields) if setup_fields else base, timestep)
 
 
