@@ -103,12 +103,18 @@ def _tasks(onsets) -> dict:
     return out
 
 
+def versions() -> dict:
+    """The versions the bits hold for (the lock's pins of what computes them)."""
+    import importlib.metadata as md
+    return {name: md.version(name) for name in ("mujoco", "numpy", "numba", "scipy", "dm-control")}
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", help="write the fingerprints here (JSON)")
     ap.add_argument("--check", help="compare with a stored fingerprint file; exit 1 on any difference")
     a = ap.parse_args(argv)
-    fp = fingerprints()
+    fp = {"versions": versions(), **fingerprints()}
     if a.out:
         with open(a.out, "w") as f:
             json.dump(fp, f, indent=1, sort_keys=True)

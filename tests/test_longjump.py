@@ -231,6 +231,18 @@ def test_bad_onset_file(tmp_path):
         longjump.load_onsets(tmp_path / "nope.json")
 
 
+def test_lean_path_is_the_recorded_run_for_onsets_on_the_step_grid():
+    """Issue 23: the chunked stepping missed the control row after an onset on the 0.2 ms grid, so the lean path
+    differed from the recorded run by 2.8e-14 m for these onsets."""
+    on = {"SOL": 0.02, "GAS": 0.03, "VAS": 0.0, "RF": 0.05, "GLM": 0.01, "HAM": 0.2}
+    run = longjump.LongJumpRun(longjump.LongJumpSetup(on))
+    lean = run.distance()
+    run.reset()
+    rec = run.run()
+    run.reset()
+    assert lean == rec.distance == run.run(fast=True).distance
+
+
 def test_fast_path_gives_identical_distance(jump):
     run = longjump.LongJumpRun(longjump.LongJumpSetup(longjump.stored_optimum()))
     fast = run.run(fast=True)
