@@ -129,6 +129,15 @@ class MuscleJumpResult(SimulationResult):
     qpos: np.ndarray | None = None
     timestep: float | None = None
     body_weight: float | None = None
+    #: the rigid skeleton's coordinates, as named in the MJCF and the OpenSim model (root x, root z, root rotation,
+    #: then the joints), and per sample their values (m / rad; the root translation is the root body's world
+    #: position), speeds, accelerations (MuJoCo's qacc) and the generalised forces leglab applies on them besides
+    #: gravity and inertia (N / N m): muscles, passive laws (contacts, MTC quadratic terms) and constraints (limits)
+    coordinates: tuple = ()
+    coordinate_values: np.ndarray | None = None
+    coordinate_speeds: np.ndarray | None = None
+    coordinate_accelerations: np.ndarray | None = None
+    generalized_forces: np.ndarray | None = None
 
 
 @dataclass
@@ -155,8 +164,9 @@ class LongJumpResult(MuscleJumpResult):
     Outcomes: contact time (s), COM velocity (m/s), COM and ball position (m) at take-off, the jump distance from
     the ball (m, ch. IV Eq. A10), take-off angle (deg) and speed (m/s), the preactivation N_PREACT per muscle and
     the active state q at touch-down.  Traces: ball position (m) and velocity (m/s), the torque of the ground on
-    the foot about the ball M01 (N m; negative while the heel carries load) and the joint angular velocities
-    (rad/s).
+    the foot about the ball M01 (N m; negative while the heel carries load: the heel pad's moment plus the heel
+    fixation's constraint torque), the heel pad's share alone (``heel_pad_moment``, N m; 0 with the fixation) and the
+    joint angular velocities (rad/s).
     """
 
     contact_time: float | None = None
@@ -171,6 +181,7 @@ class LongJumpResult(MuscleJumpResult):
     ball: np.ndarray | None = None
     ball_velocity: np.ndarray | None = None
     ball_torque: np.ndarray | None = None
+    heel_pad_moment: np.ndarray | None = None
     joint_velocities: np.ndarray | None = None
 
     SCALARS: ClassVar[tuple] = ("contact_time", "takeoff_velocity", "takeoff_com", "takeoff_ball", "distance",

@@ -44,7 +44,12 @@ def test_long_jump_storage_motion_and_csv_read_back(jump, tmp_path):
     assert data[0, labels.index("knee")] == pytest.approx(180.0 - jump.inputs["touchdown"]["knee_deg"], abs=1e-9)
     mot = export.write_storage(jump, tmp_path / "jump.mot", "motion")
     h2, l2, d2 = export.read_storage(mot)
-    assert l2 == labels[:7] and np.array_equal(d2, data[:, :7])
+    # the motion is the OpenSim model's coordinates (issue 24): root position, foot angle, joints, angles in deg
+    assert l2 == ["time", "ball_x", "ball_z", "ball", "ankle", "knee", "hip"] and h2["inDegrees"] == "yes"
+    for name in ("ball", "ankle", "knee", "hip"):
+        assert np.array_equal(d2[:, l2.index(name)], data[:, labels.index(name)])
+    assert np.array_equal(d2[:, 1], data[:, labels.index("ball_tx")])
+    assert np.array_equal(d2[:, 2], data[:, labels.index("ball_ty")])
     csv = export.write_csv(jump, tmp_path / "jump.csv")
     lines = csv.read_text().splitlines()
     assert lines[0].split(",") == labels

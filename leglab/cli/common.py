@@ -109,13 +109,21 @@ def say(msg):
 
 
 def table_outputs(args) -> dict:
+    """The table files asked for, as :func:`outputs` checks them (the --opensim folder is checked here too)."""
+    folder = getattr(args, "opensim", None)
+    if folder and Path(folder).exists() and not Path(folder).is_dir():
+        raise UsageError(f"--opensim {folder!r} is a file; give a folder (leglab writes the model, states, "
+                         "coordinates and GRF files into it)")
     return {"--sto": (args.sto, ".sto"), "--mot": (args.mot, ".mot"), "--csv": (args.csv, ".csv")}
 
 
 def write_tables(args, result) -> dict:
     """Write the OpenSim Storage / motion / CSV tables asked for; {kind: path or None}."""
     from leglab.outputs import export
-    out = {"sto": None, "mot": None, "csv": None}
+    out = {"sto": None, "mot": None, "csv": None, "opensim": None}
+    if getattr(args, "opensim", None):
+        from leglab.outputs import opensim
+        out["opensim"] = opensim.write_jump(result, args.opensim)
     if args.sto:
         out["sto"] = str(export.write_storage(result, args.sto, "states"))
     if args.mot:
@@ -179,5 +187,9 @@ def video_options(p):
 
 def table_options(p) -> None:
     p.add_argument("--sto", help="write an OpenSim Storage file (.sto) of the joint angles, muscle states and GRF")
-    p.add_argument("--mot", help="write an OpenSim motion file (.mot) of the coordinates")
+    p.add_argument("--mot", help="write an OpenSim motion file (.mot) of the coordinates (the .osim model's names, "
+                                 "angles in degrees)")
+    p.add_argument("--opensim", metavar="DIR", help="write the OpenSim skeleton (.osim), its states (.sto, rad), "
+                                                    "coordinates (.mot) and the GRF as ExternalLoads (grf.mot, "
+                                                    "grf.xml) into DIR")
     p.add_argument("--csv", help="write the same table as --sto as CSV (angles in rad)")

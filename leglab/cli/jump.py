@@ -169,3 +169,5 @@ def _print(args, result, stats, summary) -> None:
     for key in ("video", "figure", "analysis_figure", "sto", "mot", "csv"):
         if summary[key]:
             print(f"  {key:15s} {summary[key]}")
+    if summary["opensim"]:
+        print(f"  {'opensim':15s} {Path(summary['opensim']['model']).parent}")

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 from leglab.cli.common import (
     UsageError,
@@ -101,3 +102,5 @@ def _print(args, kwargs, result, summary) -> None:
     for key in ("video", "figure", "sto", "mot", "csv"):
         if summary[key]:
             print(f"  {key:15s} {summary[key]}")
+    if summary["opensim"]:
+        print(f"  {'opensim':15s} {Path(summary['opensim']['model']).parent}")

@@ -31,6 +31,8 @@ MUSCLES = params.MUSCLES
 JOINTS = params.JOINTS
 DEFAULT_TIMESTEP = 5e-4  # s, RK4; chosen by measured accuracy against the scipy reference (docs/accuracy.md)
 RECORD_JOINTS = ("toe", "ankle", "knee", "hip")
+#: the skeleton's coordinates (MJCF joint names; the OpenSim model's): the toe's world position, then the hinges
+COORDINATES = ("toe_x", "toe_z") + RECORD_JOINTS
 
 
 def muscle_set(variant: str = "casius2013") -> mjcf.MuscleSet:
@@ -179,6 +181,7 @@ class SquatJumpRun(JumpRun):
         self.qadr = mjcf.joint_qpos(m, RECORD_JOINTS)
         self.dof_x, self.dof_z = mjcf.joint_dof(m, ("toe_x", "toe_z"))
         self.eq_toe = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_EQUALITY, "toe_fixed_x")
+        self.coord_dofs = mjcf.joint_dof(m, COORDINATES)
         self.stim0 = np.array([self.setup.stim0[n] for n in MUSCLES])
 
     def reset(self) -> None:
@@ -251,6 +254,7 @@ class SquatJumpRun(JumpRun):
         rec = Recorder(n_max + 1)
         takeoff = None
         k_start = 0
+        cd = self.coord_dofs
         with self.callbacks():
             if fast and stop_at_takeoff:
                 toe_z = mjcf.joint_qpos(m, ("toe_z",))[0]
@@ -263,7 +267,10 @@ class SquatJumpRun(JumpRun):
                 rec.add(t=t, grf=self.grf() if takeoff is None else np.zeros(2),
                         com=d.subtree_com[self.root, [0, 2]], com_velocity=d.subtree_linvel[self.root, [0, 2]],
                         joint_angles=d.qpos[self.qadr], stim=stim_at(t, self.onsets, self.stim0),
-                        mtc=engine.mtc_state(m, d)[:, self.act_ids], qpos=d.qpos)
+                        mtc=engine.mtc_state(m, d)[:, self.act_ids], qpos=d.qpos,
+                        coordinate_values=np.concatenate([d.xpos[self.root, [0, 2]], d.qpos[self.qadr]]),
+                        coordinate_speeds=d.qvel[cd], coordinate_accelerations=d.qacc[cd],
+                        generalized_forces=d.qfrc_actuator[cd] + d.qfrc_passive[cd] + d.qfrc_constraint[cd])
                 if takeoff is None and k > k_start and took_off(t, rec["grf"][-1, 1], self.MIN_CONTACT):
                     takeoff = rec.zero_crossing("grf", 1, "t", "com", "com_velocity")
                     self.on_takeoff()
@@ -285,7 +292,9 @@ class SquatJumpRun(JumpRun):
         scalars.update(peak_grf_y=float(fy[k]), peak_grf_y_time=float(t[k]),
                        body_weight=self.body_weight, timestep=self.model.opt.timestep,
                        limit_active_in_stance=_limits_hit(rec["joint_angles"], self.model, self.qadr, takeoff))
-        return mtc_result(SquatJumpResult, MODEL, rec, self.setup.as_dict(), RECORD_JOINTS, **scalars)
+        return mtc_result(SquatJumpResult, MODEL, rec, self.setup.as_dict(), RECORD_JOINTS, coordinates=COORDINATES,
+                          **{k: rec[k].copy() for k in ("coordinate_values", "coordinate_speeds",
+                                                        "coordinate_accelerations", "generalized_forces")}, **scalars)
 
 
 def _limits_hit(angles, model, qadr, takeoff):

@@ -5,12 +5,14 @@ among them (``version=1``, ``nRows``, ``nColumns`` counting the time column, ``i
 ``endheader``; then one tab-separated line of column labels starting with ``time`` and one line per sample.
 ``.mot`` files are the same format holding the model's coordinates (angles in degrees when ``inDegrees=yes``).
 
-Columns (SI units; angles in degrees, as ``inDegrees=yes`` states): the joint angles under the model's joint
-names, the root's translation where the model has one (``ball_tx``, ``ball_ty`` for the long jumper's ball), the
-whole-body COM (``com_x``, ``com_y``), per muscle ``<m>/excitation`` (STIM), ``<m>/activation`` (Hatze active
-state q), ``<m>/fiber_length`` (l_CE, m), ``<m>/tendon_force`` (F_SE, N), and the ground reaction force
-``ground_force_vx``, ``ground_force_vy`` (N; OpenSim's external-load naming).  Names with a slash follow
-OpenSim 4's state-variable paths so the columns map onto an OpenSim model's muscles.
+A ``.mot`` motion holds the skeleton's coordinates under the OpenSim model's names (``ball_x``, ``ball_z``,
+``ball``, ``ankle``, ... ; :mod:`leglab.outputs.opensim`).  States columns (SI units; angles in degrees, as
+``inDegrees=yes`` states): the joint angles under the model's joint names, the root's translation where the model
+has one (``ball_tx``, ``ball_ty`` for the long jumper's ball), the whole-body COM (``com_x``, ``com_y``), per muscle
+``<m>/excitation`` (STIM), ``<m>/activation`` (Hatze active state q), ``<m>/fiber_length`` (l_CE, m),
+``<m>/tendon_force`` (F_SE, N), and the ground reaction force ``ground_force_vx``, ``ground_force_vy`` (N;
+OpenSim's external-load naming).  Names with a slash follow OpenSim 4's state-variable paths so the columns map onto
+an OpenSim model's muscles.
 """
 from __future__ import annotations
 
@@ -29,11 +31,18 @@ KINDS = ("states", "motion")
 def table(result, kind: str = "states"):
     """(labels, data (n, len(labels)), angular column mask) of ``result`` for a Storage file of ``kind``.
 
-    ``"motion"``: time, the coordinates (joint angles, root translation); ``"states"``: also COM, muscle and
-    GRF columns.  Angles stay in rad here; :func:`write_storage` converts them.
+    ``"motion"``: time and the skeleton's coordinates (root x, root height, foot angle, joints: the names of the
+    ``.osim`` models, :mod:`leglab.outputs.opensim`), so the file drives the OpenSim model; ``"states"``: joint
+    angles, root translation, COM, muscle and GRF columns.  Angles stay in rad here; :func:`write_storage` converts
+    them.
     """
     if kind not in KINDS:
         raise ValueError(f"kind = {kind!r} is unknown; expected one of {list(KINDS)}")
+    if kind == "motion" and getattr(result, "coordinates", ()):
+        # OpenSim's motion: the skeleton's coordinates under the .osim model's names (leglab.outputs.opensim)
+        n = len(result.coordinates)
+        return (["time", *result.coordinates], np.column_stack([result.t, result.coordinate_values]),
+                np.array([False, False, False] + [True] * (n - 2)))
     cols, labels, angular = [np.asarray(result.t, float)], ["time"], [False]
     if result.joint_angles is not None:
         for j, name in enumerate(result.joint_names):
@@ -89,6 +98,26 @@ def write_storage(result: MuscleJumpResult, path: str | os.PathLike, kind: str =
         data = data.copy()
         data[:, angular] = np.degrees(data[:, angular])
     name = f"leglab {result.model} {'coordinates' if kind == 'motion' else 'states'}"
+    return write_table(path, labels, data, name, in_degrees=in_degrees)
+
+
+def write_table(path: str | os.PathLike, labels, data: np.ndarray, name: str, *, in_degrees: bool,
+                suffixes=(".sto", ".mot")) -> Path:
+    """The one Storage writer: ``labels`` (``time`` first) and ``data`` (rows) under OpenSim's header, atomically.
+
+    Args:
+        path: the file.
+        labels: column labels.
+        data: (rows, columns) values, angles already in the unit ``in_degrees`` states.
+        name: the header's first line.
+        in_degrees: what ``inDegrees`` says.
+        suffixes: the allowed file endings.
+
+    Returns:
+        The path written.
+    """
+    path = Path(path)
+    _check_suffix(path, suffixes)
     header = [name, "version=1", f"nRows={data.shape[0]}", f"nColumns={data.shape[1]}",
               f"inDegrees={'yes' if in_degrees else 'no'}", "",
               "Units are S.I. units (second, meters, Newtons, ...)",

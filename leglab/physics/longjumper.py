@@ -24,6 +24,8 @@ from leglab.util.validate import choice, number
 MUSCLES = params.MUSCLES
 BODIES = ("foot", "shank", "thigh", "hatl")
 JOINTS = ("ball", "ankle", "knee", "hip")
+#: the rigid skeleton's coordinates: the ball's world position (x, z: MJCF names, z up), the foot angle, the joints
+COORDINATES = ("ball_x", "ball_z") + JOINTS
 DEFAULT_VARIANT = "vansoest1993"
 DEFAULT_TIMESTEP = 2e-4  # s, RK4; chosen by measured convergence (docs/accuracy.md)
 STABLE_TIMESTEP = 4e-4   # s; above it the default jump's distance is off by 0.25 m at 0.5 ms (docs/provenance.md)

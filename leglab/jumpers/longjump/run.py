@@ -30,7 +30,7 @@ from leglab.jumpers.longjump.touchdown import (
 from leglab.physics import fibres, params
 from leglab.physics import mtc_geometry as geo
 from leglab.physics.ballistics import forward_distance
-from leglab.physics.longjumper import LongJumperInputs
+from leglab.physics.longjumper import COORDINATES, LongJumperInputs
 from leglab.physics.takeoff import MIN_CONTACT, crossing, took_off
 from leglab.results import LongJumpResult
 from leglab.sim import engine, mjcf, passive
@@ -75,6 +75,7 @@ class LongJumpRun(JumpRun):
         self.ball_dof = mjcf.joint_dof(m, ("ball_x", "ball_z"))
         self.ball_q = mjcf.joint_qpos(m, ("ball_x", "ball_z"))
         self.coeffs = geo.coefficient_arrays(params.MTC_GEOMETRY, MUSCLES)
+        self.coord_dofs = mjcf.joint_dof(m, COORDINATES)
         self._touchdown = None
 
     def touchdown_state(self):
@@ -225,6 +226,8 @@ class LongJumpRun(JumpRun):
         qpos, qvel, act = np.empty((n_buf, m.nq)), np.empty((n_buf, m.nv)), np.empty((n_buf, m.na))
         com, com_vel = np.empty((n_buf, 2)), np.empty((n_buf, 2))
         lengths, qfrc_heel = np.empty((n_buf, m.nu)), np.empty(n_buf)
+        qacc, qfrc = np.empty((n_buf, len(COORDINATES))), np.empty((n_buf, len(COORDINATES)))
+        cd = self.coord_dofs
         foot_dof = self.dof[0]  # the foot-angle hinge: the heel fixation's constraint force acts there
         root = self.root
         k_t_stop = None
@@ -246,6 +249,7 @@ class LongJumpRun(JumpRun):
                 qpos[i], qvel[i], act[i] = d.qpos, d.qvel, d.act
                 com[i], com_vel[i] = d.subtree_com[root, 0:3:2], d.subtree_linvel[root, 0:3:2]
                 lengths[i], qfrc_heel[i] = d.actuator_length, d.qfrc_constraint[foot_dof]
+                qacc[i], qfrc[i] = d.qacc[cd], d.qfrc_actuator[cd] + d.qfrc_passive[cd] + d.qfrc_constraint[cd]
                 if k_t_stop is None and took_off(t, passive.grf_y(lay, d.qpos, d.qvel, numeric), MIN_CONTACT):
                     k_t_stop = k, t + s.flight
                 if (k_t_stop is not None and t >= k_t_stop[1] - 1e-12) or k == n_max:
@@ -263,7 +267,10 @@ class LongJumpRun(JumpRun):
         rec = Recorder.from_arrays(
             t=t, grf=force, com=com[:n], com_velocity=com_vel[:n], ball=qpos[:, self.ball_q],
             ball_velocity=qvel[:, self.ball_dof], joint_angles=theta, joint_velocities=qvel[:, self.dof],
-            joint_torques=torque, ball_torque=m01 + qfrc_heel[:n], stim=stim, mtc=mtc, qpos=qpos)
+            joint_torques=torque, ball_torque=m01 + qfrc_heel[:n], heel_pad_moment=m01, stim=stim, mtc=mtc, qpos=qpos,
+            coordinate_values=np.column_stack([qpos[:, self.ball_q], theta]),
+            coordinate_speeds=np.column_stack([qvel[:, self.ball_dof], qvel[:, self.dof]]),
+            coordinate_accelerations=qacc[:n], generalized_forces=qfrc[:n])
         takeoff = None
         if k_t_stop is not None:
             rec.n = k_t_stop[0] - k_start + 1  # the recorder's crossing is taken at the first sample with F_Y <= 0
@@ -285,7 +292,12 @@ class LongJumpRun(JumpRun):
         return mtc_result(LongJumpResult, MODEL, rec, self.setup.as_dict(), JOINTS,
                           joint_torques=rec["joint_torques"].copy(), ball=rec["ball"].copy(),
                           ball_velocity=rec["ball_velocity"].copy(), ball_torque=rec["ball_torque"].copy(),
-                          joint_velocities=rec["joint_velocities"].copy(), **scalars)
+                          heel_pad_moment=rec["heel_pad_moment"].copy(),
+                          joint_velocities=rec["joint_velocities"].copy(), coordinates=COORDINATES,
+                          coordinate_values=rec["coordinate_values"].copy(),
+                          coordinate_speeds=rec["coordinate_speeds"].copy(),
+                          coordinate_accelerations=rec["coordinate_accelerations"].copy(),
+                          generalized_forces=rec["generalized_forces"].copy(), **scalars)
 
 
 def simulate(onsets: Mapping[str, float] | None = None, *, wobbling: bool = False, variant: str = DEFAULT_VARIANT,
