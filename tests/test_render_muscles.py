@@ -147,3 +147,48 @@ def test_the_grf_arrow_has_a_colour_no_muscle_has(jump):
     result = longjump.simulate(flight=0.35)   # the video's jump: contact, then flight
     panel = render._Panel(result, 200, 120)
     assert result.contact_time < panel.t_end <= 1.2 * result.contact_time + 1e-12 < float(result.t[-1])
+
+
+@pytest.mark.parametrize("domain,task", [("longjump", "max_distance"), ("squatjump", "max_height")])
+def test_a_task_render_shows_the_muscles_coloured_by_activation(domain, task):
+    """Issue 24: dm_control renders showed bare segments.  The MJCF's path tendons are drawn, red when active: the
+    frame with full stimulation differs from one with the tendons hidden in many pixels, and those are red."""
+    import mujoco
+
+    from leglab import tasks
+    env = tasks.load(domain, task)
+    env.reset()
+    for _ in range(15):
+        env.step(np.ones(6))
+    phys = env.physics
+    shown = phys.render(240, 320, camera_id="side")
+    from dm_control.mujoco import wrapper
+    from dm_control.mujoco.engine import Physics
+    option = wrapper.core.MjvOption()
+    option.flags[mujoco.mjtVisFlag.mjVIS_TENDON] = False
+    hidden = Physics.render(phys, 240, 320, camera_id="side", scene_option=option)
+    red, n = _redness(shown, hidden)
+    q = phys.active_state()
+    assert n > 150, n                                  # the six paths are drawn
+    paths = render.path_tendons(phys.model.ptr)
+    for i, m in enumerate(("SOL", "GAS", "VAS", "RF", "GLM", "HAM")):   # each in leglab's colour of its q
+        assert np.array_equal(phys.model.ptr.tendon_rgba[paths[m]], render.muscle_color(q[i]))
+    # red where active (R - B of the colour is 255 (1.09 q - 0.25), lowered by the shading), grey-blue where not
+    assert (red > 30) if q.mean() > 0.6 else (red < 60), (red, q.mean())
+
+
+def test_the_model_files_open_without_leglab():
+    """python -m mujoco.viewer opens the scene files as they are: they compile and step with plain MuJoCo (no leglab
+    callbacks: the muscles are inert, zero force) and carry the six display paths."""
+    import mujoco
+
+    from leglab.sim import engine, mjcf
+    for name in ("longjump", "squatjump"):
+        m = mujoco.MjModel.from_xml_path(str(mjcf.model_dir() / name / "scene.xml"))
+        assert not engine.installed()
+        d = mujoco.MjData(m)
+        for _ in range(50):
+            mujoco.mj_step(m, d)
+        assert np.all(np.isfinite(d.qpos)) and np.all(d.actuator_force == 0.0)
+        assert len(render.path_tendons(m)) == 6
+

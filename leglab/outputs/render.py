@@ -76,22 +76,9 @@ def _add_arrow(scene, start, vec, rgba, scale):
     scene.ngeom += 1
 
 
-# Where each MTC is drawn: points (segment, x along the segment from its proximal joint's origin body frame, z normal
-# to it, + = posterior) in the segment frames of the MJCF models.  For display only: the mechanics use the VSB
-# length-angle relations (VSB §3), which have no path.  Origins and insertions follow the anatomy the VSB MTCs stand
-# for (e.g. SOL: posterior shank -> calcaneus; VAS: anterior thigh -> over the patella -> tibial tuberosity).
-MUSCLE_PATHS = {
-    "SOL": (("shank", 0.30, 0.035), ("shank", 0.08, 0.05), ("foot", 0.18, 0.06)),
-    "GAS": (("thigh", 0.05, 0.035), ("shank", 0.40, 0.06), ("shank", 0.10, 0.055), ("foot", 0.18, 0.06)),
-    "VAS": (("thigh", 0.28, -0.045), ("thigh", 0.03, -0.06), ("shank", 0.41, -0.035)),
-    "RF": (("hat", 0.06, -0.07), ("thigh", 0.30, -0.06), ("thigh", 0.03, -0.07), ("shank", 0.40, -0.04)),
-    "GLM": (("hat", 0.10, 0.09), ("hat", 0.0, 0.08), ("thigh", 0.40, 0.045)),
-    "HAM": (("hat", -0.01, 0.07), ("thigh", 0.25, 0.07), ("shank", 0.40, 0.04)),
-}
 COLOR_MODES = ("activation", "force")
 _REST = np.array([0.55, 0.62, 0.80])   # muscle colour at zero activation / force
 _FULL = np.array([0.92, 0.08, 0.08])   # at full activation / F_MAX
-_MUSCLE_Y = -0.07                      # drawn in front of the bones, towards the side camera
 #: the GRF arrow's colour: green, which the grey-blue to red muscle scale never uses
 GRF_RGBA = (0.1, 0.75, 0.2, 1.0)
 PANEL_FRACTION = 0.6                   # width of the --panel GRF plot relative to the video
@@ -118,40 +105,24 @@ def _muscle_levels(model, result, k, color_by):
     return out
 
 
-def _segment_bodies(model):
-    """Body ids of foot, shank, thigh and trunk segment (``hat`` in the squat jumper, ``hatl`` in the long jumper)."""
-    import mujoco
-    ids = {}
-    for seg, names in (("foot", ("foot",)), ("shank", ("shank",)), ("thigh", ("thigh",)), ("hat", ("hat", "hatl"))):
-        for n in names:
-            i = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, n)
-            if i >= 0:
-                ids[seg] = i
-                break
-    return ids
+#: the MJCF's display-only muscle paths are the spatial tendons ``<muscle>_path`` (models/*/…xml, class muscle_path)
+PATH_SUFFIX = "_path"
 
 
-def _add_muscles(scene, data, bodies, levels):
-    """Draw each MTC as capsules along its display path, coloured by its level."""
+def path_tendons(model) -> dict:
+    """{muscle: tendon id} of the model's display paths (spatial tendons ``<muscle>_path``; none: {})."""
     import mujoco
+
+    from leglab.physics.params import MUSCLES
+    ids = {m: mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_TENDON, m + PATH_SUFFIX) for m in MUSCLES}
+    return {m: i for m, i in ids.items() if i >= 0}
+
+
+def color_paths(model, paths: dict, levels: dict) -> None:
+    """Colour each muscle's path tendon by its level (:func:`muscle_color`), in ``model.tendon_rgba``."""
     for m, level in levels.items():
-        path = MUSCLE_PATHS.get(m)
-        if path is None or any(seg not in bodies for seg, _, _ in path):
-            continue
-        pts = []
-        for seg, x, z in path:
-            b = bodies[seg]
-            p = data.xpos[b] + data.xmat[b].reshape(3, 3) @ np.array([x, 0.0, z])
-            p[1] = _MUSCLE_Y
-            pts.append(p)
-        rgba = muscle_color(level)
-        for a, b in zip(pts[:-1], pts[1:]):
-            if scene.ngeom >= scene.maxgeom:
-                return
-            g = scene.geoms[scene.ngeom]
-            mujoco.mjv_initGeom(g, mujoco.mjtGeom.mjGEOM_CAPSULE, np.zeros(3), np.zeros(3), np.zeros(9), rgba)
-            mujoco.mjv_connector(g, mujoco.mjtGeom.mjGEOM_CAPSULE, 0.011, a, b)
-            scene.ngeom += 1
+        if m in paths:
+            model.tendon_rgba[paths[m]] = muscle_color(level)
 
 
 def _readout(img, result, k, levels, color_by):
@@ -231,8 +202,8 @@ def render_video(model: mujoco.MjModel, result: MuscleJumpResult, path: str | os
         grf_point: f(model, data) -> the arrow's origin (the contact point); None for the root body's origin.
         distance: the follow camera's distance (m).
         progress: progress bars (frames, then encoding) on stderr.
-        muscles: draw each MTC along its display path (:data:`MUSCLE_PATHS`) with a read-out of time, GRF and each
-            muscle's level.
+        muscles: draw each MTC along its display path (the MJCF's spatial tendon ``<muscle>_path``), coloured by
+            its level, with a read-out of time, GRF and each muscle's level.
         color_by: ``"activation"`` (active state q) or ``"force"`` (F_SE / F_MAX), grey-blue (0) to red (1).
         panel: the GRF curves up to the current frame beside the video.
 
@@ -319,13 +290,13 @@ def iter_frames(model: mujoco.MjModel, result: MuscleJumpResult, *, fps: int = 3
         idx = np.clip(np.searchsorted(result.t, times), 0, result.t.size - 1)
     else:
         idx = np.asarray(samples, int)
-    bodies = _segment_bodies(model) if muscles else {}
+    paths = path_tendons(model)
     side = _Panel(result, panel_width(width), height) if panel else None
-    return _frames(model, data, result, qpos_traj, idx, bodies, side, width, height, camera, distance, grf_point,
+    return _frames(model, data, result, qpos_traj, idx, paths, side, width, height, camera, distance, grf_point,
                    grf_scale, muscles, color_by, progress)
 
 
-def _frames(model, data, result, qpos_traj, idx, bodies, side, width, height, camera, distance, grf_point, grf_scale,
+def _frames(model, data, result, qpos_traj, idx, paths, side, width, height, camera, distance, grf_point, grf_scale,
             muscles, color_by, progress):
     import sys
 
@@ -340,14 +311,18 @@ def _frames(model, data, result, qpos_traj, idx, bodies, side, width, height, ca
     from leglab.util import interrupts
     with interrupts.deferred():  # GL set-up, every frame and the tear-down run uninterrupted
         renderer = mujoco.Renderer(model, height=height, width=width)
+    option = mujoco.MjvOption()
+    option.flags[mujoco.mjtVisFlag.mjVIS_TENDON] = bool(muscles and paths)   # only the paths are tendons drawn
+    rgba = model.tendon_rgba.copy()   # the frames colour the paths; the caller's model gets its colours back
     try:
         with contextlib.closing(bar):
             for k in idx:
                 interrupts.checkpoint()  # a Ctrl-C / SIGTERM that arrived during the last frame stops here
                 with interrupts.deferred():
                     levels = _muscle_levels(model, result, k, color_by) if muscles else {}
+                    color_paths(model, paths, levels)
                     img = _frame(model, data, renderer, result, qpos_traj, k, cam, camera, grf_point, grf_scale,
-                                 bodies, levels)
+                                 option)
                     if muscles:
                         img = _readout(img, result, k, levels, color_by)
                     if side is not None:
@@ -355,27 +330,26 @@ def _frames(model, data, result, qpos_traj, idx, bodies, side, width, height, ca
                 bar.update(1)
                 yield img
     finally:
+        model.tendon_rgba[:] = rgba
         with interrupts.deferred():
             renderer.close()
 
 
-def _frame(model, data, renderer, result, qpos_traj, k, cam, camera, grf_point, grf_scale, bodies=None,
-           levels=None):
-    """One video frame: the recorded state k with the GRF arrow and the coloured muscles."""
+def _frame(model, data, renderer, result, qpos_traj, k, cam, camera, grf_point, grf_scale, option):
+    """One video frame: the recorded state k with the GRF arrow; the muscles are the model's path tendons."""
     import mujoco
     data.qpos[:] = qpos_traj[k]
     mujoco.mj_kinematics(model, data)
     mujoco.mj_comPos(model, data)
+    mujoco.mj_tendon(model, data)   # the path tendons' points
     mujoco.mj_camlight(model, data)
     if camera == "follow":
         cam.lookat[:] = (data.subtree_com[1, 0], 0.0, 0.75)
-    renderer.update_scene(data, camera=cam)
+    renderer.update_scene(data, camera=cam, scene_option=option)
     start = data.xpos[1].copy() if grf_point is None else grf_point(model, data)
     start[1] -= 0.12  # in front of the leg: the GRF points almost along the shank and would hide in it
     f = result.grf[k]
     _add_arrow(renderer.scene, start, (f[0], 0.0, f[1]), GRF_RGBA, grf_scale)
-    if levels:
-        _add_muscles(renderer.scene, data, bodies, levels)
     return renderer.render().copy()
 
 

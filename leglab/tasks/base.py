@@ -71,6 +71,17 @@ class LeglabPhysics(dm_mujoco.Physics):
         with engine.hill_callbacks(None if self.run is None else self.run.backend):
             super().forward()
 
+    def render(self, *args, **kwargs):
+        """dm_control's render, with each muscle's path tendon (the MJCF's display paths) coloured by its active state
+        in leglab's grey-blue to red scale (:func:`leglab.outputs.render.muscle_color`)."""
+        from leglab.outputs.render import color_paths, path_tendons
+        paths = self.__dict__.get("_paths")
+        if paths is None:
+            paths = self.__dict__["_paths"] = path_tendons(self.model.ptr)
+        if paths:
+            color_paths(self.model.ptr, paths, dict(zip(MUSCLES, self.active_state().tolist())))
+        return super().render(*args, **kwargs)
+
     @property
     def takeoff(self):
         """The run's take-off values (t, COM, COM velocity, ...; :meth:`JumpRun.takeoff_sample`), None in contact."""

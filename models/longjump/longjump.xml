@@ -25,6 +25,11 @@
   </custom>
 
   <default>
+    <default class="muscle_path">
+      <!-- display-only muscle paths: sites on the segments and spatial tendons through them, no forces -->
+      <site type="sphere" size="0.008" group="4" rgba="0.55 0.62 0.8 1"/>
+      <tendon width="0.011" rgba="0.55 0.62 0.8 1" group="1" limited="false"/>
+    </default>
     <default class="longjump">
       <joint type="hinge" axis="0 -1 0" damping="0" armature="0" limited="true"
              solreflimit="0.0004 1" solimplimit="0.999 0.9999 0.001"/>
@@ -48,6 +53,8 @@
       <joint name="ball_x" class="free_slide" axis="1 0 0"/>
       <joint name="ball_z" class="free_slide" axis="0 0 1"/>
       <joint name="ball" range="0 2.7"/>
+      <site name="SOL_path2" class="muscle_path" pos="0.18 -0.07 0.06"/>
+      <site name="GAS_path3" class="muscle_path" pos="0.18 -0.07 0.06"/>
       <inertial pos="0.12 0 0" mass="1.2" diaginertia="0.01 0.01 0.01"/>
       <geom name="foot" fromto="0 0 0 0.165 0 0" size="0.025"/>
       <geom name="heel" fromto="0.165 0 0 0.155 0 -0.07" size="0.022"/>
@@ -56,14 +63,32 @@
       <camera name="side" mode="trackcom" pos="0 -4.2 -0.1" xyaxes="1 0 0 0 0 1"/>
       <body name="shank" pos="0.165 0 0">
         <joint name="ankle" range="-2.2 -0.1"/>
+        <site name="SOL_path0" class="muscle_path" pos="0.3 -0.07 0.035"/>
+        <site name="SOL_path1" class="muscle_path" pos="0.08 -0.07 0.05"/>
+        <site name="GAS_path1" class="muscle_path" pos="0.4 -0.07 0.06"/>
+        <site name="GAS_path2" class="muscle_path" pos="0.1 -0.07 0.055"/>
+        <site name="VAS_path2" class="muscle_path" pos="0.41 -0.07 -0.035"/>
+        <site name="RF_path3" class="muscle_path" pos="0.4 -0.07 -0.04"/>
+        <site name="HAM_path2" class="muscle_path" pos="0.4 -0.07 0.04"/>
         <inertial pos="0.26 0 0" mass="3.5" diaginertia="0.068 0.068 0.068"/>
         <geom name="shank" fromto="0 0 0 0.458 0 0"/>
         <body name="thigh" pos="0.458 0 0">
           <joint name="knee" range="0 2.7"/>
+          <site name="GAS_path0" class="muscle_path" pos="0.05 -0.07 0.035"/>
+          <site name="VAS_path0" class="muscle_path" pos="0.28 -0.07 -0.045"/>
+          <site name="VAS_path1" class="muscle_path" pos="0.03 -0.07 -0.06"/>
+          <site name="RF_path1" class="muscle_path" pos="0.3 -0.07 -0.06"/>
+          <site name="RF_path2" class="muscle_path" pos="0.03 -0.07 -0.07"/>
+          <site name="GLM_path2" class="muscle_path" pos="0.4 -0.07 0.045"/>
+          <site name="HAM_path1" class="muscle_path" pos="0.25 -0.07 0.07"/>
           <inertial pos="0.275 0 0" mass="8.5" diaginertia="0.209 0.209 0.209"/>
           <geom name="thigh" fromto="0 0 0 0.485 0 0" size="0.045"/>
           <body name="hatl" pos="0.485 0 0">
             <joint name="hip" range="-3.0 0.35"/>
+            <site name="RF_path0" class="muscle_path" pos="0.06 -0.07 -0.07"/>
+            <site name="GLM_path0" class="muscle_path" pos="0.1 -0.07 0.09"/>
+            <site name="GLM_path1" class="muscle_path" pos="0 -0.07 0.08"/>
+            <site name="HAM_path0" class="muscle_path" pos="-0.01 -0.07 0.07"/>
             <inertial pos="0.292 0 0" mass="69" diaginertia="4.8 4.8 4.8"/>
             <geom name="hatl" fromto="0 0 0 0.5 0 0" size="0.09" material="trunk"/>
             <geom name="head" type="sphere" pos="0.62 0 0" size="0.1" material="trunk"/>
@@ -74,6 +99,16 @@
   </worldbody>
 
   <tendon>
+    <!-- display only: each MTC drawn along a path through sites on its segments (class muscle_path), so MuJoCo's
+         viewer, dm_control renders and leglab's videos show the muscles.  The mechanics do not use these paths:
+         the MTC length and moment arms are the VSB length-angle relations (VSB §3: the fixed tendons below carry
+         a1, leglab's callbacks a0 and a2).  No actuator acts on them; leglab colours them by activation. -->
+    <spatial name="SOL_path" class="muscle_path"><site site="SOL_path0"/><site site="SOL_path1"/><site site="SOL_path2"/></spatial>
+    <spatial name="GAS_path" class="muscle_path"><site site="GAS_path0"/><site site="GAS_path1"/><site site="GAS_path2"/><site site="GAS_path3"/></spatial>
+    <spatial name="VAS_path" class="muscle_path"><site site="VAS_path0"/><site site="VAS_path1"/><site site="VAS_path2"/></spatial>
+    <spatial name="RF_path" class="muscle_path"><site site="RF_path0"/><site site="RF_path1"/><site site="RF_path2"/><site site="RF_path3"/></spatial>
+    <spatial name="GLM_path" class="muscle_path"><site site="GLM_path0"/><site site="GLM_path1"/><site site="GLM_path2"/></spatial>
+    <spatial name="HAM_path" class="muscle_path"><site site="HAM_path0"/><site site="HAM_path1"/><site site="HAM_path2"/></spatial>
     <!-- linear terms a1 of the VSB length-angle relation (VSB §3); a0 and a2 are applied by leglab -->
     <fixed name="SOL"><joint joint="ankle" coef="-0.062719541"/></fixed>
     <fixed name="GAS"><joint joint="ankle" coef="-0.062719541"/><joint joint="knee" coef="-0.018551168"/></fixed>
