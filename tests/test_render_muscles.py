@@ -12,7 +12,7 @@ from leglab.outputs import render
 @pytest.fixture(scope="module")
 def jump():
     result = longjump.simulate()
-    return longjump.build_model(), result
+    return longjump.build_model(display=True), result
 
 
 def _with(result, key, muscle, value):
@@ -80,7 +80,7 @@ def test_colour_by_force_and_the_panel(jump):
 def test_squat_jump_video_draws_its_muscles():
     kw = squatjump.reference_inputs("casius2013")
     result = squatjump.simulate(**kw, t_end=0.2)
-    model = squatjump.build_model(kw["variant"], kw["segments"])
+    model = squatjump.build_model(kw["variant"], kw["segments"], display=True)
     k = len(result.t) // 2
     with_m = render.render_frames(model, result, samples=[k])[0]
     without = render.render_frames(model, result, samples=[k], muscles=False)[0]

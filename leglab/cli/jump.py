@@ -134,7 +134,7 @@ def _write_pictures(args, result, stats, summary, video, figure, analysis_png) -
     from leglab.jumpers import longjump
     from leglab.outputs import figures, render
     if video:
-        model = longjump.build_model(wobbling=args.wobbling, heel={"mode": args.heel})
+        model = longjump.build_model(wobbling=args.wobbling, heel={"mode": args.heel}, display=True)
         ball = model.site("ball").id
         summary["video"] = render.render_video(model, result, video, speed=args.speed, fps=args.fps,
                                                grf_point=lambda m, d: d.site_xpos[ball].copy(), progress=True,

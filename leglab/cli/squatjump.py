@@ -51,7 +51,7 @@ def run(args) -> int:
     summary["video"] = None
     summary["figure"] = None
     if args.out:
-        model = squatjump.build_model(kwargs["variant"], kwargs["segments"])
+        model = squatjump.build_model(kwargs["variant"], kwargs["segments"], display=True)
         summary["video"] = render.render_video(model, result, args.out, speed=args.speed, fps=args.fps, progress=True,
                                                muscles=not args.no_muscles, color_by=args.color_by, panel=args.panel)
     if args.figure:

@@ -42,7 +42,7 @@ def muscle_set(variant: str = "casius2013") -> mjcf.MuscleSet:
 
 
 def build_model(variant: str = "casius2013", segments: int = 1, *, timestep: float | None = None,
-                spec: mujoco.MjSpec | None = None) -> mujoco.MjModel:
+                spec: mujoco.MjSpec | None = None, display: bool = False) -> mujoco.MjModel:
     """Compile the squat jumper with a published muscle variant and segment set.
 
     Args:
@@ -50,12 +50,13 @@ def build_model(variant: str = "casius2013", segments: int = 1, *, timestep: flo
         segments: VSB segment set 1 or 2 (§2a, §2b).
         timestep: RK4 step (s) in (0, 0.002]; None for :data:`DEFAULT_TIMESTEP`.
         spec: an MjSpec that includes ``squatjump.xml`` (e.g. a task scene) instead of ``scene.xml``.
+        display: keep the display-only muscle paths (a model to draw: videos, task renders).
 
     Returns:
         The compiled model.
     """
     choice("segments", segments, params.SEGMENT_SETS)
-    model = mjcf.load(MODEL, params.SEGMENT_SETS[segments], muscle_set(variant), spec=spec)
+    model = mjcf.load(MODEL, params.SEGMENT_SETS[segments], muscle_set(variant), spec=spec, display=display)
     timestep = DEFAULT_TIMESTEP if timestep is None else timestep
     model.opt.timestep = number("timestep (s)", timestep, 0.0, 2e-3, lo_open=True)
     return model
@@ -254,7 +255,6 @@ class SquatJumpRun(JumpRun):
         rec = Recorder(n_max + 1)
         takeoff = None
         k_start = 0
-        cd = self.coord_dofs
         with self.callbacks():
             if fast and stop_at_takeoff:
                 toe_z = mjcf.joint_qpos(m, ("toe_z",))[0]
@@ -267,10 +267,8 @@ class SquatJumpRun(JumpRun):
                 rec.add(t=t, grf=self.grf() if takeoff is None else np.zeros(2),
                         com=d.subtree_com[self.root, [0, 2]], com_velocity=d.subtree_linvel[self.root, [0, 2]],
                         joint_angles=d.qpos[self.qadr], stim=stim_at(t, self.onsets, self.stim0),
-                        mtc=engine.mtc_state(m, d)[:, self.act_ids], qpos=d.qpos,
-                        coordinate_values=np.concatenate([d.xpos[self.root, [0, 2]], d.qpos[self.qadr]]),
-                        coordinate_speeds=d.qvel[cd], coordinate_accelerations=d.qacc[cd],
-                        generalized_forces=d.qfrc_actuator[cd] + d.qfrc_passive[cd] + d.qfrc_constraint[cd])
+                        mtc=engine.mtc_state(m, d)[:, self.act_ids], qpos=d.qpos, root=d.xpos[self.root],
+                        qvel=d.qvel, qacc=d.qacc, f_act=d.qfrc_actuator, f_pas=d.qfrc_passive, f_con=d.qfrc_constraint)
                 if takeoff is None and k > k_start and took_off(t, rec["grf"][-1, 1], self.MIN_CONTACT):
                     takeoff = rec.zero_crossing("grf", 1, "t", "com", "com_velocity")
                     self.on_takeoff()
@@ -292,9 +290,12 @@ class SquatJumpRun(JumpRun):
         scalars.update(peak_grf_y=float(fy[k]), peak_grf_y_time=float(t[k]),
                        body_weight=self.body_weight, timestep=self.model.opt.timestep,
                        limit_active_in_stance=_limits_hit(rec["joint_angles"], self.model, self.qadr, takeoff))
+        cd = self.coord_dofs   # the raw rows, selected once: the toe's world position, then the hinges
+        coords = dict(coordinate_values=np.column_stack([rec["root"][:, [0, 2]], rec["qpos"][:, self.qadr]]),
+                      coordinate_speeds=rec["qvel"][:, cd], coordinate_accelerations=rec["qacc"][:, cd],
+                      generalized_forces=(rec["f_act"] + rec["f_pas"] + rec["f_con"])[:, cd])
         return mtc_result(SquatJumpResult, MODEL, rec, self.setup.as_dict(), RECORD_JOINTS, coordinates=COORDINATES,
-                          **{k: rec[k].copy() for k in ("coordinate_values", "coordinate_speeds",
-                                                        "coordinate_accelerations", "generalized_forces")}, **scalars)
+                          **coords, **scalars)
 
 
 def _limits_hit(angles, model, qadr, takeoff):

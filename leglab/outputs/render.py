@@ -105,15 +105,12 @@ def _muscle_levels(model, result, k, color_by):
     return out
 
 
-#: the MJCF's display-only muscle paths are the spatial tendons ``<muscle>_path`` (models/*/…xml, class muscle_path)
-PATH_SUFFIX = "_path"
-
-
 def path_tendons(model) -> dict:
     """{muscle: tendon id} of the model's display paths (spatial tendons ``<muscle>_path``; none: {})."""
     import mujoco
 
     from leglab.physics.params import MUSCLES
+    from leglab.sim.mjcf import PATH_SUFFIX
     ids = {m: mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_TENDON, m + PATH_SUFFIX) for m in MUSCLES}
     return {m: i for m, i in ids.items() if i >= 0}
 
@@ -191,7 +188,8 @@ def render_video(model: mujoco.MjModel, result: MuscleJumpResult, path: str | os
     """Replay a jump's recorded ``qpos`` in ``model`` and write an H.264 mp4, rendered off-screen, atomically.
 
     Args:
-        model: the model the result was simulated with (e.g. ``build_model()`` of its module).
+        model: the model the result was simulated with, built to be drawn (``build_model(display=True)`` of its
+            module: with the muscles' display paths; without them no muscles are drawn).
         result: the jump.
         path: the ``.mp4`` file.
         fps: frame rate, in :data:`FPS_RANGE`.

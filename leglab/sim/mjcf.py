@@ -106,9 +106,25 @@ def center_tracking_cameras(model: mujoco.MjModel) -> None:
             model.cam_poscom0[i] = model.cam_pos[i]
 
 
+#: the display-only muscle paths of the MJCF files: spatial tendons ``<muscle>_path`` through sites ``<muscle>_path<i>``
+PATH_SUFFIX = "_path"
+
+
+def strip_display_paths(spec: mujoco.MjSpec) -> None:
+    """Remove the display-only muscle paths (tendons and their sites) from ``spec``.  They exert no force, so the
+    results are the same bit for bit; the spatial tendons cost MuJoCo 2.7 ms of a 14 ms long jump, so simulations
+    leave them out and only models built to be drawn keep them."""
+    for tendon in list(spec.tendons):
+        if tendon.name.endswith(PATH_SUFFIX):
+            spec.delete(tendon)
+    for site in list(spec.sites):
+        if PATH_SUFFIX in site.name:
+            spec.delete(site)
+
+
 def load(name: str, segments: params.SegmentSet, muscles: MuscleSet, *, scene: bool = True,
          spec: mujoco.MjSpec | None = None, bodies: Sequence[str] = SEGMENT_BODIES, edit: Callable | None = None,
-         layout: Callable | None = None) -> mujoco.MjModel:
+         layout: Callable | None = None, display: bool = False) -> mujoco.MjModel:
     """Compile a leglab model with its published parameters applied (the one loading pipeline of every model).
 
     Args:
@@ -121,6 +137,8 @@ def load(name: str, segments: params.SegmentSet, muscles: MuscleSet, *, scene: b
         edit: ``edit(spec)`` before compiling, for what a model adds to its MJCF (e.g. soft masses).
         layout: ``layout(model) -> (kind, section)`` of the callbacks' data layout (:func:`leglab.sim.engine.
             write_layout`); default the MTCs alone.
+        display: keep the display-only muscle paths (for videos, task renders); else they are stripped
+            (:func:`strip_display_paths`: the same results, faster).
 
     Returns:
         The compiled model, ready for :func:`leglab.sim.engine.hill_callbacks`.
@@ -131,6 +149,8 @@ def load(name: str, segments: params.SegmentSet, muscles: MuscleSet, *, scene: b
     apply_segments(spec, segments, bodies=bodies)
     if edit is not None:
         edit(spec)
+    if not display:
+        strip_display_paths(spec)
     model = compile_spec(spec)
     apply_muscles(model, muscles)
     center_tracking_cameras(model)

@@ -39,7 +39,7 @@ class Physics(LeglabPhysics):
 
 
 def get_model(wobbling=False):
-    return lj.build_model(wobbling=wobbling, spec=task_spec("longjump"))
+    return lj.build_model(wobbling=wobbling, spec=task_spec("longjump"), display=True)
 
 
 class MaxDistance(MuscleTask):

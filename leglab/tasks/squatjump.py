@@ -50,6 +50,7 @@ def max_height(time_limit=_DEFAULT_TIME_LIMIT, random=None, environment_kwargs=N
                control_timestep=_CONTROL_TIMESTEP):
     """``control_timestep`` (s): how long each action is held, a multiple of the physics step (0.5 ms)."""
     setup = sj.reference_inputs(reference)
-    physics = Physics.from_mujoco_model(sj.build_model(setup["variant"], setup["segments"], spec=task_spec("squatjump")))
+    physics = Physics.from_mujoco_model(sj.build_model(setup["variant"], setup["segments"], spec=task_spec("squatjump"),
+                                                      display=True))
     return control.Environment(physics, MaxHeight(reference, random=random), time_limit=time_limit,
                                control_timestep=control_timestep, **(environment_kwargs or {}))

@@ -53,7 +53,8 @@ def _add_soft_masses(spec: mujoco.MjSpec, seg: params.SegmentSet, fraction: floa
 def build_model(*, wobbling: bool = False, variant: str = DEFAULT_VARIANT, timestep: float | None = None,
                 wobble_fraction: float = params.WOBBLING["fraction"], touchdown: params.TouchDown | None = None,
                 scene: bool = True, ball_law: Mapping | None = None, heel: Mapping | None = None,
-                se_compliance: float = 1.0, spec: mujoco.MjSpec | None = None) -> mujoco.MjModel:
+                se_compliance: float = 1.0, spec: mujoco.MjSpec | None = None,
+                display: bool = False) -> mujoco.MjModel:
     """Compile the ch. V long jumper (four segments, six MTCs, ball and heel contact).
 
     Args:
@@ -70,6 +71,8 @@ def build_model(*, wobbling: bool = False, variant: str = DEFAULT_VARIANT, times
             limit on the foot angle at its touch-down value).
         se_compliance: scale of every MTC's SE strain at F_MAX (:func:`muscle_set`).
         spec: an MjSpec that includes ``longjump.xml`` (e.g. a task scene) instead of ``scene.xml``.
+        display: keep the display-only muscle paths (a model to draw: videos, task renders); simulations leave them
+            out (the same results, 20 % faster).
 
     Returns:
         The compiled model.
@@ -92,7 +95,7 @@ def build_model(*, wobbling: bool = False, variant: str = DEFAULT_VARIANT, times
             _add_soft_masses(spec, seg, wobble_fraction)
 
     model = mjcf.load(MODEL, seg, muscles, scene=scene, spec=spec, bodies=BODIES, edit=edit,
-                      layout=lambda m: (passive.KIND_LONGJUMP, _passive_section(m)))
+                      layout=lambda m: (passive.KIND_LONGJUMP, _passive_section(m)), display=display)
     nid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_NUMERIC, "ball_contact")
     model.numeric_data[model.numeric_adr[nid]:model.numeric_adr[nid] + 7] = (
         law["d_x"], law["d_y"], law["exponent"], law["v_unit"], law["x_exponent"], law["x_tau"],

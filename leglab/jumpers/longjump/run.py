@@ -226,8 +226,8 @@ class LongJumpRun(JumpRun):
         qpos, qvel, act = np.empty((n_buf, m.nq)), np.empty((n_buf, m.nv)), np.empty((n_buf, m.na))
         com, com_vel = np.empty((n_buf, 2)), np.empty((n_buf, 2))
         lengths, qfrc_heel = np.empty((n_buf, m.nu)), np.empty(n_buf)
-        qacc, qfrc = np.empty((n_buf, len(COORDINATES))), np.empty((n_buf, len(COORDINATES)))
-        cd = self.coord_dofs
+        # raw generalised accelerations and forces per sample (row copies: cheap); summed and selected afterwards
+        qacc, f_act, f_pas, f_con = (np.empty((n_buf, m.nv)) for _ in range(4))
         foot_dof = self.dof[0]  # the foot-angle hinge: the heel fixation's constraint force acts there
         root = self.root
         k_t_stop = None
@@ -249,7 +249,7 @@ class LongJumpRun(JumpRun):
                 qpos[i], qvel[i], act[i] = d.qpos, d.qvel, d.act
                 com[i], com_vel[i] = d.subtree_com[root, 0:3:2], d.subtree_linvel[root, 0:3:2]
                 lengths[i], qfrc_heel[i] = d.actuator_length, d.qfrc_constraint[foot_dof]
-                qacc[i], qfrc[i] = d.qacc[cd], d.qfrc_actuator[cd] + d.qfrc_passive[cd] + d.qfrc_constraint[cd]
+                qacc[i], f_act[i], f_pas[i], f_con[i] = d.qacc, d.qfrc_actuator, d.qfrc_passive, d.qfrc_constraint
                 if k_t_stop is None and took_off(t, passive.grf_y(lay, d.qpos, d.qvel, numeric), MIN_CONTACT):
                     k_t_stop = k, t + s.flight
                 if (k_t_stop is not None and t >= k_t_stop[1] - 1e-12) or k == n_max:
@@ -270,7 +270,8 @@ class LongJumpRun(JumpRun):
             joint_torques=torque, ball_torque=m01 + qfrc_heel[:n], heel_pad_moment=m01, stim=stim, mtc=mtc, qpos=qpos,
             coordinate_values=np.column_stack([qpos[:, self.ball_q], theta]),
             coordinate_speeds=np.column_stack([qvel[:, self.ball_dof], qvel[:, self.dof]]),
-            coordinate_accelerations=qacc[:n], generalized_forces=qfrc[:n])
+            coordinate_accelerations=qacc[:n, self.coord_dofs],
+            generalized_forces=(f_act[:n] + f_pas[:n] + f_con[:n])[:, self.coord_dofs])
         takeoff = None
         if k_t_stop is not None:
             rec.n = k_t_stop[0] - k_start + 1  # the recorder's crossing is taken at the first sample with F_Y <= 0
