@@ -211,7 +211,10 @@ class SquatJumpRun(JumpRun):
     def control_table(self) -> np.ndarray:
         """(n_max + 1, nu) controls of every step: STIM0 switching to 1 at each onset, as the step's mean."""
         dt = self.model.opt.timestep
-        return np.array([self._ctrl(k * dt, dt) for k in range(self.n_steps() + 1)])
+        t = np.arange(self.n_steps() + 1) * dt   # k * dt, as each step's own time
+        ctrl = np.zeros((t.size, self.model.nu))
+        ctrl[:, self.act_ids] = stim_step_average(t[:, None], dt, self.onsets[None, :], self.stim0[None, :])
+        return ctrl
 
     #: s; the toe is held from the start (its constraint force is positive), so any sample after the first counts
     MIN_CONTACT = 0.0
