@@ -56,6 +56,7 @@ class JumpRun:
         self.root = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, "foot")
         self.bind()
         self.reset()
+        self.begin()
 
     # -- what a model defines ------------------------------------------------------------------------------
     @classmethod
@@ -99,7 +100,8 @@ class JumpRun:
 
     # -- stepping one sample at a time (tasks) ---------------------------------------------------------------
     def begin(self) -> None:
-        """Start stepping the current (reset) state with :meth:`step`: sample 0 and a fresh take-off detector."""
+        """Start stepping the current (reset) state with :meth:`step`: sample 0 and a fresh take-off detector (the
+        constructor calls it; call it again after :meth:`reset`)."""
         self.sample = 0
         self.detector = takeoff.TakeoffDetector(self.MIN_CONTACT)
 
