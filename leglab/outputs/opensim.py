@@ -155,7 +155,7 @@ def write_states(result, path: str | os.PathLike) -> Path:
     Returns:
         The path written.
     """
-    name, coords = _columns(result)
+    name, _ = _columns(result)
     labels, cols = ["time"], [np.asarray(result.t, float)]
     for i, (coord, joint) in enumerate(state_paths(name)):
         labels += [f"/jointset/{joint}/{coord}/value", f"/jointset/{joint}/{coord}/speed"]
@@ -234,22 +234,27 @@ def write_grf(result, path: str | os.PathLike) -> Path:
     """
     name, _ = _columns(result)
     n = len(result.t)
-    torque = np.asarray(getattr(result, "heel_pad_moment", None) if name == "longjump" else np.zeros(n), float)
-    data = np.column_stack([result.t, result.grf[:, 0], result.grf[:, 1], np.zeros(n), result.coordinate_values[:, 0],
+    fx, fy, torque = _ground_load(result)
+    data = np.column_stack([result.t, fx, fy, np.zeros(n), result.coordinate_values[:, 0],
                             result.coordinate_values[:, 1], np.zeros(n), np.zeros(n), np.zeros(n), torque])
     return write_table(path, ["time", *GRF_COLUMNS], data, f"leglab {name} ground reaction force",
                        in_degrees=False, suffixes=(".mot",))
+
+
+def _ground_load(result) -> tuple:
+    """(F_X, F_Y, torque about the root point) of the ground on the foot: the one definition the GRF file and
+    :func:`joint_moments` share.  The torque is the heel pad's M01 (long jumper), else 0."""
+    name, _ = _columns(result)
+    torque = result.heel_pad_moment if name == "longjump" else np.zeros(len(result.t))
+    return result.grf[:, 0], result.grf[:, 1], np.asarray(torque, float)
 
 
 def joint_moments(result) -> np.ndarray:
     """(n, 6) the generalised forces leglab applied on the skeleton's coordinates besides gravity, inertia and the
     ground's load of :func:`write_grf`: muscles (with their quadratic terms), joint limits and the heel fixation.  What
     OpenSim's inverse dynamics returns for the jump's motion and GRF; on the root translations it is 0."""
-    name, _ = _columns(result)
     ext = np.zeros_like(result.generalized_forces)
-    ext[:, 0], ext[:, 1] = result.grf[:, 0], result.grf[:, 1]
-    if name == "longjump":
-        ext[:, 2] = result.heel_pad_moment
+    ext[:, 0], ext[:, 1], ext[:, 2] = _ground_load(result)   # on root x, root height and the foot angle
     return result.generalized_forces - ext
 
 
