@@ -75,9 +75,7 @@ def main():
     args = ap.parse_args()
     dt = squatjump.DEFAULT_TIMESTEP
     ref = squatjump.reference_inputs("casius2013")
-    setup = squatjump.SquatJumpSetup.make(**ref)
-
-    hill = squatjump.SquatJumpRun(setup)
+    hill = squatjump.SquatJumpRun(*squatjump.reference("casius2013"))
     builtin = builtin_muscle_model(dt)
     bdata = mujoco.MjData(builtin)
     bdata.qpos[:] = hill.data.qpos

@@ -40,8 +40,7 @@ def median_time(fn, repeats=5):
 
 
 def step_costs(steps, repeats):
-    setup = squatjump.SquatJumpSetup.make(**REF)
-    hill = squatjump.SquatJumpRun(setup)
+    hill = squatjump.SquatJumpRun(*squatjump.reference("casius2013"))
     builtin = builtin_muscle_model(squatjump.DEFAULT_TIMESTEP)
     bdata = mujoco.MjData(builtin)
     out = {}
@@ -57,7 +56,7 @@ def step_costs(steps, repeats):
         bdata.qpos[:] = hill.data.qpos
         vals.append(time_steps(builtin, bdata, steps, 0.5, False))
     out["builtin_muscle"] = float(np.median(vals))
-    lj = longjump.LongJumpRun(longjump.LongJumpSetup(longjump.stored_optimum()))
+    lj = longjump.LongJumpRun(longjump.LongJumper(), longjump.stored_optimum())
     for name, backend in (("longjump_native", "native"), ("longjump_python", "python")):
         vals = []
         for _ in range(repeats):
@@ -75,7 +74,7 @@ def jumps():
     out = {}
     ode = reference.simulate_reference(**REF, rtol=1e-11, atol=1e-13)
     for dt in (2e-3, 1.5e-3, 1e-3, 5e-4):
-        run = squatjump.SquatJumpRun(squatjump.SquatJumpSetup.make(**REF), timestep=dt)
+        run = squatjump.SquatJumpRun(*squatjump.reference("casius2013", timestep=dt))
 
         def fast(run=run):
             run.reset()
@@ -87,7 +86,7 @@ def jumps():
             apex_error_mm=(r.apex_height - ode.apex_height) * 1e3)
     w, r = median_time(lambda: squatjump.simulate(**REF, stop_at_takeoff=True), 3)
     out["squat_recorded_dt0.5ms"] = dict(wall_ms=w * 1e3, rtf=r.takeoff_time / w)
-    ljr = longjump.LongJumpRun(longjump.LongJumpSetup(longjump.stored_optimum()))
+    ljr = longjump.LongJumpRun(longjump.LongJumper(), longjump.stored_optimum())
     fine = longjump.simulate(timestep=2.5e-5)
     t_c = fine.contact_time
 
@@ -104,7 +103,7 @@ def jumps():
     w, r = median_time(ljfast)
     out["longjump_fast_dt0.2ms"] = dict(wall_ms=w * 1e3, simulated_s=r.contact_time, rtf=r.contact_time / w,
                                         distance_error_mm=(r.distance - fine.distance) * 1e3)
-    ljc = longjump.LongJumpRun(longjump.LongJumpSetup(longjump.stored_optimum()), timestep=5e-4)
+    ljc = longjump.LongJumpRun(longjump.LongJumper(timestep=5e-4), longjump.stored_optimum())
 
     def ljcoarse():
         ljc.reset()
@@ -122,10 +121,11 @@ def jumps():
 
 def long_jump_engines(repeats=5):
     """The long jump on MuJoCo (lean path, its floor) and on the planar twin, side by side."""
+    from leglab.jumpers.longjump.batch import MujocoBatch
     from leglab.twins import planar
     out = {}
-    setup = longjump.LongJumpSetup(longjump.stored_optimum())
-    run = longjump.LongJumpRun(setup)
+    jumper, optimum = longjump.LongJumper(), longjump.stored_optimum()
+    run = longjump.LongJumpRun(jumper, optimum)
     t_c = run.run().contact_time
     n_steps = int(t_c / run.model.opt.timestep) + 1
     # MuJoCo's own floor: the same model and steps without leglab's callbacks (forces then wrong; cost only)
@@ -148,24 +148,24 @@ def long_jump_engines(repeats=5):
             ws.append(time.perf_counter() - t0)
     w = float(np.median(ws))
     out["mujoco_native_callbacks_c_loop"] = dict(wall_ms=w * 1e3, rtf=t_c / w)
-    twin = planar.PlanarTwin(setup)
-    row = np.array([[setup.onsets[k] for k in longjump.MUSCLES]])
-    w, dist = median_time(lambda: twin.distances(row)[0], repeats)
+    twin = planar.PlanarTwin(jumper)
+    row = np.array([[optimum[k] for k in longjump.MUSCLES]])
+    w, dist = median_time(lambda: twin.outcomes(row)[0].distance, repeats)
     run.reset()
     out["planar_one_jump"] = dict(wall_ms=w * 1e3, rtf=t_c / w, distance_m=float(dist),
                                   mujoco_distance_m=run.run().distance)
     rng = np.random.default_rng(0)
-    limits = longjump.preactivation_limits(setup)
+    limits = longjump.preactivation_limits(jumper)
     rows = np.array([[(-rng.uniform(0, 0.99 * limits[k]) if rng.random() < 0.4 else rng.uniform(0, 0.12))
                       for k in longjump.MUSCLES] for _ in range(400)])
     rows[0] = row[0]
     for nthread in (1, 2):
-        w, ds = median_time(lambda: twin.distances(rows, nthread), 3)
+        w, ds = median_time(lambda: [o.distance for o in twin.outcomes(rows, nthread)], 3)
         out[f"planar_400_random_jumps_{nthread}_threads"] = dict(wall_s=w, jumps_per_s=len(rows) / w)
-    onsets = [dict(zip(longjump.MUSCLES, r)) for r in rows[:64]]
-    w, dm = median_time(lambda: longjump_opt.batch_distances(onsets, nthread=2), 1)
-    out["mujoco_rollout_64_random_jumps_2_threads"] = dict(wall_s=w, jumps_per_s=len(onsets) / w)
-    both = [(a, b) for a, b in zip(dm, ds[:64]) if a is not None and np.isfinite(b)]
+    mj = MujocoBatch(jumper)
+    w, dm = median_time(lambda: [o.distance for o in mj.outcomes(rows[:64], 2)], 1)
+    out["mujoco_rollout_64_random_jumps_2_threads"] = dict(wall_s=w, jumps_per_s=64 / w)
+    both = [(a, b) for a, b in zip(dm, ds[:64]) if a is not None and b is not None]
     out["planar_vs_mujoco_max_distance_difference_m"] = max(abs(a - b) for a, b in both)
     return out
 
@@ -213,8 +213,8 @@ def optimisation(quick):
     n = 300 if quick else 1500
     for workers in (1, 2):
         t0 = time.perf_counter()
-        res = longjump_opt.optimize(method="cma", max_evaluations=n, progress=False, engine="planar",
-                                            max_workers=workers)
+        res = longjump_opt.optimize(method="cma", budget=n, progress=False, engine="planar",
+                                    executor="serial" if workers == 1 else "rollout")
         best, dist = res.best, res.value
         out[f"cma_{n}_evals_planar_{workers}_threads"] = dict(
             wall_s=time.perf_counter() - t0, distance_m=dist, distances_m=res.distances, evaluations=res.n_evaluations,
@@ -222,20 +222,19 @@ def optimisation(quick):
     for workers in (1, 2):
         ex = "serial" if workers == 1 else "process"
         t0 = time.perf_counter()
-        res = longjump_opt.optimize(method="cma", max_evaluations=n, progress=False, executor=ex, max_workers=2)
+        res = longjump_opt.optimize(method="cma", budget=n, progress=False, engine="mujoco", executor=ex)
         _, dist = res.best, res.value
         out[f"cma_{n}_evals_{workers}_workers"] = dict(wall_s=time.perf_counter() - t0, distance_m=dist,
                                                        evaluations=res.n_evaluations)
     t0 = time.perf_counter()
-    res = longjump_opt.optimize(method="cma", max_evaluations=n, progress=False, executor="rollout",
-                                        max_workers=2)
+    res = longjump_opt.optimize(method="cma", budget=n, progress=False, engine="mujoco", executor="rollout")
     best, dist = res.best, res.value
     out[f"cma_{n}_evals_rollout_2_threads"] = dict(wall_s=time.perf_counter() - t0, distance_m=dist,
                                                    evaluations=res.n_evaluations, onsets=best)
     planar = out[f"cma_{n}_evals_planar_2_threads"]
     out["planar_and_mujoco_optimum_distance_difference_m"] = abs(planar["distance_m"] - dist)
     t0 = time.perf_counter()
-    res = longjump_opt.optimize(method="nelder-mead", max_evaluations=400, progress=False)
+    res = longjump_opt.optimize(method="nelder-mead", budget=400, progress=False, engine="mujoco")
     _, dist = res.best, res.value
     out["nelder_mead_400_evals"] = dict(wall_s=time.perf_counter() - t0, distance_m=dist)
     return out
@@ -265,7 +264,7 @@ def dask_speedup():
     out = {}
     grid = dict(alpha0_deg=np.linspace(40, 80, 12), k=np.linspace(5e3, 40e3, 12))
     t0 = time.perf_counter()
-    a = longjump_opt.optimize(method="cma", max_evaluations=400, progress=False, executor="serial")
+    a = longjump_opt.optimize(method="cma", budget=400, progress=False, engine="mujoco", executor="serial")
     out["cma_400_serial_s"] = time.perf_counter() - t0
     t0 = time.perf_counter()
     sw = springmass.sweep("twomass", executor="serial", **grid)
@@ -273,9 +272,9 @@ def dask_speedup():
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
                                   silence_logs=logging.ERROR) as cluster, distributed.Client(cluster) as client:
         ex = client.get_executor()
-        longjump_opt.optimize(method="cma", max_evaluations=20, progress=False, executor=ex)  # warm-up
+        longjump_opt.optimize(method="cma", budget=20, progress=False, engine="mujoco", executor=ex)  # warm-up
         t0 = time.perf_counter()
-        b = longjump_opt.optimize(method="cma", max_evaluations=400, progress=False, executor=ex)
+        b = longjump_opt.optimize(method="cma", budget=400, progress=False, engine="mujoco", executor=ex)
         out["cma_400_dask_2_workers_s"] = time.perf_counter() - t0
         t0 = time.perf_counter()
         sw2 = springmass.sweep("twomass", executor=ex, **grid)

@@ -46,28 +46,31 @@ def load(name: str, **options: object):
     Args:
         name: ``"longjump"`` (thesis ch. V; default stimulation: the stored global optimum) or ``"squatjump"`` (Van
             Soest & Bobbert; default inputs: the Casius reference).
-        **options: fields of the model's setup (long jump: ``onsets``, ``wobbling``, ``touchdown``, ``heel``,
-            ``flight`` ...; squat jump: ``onsets``, ``variant``, ``stim0``, ``lce0``, ``t_end`` ...) and ``timestep`` (s).
+        **options: ``onsets`` and fields of the model's definition (long jump:
+            :class:`~leglab.physics.longjumper.LongJumper`'s ``wobbling``, ``touchdown``, ``heel``, ``flight``,
+            ``timestep`` ...; squat jump: :class:`~leglab.jumpers.squatjump.SquatJumper`'s ``variant``, ``stim0``,
+            ``lce0``, ``t_end``, ``timestep`` ...).
 
     Returns:
         A :class:`leglab.jumpers.longjump.LongJumpRun` or :class:`leglab.jumpers.squatjump.SquatJumpRun`.
 
     Raises:
-        ValueError: an unknown name (the error lists :data:`MODELS`) or option.
+        ValueError: an unknown name (the error lists :data:`MODELS`) or option, or a bad value.
     """
     import dataclasses
     if name not in MODELS:
         raise ValueError(f"leglab.load: name = {name!r} is unknown; expected one of {list(MODELS)}")
     from leglab.jumpers import longjump, squatjump
-    setup = longjump.LongJumpSetup if name == "longjump" else squatjump.SquatJumpSetup
+    definition = longjump.LongJumper if name == "longjump" else squatjump.SquatJumper
     options = dict(options)
-    timestep = options.pop("timestep", None)
-    valid = sorted({f.name for f in dataclasses.fields(setup)} | {"timestep"})
+    onsets = options.pop("onsets", None)
+    valid = sorted({f.name for f in dataclasses.fields(definition)} | {"onsets"})
     unknown = sorted(set(options) - set(valid))
     if unknown:
         raise ValueError(f"leglab.load({name!r}): option {unknown[0]!r} is unknown; expected some of {valid}")
     if name == "longjump":
-        onsets = options.pop("onsets", None) or longjump.stored_optimum(bool(options.get("wobbling", False)))
-        return longjump.LongJumpRun(setup(longjump.check_longjump_onsets(dict(onsets)), **options), timestep)
-    return squatjump.SquatJumpRun(setup.make(**{**squatjump.reference_inputs("casius2013"), **options}),
-                                  timestep=timestep)
+        jumper = longjump.LongJumper(**options)
+        onsets = longjump.stored_optimum(jumper.wobbling) if onsets is None else onsets
+        return longjump.LongJumpRun(jumper, longjump.check_longjump_onsets(dict(onsets)))
+    jumper, ref_onsets = squatjump.reference("casius2013", **options)
+    return squatjump.SquatJumpRun(jumper, ref_onsets if onsets is None else onsets)

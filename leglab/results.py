@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import json
 from dataclasses import dataclass, field
-from typing import ClassVar
+from typing import ClassVar, Protocol
 
 import numpy as np
 
@@ -319,3 +319,53 @@ class FitResult:
     def to_dict(self) -> dict:
         """The fields as a JSON-safe dict."""
         return jsonable(dict(self.__dict__))
+
+
+#: an :class:`Outcome`'s status: the jump took off, stayed in contact until t_max, diverged, or had no touch-down
+#: muscle state for its stimulation (:class:`~leglab.util.errors.InfeasibleTouchdown`)
+TOOK_OFF, NO_TAKEOFF, DIVERGED, INFEASIBLE = "took off", "no take-off", "diverged", "infeasible touch-down"
+STATUSES = (TOOK_OFF, NO_TAKEOFF, DIVERGED, INFEASIBLE)
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """What one stimulation of a jumper led to, in every engine (the batch evaluations' one result type).
+
+    Fields: ``status`` one of :data:`STATUSES`; ``distance`` the jump distance (m, ch. IV Eq. A10), only for a jump
+    that took off forwards (None otherwise, also for a take-off backwards); ``contact_time`` (s), only where it
+    took off.
+    """
+
+    status: str
+    distance: float | None = None
+    contact_time: float | None = None
+
+    def __post_init__(self):
+        if self.status not in STATUSES:
+            raise ValueError(f"Outcome status = {self.status!r} is unknown; expected one of {list(STATUSES)}")
+        if self.status != TOOK_OFF and (self.distance is not None or self.contact_time is not None):
+            raise ValueError(f"an Outcome with status {self.status!r} has no distance or contact time")
+
+    @property
+    def took_off(self) -> bool:
+        return self.status == TOOK_OFF
+
+
+class BatchEngine(Protocol):
+    """The one engine interface of batch evaluation: a jumper, and the outcomes of many onset sets.
+
+    Implemented by the MuJoCo batch (:class:`leglab.jumpers.longjump.batch.MujocoBatch`) and the planar twin
+    (:class:`leglab.twins.planar.PlanarTwin`); searches see only this (:mod:`leglab.optimization.engines`).  A new
+    engine (e.g. a batched GPU one) plugs in by implementing it and registering its class there.
+    """
+
+    jumper: object
+
+    def outcomes(self, onset_rows: np.ndarray, nthread: int | None = None) -> list:
+        """One :class:`Outcome` per row of ``onset_rows`` ((n, 6) s, order of ``leglab.physics.params.MUSCLES``)."""
+        ...
+
+    def record(self, onsets: dict) -> object:
+        """One jump with every sample recorded: a result with ``t``, ``grf``, ``contact_time`` and ``distance``
+        (raises ``InfeasibleTouchdown`` or ``SimulationDiverged``)."""
+        ...

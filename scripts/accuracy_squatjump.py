@@ -23,7 +23,9 @@ def main():
         print("|---|---|---|---|---|---|---|")
         for integ, dts in (("RK4", (2e-3, 1e-3, 5e-4, 2e-4, 1e-4)), ("Euler", (2e-4, 1e-4, 5e-5))):
             for dt in dts:
-                run = squatjump.SquatJumpRun(squatjump.SquatJumpSetup.make(**kw), timestep=dt)
+                onsets = kw["onsets"]
+                jumper = squatjump.SquatJumper.make(**{k: v for k, v in kw.items() if k != "onsets"}, timestep=dt)
+                run = squatjump.SquatJumpRun(jumper, onsets)
                 run.model.opt.integrator = getattr(mujoco.mjtIntegrator, f"mjINT_{integ.upper()}")
                 t0 = time.perf_counter()
                 try:

@@ -35,7 +35,8 @@ def fingerprints() -> dict:
     from leglab.jumpers import longjump as lj
     from leglab.jumpers import squatjump as sj
     from leglab.jumpers import twomass
-    from leglab.optimization.longjump import DistanceObjective, batch_distances
+    from leglab.optimization import engines
+    from leglab.optimization.objectives import DistanceObjective
     from leglab.physics import params
     from leglab.twins import planar
 
@@ -50,17 +51,20 @@ def fingerprints() -> dict:
                             vel=_x(r.takeoff_velocity), ball=_x(r.takeoff_ball), grf=_h(r.grf), qpos=_h(r.qpos),
                             fse=_h(np.array([r.fse[m] for m in lj.MUSCLES])), torque=_h(r.joint_torques),
                             q_td=[_x(r.q_touchdown[m]) for m in lj.MUSCLES])
-            run = lj.LongJumpRun(lj.LongJumpSetup(ons, wob))
+            jumper = lj.LongJumper(wobbling=wob)
+            run = lj.LongJumpRun(jumper, ons)
             out[key]["lean"] = _x(run.distance())
-            out[key]["fast"] = _x(lj.LongJumpRun(lj.LongJumpSetup(ons, wob)).run(fast=True).distance)
+            out[key]["fast"] = _x(lj.LongJumpRun(jumper, ons).run(fast=True).distance)
             tw = planar.simulate(ons, wobbling=wob)
             out[key]["planar"] = dict(distance=_x(tw.distance), contact_time=_x(tw.contact_time), grf=_h(tw.grf),
                                       states=_h(tw.states))
         rows = [sets[n] for n in sets]
-        out[f"batch_mujoco{'_wob' if wob else ''}"] = [_x(v) for v in batch_distances(rows, wobbling=wob)]
-        out[f"batch_planar{'_wob' if wob else ''}"] = [_x(v) for v in batch_distances(rows, wobbling=wob,
-                                                                                      engine="planar")]
-        obj = DistanceObjective(wobbling=wob)
+        onset_rows = np.array([[o[m] for m in lj.MUSCLES] for o in rows])
+        jumper = lj.LongJumper(wobbling=wob)
+        for eng in ("mujoco", "planar"):
+            outcomes = engines.make(eng, jumper).outcomes(onset_rows, 2)
+            out[f"batch_{eng}{'_wob' if wob else ''}"] = [_x(o.distance) for o in outcomes]
+        obj = DistanceObjective(jumper)
         out[f"objective{'_wob' if wob else ''}"] = [_x(obj(np.array([o[m] for m in lj.MUSCLES]))) for o in rows]
     steady = lj.make_touchdown(fibres="steady")
     r = lj.simulate(sets["stored"], touchdown=steady)
@@ -71,7 +75,7 @@ def fingerprints() -> dict:
     ref = sj.reference_inputs("casius2013")
     s = sj.simulate(**ref, stop_at_takeoff=True)
     out["squatjump"] = dict(t=_x(s.takeoff_time), h=_x(s.apex_height), grf=_h(s.grf), qpos=_h(s.qpos))
-    run = sj.SquatJumpRun(sj.SquatJumpSetup.make(**ref))
+    run = sj.SquatJumpRun(sj.SquatJumper.make(**{k: v for k, v in ref.items() if k != "onsets"}), ref["onsets"])
     f = run.run(fast=True, stop_at_takeoff=True)
     out["squatjump"]["fast"] = dict(t=_x(f.takeoff_time), h=_x(f.apex_height))
     s = sj.simulate(**ref)

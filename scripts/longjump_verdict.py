@@ -40,7 +40,7 @@ def main():
            "global": describe(longjump.stored_optimum(kind="global"))}
     info = json.loads(longjump.optimum_file(kind="thesis_procedure").read_text())
     out["thesis_procedure"]["n_evaluations"] = info["n_evaluations"]
-    res = longjump_opt.optimize(method="global", n_starts=args.starts, max_evaluations=args.evaluations,
+    res = longjump_opt.optimize(method="global", starts=args.starts, budget=args.evaluations,
                                 passive_peak_max=longjump_opt.MEASURED_PASSIVE_PEAK_MAX, progress=True)
     out["passive_peak_at_most_8kN"] = {**describe(res.best), "agreeing_starts": res.agreeing,
                                        "start_values": [v for v, _ in res.starts], "message": res.message,

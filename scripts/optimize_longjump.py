@@ -30,10 +30,11 @@ def main():
     args = ap.parse_args()
 
     t0 = time.time()
+    jumper = longjump.LongJumper(wobbling=args.wobbling)
     runs = []
     for seed in range(args.seeds):
-        res = longjump_opt.optimize(method="global", wobbling=args.wobbling, max_evaluations=args.evaluations,
-                                    n_starts=args.starts, seed=seed, progress=True)
+        res = longjump_opt.optimize(jumper, method="global", budget=args.evaluations, starts=args.starts, seed=seed,
+                                    progress=True)
         print(f"seed {seed}: {res.value:.9f} m (planar {res.distances['planar']:.9f}); {res.message}; starts: "
               + ", ".join(f"{v:.6f}" for v, _ in sorted(res.starts, key=lambda t: -t[0])))
         runs.append((seed, res))
@@ -49,7 +50,7 @@ def main():
         sys.exit(f"only {agreeing} starts agree within 1 mm (need {args.min_agreeing}): not stored")
 
     thesis = dict(params.THESIS_OPTIMUM_ONSETS)
-    nm = longjump_opt.optimize(thesis, method="nelder-mead", wobbling=args.wobbling, progress=True)
+    nm = longjump_opt.optimize(jumper, thesis, method="nelder-mead", progress=True)
     start_d = longjump.simulate(thesis, wobbling=args.wobbling).distance
     moved = {m: nm.best[m] - thesis[m] for m in longjump.MUSCLES}
     print(f"thesis procedure: {start_d:.6f} m at the thesis's onsets -> {nm.value:.6f} m after {nm.n_evaluations} "

@@ -3,7 +3,7 @@ twin, the largest step within 1 mm of the dt/8 reference on every set, that step
 modes of the linearised dynamics (eigenvalues) along every jump.
 
 Usage: python scripts/timestep_study.py [--model pad|default] [--out study.json]
-(pad: leglab 0.2's heel-pad model the study was designed on, studies.timestep.study_setup; default: the current
+(pad: leglab 0.2's heel-pad model the study was designed on, studies.timestep.study_jumper; default: the current
 default model, heel fixation, at its stored optimum)
 """
 import argparse
@@ -12,9 +12,8 @@ import time
 import numpy as np
 
 from leglab.jumpers import longjump
-from leglab.optimization import longjump as longjump_opt
+from leglab.optimization import engines
 from leglab.studies import timestep as ts
-from leglab.twins import planar
 from leglab.util import io
 
 
@@ -24,9 +23,9 @@ def main():
     ap.add_argument("--model", choices=["pad", "default"], default="pad")
     args = ap.parse_args()
     t0 = time.time()
-    setup = ts.study_setup() if args.model == "pad" else longjump.LongJumpSetup(longjump.stored_optimum())
-    sets = ts.onset_set(setup=setup)
-    conv = ts.convergence(sets, setup=setup)
+    jumper, optimum = ts.study_jumper() if args.model == "pad" else (longjump.LongJumper(), longjump.stored_optimum())
+    sets = ts.onset_set(jumper=jumper, optimum=optimum)
+    conv = ts.convergence(sets, jumper=jumper)
     best = ts.largest_step(conv)
     print(f"{len(sets)} onset sets ({len(ts.onset_set.grazing)} grazing candidates left out: "
           f"{ts.onset_set.grazing}); reference dt {conv['reference_dt'] * 1e6:.1f} us")
@@ -38,15 +37,15 @@ def main():
     print(f"largest step within {ts.TOLERANCE * 1e3:g} mm on every set: {best * 1e3:g} ms "
           f"(default {longjump.DEFAULT_TIMESTEP * 1e3:g} ms)")
     # the chosen step in MuJoCo: the twin's numbers are the MJCF model's
-    rows = [o for _, o in sets]
-    d_mj = longjump_opt.batch_distances(rows, timestep=best, setup=setup)
-    d_tw = planar.PlanarTwin(setup, best).distances(
-        np.array([[o[m] for m in longjump.MUSCLES] for o in rows]))
+    rows = np.array([[o[m] for m in longjump.MUSCLES] for _, o in sets])
+    at_best = jumper.with_(timestep=best)
+    d_mj = [o.distance for o in engines.make("mujoco", at_best).outcomes(rows, 2)]
+    d_tw = [o.distance for o in engines.make("planar", at_best).outcomes(rows, 2)]
     agree = max(abs(a - b) for a, b in zip(d_mj, d_tw))
     print(f"MuJoCo vs twin at {best * 1e3:g} ms over the set: max |difference| {agree:.2e} m")
     stiff = []
     for lab, o in sets:
-        s = ts.stiffness(o, every=5, setup=setup)
+        s = ts.stiffness(o, every=5, jumper=jumper)
         i = int(np.argmin(s["lambda_min"]))
         stiff.append({"set": lab, "lambda_min": s["lambda_min"][i], "dominant": s["dominant"][i], "t": s["t"][i],
                       "rk4_dt_limit": s["dt_limit"][i]})

@@ -22,10 +22,12 @@ def test_api_reference_builds(tmp_path):
                    "tasks", "cli"):
         assert f"leglab/{module}.html" in pages, module
     longjump = (tmp_path / "leglab" / "jumpers" / "longjump.html").read_text()
-    for name in ("simulate", "LongJumpRun", "LongJumpSetup", "build_model"):
+    for name in ("simulate", "LongJumpRun", "LongJumper", "build_model"):
         assert f'id="{name}"' in longjump
     search = (tmp_path / "leglab" / "optimization" / "longjump.html").read_text()
-    for name in ("optimize", "batch_distances", "DistanceObjective", "optimum_bounds"):
+    for name in ("optimize", "optimum_bounds"):
         assert f'id="{name}"' in search
+    objectives = (tmp_path / "leglab" / "optimization" / "objectives.html").read_text()
+    assert 'id="DistanceObjective"' in objectives and 'id="score"' in objectives
     assert 'id="PlanarTwin"' in (tmp_path / "leglab" / "twins" / "planar.html").read_text()
     assert 'id="LongJumpResult"' in (tmp_path / "leglab" / "results.html").read_text()

@@ -142,11 +142,13 @@ def _reachable(graph, start: str) -> set:
 
 
 def test_the_planar_twin_is_independent_of_the_model_it_checks(graph):
-    """The twin builds itself from physics (params, the MuJoCo-free long-jumper inputs, the force laws) and its own
-    equations: nothing it imports, directly or through others, is the MuJoCo model, the MuJoCo engine or MuJoCo."""
+    """The twin builds itself from physics (params, the MuJoCo-free long-jumper definition, the force laws) and its
+    own equations, and returns the shared outcome type (leglab.results, which imports no MuJoCo): nothing it imports,
+    directly or through others, is the MuJoCo model, the MuJoCo engine or MuJoCo."""
     twin = {n for n in graph if n.startswith("leglab.twins.planar")}
     reach = set().union(*(_reachable(graph, n) for n in twin))
-    assert sorted(n for n in reach if not n.startswith(("leglab.physics", "leglab.util", "leglab.twins.planar"))) == []
+    allowed = ("leglab.physics", "leglab.util", "leglab.twins.planar", "leglab.results")
+    assert sorted(n for n in reach if not n.startswith(allowed)) == []
     code = ("import sys, leglab.twins.planar; "
             "print(sorted(m for m in sys.modules if m.split('.')[0] in ('mujoco', 'dm_control') "
             "or m.startswith(('leglab.jumpers', 'leglab.sim'))))")

@@ -80,8 +80,8 @@ def test_two_backends_cannot_run_side_by_side():
     assert not engine.installed()
 
 
-def _trajectory(model, setup, backend, n=300):
-    run = squatjump.SquatJumpRun(setup, model=model, backend=backend)
+def _trajectory(model, jumper, backend, n=300):
+    run = squatjump.SquatJumpRun(jumper, REF["onsets"], model=model, backend=backend)
     out = []
     with run.callbacks():
         for _ in range(n):
@@ -121,13 +121,13 @@ def test_native_callbacks_are_removed_and_other_models_still_compile(backend):
 
 
 def test_two_models_with_different_parameters_do_not_disturb_each_other(backend):
-    setup_a = squatjump.SquatJumpSetup.make(**REF)
-    setup_b = squatjump.SquatJumpSetup.make(REF["onsets"], variant="vansoest1993", segments=2, posture="B")
+    setup_a, _ = squatjump.reference("casius2013", stim0=REF["stim0"], lce0=REF["lce0"])
+    setup_b = squatjump.SquatJumper.make(variant="vansoest1993", segments=2, posture="B")
     _, alone_a = _trajectory(squatjump.build_model("casius2013", 1), setup_a, backend)
     _, alone_b = _trajectory(squatjump.build_model("vansoest1993", 2), setup_b, backend)
     assert not np.allclose(alone_a[-1], alone_b[-1])
-    run_a = squatjump.SquatJumpRun(setup_a, backend=backend)
-    run_b = squatjump.SquatJumpRun(setup_b, backend=backend)
+    run_a = squatjump.SquatJumpRun(setup_a, REF["onsets"], backend=backend)
+    run_b = squatjump.SquatJumpRun(setup_b, REF["onsets"], backend=backend)
     mixed_a, mixed_b = [], []
     with engine.hill_callbacks(backend):
         for _ in range(300):  # interleaved stepping in one process
@@ -162,7 +162,7 @@ def test_callbacks_read_parameters_from_the_model(backend):
     m2.actuator_user[vas, 0] *= 2.0
     forces = []
     for m in (m1, m2):
-        run = squatjump.SquatJumpRun(squatjump.SquatJumpSetup.make(**REF), model=m, backend=backend)
+        run = squatjump.SquatJumpRun(squatjump.reference("casius2013")[0], REF["onsets"], model=m, backend=backend)
         with run.callbacks():
             mujoco.mj_forward(m, run.data)
         forces.append(run.data.actuator_force[vas])

@@ -106,7 +106,8 @@ def test_optimize_global_reports_its_starts(tmp_path, capsys):
 
 
 def test_optimize_refuses_a_budget_below_the_starts_before_any_work(capsys):
-    _error(capsys, ["optimize", "--max-evaluations", "8"], "--max-evaluations = 8 is too small for 8 starts")
+    _error(capsys, ["optimize", "--max-evaluations", "8"],  # the library's rule, named by the option
+           "--max-evaluations = 8 is out of range; expected an integer in [160, inf) (at least 20 per start, 8 starts)")
     _error(capsys, ["optimize", "--start", "x.json"], "--start is for --method nelder-mead or cma")
 
 

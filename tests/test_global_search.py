@@ -28,8 +28,7 @@ def test_search_variables_follow_the_thesis_convention_continuously():
 
 def test_the_largest_preactivation_of_the_box_is_feasible_in_both_engines():
     """u = -1 sits on each muscle's feasibility limit; both the twin and MuJoCo simulate it (no cliff at the bound)."""
-    setup = longjump.LongJumpSetup(longjump.stored_optimum())
-    limits = longjump.preactivation_limits(setup)
+    limits = longjump.preactivation_limits(longjump.LongJumper())
     onsets = longjump_opt.onsets_from_search(-np.ones(6), limits)
     twin = longjump_opt.DistanceObjective(engine="planar")
     mj = longjump_opt.DistanceObjective(engine="mujoco")
@@ -80,8 +79,10 @@ def test_multistart_bad_input(kw, match):
 def test_global_search_bad_input():
     with pytest.raises(ValueError, match=r"method = 'simplex' is unknown"):
         longjump_opt.optimize(method="simplex", progress=False)
-    with pytest.raises(ValueError, match=r"max_evaluations = 10 is out of range.*at least 20 per start"):
-        longjump_opt.optimize(method="global", max_evaluations=10, n_starts=2, progress=False)
+    with pytest.raises(ValueError, match=r"budget = 10 is out of range.*at least 20 per start"):
+        longjump_opt.optimize(method="global", budget=10, starts=2, progress=False)
+    with pytest.raises(ValueError, match=r"jumper = .* is not a LongJumper"):
+        longjump_opt.optimize({"wobbling": True}, progress=False)
 
 
 @pytest.mark.parametrize("wobbling", [False, True])
@@ -118,7 +119,7 @@ def test_an_independent_search_does_not_beat_the_stored_optimum():
     must not exceed the stored optimum."""
     stored = json.loads(longjump.optimum_file().read_text())
     assert 97 not in stored["seeds"]
-    res = longjump_opt.optimize(method="global", n_starts=3, max_evaluations=7500, seed=97, progress=False)
+    res = longjump_opt.optimize(method="global", starts=3, budget=7500, seed=97, progress=False)
     assert res.value <= stored["distance_m"] + 1e-9
     assert res.value >= stored["distance_m"] - 0.01  # and it is a real search: within 1 cm of it
 
@@ -175,21 +176,21 @@ def test_objectives_work_where_the_thesis_onsets_are_infeasible():
     with pytest.raises(ValueError, match=r"onsets\['SOL'\] = -0.23"):
         longjump.simulate(dict(params.THESIS_OPTIMUM_ONSETS), touchdown=td)
     x = np.array([0.0, 1.0, -0.1, 1.0, 0.0, 1.0])  # SOL and GLM on at touch-down, VAS slightly preactivated
-    mj, tw = (longjump_opt.DistanceObjective(touchdown=td, engine=e) for e in ("mujoco", "planar"))
+    jumper = longjump.LongJumper(touchdown=td)
+    mj, tw = (longjump_opt.DistanceObjective(jumper, engine=e) for e in ("mujoco", "planar"))
     assert mj(x) > 3.0 and mj(x) == pytest.approx(tw(x), abs=1e-9)
-    assert longjump_opt.batch_distances([dict(zip(MUSCLES, x))], setup=mj.setup)[0] == mj(x)
+    assert mj.engine.outcomes(np.vstack([x, x]), 2)[0].distance == mj(x)  # the rollout: the lean path's bits
 
 
 def test_passive_peak_bound_bad_input():
     with pytest.raises(ValueError, match=r"limit \(N\) = -1.0 is out of range"):
-        longjump_opt.optimize(method="nelder-mead", max_evaluations=2, passive_peak_max=-1.0, progress=False)
-    with pytest.raises(ValueError, match=r"passive_peak_max = 8000.0: the constrained search runs on engine='planar'"):
-        longjump_opt.optimize(method="nelder-mead", max_evaluations=2, passive_peak_max=8000.0, engine="mujoco",
-                              progress=False)
+        longjump_opt.optimize(method="nelder-mead", budget=2, passive_peak_max=-1.0, progress=False)
 
 
-def test_passive_peak_bound_is_honoured_by_its_objective():
-    obj = longjump_opt.PassivePeakLimited(longjump_opt.DistanceObjective(engine="planar"))
+@pytest.mark.parametrize("engine", ["planar", "mujoco"])
+def test_passive_peak_bound_is_honoured_by_its_objective(engine):
+    """The bound is measured on the engine's recorded jump (the batch interface's ``record``), on either engine."""
+    obj = longjump_opt.PassivePeakLimited(longjump_opt.DistanceObjective(engine=engine))
     best = np.array([longjump.stored_optimum()[m] for m in MUSCLES])  # the unconstrained optimum: 9.5 kN
     peak, d = obj.peak_and_distance(best)
     assert peak > longjump_opt.MEASURED_PASSIVE_PEAK_MAX and obj(best) == pytest.approx(-1.0 - (peak - 8000.0) / 1000.0)

@@ -235,7 +235,7 @@ def test_lean_path_is_the_recorded_run_for_onsets_on_the_step_grid():
     """Issue 23: the chunked stepping missed the control row after an onset on the 0.2 ms grid, so the lean path
     differed from the recorded run by 2.8e-14 m for these onsets."""
     on = {"SOL": 0.02, "GAS": 0.03, "VAS": 0.0, "RF": 0.05, "GLM": 0.01, "HAM": 0.2}
-    run = longjump.LongJumpRun(longjump.LongJumpSetup(on))
+    run = longjump.LongJumpRun(longjump.LongJumper(), on)
     lean = run.distance()
     run.reset()
     rec = run.run()
@@ -244,6 +244,6 @@ def test_lean_path_is_the_recorded_run_for_onsets_on_the_step_grid():
 
 
 def test_fast_path_gives_identical_distance(jump):
-    run = longjump.LongJumpRun(longjump.LongJumpSetup(longjump.stored_optimum()))
+    run = longjump.LongJumpRun(longjump.LongJumper(), longjump.stored_optimum())
     fast = run.run(fast=True)
     assert fast.distance == jump.distance and fast.contact_time == jump.contact_time

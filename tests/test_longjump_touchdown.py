@@ -99,10 +99,9 @@ def test_on_bounds_toy_problem_with_a_known_bound():
 
 
 def test_preactivation_limit_is_where_the_active_state_reaches_one():
-    setup = longjump.LongJumpSetup(longjump.stored_optimum())
-    limits = longjump.preactivation_limits(setup)
-    run = longjump.LongJumpRun(setup)
-    on = dict(setup.onsets)
+    on = longjump.stored_optimum()
+    limits = longjump.preactivation_limits(longjump.LongJumper())
+    run = longjump.LongJumpRun(longjump.LongJumper(), on)
     for m in ("SOL", "VAS"):
         q = longjump.initial_muscle_state(run.model, run.data, {**on, m: -(limits[m] - 1e-6)})[m]
         assert q == pytest.approx(1.0, abs=1e-3)

@@ -30,8 +30,8 @@ def test_scene_compiles_and_steps_without_warnings(name):
 def test_parameterised_model_steps_with_callbacks_without_warnings(variant, segments):
     m = squatjump.build_model(variant, segments)
     d = mujoco.MjData(m)
-    run = squatjump.SquatJumpRun(squatjump.SquatJumpSetup.make(params.REFERENCE_INPUTS["casius2013"].onsets, variant,
-                                                          segments, "A"), model=m)
+    run = squatjump.SquatJumpRun(squatjump.SquatJumper.make(variant, segments, "A"),
+                                 params.REFERENCE_INPUTS["casius2013"].onsets, model=m)
     d = run.data
     with engine.hill_callbacks():
         for _ in range(400):

@@ -51,8 +51,8 @@ def test_sweep_and_cma_identical_on_a_process_pool():
     serial = springmass.sweep("simple", executor="serial", **GRID)
     with ProcessPoolExecutor(2) as pool:
         pooled = springmass.sweep("simple", executor=pool, **GRID)
-        a = longjump_opt.optimize(method="cma", engine="mujoco", max_evaluations=24, progress=False, executor=pool)
-    b = longjump_opt.optimize(method="cma", engine="mujoco", max_evaluations=24, progress=False, executor="serial")
+        a = longjump_opt.optimize(method="cma", engine="mujoco", budget=24, progress=False, executor=pool)
+    b = longjump_opt.optimize(method="cma", engine="mujoco", budget=24, progress=False, executor="serial")
     assert np.array_equal(serial.distance, pooled.distance)
     assert a.value == b.value and a.best == b.best
 
@@ -62,12 +62,12 @@ def test_dask_local_cluster_gives_identical_results():
     distributed = pytest.importorskip("distributed")
     longjump_opt.DistanceObjective()(np.zeros(6))  # warm numba's on-disk cache before workers load it
     serial = springmass.sweep("lengthening", executor="serial", **GRID)
-    cma_serial = longjump_opt.optimize(method="cma", engine="mujoco", max_evaluations=24, progress=False, executor="serial")
+    cma_serial = longjump_opt.optimize(method="cma", engine="mujoco", budget=24, progress=False, executor="serial")
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
                                   silence_logs=logging.ERROR) as cluster, distributed.Client(cluster) as client:
         ex = client.get_executor()
         dask_sweep = springmass.sweep("lengthening", executor=ex, **GRID)
-        cma_dask = longjump_opt.optimize(method="cma", engine="mujoco", max_evaluations=24, progress=False, executor=ex)
+        cma_dask = longjump_opt.optimize(method="cma", engine="mujoco", budget=24, progress=False, executor=ex)
     assert np.array_equal(serial.distance, dask_sweep.distance)
     assert cma_dask.value == cma_serial.value and cma_dask.best == cma_serial.best
 
@@ -81,9 +81,8 @@ def test_batched_rollout_gives_the_same_distances_and_optimum():
     objective = longjump_opt.DistanceObjective()
     assert objective.batch(xs, nthread=2) == [objective(x) for x in xs]
     assert objective.batch(xs[-1:], nthread=2) == [-1.0]
-    a = longjump_opt.optimize(method="cma", engine="mujoco", max_evaluations=24, progress=False, executor="rollout",
-                              max_workers=2)
-    b = longjump_opt.optimize(method="cma", engine="mujoco", max_evaluations=24, progress=False, executor="serial")
+    a = longjump_opt.optimize(method="cma", engine="mujoco", budget=24, progress=False, executor="rollout")
+    b = longjump_opt.optimize(method="cma", engine="mujoco", budget=24, progress=False, executor="serial")
     assert a.value == b.value and a.best == b.best
 
 

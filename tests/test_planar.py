@@ -4,8 +4,6 @@ The twin's equations of motion are written without MuJoCo; agreement with MuJoCo
 both.  Tolerances are far tighter than the issue's (1 mm, one step, 1 %): the two integrate the same equations
 with the same RK4 stages and agree to rounding, so any looser agreement means a modelling difference.
 """
-from dataclasses import replace
-
 import mujoco
 import numpy as np
 import pytest
@@ -13,20 +11,25 @@ from conftest import LEGLAB_0_2_OPTIMUM, assert_names_a_non_finite_state
 
 from leglab.jumpers import longjump
 from leglab.jumpers.longjump import MUSCLES
+from leglab.jumpers.longjump.batch import MujocoBatch
+from leglab.optimization import engines
 from leglab.optimization import longjump as longjump_opt
 from leglab.physics import fibres, params
+from leglab.results import DIVERGED, INFEASIBLE, TOOK_OFF
 from leglab.sim import engine
 from leglab.studies import timestep as ts
 from leglab.twins import planar
+from leglab.util.errors import InfeasibleTouchdown
 
 RNG_SEED = 7
 
 
 def _setups():
+    """name -> (jumper, its optimum)."""
     return {
-        "rigid": longjump.LongJumpSetup(longjump.stored_optimum()),
-        "wobbling": longjump.LongJumpSetup(longjump.stored_optimum(True), wobbling=True),
-        "pad": longjump.LongJumpSetup(LEGLAB_0_2_OPTIMUM, heel={"mode": "pad"}, touchdown=params.TOUCHDOWN_LEGLAB_0_2),
+        "rigid": (longjump.LongJumper(), longjump.stored_optimum()),
+        "wobbling": (longjump.LongJumper(wobbling=True), longjump.stored_optimum(True)),
+        "pad": (longjump.LongJumper(heel={"mode": "pad"}, touchdown=params.TOUCHDOWN_LEGLAB_0_2), LEGLAB_0_2_OPTIMUM),
     }
 
 
@@ -38,9 +41,9 @@ def study_sets():
 @pytest.mark.parametrize("name", ["rigid", "wobbling"])
 def test_mass_matrix_and_bias_match_mujoco(name):
     """M(q) and the gravity/velocity-product forces: Kane's Jacobian form, the subtree-sum form and MuJoCo agree."""
-    setup = _setups()[name]
-    run = longjump.LongJumpRun(setup)
-    twin = planar.PlanarTwin(setup)
+    jumper, onsets = _setups()[name]
+    run = longjump.LongJumpRun(jumper, onsets)
+    twin = planar.PlanarTwin(jumper)
     m, d = run.model, run.data
     mj_names = [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, j) for j in range(m.njnt)]
     perm = np.array([mj_names.index(n) for n in twin.joint_names()])  # MuJoCo orders the soft slides otherwise
@@ -69,9 +72,9 @@ def test_mass_matrix_and_bias_match_mujoco(name):
 
 def test_joint_limit_force_matches_mujoco():
     """A state beyond the knee's and the hip's range: the twin's soft-constraint accelerations are MuJoCo's."""
-    setup = _setups()["rigid"]
-    run = longjump.LongJumpRun(setup)
-    twin = planar.PlanarTwin(setup)
+    jumper, onsets = _setups()["rigid"]
+    run = longjump.LongJumpRun(jumper, onsets)
+    twin = planar.PlanarTwin(jumper)
     m, d = run.model, run.data
     d.qpos[5] = 0.36        # hip beyond 0.35 rad
     d.qpos[4] = -0.0004     # knee beyond full extension
@@ -87,9 +90,9 @@ def test_joint_limit_force_matches_mujoco():
     assert np.allclose(dx[2 * twin.nv:], d.act_dot, rtol=1e-12, atol=1e-12)
 
 
-def _compare(setup, onsets, dt=None):
-    ref = longjump.LongJumpRun(replace(setup, onsets=onsets), dt).run()
-    r = planar.PlanarTwin(setup, dt).simulate(onsets)
+def _compare(jumper, onsets):
+    ref = longjump.LongJumpRun(jumper, onsets).run()
+    r = planar.PlanarTwin(jumper).simulate(onsets)
     assert ref.distance is not None and r.distance is not None
     # the issue's bounds are 1 mm, one step and 1 %; the twin is far inside them
     assert abs(r.distance - ref.distance) < 1e-9
@@ -111,26 +114,25 @@ def longjump_peaks(res):
 
 @pytest.mark.parametrize("name", ["rigid", "wobbling", "pad"])
 def test_twin_agrees_with_mujoco_at_the_optimum(name):
-    setup = _setups()[name]
-    _compare(setup, setup.onsets)
+    _compare(*_setups()[name])
 
 
 def test_twin_agrees_with_mujoco_on_the_study_set(study_sets):
     """Heel-loaded, joint-limit and other jumps of the time-step study's fixed set (every third one, for time),
     on the model of that study (leglab 0.2's heel pad)."""
-    setup = ts.study_setup()
+    jumper = ts.study_jumper()[0]
     kinds = set()
     for label, onsets in study_sets[::3]:
-        _compare(setup, onsets)
+        _compare(jumper, onsets)
         kinds.add(label.split("(")[-1].split(":")[0].rstrip(")"))
     assert {"heel", "limit", "other"} <= kinds
 
 
 def test_python_native_and_planar_agree():
-    setup = _setups()["rigid"]
-    d_py = longjump.LongJumpRun(setup, backend="python").run().distance
-    d_nat = longjump.LongJumpRun(setup, backend="native").run().distance
-    d_tw = planar.PlanarTwin(setup).simulate(setup.onsets).distance
+    jumper, onsets = _setups()["rigid"]
+    d_py = longjump.LongJumpRun(jumper, onsets, backend="python").run().distance
+    d_nat = longjump.LongJumpRun(jumper, onsets, backend="native").run().distance
+    d_tw = planar.PlanarTwin(jumper).simulate(onsets).distance
     assert abs(d_py - d_nat) < 1e-12 and abs(d_tw - d_nat) < 1e-9
 
 
@@ -140,7 +142,7 @@ def test_touchdown_fibre_state_satisfies_the_muscle_law():
     (mtc_derivatives), at the prescribed speed (v_MTC for steady fibres, 0 for isometric); a muscle that is not
     preactivated starts at gamma = 0.  Infeasible sets raise a message that names the muscle and its onset."""
     from leglab.physics import muscle as mus
-    run = longjump.LongJumpRun(_setups()["rigid"])
+    run = longjump.LongJumpRun(longjump.LongJumper())  # no onsets: the model and its touch-down state
     td = run.touchdown_state()
     rng = np.random.default_rng(RNG_SEED)
     n_ok = n_bad = n_floor = 0
@@ -149,8 +151,9 @@ def test_touchdown_fibre_state_satisfies_the_muscle_law():
             ons = np.array([-rng.uniform(0, 0.8) if rng.random() < 0.5 else rng.uniform(0, 0.1) for _ in MUSCLES])
             try:
                 rows = fibres.touchdown_fibres(td["P"], td["l_mtc"], td["v_mtc"], ons, steady, MUSCLES)
-            except ValueError as exc:
+            except InfeasibleTouchdown as exc:
                 assert any(f"{m!r}] = {o!r}" in str(exc) or m in str(exc) for m, o in zip(MUSCLES, ons))
+                assert exc.muscle in MUSCLES
                 n_bad += 1
                 continue
             for i, p in enumerate(td["P"]):
@@ -175,26 +178,26 @@ def test_touchdown_fibre_state_satisfies_the_muscle_law():
 
 def test_initial_muscle_state_is_the_runs_reset():
     """initial_muscle_state (MjData API) and LongJumpRun.reset give the same act bits (one implementation)."""
-    setup = _setups()["rigid"]
-    run = longjump.LongJumpRun(setup)
+    jumper, onsets = _setups()["rigid"]
+    run = longjump.LongJumpRun(jumper, onsets)
     act = run.data.act.copy()
     m, d = run.model, mujoco.MjData(run.model)
     td = run.touchdown_state()
     d.qpos[run.qadr] = run.theta0
     d.qvel[run.ball_dof], d.qvel[run.dof] = td["v_ball"], td["dtheta"]
-    q = longjump.initial_muscle_state(m, d, setup.onsets, setup.touchdown.fibres)
+    q = longjump.initial_muscle_state(m, d, onsets, jumper.touchdown.fibres)
     assert np.array_equal(d.act, act) and q == run.q_td
 
 
 def test_cached_touchdown_and_lean_paths_are_bit_identical(study_sets):
     """Repeated resets (cached touch-down state), the lean take-off path, the recorded run and the contact-sized
     rollout batch give the same distance bits (the time-step study's sets, on its model)."""
-    setup = ts.study_setup()
-    run = longjump.LongJumpRun(setup)
+    jumper = ts.study_jumper()[0]
+    run = longjump.LongJumpRun(jumper)
     onsets = [o for _, o in study_sets[:8]]
     recorded = []
     for o in onsets:
-        fresh = longjump.LongJumpRun(replace(setup, onsets=o)).run().distance
+        fresh = longjump.LongJumpRun(jumper, o).run().distance
         run.set_onsets(o)
         run.reset()
         lean = run.distance()
@@ -204,14 +207,17 @@ def test_cached_touchdown_and_lean_paths_are_bit_identical(study_sets):
         assert fresh == lean == again.distance
         run.reset()
         assert run.run(fast=True).distance == fresh
-    assert longjump_opt.batch_distances(onsets, nthread=2, setup=setup) == recorded
+    rows = np.array([[o[m] for m in MUSCLES] for o in onsets])
+    batch = engines.make("mujoco", jumper).outcomes(rows, 2)
+    assert [o.distance for o in batch] == recorded
+    assert [o.contact_time for o in batch] == [longjump.LongJumpRun(jumper, o).run().contact_time for o in onsets]
 
 
 def test_optimiser_on_twin_and_on_mujoco_agree():
-    kw = dict(method="cma", max_evaluations=40, progress=False, seed=3, max_workers=2)
+    kw = dict(method="cma", budget=40, progress=False, seed=3)
     res_t = longjump_opt.optimize(engine="planar", **kw)
     best_t, d_t = res_t.best, res_t.value
-    res_m = longjump_opt.optimize(engine="mujoco", executor="rollout", **kw)
+    res_m = longjump_opt.optimize(engine="mujoco", **kw)
     best_m, d_m = res_m.best, res_m.value
     assert set(res_t.distances) == {"planar", "mujoco"}
     assert abs(res_t.distances["planar"] - res_t.distances["mujoco"]) < 1e-9
@@ -220,51 +226,91 @@ def test_optimiser_on_twin_and_on_mujoco_agree():
 
 
 def test_twin_batch_matches_single_jumps_and_threads(study_sets):
-    twin = planar.PlanarTwin(ts.study_setup())
+    twin = planar.PlanarTwin(ts.study_jumper()[0])
     rows = np.array([[o[k] for k in MUSCLES] for _, o in study_sets])
-    serial = twin.distances(rows, 1)
-    threaded = twin.distances(rows, 2)
-    assert np.array_equal(serial, threaded)
-    assert serial[0] == twin.simulate(study_sets[0][1]).distance
+    serial = twin.outcomes(rows, 1)
+    threaded = twin.outcomes(rows, 2)
+    assert serial == threaded and all(o.status == TOOK_OFF for o in serial)
+    first = twin.simulate(study_sets[0][1])
+    assert (serial[0].distance, serial[0].contact_time) == (first.distance, first.contact_time)
 
 
 def test_twin_reports_divergence_like_mujoco():
     # leglab 0.2's jump: its ball law diverges into NaN (not a CE-range stop)
-    setup = longjump.LongJumpSetup(LEGLAB_0_2_OPTIMUM, ball_law={"v_unit": 1e-4}, heel={"mode": "pad"},
-                                   touchdown=params.TOUCHDOWN_LEGLAB_0_2)
-    with pytest.warns(RuntimeWarning):
-        run = longjump.LongJumpRun(setup, 9e-4)
+    with pytest.warns(RuntimeWarning, match="stability limit"):
+        jumper = longjump.LongJumper(ball_law={"v_unit": 1e-4}, heel={"mode": "pad"},
+                                     touchdown=params.TOUCHDOWN_LEGLAB_0_2, timestep=9e-4)
+    run = longjump.LongJumpRun(jumper, LEGLAB_0_2_OPTIMUM)
     with pytest.raises(engine.SimulationDiverged) as mj:
         run.run()
     assert assert_names_a_non_finite_state(mj.value, run.model) == pytest.approx(0.0072, abs=1e-12)
-    with pytest.warns(RuntimeWarning, match="stability limit"):
-        twin = planar.PlanarTwin(setup, 9e-4)
+    twin = planar.PlanarTwin(jumper)
     # the twin's own loop (numba, no MuJoCo) checks its states in a fixed order: its report is version-proof
     with pytest.raises(engine.SimulationDiverged, match=r"^planar twin diverged at t = 0\.007200 s: qvel of joint ball_x"):
-        twin.simulate(setup.onsets)
+        twin.simulate(LEGLAB_0_2_OPTIMUM)
 
 
 def test_twin_infeasible_preactivation_message():
     onsets = {**longjump.stored_optimum(), "SOL": -0.99}
-    with pytest.raises(ValueError, match=r"onsets\['SOL'\] = -0.99: .*feasible is"):
+    with pytest.raises(InfeasibleTouchdown, match=r"onsets\['SOL'\] = -0.99: .*feasible is"):
         planar.twin().simulate(onsets)
-    assert np.isnan(planar.twin().distances(np.array([[onsets[k] for k in MUSCLES]]))[0])
 
 
-@pytest.mark.parametrize("kw, match", [
-    (dict(engine="bullet"), r"engine = 'bullet' is unknown; expected one of \['mujoco', 'planar'\]"),
-    (dict(nthread=0), r"nthread = 0 is out of range"),
-    (dict(nthread=2.5), r"nthread = 2.5 is not an integer"),
-    (dict(window=-0.1), r"window \(s\) = -0.1 is out of range"),
+@pytest.mark.parametrize("engine_name", list(engines.ENGINES))
+def test_an_infeasible_preactivation_is_the_infeasible_status_in_every_engine(engine_name):
+    """One outcome type: an infeasible touch-down is a status (never a bare ValueError, never a number), in a batch
+    of one and of several, beside a feasible set that keeps its distance."""
+    bad = {**longjump.stored_optimum(), "SOL": -0.99}
+    good = longjump.stored_optimum()
+    rows = np.array([[o[k] for k in MUSCLES] for o in (bad, good, bad)])
+    eng = engines.make(engine_name, longjump.LongJumper())
+    one = eng.outcomes(rows[:1], 1)
+    many = eng.outcomes(rows, 2)
+    assert one[0].status == INFEASIBLE and one[0].distance is None and one[0].contact_time is None
+    assert [o.status for o in many] == [INFEASIBLE, TOOK_OFF, INFEASIBLE]
+    assert many[1].distance == pytest.approx(longjump.simulate(good).distance, abs=1e-9)
+    assert longjump_opt.DistanceObjective(engine=eng)(rows[0]) == longjump_opt.FAILED
+
+
+@pytest.mark.parametrize("engine_name", list(engines.ENGINES))
+def test_an_argument_bug_inside_a_search_raises_instead_of_scoring(engine_name):
+    """A bad value reaching an engine (NaN onsets, a wrong shape) is an ArgumentError out of the search, not a failed
+    jump; so is an ArgumentError raised by an engine itself."""
+    from leglab.util.validate import ArgumentError
+    obj = longjump_opt.DistanceObjective(engine=engine_name)
+    with pytest.raises(ArgumentError, match=r"onset_rows\[0\] SOL = nan"):
+        obj(np.full(6, np.nan))
+    with pytest.raises(ArgumentError, match=r"onset_rows has shape"):
+        obj.engine.outcomes(np.zeros((2, 5)))
+
+    class Broken:
+        jumper = longjump.LongJumper()
+
+        def outcomes(self, rows, nthread=None):
+            raise ArgumentError("a bug in the engine")
+    with pytest.raises(ArgumentError, match="a bug in the engine"):
+        longjump_opt.optimize(method="nelder-mead", budget=5, engine=Broken(), progress=False)
+
+
+@pytest.mark.parametrize("make, match", [
+    (lambda: engines.make("bullet", longjump.LongJumper()),
+     r"engine = 'bullet' is unknown; expected one of \['mujoco', 'planar'\]"),
+    (lambda: engines.make("mujoco", longjump.LongJumper()).outcomes(np.zeros((2, 6)), nthread=-1),
+     r"nthread = -1 is out of range"),
+    (lambda: engines.make("mujoco", longjump.LongJumper()).outcomes(np.zeros((2, 6)), nthread=2.5),
+     r"nthread = 2.5 is not an integer"),
+    (lambda: MujocoBatch(window=-0.1), r"window \(s\) = -0.1 is out of range"),
+    (lambda: engines.make("planar", longjump.LongJumper()).outcomes(np.full((1, 6), -1.5)),
+     r"onset_rows\[0\] SOL = -1.5 is out of range"),
 ])
-def test_batch_bad_input(kw, match):
+def test_batch_bad_input(make, match):
     with pytest.raises((ValueError, TypeError), match=match):
-        longjump_opt.batch_distances([longjump.stored_optimum()], **kw)
+        make()
 
 
 def test_bad_engine_and_timestep():
     with pytest.raises(ValueError, match="engine = 'fast' is unknown"):
-        longjump_opt.optimize(engine="fast", max_evaluations=2, progress=False)
+        longjump_opt.optimize(engine="fast", budget=2, progress=False)
     with pytest.raises(ValueError, match=r"timestep \(s\) = 0.002 is out of range"):
         planar.twin(timestep=0.002)
 
@@ -273,9 +319,9 @@ def test_bad_engine_and_timestep():
 def test_twin_limit_constants_are_the_mjcf_models(heel):
     """The twin keeps its own copy of the joint ranges and soft-limit parameters (it is built without MuJoCo):
     they must be those of models/longjump (and the fixation's touch-down foot angle)."""
-    setup = longjump.LongJumpSetup(longjump.stored_optimum(), heel=heel)
-    m = longjump.build_model(heel=heel)
-    twin = planar.PlanarTwin(setup)
+    jumper = longjump.LongJumper(heel=heel)
+    m = longjump.build_model(jumper)
+    twin = planar.PlanarTwin(jumper)
     hinges = [m.joint(n).id for n in ("ball", "ankle", "knee", "hip")]
     assert np.allclose(twin.lim, m.jnt_range[hinges], rtol=0, atol=1e-12)
     assert np.allclose(twin.SOLREF, m.jnt_solref[hinges].T[:, 0]) and np.all(m.jnt_solref[hinges] == m.jnt_solref[hinges[0]])
@@ -284,8 +330,10 @@ def test_twin_limit_constants_are_the_mjcf_models(heel):
 
 def test_a_diverging_population_scores_minus_one_on_both_engines():
     x = np.array([LEGLAB_0_2_OPTIMUM[k] for k in MUSCLES])
-    for eng in planar.ENGINES:
-        with pytest.warns(RuntimeWarning):
-            obj = longjump_opt.DistanceObjective(ball_law={"v_unit": 1e-4}, timestep=9e-4, engine=eng,
-                                                 heel={"mode": "pad"}, touchdown=params.TOUCHDOWN_LEGLAB_0_2)
-            assert obj.batch([x, x], nthread=2) == [-1.0, -1.0] == [obj(x), obj(x)]
+    with pytest.warns(RuntimeWarning):
+        jumper = longjump.LongJumper(ball_law={"v_unit": 1e-4}, timestep=9e-4, heel={"mode": "pad"},
+                                     touchdown=params.TOUCHDOWN_LEGLAB_0_2)
+    for eng in engines.ENGINES:
+        obj = longjump_opt.DistanceObjective(jumper, engine=eng)
+        assert obj.batch([x, x], nthread=2) == [-1.0, -1.0] == [obj(x), obj(x)]
+        assert [o.status for o in obj.outcomes([x, x], 2)] == [DIVERGED, DIVERGED]

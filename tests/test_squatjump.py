@@ -161,7 +161,7 @@ def test_optimizer_improves_or_keeps_apex():
 
 
 def test_fast_path_gives_identical_takeoff(casius):
-    run = squatjump.SquatJumpRun(squatjump.SquatJumpSetup.make(**REF))
+    run = squatjump.SquatJumpRun(*squatjump.reference("casius2013", stim0=REF["stim0"], lce0=REF["lce0"]))
     fast = run.run(stop_at_takeoff=True, fast=True)
     assert fast.takeoff_time == casius.takeoff_time and fast.apex_height == casius.apex_height
     assert fast.t[0] > 0.1  # it recorded only the last steps

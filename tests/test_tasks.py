@@ -71,7 +71,7 @@ def test_longjump_task_reward_is_the_runs_distance_for_the_same_controls():
     from the number the CLI prints.  Now it steps a LongJumpRun: the same take-off and distance, bit for bit."""
     onsets = longjump.stored_optimum()
     pre = {m: -v for m, v in onsets.items() if v < 0}
-    run = longjump.LongJumpRun(longjump.LongJumpSetup(onsets))
+    run = longjump.LongJumpRun(longjump.LongJumper(), onsets)
     res = run.run()
     env = tasks.load("longjump", "max_distance", task_kwargs={"preactivation": pre,
                                                               "control_timestep": run.model.opt.timestep})
@@ -83,8 +83,7 @@ def test_longjump_task_reward_is_the_runs_distance_for_the_same_controls():
 
 def test_squatjump_task_reward_is_the_runs_apex_height_for_the_same_controls():
     from leglab.jumpers import squatjump as sj
-    ref = sj.reference_inputs("casius2013")
-    run = sj.SquatJumpRun(sj.SquatJumpSetup.make(**ref))
+    run = sj.SquatJumpRun(*sj.reference("casius2013"))
     res = run.run(stop_at_takeoff=True)
     env = tasks.load("squatjump", "max_height", task_kwargs={"control_timestep": run.model.opt.timestep})
     ret, takeoff = _task_return_with_run_controls(env, run, run.control_table())

@@ -25,6 +25,7 @@ from leglab.physics.grf import grf_peaks
 from leglab.physics.params import GRAVITY
 from leglab.results import FitResult, SimulationResult, SpringMassResult, SweepResult
 from leglab.util.parallel import executor_context, imap, pmap
+from leglab.util.progress import bar as progress_bar
 from leglab.util.validate import choice, number
 
 MODELS = ("simple", "lengthening", "twomass")
@@ -312,8 +313,7 @@ def sweep(model: str = "simple", *, alpha0_deg: np.ndarray = np.linspace(45, 80,
     with executor_context(executor, max_workers) as ex:
         it = imap(_sweep_point, jobs, ex, chunksize=max(1, len(jobs) // 64))
         if progress:
-            from tqdm import tqdm
-            it = tqdm(it, total=len(jobs), desc=f"sweep {model}", unit="sim")
+            it = progress_bar(it, total=len(jobs), desc=f"sweep {model}", unit="sim")
         vals = np.array(list(it)).reshape(k.size, alpha0_deg.size, 3)
     dist = vals[..., 0]
     i, j = np.unravel_index(np.nanargmax(dist), dist.shape)

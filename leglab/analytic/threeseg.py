@@ -22,6 +22,7 @@ from scipy.optimize import brentq, fsolve, minimize_scalar
 
 from leglab.physics.params import GRAVITY
 from leglab.results import HopResult
+from leglab.util.progress import bar as progress_bar
 from leglab.util.validate import number
 
 
@@ -494,8 +495,7 @@ def working_range_map(design: LegDesign, nu, phi12_deg, phi23_deg, progress=Fals
     out = {k: np.full((len(phi23_deg), len(phi12_deg)), np.nan) for k in ("dlambda", "r_c", "alpha_dphi_deg")}
     it = [(i, j) for i in range(len(phi23_deg)) for j in range(len(phi12_deg))]
     if progress:
-        from tqdm import tqdm
-        it = tqdm(it, desc="Fig. 11 map", unit="config")
+        it = progress_bar(it, desc="Fig. 11 map", unit="config")
     for i, j in it:
         res = asymmetric_working_range(design, phi12_deg[j], phi23_deg[i], nu)
         if res:

@@ -43,6 +43,18 @@ def number(name, lo=None, hi=None, *, lo_open=False, hi_open=False, integer=Fals
     return parse
 
 
+def usage_error(exc: Exception, options: dict) -> UsageError:
+    """The library's ArgumentError as the command's usage error: the parameter that starts the message
+    (``validate``'s style, ``"name = value ..."``) replaced by its option (``options``: parameter -> option)."""
+    import re
+    msg = str(exc)
+    for param, option in options.items():
+        msg, n = re.subn(rf"^{re.escape(param)}(?= = | \()", option, msg)
+        if n:
+            break
+    return UsageError(msg)
+
+
 def load_onsets(path, check=None):
     """The onset file at ``path`` (:func:`leglab.physics.stimulation.read_onset_file`); its errors as UsageError."""
     from leglab.physics.stimulation import read_onset_file

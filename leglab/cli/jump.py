@@ -53,10 +53,10 @@ def add_parser(sub) -> None:
 def run(args) -> int:
     from leglab import analysis
     video, figure, analysis_png = _check_outputs(args)
-    result, setup = _simulate(args, video)
+    result, jumper = _simulate(args, video)
     stats = analysis.summary(result)
-    summary = _summary(args, result, setup, stats)
-    _write_pictures(args, result, stats, summary, video, figure, analysis_png)
+    summary = _summary(args, result, jumper, stats)
+    _write_pictures(args, jumper, result, stats, summary, video, figure, analysis_png)
     summary.update(write_tables(args, result))
     if args.json:
         print(json.dumps(jsonable(summary), sort_keys=True))
@@ -79,42 +79,43 @@ def _check_outputs(args):
         from leglab.jumpers import longjump
         from leglab.outputs.render import frame_times
         try:
-            # the longest jump simulated: contact up to LongJumpSetup.t_max, then the flight shown
+            # the longest jump simulated: contact up to the jumper's t_max, then the flight shown
             flight_bound = AUTO_FLIGHT_MAX if args.flight is None else args.flight
-            frame_times(longjump.LongJumpSetup.t_max + flight_bound, args.fps, args.speed)
+            frame_times(longjump.LongJumper().t_max + flight_bound, args.fps, args.speed)
         except ValueError as exc:
             raise UsageError(str(exc)) from None
     return video, figure, analysis_png
 
 
 def _simulate(args, video):
-    """The jump (with the flight the video shows) and its setup; a jump without take-off is a RunError."""
+    """The jump (with the flight the video shows) and its jumper; a jump without take-off is a RunError."""
     from leglab.jumpers import longjump
     try:
         onsets = (longjump.load_onsets(args.onsets) if args.onsets
                   else longjump.stored_optimum(args.wobbling, kind=args.optimum))
-        heel = {"mode": args.heel}
-        td = longjump.make_touchdown(velocities=args.touchdown_velocities)
+        jumper = longjump.LongJumper(wobbling=args.wobbling, heel={"mode": args.heel},
+                                     touchdown=longjump.make_touchdown(velocities=args.touchdown_velocities))
         say(f"simulating the long jump ({'wobbling masses' if args.wobbling else 'rigid'}) ...")
-        result = longjump.simulate(onsets, wobbling=args.wobbling, flight=0.0, heel=heel, touchdown=td)
+        result = longjump.simulate(onsets, jumper)
         flight = args.flight
         if video and result.distance is not None and flight is None:
             # until the COM is back at its take-off height (the ballistic 2 v_y / g)
             flight = min(max(2.0 * float(result.takeoff_velocity[1]) / GRAVITY, 0.0), AUTO_FLIGHT_MAX)
         if video and result.distance is not None and flight > 0.0:
-            result = longjump.simulate(onsets, wobbling=args.wobbling, flight=flight, heel=heel, touchdown=td)
+            result = longjump.simulate(onsets, jumper.with_(flight=flight))
     except ValueError as exc:
         raise UsageError(str(exc)) from None
     if result.distance is None:
         raise RunError(outcome(result, "0.4 s of contact"))
-    return result, longjump.LongJumpSetup(dict(result.inputs["onsets"]), args.wobbling, touchdown=td, heel=heel)
+    return result, jumper
 
 
-def _summary(args, result, setup, stats) -> dict:
+def _summary(args, result, jumper, stats) -> dict:
     from leglab import analysis
     from leglab.jumpers import longjump
     from leglab.optimization import longjump as longjump_opt
-    on_bound = longjump_opt.optimum_bounds(setup.onsets, longjump.preactivation_limits(setup), result.contact_time)
+    on_bound = longjump_opt.optimum_bounds(result.inputs["onsets"], longjump.preactivation_limits(jumper),
+                                           result.contact_time)
     return {
         "distance_m": result.distance, "contact_time_s": result.contact_time,
         "takeoff_angle_deg": result.takeoff_angle_deg, "takeoff_speed_m_s": result.takeoff_speed,
@@ -129,12 +130,12 @@ def _summary(args, result, setup, stats) -> dict:
     }
 
 
-def _write_pictures(args, result, stats, summary, video, figure, analysis_png) -> None:
+def _write_pictures(args, jumper, result, stats, summary, video, figure, analysis_png) -> None:
     """The video and the two figures, their paths into ``summary``."""
     from leglab.jumpers import longjump
     from leglab.outputs import figures, render
     if video:
-        model = longjump.build_model(wobbling=args.wobbling, heel={"mode": args.heel}, display=True)
+        model = longjump.build_model(jumper, display=True)
         ball = model.site("ball").id
         summary["video"] = render.render_video(model, result, video, speed=args.speed, fps=args.fps,
                                                grf_point=lambda m, d: d.site_xpos[ball].copy(), progress=True,

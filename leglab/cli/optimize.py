@@ -3,13 +3,13 @@ from __future__ import annotations
 
 import json
 
-from leglab.cli.common import RunError, UsageError, jsonable, number, outputs
+from leglab.cli.common import RunError, UsageError, jsonable, number, outputs, usage_error
 
 
 def add_parser(sub) -> None:
     """Add the subcommand to the ``leglab`` parser's subparsers ``sub``."""
+    from leglab.optimization.engines import ENGINES
     from leglab.optimization.longjump import DEFAULT_EVALUATIONS, METHODS
-    from leglab.twins.planar import ENGINES
     op = sub.add_parser("optimize", help="optimise the long jump's six switch times for distance")
     op.add_argument("--method", choices=list(METHODS), default="global",
                     help="global: independent CMA-ES starts in the scaled preactivation/onset variables, each "
@@ -33,28 +33,36 @@ def add_parser(sub) -> None:
     op.set_defaults(func=run)
 
 
-def run(args) -> int:
+def _inputs(args) -> tuple:
+    """(jumper, start, budget), checked by the library's rules before any simulation."""
     from leglab.jumpers import longjump
     from leglab.optimization import longjump as longjump_opt
-    outputs(**{"--out": (args.out, ".json")})
     if args.start and args.method == "global":
         raise UsageError("--start is for --method nelder-mead or cma; the global search draws its own starts")
     budget = args.max_evaluations or longjump_opt.DEFAULT_EVALUATIONS[args.method]
-    least = longjump_opt.MIN_PER_START * args.starts
-    if args.method == "global" and budget < least:
-        raise UsageError(f"--max-evaluations = {budget} is too small for {args.starts} starts; expected at least "
-                         f"{least} ({longjump_opt.MIN_PER_START} per start)")
     try:
+        if args.method == "global":
+            longjump_opt.global_budget(budget, args.starts)
         start = longjump.load_onsets(args.start) if args.start else None
     except ValueError as exc:
-        raise UsageError(str(exc)) from None
+        raise usage_error(exc, {"budget": "--max-evaluations", "starts": "--starts"}) from None
+    return longjump.LongJumper(wobbling=args.wobbling), start, budget
+
+
+def run(args) -> int:
+    from leglab.optimization import longjump as longjump_opt
+    from leglab.util.validate import ArgumentError
+    outputs(**{"--out": (args.out, ".json")})
+    jumper, start, budget = _inputs(args)
     try:
-        res = longjump_opt.optimize(start, method=args.method, wobbling=args.wobbling, max_evaluations=budget,
-                                    progress=True, out=args.out, seed=args.seed, engine=args.engine,
-                                    n_starts=args.starts)
-        best, distance = res.best, res.value
-    except ValueError as exc:
+        res = longjump_opt.optimize(jumper, start, method=args.method, budget=budget, progress=True, seed=args.seed,
+                                    engine=args.engine, starts=args.starts)
+    except ArgumentError as exc:
+        raise UsageError(str(exc)) from None
+    except RuntimeError as exc:
         raise RunError(str(exc)) from None
+    longjump_opt.save_result(args.out, res, jumper, args.method, args.engine, seed=args.seed)
+    best, distance = res.best, res.value
     out = {"distance_m": distance, "onsets": best, "n_evaluations": res.n_evaluations, "method": args.method,
            "file": args.out, "on_bound": res.on_bound, "engine": args.engine, "distances_m": res.distances,
            "agreeing_starts": res.agreeing if args.method == "global" else None,
@@ -64,8 +72,8 @@ def run(args) -> int:
     else:
         print(f"best distance {distance:.4f} m after {res.n_evaluations} simulations ({args.method}, {args.engine}); "
               f"onsets written to {args.out}")
-        if args.engine == "planar":
-            print(f"  planar twin {res.distances['planar']:.6f} m, re-simulated in MuJoCo {res.distances['mujoco']:.6f} m")
+        for name, d in res.distances.items():  # the search's engine, then the reference it was re-simulated in
+            print(f"  {name}: {d:.6f} m")
         for m, v in best.items():
             print(f"  {m:4s} {'preactivation %.3f' % -v if v < 0 else f'switch at {v:.4f} s'}")
         if args.method == "global":

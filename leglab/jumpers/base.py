@@ -1,13 +1,15 @@
-"""The one shape of every MuJoCo jump model: setup -> reset -> run (recorded or fast) -> result.
+"""The one shape of every MuJoCo jump model: definition + stimulation -> reset -> run (recorded or fast) -> result.
 
-A model module defines a frozen setup dataclass (validated inputs, ``onsets`` among them) and a :class:`JumpRun`
-subclass that builds its MuJoCo model, puts the data in its start state (:meth:`JumpRun.reset`) and steps it
-under leglab's callbacks (:meth:`JumpRun.run`).  The onsets live in one place, the setup; :meth:`JumpRun.set_onsets`
-is the only way to change them, so optimisers, tasks and batch evaluators drive a run through this public API.
+A model module defines a frozen definition dataclass (the jumper: validated inputs with its ``timestep``, no
+stimulation) and a :class:`JumpRun` subclass that builds its MuJoCo model from it, puts the data in its start state
+for the current onsets (:meth:`JumpRun.reset`) and steps it under leglab's callbacks (:meth:`JumpRun.run`).  The
+onsets are a separate value; :meth:`JumpRun.set_onsets` is the only way to change them, so optimisers, tasks and
+batch evaluators drive a run through this public API.  A run made without onsets has its model and data but no start
+state: what needs only the model (the touch-down state, batch evaluation) needs no invented stimulation.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from collections.abc import Mapping
 
 import mujoco
 import numpy as np
@@ -16,52 +18,51 @@ from leglab.physics import takeoff
 from leglab.physics.params import MUSCLES
 from leglab.results import SimulationResult
 from leglab.sim import engine
-
-
-@dataclass(frozen=True)
-class RunSetup:
-    """Validated inputs of one jump; ``onsets`` maps each muscle to its switch time (s)."""
-
-    onsets: dict
-
-    def as_dict(self) -> dict:
-        """The inputs as plain values (for results and JSON)."""
-        raise NotImplementedError
+from leglab.util.validate import ArgumentError
 
 
 class JumpRun:
-    """MuJoCo model and data of one jump model, stepped under leglab's callbacks.
+    """MuJoCo model and data of one jumper, stepped under leglab's callbacks.
 
-    The constructor builds (or takes) the model and puts the data in the start state of ``setup``.
+    The constructor builds (or takes) the model of ``jumper`` and, given ``onsets``, puts the data in their start
+    state.
     """
 
-    def __init__(self, setup: RunSetup, timestep: float | None = None, model: mujoco.MjModel | None = None,
-                 data: mujoco.MjData | None = None, backend: str | None = None):
-        """Build (or take) the model and put the data in the start state of ``setup``.
+    #: the frozen definition class this run is built from (each model sets its own)
+    DEFINITION: type = object
+
+    def __init__(self, jumper: object, onsets: Mapping[str, float] | None = None, *,
+                 model: mujoco.MjModel | None = None, data: mujoco.MjData | None = None, backend: str | None = None):
+        """Build (or take) the model of ``jumper`` and, given ``onsets``, put the data in their start state.
 
         Args:
-            setup: the validated inputs (the model's setup dataclass).
-            timestep: integration step (s); None for the model's default.  Ignored when ``model`` is given.
-            model: an already compiled model of this kind (e.g. a dm_control task's), instead of building one.
+            jumper: the model's definition (an instance of :attr:`DEFINITION`; its ``timestep`` sets the model's).
+            onsets: the stimulation (muscle -> s, checked by :meth:`check_onsets`); None for none yet
+                (:meth:`set_onsets` before :meth:`reset`).
+            model: an already compiled model of this jumper (e.g. a dm_control task's), instead of building one.
             data: the ``MjData`` to drive (a task's physics data); default a new one for ``model``.
             backend: the callbacks, ``"native"`` or ``"python"`` (:data:`leglab.sim.engine.BACKENDS`); None for
                 ``LEGLAB_BACKEND``, else native.  Held by this run (:attr:`backend`).
         """
+        if not isinstance(jumper, self.DEFINITION):
+            raise ArgumentError(f"{type(self).__name__}: jumper = {jumper!r} is not a {self.DEFINITION.__name__}")
         self.backend = engine.resolve_backend(backend)
-        self._setup = setup
-        self._onsets = self._onset_array(setup.onsets)
-        self.model = model if model is not None else self.build(setup, timestep)
+        self._jumper = jumper
+        self._onset_map, self._onsets = None, None
+        self.model = model if model is not None else self.build(jumper)
         self.data = data if data is not None else mujoco.MjData(self.model)
         self.act_ids = np.array([mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_ACTUATOR, n) for n in MUSCLES])
         self.root = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, "foot")
         self.bind()
-        self.reset()
-        self.begin()
+        if onsets is not None:
+            self.set_onsets(onsets)
+            self.reset()
+            self.begin()
 
     # -- what a model defines ------------------------------------------------------------------------------
     @classmethod
-    def build(cls, setup: RunSetup, timestep: float | None) -> mujoco.MjModel:
-        """Compile the model for ``setup``."""
+    def build(cls, jumper) -> mujoco.MjModel:
+        """Compile the model of ``jumper``."""
         raise NotImplementedError
 
     @classmethod
@@ -73,7 +74,7 @@ class JumpRun:
         """Look up the model's addresses (joints, equality constraints) once, after the model exists."""
 
     def reset(self) -> None:
-        """Put the data in the start state of the current setup (onsets included)."""
+        """Put the data in the start state of the jumper with the current onsets."""
         raise NotImplementedError
 
     def run(self, fast: bool = False) -> SimulationResult:
@@ -142,16 +143,24 @@ class JumpRun:
 
     # -- shared ---------------------------------------------------------------------------------------------
     @property
-    def setup(self) -> RunSetup:
-        """The inputs of this run (frozen; change the onsets with :meth:`set_onsets`)."""
-        return self._setup
+    def jumper(self):
+        """The definition this run's model was built from (frozen)."""
+        return self._jumper
 
     @property
     def onsets(self) -> np.ndarray:
-        """The setup's onsets (s) as an array in :data:`MUSCLES` order (read-only)."""
+        """The onsets (s) as an array in :data:`MUSCLES` order (read-only)."""
+        if self._onsets is None:
+            raise ArgumentError(f"{type(self).__name__} has no onsets: pass them to the run or call set_onsets()")
         return self._onsets
 
-    def set_onsets(self, onsets: dict, *, checked: bool = False) -> None:
+    @property
+    def onset_map(self) -> dict:
+        """The onsets as checked: muscle -> s (a copy)."""
+        self.onsets  # noqa: B018  (raises without onsets)
+        return dict(self._onset_map)
+
+    def set_onsets(self, onsets: Mapping[str, float], *, checked: bool = False) -> None:
         """Replace the onsets (validated unless ``checked``); call :meth:`reset` before the next run.
 
         Args:
@@ -159,8 +168,12 @@ class JumpRun:
             checked: the caller has validated ``onsets`` with :meth:`check_onsets` already.
         """
         onsets = dict(onsets) if checked else self.check_onsets(onsets)
-        self._setup = replace(self._setup, onsets=onsets)
+        self._onset_map = onsets
         self._onsets = self._onset_array(onsets)
+
+    def inputs(self) -> dict:
+        """The jumper and its onsets as plain values (a result's ``inputs``)."""
+        return self.jumper.as_dict(self.onset_map)
 
     @staticmethod
     def _onset_array(onsets: dict) -> np.ndarray:

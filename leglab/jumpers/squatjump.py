@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
-from leglab.jumpers.base import JumpRun, RunSetup
+from leglab.jumpers.base import JumpRun
 from leglab.physics import mtc_geometry as geo
 from leglab.physics import muscle as mus
 from leglab.physics import params
@@ -115,12 +115,13 @@ def static_equilibrium(variant: str = "casius2013", segments: int = 1, posture: 
 
 
 @dataclass(frozen=True)
-class SquatJumpSetup(RunSetup):
-    """Validated inputs of one squat jump (build with :meth:`make`).
+class SquatJumper:
+    """One squat jumper and its static start, apart from its stimulation (build with :meth:`make`).
 
-    Fields: ``onsets`` muscle -> switch time (s) at which STIM steps from STIM0 to 1; ``variant`` the VSB §6
-    parameter variant; ``segments`` the VSB segment set (1 or 2); ``posture`` "A" or "B" (VSB §2d); ``stim0`` and
-    ``lce0`` the initial STIM and l_CE / l_CE,opt per muscle; ``t_end`` the simulated time (s).
+    Fields: ``variant`` the VSB §6 parameter variant; ``segments`` the VSB segment set (1 or 2); ``posture`` "A" or
+    "B" (VSB §2d); ``stim0`` and ``lce0`` the initial STIM and l_CE / l_CE,opt per muscle; ``t_end`` the simulated
+    time (s); ``timestep`` the RK4 step (s).  The onsets (muscle -> s at which STIM steps from STIM0 to 1) are a
+    separate value.
     """
 
     variant: str = "casius2013"
@@ -129,49 +130,55 @@ class SquatJumpSetup(RunSetup):
     stim0: dict = field(default_factory=dict)
     lce0: dict = field(default_factory=dict)
     t_end: float = 0.6
+    timestep: float = DEFAULT_TIMESTEP
 
     @classmethod
-    def make(cls, onsets: Mapping[str, float], variant: str = "casius2013", segments: int = 1, posture: str = "A",
+    def make(cls, variant: str = "casius2013", segments: int = 1, posture: str = "A",
              stim0: Mapping[str, float] | None = None, lce0: Mapping[str, float] | None = None,
-             t_end: float = 0.6) -> SquatJumpSetup:
+             t_end: float = 0.6, timestep: float | None = None) -> SquatJumper:
         """Check every input and fill ``stim0`` / ``lce0`` from the static equilibrium (VSB §7) where None.
 
         Args:
-            onsets: muscle -> switch time (s, >= 0) for SOL, GAS, VAS, RF, GLM, HAM.
             variant: muscle parameter variant (VSB §6).
             segments: VSB segment set 1 or 2.
             posture: initial posture ``"A"`` or ``"B"``.
             stim0: muscle -> initial STIM in [0, 1]; None for the static equilibrium.
             lce0: muscle -> initial l_CE / l_CE,opt; None for the static equilibrium.
             t_end: simulated time (s) in (0, 5].
+            timestep: RK4 step (s) in (0, 0.002]; None for :data:`DEFAULT_TIMESTEP`.
 
         Returns:
-            The validated setup.
+            The validated jumper.
         """
         choice("variant", variant, params.VARIANTS)
         choice("segments", segments, params.SEGMENT_SETS)
         choice("posture", posture, params.POSTURES)
         number("t_end (s)", t_end, 0.0, 5.0, lo_open=True)
-        onsets = check_onsets(onsets, MUSCLES)
+        timestep = DEFAULT_TIMESTEP if timestep is None else timestep
+        number("timestep (s)", timestep, 0.0, 2e-3, lo_open=True)
         if stim0 is None or lce0 is None:
             eq_stim, eq_lce = static_equilibrium(variant, segments, posture)
             stim0 = eq_stim if stim0 is None else stim0
             lce0 = eq_lce if lce0 is None else lce0
         stim0 = check_levels(stim0, MUSCLES, "stim0", low=0.0, high=1.0)
         lce0 = check_levels(lce0, MUSCLES, "lce0", low=0.0, high=params.VARIANTS[variant].hatze_k, low_open=True)
-        return cls(onsets, variant, segments, posture, stim0, lce0, float(t_end))
+        return cls(variant, segments, posture, stim0, lce0, float(t_end), float(timestep))
 
-    def as_dict(self) -> dict:
-        return dict(onsets=self.onsets, variant=self.variant, segments=self.segments, posture=self.posture,
+    def as_dict(self, onsets: Mapping[str, float]) -> dict:
+        """The jumper and its stimulation as plain values (a result's ``inputs``)."""
+        return dict(onsets=dict(onsets), variant=self.variant, segments=self.segments, posture=self.posture,
                     stim0=self.stim0, lce0=self.lce0, t_end=self.t_end)
 
 
 class SquatJumpRun(JumpRun):
-    """MuJoCo model + data of one squat jump from its static start (see :class:`~leglab.jumpers.base.JumpRun`)."""
+    """MuJoCo model + data of one squat jump from its static start (see :class:`~leglab.jumpers.base.JumpRun`):
+    ``SquatJumpRun(jumper, onsets)`` with a :class:`SquatJumper`."""
+
+    DEFINITION = SquatJumper
 
     @classmethod
-    def build(cls, setup: SquatJumpSetup, timestep: float | None) -> mujoco.MjModel:
-        return build_model(setup.variant, setup.segments, timestep=timestep)
+    def build(cls, jumper: SquatJumper) -> mujoco.MjModel:
+        return build_model(jumper.variant, jumper.segments, timestep=jumper.timestep)
 
     @classmethod
     def check_onsets(cls, onsets) -> dict:
@@ -183,11 +190,12 @@ class SquatJumpRun(JumpRun):
         self.dof_x, self.dof_z = mjcf.joint_dof(m, ("toe_x", "toe_z"))
         self.eq_toe = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_EQUALITY, "toe_fixed_x")
         self.coord_dofs = mjcf.joint_dof(m, COORDINATES)
-        self.stim0 = np.array([self.setup.stim0[n] for n in MUSCLES])
+        self.stim0 = np.array([self.jumper.stim0[n] for n in MUSCLES])
 
     def reset(self) -> None:
-        """The static start: posture, toe on the ground and held, STIM0 and l_CE0 of the setup."""
-        m, d, s = self.model, self.data, self.setup
+        """The static start: posture, toe on the ground and held, STIM0 and l_CE0 of the jumper."""
+        self.onsets  # noqa: B018  (raises without onsets)
+        m, d, s = self.model, self.data, self.jumper
         mujoco.mj_resetData(m, d)
         toe_z = mjcf.joint_qpos(m, ("toe_z",))[0]
         # the limit is active for dist < margin and holds dist = margin (world z = 0): start just inside
@@ -205,8 +213,8 @@ class SquatJumpRun(JumpRun):
         return ctrl
 
     def n_steps(self) -> int:
-        """Steps of the longest run: ``setup.t_end`` on the model's step."""
-        return int(round(self.setup.t_end / self.model.opt.timestep))
+        """Steps of the longest run: ``jumper.t_end`` on the model's step."""
+        return int(round(self.jumper.t_end / self.model.opt.timestep))
 
     def control_table(self) -> np.ndarray:
         """(n_max + 1, nu) controls of every step: STIM0 switching to 1 at each onset, as the step's mean."""
@@ -247,7 +255,7 @@ class SquatJumpRun(JumpRun):
         Args:
             fast: with ``stop_at_takeoff``, step in C until just before take-off and record only from there (the same
                 take-off values, bit for bit; traces then cover the last steps only).
-            stop_at_takeoff: end at take-off instead of ``setup.t_end``.
+            stop_at_takeoff: end at take-off instead of ``jumper.t_end``.
 
         Returns:
             The recorded jump.
@@ -297,7 +305,7 @@ class SquatJumpRun(JumpRun):
         coords = dict(coordinate_values=np.column_stack([rec["root"][:, [0, 2]], rec["qpos"][:, self.qadr]]),
                       coordinate_speeds=rec["qvel"][:, cd], coordinate_accelerations=rec["qacc"][:, cd],
                       generalized_forces=(rec["f_act"] + rec["f_pas"] + rec["f_con"])[:, cd])
-        return mtc_result(SquatJumpResult, MODEL, rec, self.setup.as_dict(), RECORD_JOINTS, coordinates=COORDINATES,
+        return mtc_result(SquatJumpResult, MODEL, rec, self.inputs(), RECORD_JOINTS, coordinates=COORDINATES,
                           **coords, **scalars)
 
 
@@ -344,8 +352,8 @@ def simulate(onsets: Mapping[str, float], *, variant: str = "casius2013", segmen
         >>> round(r.apex_height, 3)                           # doctest: +SKIP
         1.479
     """
-    setup = SquatJumpSetup.make(onsets, variant, segments, posture, stim0, lce0, t_end)
-    return SquatJumpRun(setup, timestep, backend=backend).run(stop_at_takeoff=stop_at_takeoff)
+    jumper = SquatJumper.make(variant, segments, posture, stim0, lce0, t_end, timestep)
+    return SquatJumpRun(jumper, check_onsets(onsets, MUSCLES), backend=backend).run(stop_at_takeoff=stop_at_takeoff)
 
 
 def reference_inputs(name: str = "casius2013") -> dict:
@@ -361,3 +369,18 @@ def reference_inputs(name: str = "casius2013") -> dict:
     ref = params.REFERENCE_INPUTS[name]
     return dict(onsets=dict(ref.onsets), variant=ref.variant, segments=ref.segments, posture=ref.posture,
                 stim0=dict(ref.stim0), lce0=dict(ref.lce0_rel))
+
+
+def reference(name: str = "casius2013", **fields: object) -> tuple:
+    """A published reference jump (VSB §9) as a jumper and its stimulation.
+
+    Args:
+        name: ``casius2013`` or ``wong2016``.
+        **fields: arguments of :meth:`SquatJumper.make` to change (``timestep``, ``t_end`` ...).
+
+    Returns:
+        (:class:`SquatJumper`, onsets).
+    """
+    kw = {**reference_inputs(name), **fields}
+    onsets = check_onsets(kw.pop("onsets"), MUSCLES)
+    return SquatJumper.make(**kw), onsets

@@ -7,12 +7,12 @@ from __future__ import annotations
 
 import contextlib
 import math
-import sys
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from leglab.util.progress import bar as progress_bar
 from leglab.util.validate import choice, number
 
 #: the search methods :func:`maximize` offers
@@ -90,8 +90,7 @@ class _Tracker:
         self.history = []
         self.bar = None
         if progress:
-            from tqdm import tqdm
-            self.bar = tqdm(total=max_evaluations, desc=desc, unit="sim", file=sys.stderr, leave=True)
+            self.bar = progress_bar(total=max_evaluations, desc=desc, unit="sim")
 
     def __call__(self, x):
         if self.n >= self.limit:
@@ -281,9 +280,7 @@ def multistart(objective: Callable[[np.ndarray], float], lower: np.ndarray, uppe
         points = [np.clip(np.asarray(x, float), lower, upper) for x in starts]
     bar = None
     if progress:
-        from tqdm import tqdm
-        bar = tqdm(total=len(points) * (evaluations_per_start + polish_evaluations), desc=desc, unit="sim",
-                   file=sys.stderr, leave=True)
+        bar = progress_bar(total=len(points) * (evaluations_per_start + polish_evaluations), desc=desc, unit="sim")
     counted = _Counted(objective, bar)
     found, history, n = [], [], 0
     try:

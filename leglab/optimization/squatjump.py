@@ -5,7 +5,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from leglab.jumpers.squatjump import MUSCLES, SquatJumpRun, SquatJumpSetup
+from leglab.jumpers.squatjump import MUSCLES, SquatJumper, SquatJumpRun, check_onsets
 from leglab.optimization.search import OptimizationResult, maximize
 from leglab.physics import params
 
@@ -36,8 +36,9 @@ def optimize(onsets0: Mapping[str, float] | None = None, *, variant: str = "casi
     """
     if onsets0 is None:
         onsets0 = params.REFERENCE_INPUTS["casius2013"].onsets
-    setup = SquatJumpSetup.make(onsets0, variant, segments, posture, stim0, lce0, t_end=0.6)
-    run = SquatJumpRun(setup, timestep)
+    onsets0 = check_onsets(onsets0, MUSCLES)
+    run = SquatJumpRun(SquatJumper.make(variant, segments, posture, stim0, lce0, t_end=0.6, timestep=timestep),
+                       onsets0)
 
     def apex(x):
         run.set_onsets(dict(zip(MUSCLES, np.abs(np.asarray(x, float)).tolist())), checked=True)
@@ -45,7 +46,7 @@ def optimize(onsets0: Mapping[str, float] | None = None, *, variant: str = "casi
         h = run.run(stop_at_takeoff=True, fast=True).apex_height
         return -1.0 if h is None else h
 
-    x0 = np.array([setup.onsets[m] for m in MUSCLES])
+    x0 = np.array([onsets0[m] for m in MUSCLES])
     res = maximize(apex, x0, method=method, max_evaluations=max_evaluations, initial_step=0.02, progress=progress,
                    desc="squat jump onsets")
     res.best = dict(zip(MUSCLES, np.abs(res.x).tolist()))

@@ -68,15 +68,13 @@ def threeseg_fig2(path, lam0: float = 0.94):
 
 def threeseg_working_range_curves(lambda2_grid, nus, path, progress=False):
     """Fig. 9: maximal angular and translational working range and their nominal angles against lambda2."""
-    import sys
-
-    from tqdm import tqdm
 
     from leglab.analytic import threeseg as ts
+    from leglab.util.progress import bar as progress_bar
     fig, axes = subplots(2, 2, figsize=(9, 7), dpi=110, sharex=True)
     data = {}
-    bar = tqdm(total=len(nus) * len(lambda2_grid), desc="working range", unit="case", file=sys.stderr,
-               disable=not progress, leave=False)
+    bar = progress_bar(total=len(nus) * len(lambda2_grid), desc="working range", unit="case", enabled=progress,
+                       leave=False)
     for nu in nus:
         rows = {k: [] for k in ("phi0_ang", "dphi", "phi0_tr", "dlam")}
         for l2 in lambda2_grid:

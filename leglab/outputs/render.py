@@ -296,11 +296,11 @@ def iter_frames(model: mujoco.MjModel, result: MuscleJumpResult, *, fps: int = 3
 
 def _frames(model, data, result, qpos_traj, idx, paths, side, width, height, camera, distance, grf_point, grf_scale,
             muscles, color_by, progress):
-    import sys
 
     import mujoco
-    from tqdm import tqdm
-    bar = tqdm(total=len(idx), desc="rendering", unit="frame", file=sys.stderr, disable=not progress, leave=False)
+
+    from leglab.util.progress import bar as progress_bar
+    bar = progress_bar(total=len(idx), desc="rendering", unit="frame", enabled=progress, leave=False)
     cam = camera
     if camera == "follow":
         cam = mujoco.MjvCamera()

@@ -18,6 +18,7 @@ import numpy as np
 from numba import njit
 
 from leglab.physics import muscle as mus
+from leglab.util.errors import InfeasibleTouchdown
 
 #: status codes of :func:`fibre_state`
 OK, SHORT_MTC, SHORT_CE, Q_LOW, Q_HIGH, NO_ROOT = 0, 1, 2, 3, 4, 5
@@ -139,7 +140,8 @@ def fibre_states(P, l_mtc, v_mtc, onsets, steady, out):
 
 def touchdown_fibres(P: np.ndarray, l_mtc: np.ndarray, v_mtc: np.ndarray, onsets: np.ndarray, steady: bool,
                      names, out: np.ndarray | None = None) -> np.ndarray:
-    """The touch-down fibre state of every MTC, or a ValueError that names the first infeasible one.
+    """The touch-down fibre state of every MTC, or an :class:`~leglab.util.errors.InfeasibleTouchdown` that names
+    the first infeasible one.
 
     Args:
         P: (n, k) parameter vectors (:func:`leglab.physics.muscle.parameter_vector`).
@@ -153,12 +155,13 @@ def touchdown_fibres(P: np.ndarray, l_mtc: np.ndarray, v_mtc: np.ndarray, onsets
         ``out``: rows (status, gamma, l_CE m, q).
 
     Raises:
-        ValueError: the MTC, its onset and why no state exists (:func:`error_message`).
+        InfeasibleTouchdown: the MTC, its onset and why no state exists (:func:`error_message`).
     """
     out = np.empty((P.shape[0], 4)) if out is None else out
     bad = fibre_states(P, l_mtc, v_mtc, onsets, steady, out)
     if bad >= 0:
-        raise ValueError(error_message(names[bad], float(onsets[bad]), out[bad], P[bad], float(v_mtc[bad]), steady))
+        raise InfeasibleTouchdown(error_message(names[bad], float(onsets[bad]), out[bad], P[bad], float(v_mtc[bad]),
+                                                steady), muscle=names[bad])
     return out
 
 

@@ -19,7 +19,7 @@ from leglab.physics import params
 from leglab.physics.chain import Chain
 from leglab.physics.stimulation import check_onsets, read_onset_file
 from leglab.util import validate
-from leglab.util.validate import choice, number
+from leglab.util.validate import choice, flag, number
 
 MUSCLES = params.MUSCLES
 BODIES = ("foot", "shank", "thigh", "hatl")
@@ -29,30 +29,6 @@ COORDINATES = ("ball_x", "ball_z") + JOINTS
 DEFAULT_VARIANT = "vansoest1993"
 DEFAULT_TIMESTEP = 2e-4  # s, RK4; chosen by measured convergence (docs/accuracy.md)
 STABLE_TIMESTEP = 4e-4   # s; above it the default jump's distance is off by 0.25 m at 0.5 ms (docs/provenance.md)
-
-
-@dataclass(frozen=True)
-class LongJumperInputs:
-    """The inputs that define one long jumper and its touch-down, written once for both engines (the MJCF model's
-    :class:`leglab.jumpers.longjump.LongJumpSetup` and the planar twin's setup are this class).
-
-    Fields: ``onsets`` muscle -> switch time (s), negative = preactivation N_PREACT (:func:`check_longjump_onsets`);
-    ``wobbling`` the soft-tissue model; ``variant`` the VSB §6 muscle variant; ``touchdown`` the touch-down state
-    (:class:`~leglab.physics.params.TouchDown`); ``wobble_fraction`` the wobbling share of the shank and thigh
-    masses; ``t_max`` the longest contact simulated (s); ``flight`` the time simulated after take-off (s, for
-    videos); ``ball_law`` and ``heel`` overrides of the contact laws; ``se_compliance`` the SE strain scale.
-    """
-
-    onsets: dict
-    wobbling: bool = False
-    variant: str = DEFAULT_VARIANT
-    touchdown: params.TouchDown = params.TOUCHDOWN
-    wobble_fraction: float = params.WOBBLING["fraction"]
-    t_max: float = 0.4
-    flight: float = 0.0
-    ball_law: dict | None = None
-    heel: dict | None = None
-    se_compliance: float = 1.0
 
 
 def check_timestep(timestep: float | None) -> float:
@@ -144,12 +120,12 @@ def touchdown_posture(td: params.TouchDown = params.TOUCHDOWN, segments: params.
 
     lo, hi = -2.2, -0.1  # the ankle's range
     if angle(lo) * angle(hi) > 0:
-        raise ValueError(f"no ankle angle in [{lo}, {hi}] rad gives alpha0_deg = {td.alpha0_deg} with knee_deg = "
+        raise validate.ArgumentError(f"no ankle angle in [{lo}, {hi}] rad gives alpha0_deg = {td.alpha0_deg} with knee_deg = "
                          f"{td.knee_deg}, foot_deg = {td.foot_deg}, trunk_deg = {td.trunk_deg}")
     p = phi(brentq(angle, lo, hi, xtol=1e-14))
     pts = chain.joint_positions(p)
     if np.any(pts[1:, 1] < 0.0):
-        raise ValueError(f"touch-down posture starts under the ground: joint heights {np.round(pts[:, 1], 3)} m")
+        raise validate.ArgumentError(f"touch-down posture starts under the ground: joint heights {np.round(pts[:, 1], 3)} m")
     return np.diff(p, prepend=0.0)
 
 
@@ -218,6 +194,35 @@ def check_longjump_onsets(onsets: Mapping[str, float]) -> dict:
     return out
 
 
+def check_onset_rows(onset_rows: object) -> np.ndarray:
+    """Many onset sets as rows (n, 6) in :data:`MUSCLES` order, checked as :func:`check_longjump_onsets` checks one.
+
+    Args:
+        onset_rows: (n, 6) onsets (s; negative = N_PREACT), or one row (6,).
+
+    Returns:
+        A C-contiguous float array (n, 6).
+
+    Raises:
+        ArgumentError: naming the first bad row, muscle and value.
+    """
+    try:
+        rows = np.ascontiguousarray(onset_rows, float)
+    except (TypeError, ValueError) as exc:
+        raise validate.ArgumentError(f"onset_rows must be numbers, (n, {len(MUSCLES)}) in the order {MUSCLES}: {exc}") \
+            from None
+    if rows.ndim == 1 and rows.size == len(MUSCLES):
+        rows = rows[None, :]
+    if rows.ndim != 2 or rows.shape[1] != len(MUSCLES):
+        raise validate.ArgumentError(f"onset_rows has shape {rows.shape}; expected (n, {len(MUSCLES)}), columns {MUSCLES}")
+    bad = np.argwhere(~(np.isfinite(rows) & (rows >= -1.0)))
+    if bad.size:
+        i, j = bad[0]
+        number(f"onset_rows[{i}] {MUSCLES[j]}", float(rows[i, j]), -1.0, None,
+               note=" (a preactivation level N_PREACT = -onset is at most 1)")
+    return rows
+
+
 def make_touchdown(touchdown: params.TouchDown | None = None, **overrides: object) -> params.TouchDown:
     """A touch-down state with some fields changed, checked.
 
@@ -232,10 +237,116 @@ def make_touchdown(touchdown: params.TouchDown | None = None, **overrides: objec
     td = touchdown or params.TOUCHDOWN
     unknown = sorted(set(overrides) - set(td.__dataclass_fields__))
     if unknown:
-        raise ValueError(f"unknown touch-down override(s) {unknown}; allowed: {sorted(td.__dataclass_fields__)}")
+        raise validate.ArgumentError(f"unknown touch-down override(s) {unknown}; allowed: {sorted(td.__dataclass_fields__)}")
     td = replace(td, **overrides)
     check_touchdown(td)
     return td
+
+
+# ---- the definition: one jumper apart from its stimulation ----------------------------------------------
+@dataclass(frozen=True)
+class BallLaw:
+    """The ball contact's constants (thesis ch. V Eq. 1a,b with leglab's damped, friction-limited horizontal law;
+    defaults :data:`leglab.physics.params.BALL_CONTACT`, docs/provenance.md D1).  Checked when made."""
+
+    d_x: float = params.BALL_CONTACT["d_x"]
+    d_y: float = params.BALL_CONTACT["d_y"]
+    exponent: float = params.BALL_CONTACT["exponent"]
+    v_unit: float = params.BALL_CONTACT["v_unit"]
+    x_exponent: float = params.BALL_CONTACT["x_exponent"]
+    x_tau: float = params.BALL_CONTACT["x_tau"]
+    mu: float = params.BALL_CONTACT["mu"]
+
+    def __post_init__(self):
+        ball_contact_law(self.as_dict())
+
+    @classmethod
+    def of(cls, law: BallLaw | Mapping | None) -> BallLaw:
+        """A law as given, or the default with the overrides of a mapping (None: the default)."""
+        return law if isinstance(law, cls) else cls(**ball_contact_law(law))
+
+    def as_dict(self) -> dict:
+        return {f: getattr(self, f) for f in self.__dataclass_fields__}
+
+
+@dataclass(frozen=True)
+class HeelLaw:
+    """The heel: ``mode`` "fixation" (the thesis's unilateral limit on the foot angle, ch. V Methods) or "pad"
+    (leglab 0.2's compliant heel pad), and the pad's constants (defaults :data:`leglab.physics.params.HEEL_PAD`).
+    Checked when made."""
+
+    mode: str = params.HEEL_PAD["mode"]
+    d: float = params.HEEL_PAD["d"]
+    exponent: float = params.HEEL_PAD["exponent"]
+    v_unit: float = params.HEEL_PAD["v_unit"]
+    lever: float = params.HEEL_PAD["lever"]
+
+    def __post_init__(self):
+        heel_law(self.as_dict())
+
+    @classmethod
+    def of(cls, law: HeelLaw | Mapping | None) -> HeelLaw:
+        """A law as given, or the default with the overrides of a mapping (None: the default)."""
+        return law if isinstance(law, cls) else cls(**heel_law(law))
+
+    def as_dict(self) -> dict:
+        return {f: getattr(self, f) for f in self.__dataclass_fields__}
+
+
+@dataclass(frozen=True)
+class LongJumper:
+    """One ch. V long jumper and its touch-down, apart from its stimulation: the value both engines (the MJCF model,
+    :func:`leglab.jumpers.longjump.build_model`, and the planar twin) are built from.  Frozen and checked when made.
+
+    Fields: ``wobbling`` the soft-tissue model; ``variant`` the VSB §6 muscle variant; ``touchdown`` the touch-down
+    state (:class:`~leglab.physics.params.TouchDown`); ``wobble_fraction`` the wobbling share of the shank and thigh
+    masses; ``ball_law`` and ``heel`` the contact laws (:class:`BallLaw`, :class:`HeelLaw`; a mapping is taken as
+    overrides of the default); ``se_compliance`` the SE strain scale (:func:`muscle_constants`); ``timestep`` the
+    RK4 step (s; None for :data:`DEFAULT_TIMESTEP`, :func:`check_timestep`); ``t_max`` the longest contact
+    simulated (s); ``flight`` the time simulated after take-off (s, for videos).  The stimulation (onsets) is a
+    separate value (:func:`check_longjump_onsets`).
+    """
+
+    wobbling: bool = False
+    variant: str = DEFAULT_VARIANT
+    touchdown: params.TouchDown = params.TOUCHDOWN
+    wobble_fraction: float = params.WOBBLING["fraction"]
+    ball_law: BallLaw = BallLaw()
+    heel: HeelLaw = HeelLaw()
+    se_compliance: float = 1.0
+    timestep: float = DEFAULT_TIMESTEP
+    t_max: float = 0.4
+    flight: float = 0.0
+
+    def __post_init__(self):
+        flag("wobbling", self.wobbling)
+        choice("variant", self.variant, params.VARIANTS)
+        if not isinstance(self.touchdown, params.TouchDown):
+            raise validate.ArgumentError(f"touchdown = {self.touchdown!r} is not a TouchDown "
+                                         f"(leglab.physics.params.TouchDown; make_touchdown() builds one)")
+        check_touchdown(self.touchdown)
+        number("wobble_fraction", self.wobble_fraction, 0.0, 1.0, lo_open=True, hi_open=True)
+        number("se_compliance", self.se_compliance, 0.25, 5.0)
+        number("t_max (s)", self.t_max, 0.0, 2.0, lo_open=True)
+        number("flight (s)", self.flight, 0.0, 2.0)
+        set_ = object.__setattr__  # frozen: the checked, resolved values are stored once, here
+        set_(self, "ball_law", BallLaw.of(self.ball_law))
+        set_(self, "heel", HeelLaw.of(self.heel))
+        set_(self, "timestep", check_timestep(self.timestep))
+        if self.heel.mode == "pad" and self.touchdown.foot_deg > 180.0 - params.SOLE_ANGLE_DEG + 1e-9:
+            raise validate.ArgumentError(
+                f"touch-down foot_deg = {self.touchdown.foot_deg!r} starts the heel pad compressed (heel below the "
+                f"ball's level); with heel mode 'pad' expected foot_deg <= {180.0 - params.SOLE_ANGLE_DEG}")
+
+    def with_(self, **changes: object) -> LongJumper:
+        """This jumper with some fields changed (checked again)."""
+        return replace(self, **changes)
+
+    def as_dict(self, onsets: Mapping[str, float]) -> dict:
+        """The jumper and its stimulation as plain values (a result's ``inputs``, JSON)."""
+        return dict(onsets=dict(onsets), wobbling=self.wobbling, variant=self.variant,
+                    touchdown=self.touchdown.__dict__, wobble_fraction=self.wobble_fraction if self.wobbling else None,
+                    ball_law=self.ball_law.as_dict(), heel=self.heel.as_dict(), se_compliance=self.se_compliance)
 
 
 # ---- leglab's stored optima (package data, written by ``leglab optimize``) ----------------------------------

@@ -18,7 +18,6 @@ import json
 import os
 import shutil
 import subprocess
-import sys
 import tempfile
 import time
 from collections.abc import Sequence
@@ -29,6 +28,7 @@ from leglab.studies import report, scoring
 from leglab.studies.chapters import ch2, ch3, ch4, ch5, vsb
 from leglab.studies.chapters.section import Section
 from leglab.studies.unscored import NOT_SCORED
+from leglab.util.progress import bar as progress_bar
 
 SECTIONS = ("vsb", "ch2", "ch3", "ch4", "ch5")
 TITLES = {"vsb": "Van Soest & Bobbert squat jump (the muscle model's foundation)",
@@ -114,10 +114,9 @@ def run(out: str | os.PathLike, only: Sequence[str] = (), quick: bool = False, p
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.{os.getpid()}.", dir=parent))
     try:
         results = []
-        from tqdm import tqdm
-        bar = tqdm(sections, desc="reproduce", unit="section", file=sys.stderr, disable=not progress)
+        bar = progress_bar(sections, desc="reproduce", unit="section", enabled=progress)
         for key in bar:
-            bar.set_postfix_str(key)
+            bar.set_postfix(section=key)
             sec = Section(key)
             t0 = time.perf_counter()
             RUNNERS[key](tmp, quick, sec)

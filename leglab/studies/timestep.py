@@ -19,6 +19,7 @@ import numpy as np
 from leglab.jumpers import longjump as lj
 from leglab.physics import params
 from leglab.twins import planar
+from leglab.util.errors import InfeasibleTouchdown
 
 #: time steps (s) of the convergence grid
 DT_GRID = (1e-4, 1.25e-4, 1.6e-4, 2e-4, 2.5e-4, 3.2e-4, 4e-4)
@@ -52,28 +53,30 @@ def classify(twin: planar.PlanarTwin, onsets: dict, fixation: bool = False) -> d
             "grazing": grazing}
 
 
-def study_setup() -> lj.LongJumpSetup:
-    """The model the time-step study was designed on and measured with: leglab 0.2's default (heel pad, flat foot,
-    derived touch-down rates) at its stored optimum.  leglab 0.3's fixation default is studied by passing its setup
-    to :func:`onset_set` and :func:`convergence` (``scripts/timestep_study.py --model default``)."""
-    return lj.LongJumpSetup(dict(params.LEGLAB_0_2_OPTIMUM_ONSETS), heel={"mode": "pad"},
-                            touchdown=params.TOUCHDOWN_LEGLAB_0_2)
+def study_jumper() -> tuple:
+    """(jumper, its optimum): the model the time-step study was designed on and measured with, leglab 0.2's default
+    (heel pad, flat foot, derived touch-down rates) at its stored optimum.  leglab 0.3's fixation default is studied
+    by passing it to :func:`onset_set` and :func:`convergence` (``scripts/timestep_study.py --model default``)."""
+    return (lj.LongJumper(heel={"mode": "pad"}, touchdown=params.TOUCHDOWN_LEGLAB_0_2),
+            dict(params.LEGLAB_0_2_OPTIMUM_ONSETS))
 
 
-def onset_set(seed: int = 0, candidates: int = 400, setup: lj.LongJumpSetup | None = None) -> list:
+def onset_set(seed: int = 0, candidates: int = 400, jumper: lj.LongJumper | None = None,
+              optimum: dict | None = None) -> list:
     """[(label, onsets)]: the stored and thesis optima, then random feasible sets (seeded) with :data:`N_HEEL` that
     load the heel pad above :data:`HEEL_HARD`, :data:`N_LIMIT` that reach a joint's range limit (MuJoCo's soft
     constraint acts) and :data:`N_OTHER` others (22 sets).  Candidates whose GRF dips below :data:`GRAZING_N`
     before take-off are left out: the foot nearly leaves and lands again, so the take-off time jumps between the
     dip and the later take-off with any parameter, the time step included (their indices:
-    ``onset_set.grazing``).  ``setup``: the model and its optimum (default :func:`study_setup`); with the heel
-    fixation there is no heel-pad class, its sets go to "other"."""
-    setup = setup or study_setup()
-    fixation = lj.heel_law(setup.heel)["mode"] == "fixation"
-    twin = planar.PlanarTwin(setup)
-    limits = lj.preactivation_limits(setup)
+    ``onset_set.grazing``).  ``jumper`` and ``optimum``: the model and its optimum (default :func:`study_jumper`);
+    with the heel fixation there is no heel-pad class, its sets go to "other"."""
+    if jumper is None:
+        jumper, optimum = study_jumper()
+    fixation = jumper.heel.mode == "fixation"
+    twin = planar.PlanarTwin(jumper)
+    limits = lj.preactivation_limits(jumper)
     rng = np.random.default_rng(seed)
-    out = [("stored optimum", dict(setup.onsets)), ("thesis optimum", dict(params.THESIS_OPTIMUM_ONSETS))]
+    out = [("stored optimum", dict(optimum)), ("thesis optimum", dict(params.THESIS_OPTIMUM_ONSETS))]
     want = {"heel": 0 if fixation else N_HEEL, "limit": N_LIMIT, "other": N_OTHER + (N_HEEL if fixation else 0)}
     skipped = []
     for k in range(candidates):
@@ -82,7 +85,7 @@ def onset_set(seed: int = 0, candidates: int = 400, setup: lj.LongJumpSetup | No
         onsets = _random_onsets(rng, limits)
         try:
             c = classify(twin, onsets, fixation)
-        except ValueError:
+        except InfeasibleTouchdown:
             continue
         if c["distance"] is None:
             continue
@@ -98,17 +101,22 @@ def onset_set(seed: int = 0, candidates: int = 400, setup: lj.LongJumpSetup | No
     return out
 
 
-def convergence(sets, dts=DT_GRID, ref_factor: int = 8, setup=None) -> dict:
+def _distances(twin: planar.PlanarTwin, rows) -> np.ndarray:
+    """The distances of onset rows on the twin, NaN for a jump without one (for the error arrays)."""
+    return np.array([np.nan if o.distance is None else o.distance for o in twin.outcomes(rows, 2)])
+
+
+def convergence(sets, dts=DT_GRID, ref_factor: int = 8, jumper: lj.LongJumper | None = None) -> dict:
     """Distances of every onset set at each dt and at dt_min / ``ref_factor`` (the reference), on the twin.
 
     Returns {"dts", "reference_dt", "labels", "distances" (n_sets, n_dt), "reference" (n_sets), "error" (n_sets,
     n_dt) m, "max_error" (n_dt) m}.
     """
-    base = setup or study_setup()
+    base = jumper or study_jumper()[0]
     rows = np.array([[o[m] for m in lj.MUSCLES] for _, o in sets])
     ref_dt = min(dts) / ref_factor
-    ref = planar.PlanarTwin(base, ref_dt).distances(rows, 2)
-    ds = np.column_stack([planar.PlanarTwin(base, dt).distances(rows, 2) for dt in dts])
+    ref = _distances(planar.PlanarTwin(base.with_(timestep=ref_dt)), rows)
+    ds = np.column_stack([_distances(planar.PlanarTwin(base.with_(timestep=dt)), rows) for dt in dts])
     err = np.abs(ds - ref[:, None])
     return {"dts": list(dts), "reference_dt": ref_dt, "labels": [lab for lab, _ in sets], "distances": ds,
             "reference": ref, "error": err, "max_error": err.max(axis=0)}
@@ -124,14 +132,13 @@ def largest_step(conv: dict, tol: float = TOLERANCE) -> float:
     return best
 
 
-def stiffness(onsets: dict, every: int = 5, setup=None, timestep: float | None = None) -> dict:
+def stiffness(onsets: dict, every: int = 5, jumper: lj.LongJumper | None = None) -> dict:
     """Most negative real part of the eigenvalues of the linearised dynamics every ``every`` samples of a jump.
 
     Returns {"t", "lambda_min" (1/s), "dominant" (the state component with the largest weight in that mode),
     "dt_limit" (RK4's real-axis bound 2.785 / |lambda| in s)}.
     """
-    base = setup or lj.LongJumpSetup(onsets)
-    twin = planar.PlanarTwin(base, timestep)
+    twin = planar.PlanarTwin(jumper or lj.LongJumper())
     r = twin.simulate(onsets)
     names = twin.state_names()
     onset = np.array([onsets[m] for m in lj.MUSCLES])

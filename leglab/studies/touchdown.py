@@ -15,7 +15,8 @@ from leglab import analysis
 from leglab.jumpers import longjump
 from leglab.optimization import longjump as longjump_opt
 from leglab.physics import params
-from leglab.sim import engine
+from leglab.util.errors import InfeasibleTouchdown
+from leglab.util.validate import ArgumentError
 
 ANGLE_FIELDS = ("alpha0_deg", "knee_deg", "trunk_deg")
 RATE_FIELDS = {"segments": ("omega_foot", "omega_shank", "omega_thigh", "omega_trunk"),
@@ -67,19 +68,18 @@ def sensitivity(touchdown: params.TouchDown | None = None, *, onsets: dict | Non
             continue
         row = {"case": label, "touchdown": case.__dict__}
         try:
-            longjump.make_touchdown(case)
+            jumper = longjump.LongJumper(wobbling=wobbling, touchdown=longjump.make_touchdown(case), heel=heel)
             best = base
             if reoptimize:
                 # the global search in the scaled variables: each preactivation bounded by this state's own
                 # feasibility limit (raw onsets near the q -> 1 cliff left CMA-ES with no feasible sample)
-                best = longjump_opt.optimize(method="global", n_starts=n_starts, max_evaluations=max_evaluations,
-                                             wobbling=wobbling, touchdown=case, heel=heel, seed=seed,
-                                             progress=progress).best
-            r = longjump.simulate(best, touchdown=case, heel=heel, wobbling=wobbling)
+                best = longjump_opt.optimize(jumper, method="global", starts=n_starts, budget=max_evaluations,
+                                             seed=seed, progress=progress).best
+            r = longjump.simulate(best, jumper)
             if r.distance is None:
-                raise ValueError("no take-off within 0.4 s")
+                raise RuntimeError("no take-off within 0.4 s")
             row.update(onsets=best, metrics=jump_metrics(r))
-        except (ValueError, engine.SimulationDiverged) as exc:
+        except (ArgumentError, InfeasibleTouchdown, RuntimeError) as exc:  # SimulationDiverged is a RuntimeError
             row.update(onsets=None, metrics=None, error=str(exc))
         rows.append(row)
     return rows

@@ -226,17 +226,18 @@ class MuscleTask(base.Task):
         value = self.objective(physics)
         return 0.0 if value is None else float(value)
 
-    #: the model's JumpRun class and its setup (set by each task)
+    #: the model's JumpRun class (set by each task); each task instance sets its jumper and onsets
     RUN: type = None
-    _setup = None
+    _jumper = None
+    _onsets = None
 
     def initialize_episode(self, physics):
         """The run's start state on this physics' model and data (one run per physics, reset each episode)."""
         self._rewarded = False
         with physics.reset_context():
             run = physics.run
-            if run is None or run.setup != self._setup:
-                run = self.RUN(self._setup, model=physics.model.ptr, data=physics.data.ptr)
+            if run is None or run.jumper != self._jumper or run.onset_map != self._onsets:
+                run = self.RUN(self._jumper, self._onsets, model=physics.model.ptr, data=physics.data.ptr)
             else:
                 run.reset()
         physics.attach(run)

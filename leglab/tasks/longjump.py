@@ -15,7 +15,6 @@ from dm_control.rl import control
 from dm_control.utils import containers
 
 from leglab.jumpers import longjump as lj
-from leglab.physics import params
 from leglab.tasks.base import MUSCLES, LeglabPhysics, MuscleTask, task_spec
 from leglab.util.validate import keys
 
@@ -38,21 +37,24 @@ class Physics(LeglabPhysics):
         return self.run.distance_of(self.takeoff)
 
 
-def get_model(wobbling=False):
-    return lj.build_model(wobbling=wobbling, spec=task_spec("longjump"), display=True)
+def get_model(jumper: lj.LongJumper):
+    return lj.build_model(jumper, spec=task_spec("longjump"), display=True)
 
 
 class MaxDistance(MuscleTask):
-    """Maximise the jump distance.  ``preactivation``: muscle -> N_PREACT (F_TD / F_MAX) at touch-down."""
+    """Maximise the jump distance.  ``preactivation``: muscle -> N_PREACT (F_TD / F_MAX) at touch-down; ``jumper``
+    the long jumper the physics was built from."""
 
     JOINTS = lj.JOINTS
 
     RUN = lj.LongJumpRun
 
-    def __init__(self, preactivation=None, touchdown=None, random=None):
+    def __init__(self, preactivation=None, jumper: lj.LongJumper | None = None, random=None):
         pre = keys("preactivation", preactivation or {}, MUSCLES, required=False, what="level", key="muscle")
-        onsets = lj.check_longjump_onsets({m: -float(pre[m]) if pre.get(m) else 1.0 for m in MUSCLES})
-        self._setup = lj.LongJumpSetup(onsets, touchdown=touchdown or params.TOUCHDOWN)
+        # the run's onsets set only the touch-down state: preactivated muscles, the others not (an onset >= 0 gives
+        # the same state at any time); the actions give STIM from then on
+        self._onsets = lj.check_longjump_onsets({m: -float(pre[m]) if pre.get(m) else 1.0 for m in MUSCLES})
+        self._jumper = lj.LongJumper() if jumper is None else jumper
         super().__init__(random=random)
 
     def objective(self, physics):
@@ -63,7 +65,8 @@ class MaxDistance(MuscleTask):
 def max_distance(time_limit=_DEFAULT_TIME_LIMIT, random=None, environment_kwargs=None, preactivation=None,
                  wobbling=False, control_timestep=_CONTROL_TIMESTEP):
     """``control_timestep`` (s): how long each action is held, a multiple of the physics step (0.2 ms)."""
-    physics = Physics.from_mujoco_model(get_model(wobbling))
-    task = MaxDistance(preactivation=preactivation, random=random)
+    jumper = lj.LongJumper(wobbling=wobbling)
+    physics = Physics.from_mujoco_model(get_model(jumper))
+    task = MaxDistance(preactivation=preactivation, jumper=jumper, random=random)
     return control.Environment(physics, task, time_limit=time_limit, control_timestep=control_timestep,
                                **(environment_kwargs or {}))

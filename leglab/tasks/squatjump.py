@@ -38,7 +38,7 @@ class MaxHeight(MuscleTask):
     RUN = sj.SquatJumpRun
 
     def __init__(self, reference="casius2013", random=None):
-        self._setup = sj.SquatJumpSetup.make(**sj.reference_inputs(reference))
+        self._jumper, self._onsets = sj.reference(reference)
         super().__init__(random=random)
 
     def objective(self, physics):

@@ -15,3 +15,17 @@ class SimulationDiverged(RuntimeError):
                  value: float | None = None, state: dict | None = None):
         super().__init__(message)
         self.time, self.variable, self.value, self.state = time, variable, value, state
+
+
+class InfeasibleTouchdown(ValueError):
+    """No touch-down muscle state exists for this stimulation: a preactivation needs an active state outside
+    [q0, 1), or no CE length balances an MTC's force (the message names the MTC, its onset and why).
+
+    Raised by the fibre state (:func:`leglab.physics.fibres.touchdown_fibres`) for a well-formed but infeasible
+    stimulation, so a search can score it as an outcome; a bad argument raises ``ArgumentError`` instead.
+    ``muscle`` is the MTC's name.
+    """
+
+    def __init__(self, message: str, *, muscle: str | None = None):
+        super().__init__(message)
+        self.muscle = muscle

@@ -14,8 +14,10 @@ and STIM = 1 throughout.  Distance: ch. IV Eq. A10 from the ball position at tak
 The package in four modules along the model's pipeline: :mod:`~leglab.jumpers.longjump.model` (constants, muscle
 set, contact laws, ``build_model``), :mod:`~leglab.jumpers.longjump.touchdown` (the touch-down state and the
 onset-dependent muscle state), :mod:`~leglab.jumpers.longjump.onsets` (stored optima, onset files) and
-:mod:`~leglab.jumpers.longjump.run` (``LongJumpSetup``, ``LongJumpRun``, ``simulate``).  Their public names are
-importable from here.  The search over onsets is :mod:`leglab.optimization.longjump`.
+:mod:`~leglab.jumpers.longjump.run` (``LongJumpRun``, ``simulate``, ``preactivation_limits``) and
+:mod:`~leglab.jumpers.longjump.batch` (many jumps at once: the MuJoCo engine of the batch interface).  The jumper is
+one frozen value, :class:`~leglab.physics.longjumper.LongJumper`, its stimulation (onsets) another.  Their public
+names are importable from here.  The search over onsets is :mod:`leglab.optimization.longjump`.
 """
 from leglab.jumpers.longjump.model import (
     BODIES,
@@ -43,7 +45,7 @@ from leglab.jumpers.longjump.onsets import (
     save_onsets,
     stored_optimum,
 )
-from leglab.jumpers.longjump.run import LongJumpRun, LongJumpSetup, preactivation_limits, simulate
+from leglab.jumpers.longjump.run import LongJumpRun, preactivation_limits, simulate, with_fields
 from leglab.jumpers.longjump.touchdown import (
     check_longjump_onsets,
     initial_muscle_state,
@@ -52,12 +54,14 @@ from leglab.jumpers.longjump.touchdown import (
     touchdown_posture,
     touchdown_velocities,
 )
+from leglab.physics.longjumper import BallLaw, HeelLaw, LongJumper
 from leglab.physics.takeoff import MIN_CONTACT
 
 __all__ = [
     "BODIES", "DEFAULT_TIMESTEP", "DEFAULT_VARIANT", "JOINTS", "MIN_CONTACT", "MODEL", "MUSCLES", "OPTIMUM_FILE",
-    "OPTIMUM_FILE_WOBBLING", "OPTIMUM_KINDS", "STABLE_TIMESTEP", "LongJumpRun", "LongJumpSetup", "ball_contact_law", "ball_force",
-    "build_model", "check_longjump_onsets", "grf", "heel_law", "heel_moment", "initial_muscle_state", "load_onsets",
-    "make_touchdown", "mtc_velocities", "muscle_set", "optimum_file", "preactivation_limits", "save_onsets",
-    "simulate", "stored_optimum", "touchdown_posture", "touchdown_velocities", "wobbling_masses",
+    "OPTIMUM_FILE_WOBBLING", "OPTIMUM_KINDS", "STABLE_TIMESTEP", "BallLaw", "HeelLaw", "LongJumpRun", "LongJumper",
+    "ball_contact_law", "ball_force", "build_model", "check_longjump_onsets", "grf", "heel_law", "heel_moment",
+    "initial_muscle_state", "load_onsets", "make_touchdown", "mtc_velocities", "muscle_set", "optimum_file",
+    "preactivation_limits", "save_onsets", "simulate", "stored_optimum", "touchdown_posture", "touchdown_velocities",
+    "with_fields", "wobbling_masses",
 ]

@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
 
 import mujoco
 import numpy as np
@@ -15,15 +14,18 @@ from leglab.physics.longjumper import (  # noqa: F401  (the MuJoCo-free inputs, 
     JOINTS,
     MUSCLES,
     STABLE_TIMESTEP,
+    LongJumper,
     ball_contact_law,
-    check_timestep,
     heel_law,
     muscle_constants,
     wobbling_masses,
 )
 from leglab.sim import engine, mjcf, passive
+from leglab.util.validate import ArgumentError
 
 MODEL = "longjump"
+
+
 # ---- model construction -------------------------------------------------------------------------
 def muscle_set(variant: str = DEFAULT_VARIANT, se_compliance: float = 1.0) -> mjcf.MuscleSet:
     """The six MTCs of ch. V Tab. 1 with one variant's constants (:func:`leglab.physics.longjumper.muscle_constants`)."""
@@ -50,49 +52,39 @@ def _add_soft_masses(spec: mujoco.MjSpec, seg: params.SegmentSet, fraction: floa
         spec.add_numeric(name=f"wobble_{name}", data=[w["c"], w["d"], w["nu"]])
 
 
-def build_model(*, wobbling: bool = False, variant: str = DEFAULT_VARIANT, timestep: float | None = None,
-                wobble_fraction: float = params.WOBBLING["fraction"], touchdown: params.TouchDown | None = None,
-                scene: bool = True, ball_law: Mapping | None = None, heel: Mapping | None = None,
-                se_compliance: float = 1.0, spec: mujoco.MjSpec | None = None,
-                display: bool = False) -> mujoco.MjModel:
-    """Compile the ch. V long jumper (four segments, six MTCs, ball and heel contact).
+def build_model(jumper: LongJumper | None = None, *, scene: bool = True, spec: mujoco.MjSpec | None = None,
+                display: bool = False, **fields: object) -> mujoco.MjModel:
+    """Compile the ch. V long jumper (four segments, six MTCs, ball and heel contact) of one definition.
 
     Args:
-        wobbling: add the soft-tissue masses of shank and thigh (ch. II Eqs. 6, 9; a leglab extension).
-        variant: muscle parameter variant (VSB §6).
-        timestep: RK4 step (s) in (0, 0.001]; None for :data:`DEFAULT_TIMESTEP`.  Above :data:`STABLE_TIMESTEP` a
-            RuntimeWarning says the results may be wrong.
-        wobble_fraction: share of the shank and thigh masses that wobbles, in (0, 1).
-        touchdown: the touch-down state (its foot angle sets the heel fixation); None for
-            :data:`leglab.physics.params.TOUCHDOWN`.
+        jumper: the :class:`~leglab.physics.longjumper.LongJumper` (its variant, soft masses, touch-down foot angle
+            -- the heel fixation's limit --, contact laws, SE compliance and time step); None for the default.
         scene: load ``scene.xml`` (floor, light, cameras) rather than the bare model.
-        ball_law: overrides of :data:`leglab.physics.params.BALL_CONTACT`, e.g. ``params.BALL_CONTACT_AS_PRINTED``.
-        heel: overrides of :data:`leglab.physics.params.HEEL_PAD` (``{"mode": "fixation"}``: the thesis's heel, a
-            limit on the foot angle at its touch-down value).
-        se_compliance: scale of every MTC's SE strain at F_MAX (:func:`muscle_set`).
         spec: an MjSpec that includes ``longjump.xml`` (e.g. a task scene) instead of ``scene.xml``.
         display: keep the display-only muscle paths (a model to draw: videos, task renders); simulations leave them
             out (the same results, 20 % faster).
+        **fields: fields of the jumper to change (e.g. ``wobbling=True``, ``heel={"mode": "pad"}``).
 
     Returns:
         The compiled model.
     """
-    td = touchdown or params.TOUCHDOWN
+    jumper = LongJumper() if jumper is None else jumper
+    if not isinstance(jumper, LongJumper):
+        raise ArgumentError(f"build_model: jumper = {jumper!r} is not a LongJumper")
+    jumper = jumper.with_(**fields) if fields else jumper
+    td = jumper.touchdown
     seg = params.ONE_LEG_SEGMENTS
-    law = ball_contact_law(ball_law)
-    hl = heel_law(heel)
-    muscles = muscle_set(variant, se_compliance)
+    law = jumper.ball_law.as_dict()
+    hl = jumper.heel.as_dict()
+    muscles = muscle_set(jumper.variant, jumper.se_compliance)
     beta = math.radians(params.SOLE_ANGLE_DEG)
-    if hl["mode"] == "pad" and td.foot_deg > 180.0 - params.SOLE_ANGLE_DEG + 1e-9:
-        raise ValueError(f"touch-down foot_deg = {td.foot_deg!r} starts the heel pad compressed (heel below the "
-                         f"ball's level); with heel mode 'pad' expected foot_deg <= {180.0 - params.SOLE_ANGLE_DEG}")
 
     def edit(spec: mujoco.MjSpec) -> None:
         # heel drawn from the ankle to the heel contact point on the sole (foot frame: x along ball -> ankle)
         spec.geom("heel").fromto = [seg.length[0], 0.0, 0.0, hl["lever"] * math.cos(beta), 0.0,
                                     hl["lever"] * math.sin(beta)]
-        if wobbling:
-            _add_soft_masses(spec, seg, wobble_fraction)
+        if jumper.wobbling:
+            _add_soft_masses(spec, seg, jumper.wobble_fraction)
 
     model = mjcf.load(MODEL, seg, muscles, scene=scene, spec=spec, bodies=BODIES, edit=edit,
                       layout=lambda m: (passive.KIND_LONGJUMP, _passive_section(m)), display=display)
@@ -107,9 +99,8 @@ def build_model(*, wobbling: bool = False, variant: str = DEFAULT_VARIANT, times
     ball = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, "ball")
     # fixation: the heel is the limit phi_1 <= phi_1(touch-down); pad: the limit is out of reach (the pad holds)
     model.jnt_range[ball] = (0.0, math.pi if pad else math.radians(td.foot_deg))
-    model.opt.timestep = check_timestep(timestep)
+    model.opt.timestep = jumper.timestep
     return model
-
 
 
 def _passive_section(m: mujoco.MjModel):

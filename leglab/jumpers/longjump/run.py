@@ -1,27 +1,17 @@
-"""One long-jump take-off in MuJoCo: the setup, the run (recorded and lean paths) and ``simulate``."""
+"""One long-jump take-off in MuJoCo: the run (recorded and lean paths), ``simulate`` and the preactivation limits."""
 from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass, replace
 
 import mujoco
 import numpy as np
 
-from leglab.jumpers.base import JumpRun, RunSetup
-from leglab.jumpers.longjump.model import (
-    DEFAULT_VARIANT,
-    JOINTS,
-    MODEL,
-    MUSCLES,
-    ball_contact_law,
-    build_model,
-    heel_law,
-)
+from leglab.jumpers.base import JumpRun
+from leglab.jumpers.longjump.model import JOINTS, MODEL, MUSCLES, build_model
 from leglab.jumpers.longjump.onsets import stored_optimum
 from leglab.jumpers.longjump.touchdown import (
     check_longjump_onsets,
-    initial_muscle_state,
     make_touchdown,
     mtc_velocities,
     touchdown_posture,
@@ -30,38 +20,27 @@ from leglab.jumpers.longjump.touchdown import (
 from leglab.physics import fibres, params
 from leglab.physics import mtc_geometry as geo
 from leglab.physics.ballistics import forward_distance
-from leglab.physics.longjumper import COORDINATES, LongJumperInputs
+from leglab.physics.longjumper import COORDINATES, LongJumper
 from leglab.physics.takeoff import MIN_CONTACT, crossing, took_off
 from leglab.results import LongJumpResult
 from leglab.sim import engine, mjcf, passive
 from leglab.sim.recording import Recorder, mtc_result
-from leglab.util.validate import flag, number
-
-
-# ---- simulation ---------------------------------------------------------------------------------
-@dataclass(frozen=True)
-class LongJumpSetup(LongJumperInputs, RunSetup):
-    """Inputs of one long-jump take-off: the fields of :class:`~leglab.physics.longjumper.LongJumperInputs` (the
-    definition both engines share) on the run base."""
-
-    def as_dict(self) -> dict:
-        return dict(onsets=self.onsets, wobbling=self.wobbling, variant=self.variant,
-                    touchdown=self.touchdown.__dict__, wobble_fraction=self.wobble_fraction if self.wobbling else None,
-                    ball_law=ball_contact_law(self.ball_law), heel=heel_law(self.heel), se_compliance=self.se_compliance)
+from leglab.util.validate import ArgumentError
 
 
 class LongJumpRun(JumpRun):
-    """MuJoCo model + data of one long-jump take-off from touch-down (see :class:`~leglab.jumpers.base.JumpRun`).
+    """MuJoCo model + data of one long jumper's take-off from touch-down (see :class:`~leglab.jumpers.base.JumpRun`):
+    ``LongJumpRun(jumper, onsets)`` with a :class:`~leglab.physics.longjumper.LongJumper` and its stimulation.
 
     Besides :meth:`run` (recorded), :meth:`takeoff` and :meth:`distance` give the take-off state and the distance
     by the lean path (no recording; the same bits).
     """
 
+    DEFINITION = LongJumper
+
     @classmethod
-    def build(cls, setup: LongJumpSetup, timestep: float | None) -> mujoco.MjModel:
-        return build_model(wobbling=setup.wobbling, variant=setup.variant, timestep=timestep,
-                           wobble_fraction=setup.wobble_fraction, touchdown=setup.touchdown, ball_law=setup.ball_law,
-                           heel=setup.heel, se_compliance=setup.se_compliance)
+    def build(cls, jumper: LongJumper) -> mujoco.MjModel:
+        return build_model(jumper)
 
     @classmethod
     def check_onsets(cls, onsets) -> dict:
@@ -69,7 +48,7 @@ class LongJumpRun(JumpRun):
 
     def bind(self) -> None:
         m = self.model
-        self.theta0 = touchdown_posture(self.setup.touchdown)
+        self.theta0 = touchdown_posture(self.jumper.touchdown)
         self.qadr = mjcf.joint_qpos(m, JOINTS)
         self.dof = mjcf.joint_dof(m, JOINTS)
         self.ball_dof = mjcf.joint_dof(m, ("ball_x", "ball_z"))
@@ -82,7 +61,7 @@ class LongJumpRun(JumpRun):
         """The onset-independent part of the touch-down state, computed once: joint angles and rates, and each
         MTC's length and lengthening velocity there (with the parameter rows the compiled fibre state needs)."""
         if self._touchdown is None:
-            m, d, s = self.model, self.data, self.setup
+            m, d, s = self.model, self.data, self.jumper
             mujoco.mj_resetData(m, d)
             d.qpos[self.qadr] = self.theta0
             v_ball, dtheta = touchdown_velocities(s.touchdown, self.theta0)
@@ -97,9 +76,13 @@ class LongJumpRun(JumpRun):
         return self._touchdown
 
     def reset(self) -> None:
-        """Back to the touch-down state with the current ``setup.onsets`` (the onset-dependent muscle state by
-        :func:`leglab.physics.fibres.touchdown_fibres`, as :func:`initial_muscle_state`, on cached MTC lengths)."""
-        m, d, s = self.model, self.data, self.setup
+        """Back to the touch-down state with the current onsets (the onset-dependent muscle state by
+        :func:`leglab.physics.fibres.touchdown_fibres`, as :func:`initial_muscle_state`, on cached MTC lengths).
+
+        Raises:
+            InfeasibleTouchdown: no touch-down muscle state exists for these onsets.
+        """
+        m, d, s = self.model, self.data, self.jumper
         td = self.touchdown_state()
         mujoco.mj_resetData(m, d)
         d.qpos[self.qadr] = self.theta0
@@ -122,8 +105,8 @@ class LongJumpRun(JumpRun):
         return ctrl
 
     def n_steps(self) -> int:
-        """Steps of the longest run: ``setup.t_max + setup.flight`` on the model's step."""
-        return int(round((self.setup.t_max + self.setup.flight) / self.model.opt.timestep))
+        """Steps of the longest run: ``jumper.t_max + jumper.flight`` on the model's step."""
+        return int(round((self.jumper.t_max + self.jumper.flight) / self.model.opt.timestep))
 
     def vertical_grf(self, d: mujoco.MjData | None = None) -> float:
         """F_Y (N) of the state in ``d`` (default this run's data): ball contact plus heel pad, from qpos and qvel."""
@@ -143,7 +126,7 @@ class LongJumpRun(JumpRun):
 
         Returns:
             (contact time (s), COM (m), COM velocity (m/s), ball position (m)), or None without take-off within
-            ``setup.t_max``.
+            ``jumper.t_max``.
         """
         m, d = self.model, self.data
         dt = m.opt.timestep
@@ -215,9 +198,9 @@ class LongJumpRun(JumpRun):
                 distance, bit for bit; traces then cover the last steps only).
 
         Returns:
-            The recorded take-off (plus ``setup.flight`` s of flight).
+            The recorded take-off (plus ``jumper.flight`` s of flight).
         """
-        m, d, s = self.model, self.data, self.setup
+        m, d, s = self.model, self.data, self.jumper
         dt = m.opt.timestep
         n_max = self.n_steps()
         ctrl = self.control_table()
@@ -290,7 +273,7 @@ class LongJumpRun(JumpRun):
                            distance=self.distance_of(takeoff),
                            takeoff_angle_deg=math.degrees(math.atan2(vel[1], vel[0])),
                            takeoff_speed=float(np.hypot(*vel)))
-        return mtc_result(LongJumpResult, MODEL, rec, self.setup.as_dict(), JOINTS,
+        return mtc_result(LongJumpResult, MODEL, rec, self.inputs(), JOINTS,
                           joint_torques=rec["joint_torques"].copy(), ball=rec["ball"].copy(),
                           ball_velocity=rec["ball_velocity"].copy(), ball_torque=rec["ball_torque"].copy(),
                           heel_pad_moment=rec["heel_pad_moment"].copy(),
@@ -301,28 +284,18 @@ class LongJumpRun(JumpRun):
                           generalized_forces=rec["generalized_forces"].copy(), **scalars)
 
 
-def simulate(onsets: Mapping[str, float] | None = None, *, wobbling: bool = False, variant: str = DEFAULT_VARIANT,
-             touchdown: params.TouchDown | None = None, timestep: float | None = None, flight: float = 0.0,
-             wobble_fraction: float = params.WOBBLING["fraction"], ball_law: Mapping | None = None,
-             heel: Mapping | None = None, se_compliance: float = 1.0, backend: str | None = None,
-             **overrides: object) -> LongJumpResult:
-    """Simulate the long-jump take-off from touch-down to take-off (plus ``flight`` s for videos).
+def simulate(onsets: Mapping[str, float] | None = None, jumper: LongJumper | None = None, *,
+             backend: str | None = None, **fields: object) -> LongJumpResult:
+    """Simulate one long jumper's take-off from touch-down to take-off (plus ``jumper.flight`` s for videos).
 
     Args:
         onsets: muscle -> switch time (s), negative = preactivation level N_PREACT; None for leglab's stored
-            optimum of the chosen model (rigid or wobbling).
-        wobbling: the soft-tissue model (shank and thigh wobbling masses).
-        variant: muscle parameter variant (VSB §6).
-        touchdown: the touch-down state; None for :data:`leglab.physics.params.TOUCHDOWN`.
-        timestep: RK4 step (s); None for :data:`DEFAULT_TIMESTEP`.
-        flight: time (s) simulated after take-off, in [0, 2].
-        wobble_fraction: share of the shank and thigh masses that wobbles.
-        ball_law: overrides of :data:`leglab.physics.params.BALL_CONTACT`.
-        heel: overrides of :data:`leglab.physics.params.HEEL_PAD`.
-        se_compliance: scale of every MTC's SE strain at F_MAX (:func:`muscle_set`).
+            optimum of the jumper's model (rigid or wobbling).
+        jumper: the :class:`~leglab.physics.longjumper.LongJumper`; None for the default one.
         backend: the callbacks (``"native"``/``"python"``); None for ``LEGLAB_BACKEND``, else native.
-        **overrides: fields of :class:`~leglab.physics.params.TouchDown` (v0x, v0y, alpha0_deg, knee_deg,
-            foot_deg, trunk_deg, omega_*, velocities).
+        **fields: fields of :class:`~leglab.physics.longjumper.LongJumper` to change (``wobbling``, ``heel``,
+            ``timestep``, ``flight`` ...) and of its :class:`~leglab.physics.params.TouchDown` (``v0x``,
+            ``alpha0_deg``, ``knee_deg`` ...).
 
     Returns:
         A :class:`~leglab.results.LongJumpResult` (distance, contact time, take-off state, GRF and muscle traces).
@@ -330,38 +303,49 @@ def simulate(onsets: Mapping[str, float] | None = None, *, wobbling: bool = Fals
     Example:
         >>> r = simulate()                  # doctest: +SKIP
         >>> round(r.distance, 3)            # doctest: +SKIP
-        5.92
+        6.049
     """
-    flag("wobbling", wobbling)
-    onsets = stored_optimum(wobbling) if onsets is None else check_longjump_onsets(onsets)
-    td = make_touchdown(touchdown, **overrides)
-    number("flight (s)", flight, 0.0, 2.0)
-    setup = LongJumpSetup(onsets, wobbling, variant, td, wobble_fraction, flight=flight, ball_law=ball_law, heel=heel,
-                          se_compliance=se_compliance)
-    return LongJumpRun(setup, timestep, backend=backend).run()
+    jumper = with_fields(jumper, **fields)
+    onsets = stored_optimum(jumper.wobbling) if onsets is None else check_longjump_onsets(onsets)
+    return LongJumpRun(jumper, onsets, backend=backend).run()
 
 
-def preactivation_limits(setup: LongJumpSetup, timestep: float | None = None) -> dict:
-    """The largest feasible preactivation of each muscle at the touch-down state of ``setup`` (the active state
-    must stay below 1 at the touch-down fibre length).
+def with_fields(jumper: LongJumper | None = None, **fields: object) -> LongJumper:
+    """A jumper with fields of it and of its touch-down state changed, checked.
 
     Args:
-        setup: the model, touch-down state and contact laws (its onsets are ignored).
-        timestep: RK4 step (s); None for the default.
+        jumper: the jumper to start from; None for the default.
+        **fields: fields of :class:`~leglab.physics.longjumper.LongJumper` and of
+            :class:`~leglab.physics.params.TouchDown`.
+
+    Returns:
+        The new jumper.
+    """
+    base = LongJumper() if jumper is None else jumper
+    own = {k: fields.pop(k) for k in list(fields) if k in LongJumper.__dataclass_fields__}
+    if fields:
+        own["touchdown"] = make_touchdown(own.get("touchdown", base.touchdown), **fields)
+    return base.with_(**own) if own else base
+
+
+def preactivation_limits(jumper: LongJumper) -> dict:
+    """The largest feasible preactivation of each muscle at ``jumper``'s touch-down state (the active state must stay
+    below 1 at the touch-down fibre length; each muscle's state is its own, :func:`leglab.physics.fibres.fibre_state`).
+
+    Args:
+        jumper: the model, touch-down state and contact laws.
 
     Returns:
         muscle -> largest feasible N_PREACT in [0, 1] (bisection to 1e-12).
     """
-    run = LongJumpRun(replace(setup, onsets={m: 1.0 for m in MUSCLES}), timestep)
-    m, d = run.model, run.data
+    if not isinstance(jumper, LongJumper):
+        raise ArgumentError(f"preactivation_limits: jumper = {jumper!r} is not a LongJumper")
+    td = LongJumpRun(jumper).touchdown_state()
+    steady = jumper.touchdown.fibres == "steady"
     out = {}
-    for name in MUSCLES:
+    for i, name in enumerate(MUSCLES):
         def feasible(n):
-            try:
-                initial_muscle_state(m, d, {**run.setup.onsets, name: -n}, run.setup.touchdown.fibres)
-                return True
-            except ValueError:
-                return False
+            return fibres.fibre_state(td["P"][i], td["l_mtc"][i], td["v_mtc"][i], -n, steady)[0] == fibres.OK
         lo, hi = 0.0, 1.0
         if feasible(hi):
             out[name] = 1.0
@@ -370,5 +354,4 @@ def preactivation_limits(setup: LongJumpSetup, timestep: float | None = None) ->
             mid = 0.5 * (lo + hi)
             lo, hi = (mid, hi) if feasible(mid) else (lo, mid)
         out[name] = lo
-    run.reset()
     return out

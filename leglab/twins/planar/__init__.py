@@ -8,7 +8,7 @@ distance follow :mod:`leglab.physics.takeoff` and ch. IV Eq. A10, as the MuJoCo 
 """
 from leglab.twins.planar.integration import DIVERGED, NACT, NMUS, NO_TAKEOFF, TOOK_OFF
 from leglab.twins.planar.kinematics import NB, com_state, dynamics, mass_matrix_and_bias
-from leglab.twins.planar.twin import ENGINES, PlanarResult, PlanarSetup, PlanarTwin, simulate, twin
+from leglab.twins.planar.twin import PlanarResult, PlanarTwin, simulate, twin
 
-__all__ = ["DIVERGED", "ENGINES", "NACT", "NB", "NMUS", "NO_TAKEOFF", "TOOK_OFF", "PlanarResult", "PlanarSetup",
-           "PlanarTwin", "com_state", "dynamics", "mass_matrix_and_bias", "simulate", "twin"]
+__all__ = ["DIVERGED", "NACT", "NB", "NMUS", "NO_TAKEOFF", "TOOK_OFF", "PlanarResult", "PlanarTwin", "com_state",
+           "dynamics", "mass_matrix_and_bias", "simulate", "twin"]

@@ -23,8 +23,8 @@ from leglab.twins.planar.limits import limit_forces
 _jit = njit(cache=True, nogil=True)
 NMUS = 6
 NACT = 2 * NMUS + 1  # (gamma, l_CE) per MTC, then the friction anchor
-# status codes of jump
-TOOK_OFF, NO_TAKEOFF, DIVERGED = 0, 1, 2
+# status codes of jump (and of batch: INFEASIBLE for a row without a touch-down muscle state)
+TOOK_OFF, NO_TAKEOFF, DIVERGED, INFEASIBLE = 0, 1, 2, 3
 # what diverged (code 2): index into the state vector, or these for a CE length out of range
 CE_RANGE = -1
 #: entries of the ball-law array: ch. V Eq. 1 constants (d_x, d_y, exponent, v_unit, x_exponent, x_tau) and the
@@ -248,16 +248,21 @@ def distance(info, g):
 
 
 @_jit
-def batch(x0s, onsets, dt, n_max, seg, soft, P, A1, A2, ball, heel, lim, limprm, invw, g, out):
-    """Distances (NaN: no take-off or diverged) of jumps from the rows of ``x0s`` (NaN rows: infeasible)."""
+def batch(x0s, onsets, dt, n_max, seg, soft, P, A1, A2, ball, heel, lim, limprm, invw, g, out, status, t_c):
+    """Jumps from the rows of ``x0s`` (NaN rows: infeasible): each one's ``status`` (TOOK_OFF, NO_TAKEOFF, DIVERGED,
+    INFEASIBLE) and, where it took off, its contact time ``t_c`` (s) and distance ``out`` (m; NaN without a forward
+    jump); both NaN where it did not take off."""
     trace = np.empty((0, 8 + x0s.shape[1]))
     info = np.empty(INFO_SIZE)
     for b in range(x0s.shape[0]):
+        out[b] = t_c[b] = math.nan
         if math.isnan(x0s[b, 0]):
-            out[b] = math.nan
+            status[b] = INFEASIBLE
             continue
         st = jump(x0s[b], onsets[b], dt, n_max, seg, soft, P, A1, A2, ball, heel, lim, limprm, invw, g, trace, info)
-        out[b] = distance(info, g) if st == TOOK_OFF else math.nan
+        status[b] = st
+        if st == TOOK_OFF:
+            out[b], t_c[b] = distance(info, g), info[INFO_T]
 
 
 @_jit

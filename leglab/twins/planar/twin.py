@@ -7,10 +7,11 @@ inputs) and its own equations (:mod:`~leglab.twins.planar.kinematics`, :mod:`~le
 from __future__ import annotations
 
 import math
+import os
 import warnings
 from collections.abc import Mapping
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -18,12 +19,19 @@ from leglab.physics import fibres, params
 from leglab.physics import longjumper as lj
 from leglab.physics import mtc_geometry as geo
 from leglab.physics import muscle as mus
+from leglab.results import DIVERGED as DIVERGED_STATUS
+from leglab.results import INFEASIBLE as INFEASIBLE_STATUS
+from leglab.results import NO_TAKEOFF as NO_TAKEOFF_STATUS
+from leglab.results import TOOK_OFF as TOOK_OFF_STATUS
+from leglab.results import Outcome
 from leglab.twins.planar import integration as ig
 from leglab.twins.planar.integration import (
     CE_RANGE,
     DIVERGED,
+    INFEASIBLE,
     NACT,
     NMUS,
+    NO_TAKEOFF,
     TOOK_OFF,
     batch,
     contact_forces,
@@ -36,12 +44,11 @@ from leglab.twins.planar.integration import (
 from leglab.twins.planar.kinematics import NB, mass_matrix_and_bias
 from leglab.twins.planar.limits import MAX_ACTIVE_SET_ITERATIONS
 from leglab.util.errors import SimulationDiverged
+from leglab.util.validate import ArgumentError
 
-ENGINES = ("mujoco", "planar")
-
-
-#: the twin's setup: the long jumper's inputs (a :class:`leglab.jumpers.longjump.LongJumpSetup` is one too)
-PlanarSetup = lj.LongJumperInputs
+#: the twin's jump status codes as :class:`~leglab.results.Outcome` statuses
+STATUS = {TOOK_OFF: TOOK_OFF_STATUS, NO_TAKEOFF: NO_TAKEOFF_STATUS, DIVERGED: DIVERGED_STATUS,
+          INFEASIBLE: INFEASIBLE_STATUS}
 
 
 @dataclass
@@ -70,9 +77,10 @@ class PlanarResult:
 
 
 class PlanarTwin:
-    """The long jumper of a :class:`PlanarSetup` (or a long-jump setup) as compiled arrays, built without MuJoCo.
+    """One :class:`~leglab.physics.longjumper.LongJumper` as compiled arrays, built without MuJoCo; an engine of the
+    batch interface (:meth:`outcomes`, :class:`~leglab.results.BatchEngine`).
 
-    ``timestep`` (s, default :data:`leglab.physics.longjumper.DEFAULT_TIMESTEP`).  Segment and soft-mass values come
+    The RK4 step is the jumper's ``timestep``.  Segment and soft-mass values come
     from :mod:`leglab.physics.params` and :func:`~leglab.physics.longjumper.wobbling_masses`, the muscles from
     ch. V Tab. 1 (:data:`~leglab.physics.params.THESIS_MUSCLE_TABLE`, :data:`~leglab.physics.params.MTC_GEOMETRY`,
     :func:`~leglab.physics.longjumper.muscle_constants`), the contact laws from
@@ -87,20 +95,22 @@ class PlanarTwin:
     SOLIMP = (0.999, 0.9999, 0.001, 0.5, 2.0)
     RANGES = ((0.0, math.pi), (-2.2, -0.1), (0.0, 2.7), (-3.0, 0.35))  # ball (pad mode), ankle, knee, hip
 
-    def __init__(self, setup: PlanarSetup, timestep: float | None = None):
-        """Compile the arrays of ``setup``'s long jumper.
+    def __init__(self, jumper: lj.LongJumper | None = None):
+        """Compile the arrays of one long jumper.
 
         Args:
-            setup: the long jumper's setup (model, touch-down state, contact laws; its onsets are not used).
-            timestep: RK4 step (s) in (0, 0.001]; None for the long jumper's default.
+            jumper: the long jumper (model, touch-down state, contact laws, time step); None for the default.
         """
-        self.setup = setup
-        self.timestep = lj.check_timestep(timestep)
+        jumper = lj.LongJumper() if jumper is None else jumper
+        if not isinstance(jumper, lj.LongJumper):
+            raise ArgumentError(f"PlanarTwin: jumper = {jumper!r} is not a LongJumper")
+        self.jumper = jumper
+        self.timestep = jumper.timestep
         seg = params.ONE_LEG_SEGMENTS
         segs = np.array([seg.length, seg.com, seg.mass, seg.inertia], float).T.copy()
         soft = []
-        if setup.wobbling:
-            for name, w in lj.wobbling_masses(setup.wobble_fraction).items():
+        if jumper.wobbling:
+            for name, w in lj.wobbling_masses(jumper.wobble_fraction).items():
                 k = lj.BODIES.index(name)
                 segs[k, 2] = seg.mass[k] - w["mass"]
                 segs[k, 3] = seg.inertia[k] - w["inertia"]
@@ -109,7 +119,7 @@ class PlanarTwin:
         self.soft = np.array(soft, float).reshape(-1, 7)
         self.nv = 2 + NB + 2 * self.soft.shape[0]
         self.nx = 2 * self.nv + NACT
-        const = lj.muscle_constants(setup.variant, setup.se_compliance)
+        const = lj.muscle_constants(jumper.variant, jumper.se_compliance)
         coeffs = geo.coefficient_arrays(params.MTC_GEOMETRY, lj.MUSCLES)
         self.A1 = np.ascontiguousarray(coeffs[1])
         self.A2 = np.ascontiguousarray(coeffs[2])
@@ -119,17 +129,17 @@ class PlanarTwin:
             geom = params.MTC_GEOMETRY[name]
             P.append(mus.parameter_vector(f_max, l_opt, l_se0, const, sum(c[0] for c in geom.values())))
         self.P = np.array(P)
-        law = lj.ball_contact_law(setup.ball_law)
+        law = jumper.ball_law.as_dict()
         self.ball = np.empty(ig.BALL_MU + 1)   # in the order of integration.BALL_*
         self.ball[[ig.BALL_DX, ig.BALL_DY, ig.BALL_EXP, ig.BALL_VUNIT, ig.BALL_XEXP, ig.BALL_XTAU, ig.BALL_MU]] = (
             law["d_x"], law["d_y"], law["exponent"], law["v_unit"], law["x_exponent"], law["x_tau"],
             law["mu"] if math.isfinite(law["mu"]) else -1.0)
-        hl = lj.heel_law(setup.heel)
+        hl = jumper.heel.as_dict()
         pad = hl["mode"] == "pad"
         self.heel = np.empty(ig.HEEL_SOLE + 1)   # in the order of integration.HEEL_*
         self.heel[[ig.HEEL_ON, ig.HEEL_D, ig.HEEL_EXP, ig.HEEL_VUNIT, ig.HEEL_LEVER, ig.HEEL_SOLE]] = (
             float(pad), hl["d"], hl["exponent"], hl["v_unit"], hl["lever"], math.radians(params.SOLE_ANGLE_DEG))
-        td = setup.touchdown
+        td = jumper.touchdown
         lim = np.array(self.RANGES, float)
         if not pad:  # the thesis's heel: a limit of the foot angle at its touch-down value
             lim[0, 1] = math.radians(td.foot_deg)
@@ -149,7 +159,7 @@ class PlanarTwin:
         self.v0[:2] = vb
         self.v0[2:6] = dtheta
         self.steady = td.fibres == "steady"
-        self.n_max = int(round((setup.t_max + setup.flight) / self.timestep))
+        self.n_max = int(round((jumper.t_max + jumper.flight) / self.timestep))
 
     def _args(self):
         return (self.seg, self.soft, self.P, self.A1, self.A2, self.ball, self.heel, self.lim, self.limprm,
@@ -173,7 +183,7 @@ class PlanarTwin:
             The recorded jump.
 
         Raises:
-            ValueError: an infeasible touch-down state.
+            InfeasibleTouchdown: no touch-down muscle state for these onsets.
             SimulationDiverged: with the time and the variable.
         """
         onsets = lj.check_longjump_onsets(onsets)
@@ -205,6 +215,10 @@ class PlanarTwin:
             takeoff_com=info[ig.INFO_COM_X:ig.INFO_COM_Y + 1].copy() if took else None,
             takeoff_velocity=info[ig.INFO_VX:ig.INFO_VY + 1].copy() if took else None,
             takeoff_ball=info[ig.INFO_BALL_X:ig.INFO_BALL_Y + 1].copy() if took else None, timestep=self.timestep)
+
+    def record(self, onsets: Mapping[str, float]) -> PlanarResult:
+        """:meth:`simulate`: the batch interface's recorded jump."""
+        return self.simulate(onsets)
 
     def heel_forces(self, states: np.ndarray) -> np.ndarray:
         """The heel pad's vertical force F_H (N) at each row of ``states`` (n, nx), by the kernel the jump uses."""
@@ -266,63 +280,66 @@ class PlanarTwin:
             return "friction anchor of the ball is not finite"
         return f"{'gamma' if a % 2 == 0 else 'l_CE'} of {MUSCLES[a // 2]} is not finite"
 
-    def distances(self, onset_rows: np.ndarray, nthread: int = 1) -> np.ndarray:
-        """Distances of many jumps, the compiled loop on ``nthread`` threads in parallel (no GIL).
+    def outcomes(self, onset_rows: np.ndarray, nthread: int | None = 1) -> list:
+        """The outcome of each onset row, the compiled loop on ``nthread`` threads in parallel (no GIL).
 
         Args:
-            onset_rows: (n, 6) onsets (s; order SOL, GAS, VAS, RF, GLM, HAM; negative = N_PREACT).
-            nthread: threads.
+            onset_rows: (n, 6) onsets (s; order SOL, GAS, VAS, RF, GLM, HAM; negative = N_PREACT), checked
+                (:func:`leglab.physics.longjumper.check_onset_rows`).
+            nthread: threads (None: all cores).
 
         Returns:
-            (n,) distances (m); NaN for an infeasible preactivation, a diverged jump or no take-off.
+            One :class:`~leglab.results.Outcome` per row.
         """
-        x0s, _ = self.initial_states(onset_rows)
-        rows = np.ascontiguousarray(onset_rows, float).reshape(-1, NMUS)
-        out = np.empty(rows.shape[0])
+        rows = lj.check_onset_rows(onset_rows)
+        nthread = nthread or os.cpu_count() or 1
+        x0s, _ = self.initial_states(rows)
+        n = rows.shape[0]
+        dist, t_c, status = np.empty(n), np.empty(n), np.empty(n, np.int64)
         args = self._args()
-        if nthread <= 1 or rows.shape[0] < 2:
-            batch(x0s, rows, self.timestep, self.n_max, *args, out)
-            return out
-        parts = np.array_split(np.arange(rows.shape[0]), min(nthread, rows.shape[0]))
+        parts = np.array_split(np.arange(n), max(1, min(nthread, n)))
 
         def work(ix):
-            o = np.empty(ix.size)
-            batch(np.ascontiguousarray(x0s[ix]), np.ascontiguousarray(rows[ix]), self.timestep, self.n_max, *args, o)
-            return ix, o
-        with ThreadPoolExecutor(len(parts)) as ex:
-            for ix, o in ex.map(work, parts):
-                out[ix] = o
-        return out
+            d, t, st = np.empty(ix.size), np.empty(ix.size), np.empty(ix.size, np.int64)
+            batch(np.ascontiguousarray(x0s[ix]), np.ascontiguousarray(rows[ix]), self.timestep, self.n_max, *args,
+                  d, st, t)
+            return ix, d, t, st
+        if len(parts) == 1:
+            batch(x0s, rows, self.timestep, self.n_max, *args, dist, status, t_c)
+        else:
+            with ThreadPoolExecutor(len(parts)) as ex:
+                for ix, d, t, st in ex.map(work, parts):
+                    dist[ix], t_c[ix], status[ix] = d, t, st
+        return [Outcome(STATUS[int(st)], None if math.isnan(d) else float(d), float(t)) if st == TOOK_OFF
+                else Outcome(STATUS[int(st)]) for d, t, st in zip(dist, t_c, status)]
 
 
-def twin(setup: PlanarSetup | None = None, timestep: float | None = None, **setup_fields: object) -> PlanarTwin:
+def twin(jumper: lj.LongJumper | None = None, **fields: object) -> PlanarTwin:
     """The planar twin of a long jumper.
 
     Args:
-        setup: the long jumper's setup (a :class:`PlanarSetup` or a long-jump setup); None for the default one.
-        timestep: RK4 step (s); None for the default.
-        **setup_fields: fields of the setup to replace.
+        jumper: the long jumper; None for the default one.
+        **fields: fields of the jumper to change.
 
     Returns:
         A :class:`PlanarTwin`.
     """
-    base = setup if setup is not None else PlanarSetup(dict(params.THESIS_OPTIMUM_ONSETS))
-    return PlanarTwin(replace(base, **setup_fields) if setup_fields else base, timestep)
+    base = lj.LongJumper() if jumper is None else jumper
+    return PlanarTwin(base.with_(**fields) if fields else base)
 
 
-def simulate(onsets: Mapping[str, float] | None = None, *, wobbling: bool = False, timestep: float | None = None,
-             **setup_fields: object) -> PlanarResult:
+def simulate(onsets: Mapping[str, float] | None = None, jumper: lj.LongJumper | None = None,
+             **fields: object) -> PlanarResult:
     """One jump of the planar twin.
 
     Args:
-        onsets: muscle -> onset (s; negative = N_PREACT); None for the stored optimum of the chosen model
+        onsets: muscle -> onset (s; negative = N_PREACT); None for the stored optimum of the jumper's model
             (:func:`leglab.physics.longjumper.stored_optimum`).
-        wobbling: the soft-tissue model.
-        timestep: RK4 step (s); None for the long jumper's default.
-        **setup_fields: further fields of :class:`PlanarSetup`.
+        jumper: the long jumper; None for the default one.
+        **fields: fields of the jumper to change (``wobbling``, ``timestep`` ...).
 
     Returns:
         A :class:`PlanarResult`.
     """
-    onsets = lj.stored_optimum(wobbling) if onsets is None else onsets
-    return twin(None, timestep, onsets=onsets, wobbling=wobbling, **setup_fields).simulate(onsets)
+    tw = twin(jumper, **fields)
+    return tw.simulate(lj.stored_optimum(tw.jumper.wobbling) if onsets is None else onsets)
