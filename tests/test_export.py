@@ -90,6 +90,8 @@ def test_bad_suffix_and_kind(jump, tmp_path):
         export.write_storage(jump, tmp_path / "x.txt")
     with pytest.raises(ValueError, match=r"kind = 'forces' is unknown"):
         export.write_storage(jump, tmp_path / "x.sto", kind="forces")
+    with pytest.raises(ValueError, match=r"kind = 'states' is unknown.*leglab.outputs.opensim.write_states"):
+        export.write_storage(jump, tmp_path / "x.sto", kind="states")
     assert os.listdir(tmp_path) == []
 
 
@@ -101,5 +103,6 @@ def test_cli_writes_tables(tmp_path, capsys):
     assert out["sto"] == str(sto) and out["mot"] == str(mot) and out["csv"] == str(csv)
     header, labels, data = export.read_storage(sto)
     assert int(header["nRows"]) == data.shape[0] > 100
+    assert labels[1] == "/jointset/root/ball_x/value" and header["inDegrees"] == "no"  # OpenSim's states
     assert cli.main(["jump", "--no-video", "--sto", str(tmp_path / "j.txt")]) == 2
     assert "--sto" in capsys.readouterr().err

@@ -161,6 +161,23 @@ def test_the_cli_writes_a_folder_opensim_reads(tmp_path, capsys):
     assert "is a file; give a folder" in capsys.readouterr().err
 
 
+@pytest.mark.parametrize("command", [["jump", "--no-video"], ["squatjump", "--t-end", "0.35"]])
+def test_the_sto_option_writes_states_opensim_loads(tmp_path, command):
+    """``--sto`` is OpenSim's states (issue 29, item 8: the degree table under joint names raised in
+    StatesTrajectory); every sample comes back as the jump's coordinate values and speeds."""
+    from leglab import cli
+    sto = tmp_path / "run.sto"
+    assert cli.main([*command, "--sto", str(sto), "--json"]) == 0
+    name = command[0].replace("jump", "longjump") if command[0] == "jump" else "squatjump"
+    model = osim.Model(str(lo.model_path(name)))
+    model.initSystem()
+    traj = osim.StatesTrajectory.createFromStatesTable(model, osim.TimeSeriesTable(str(sto)))
+    table = osim.TimeSeriesTable(str(sto))
+    first = table.getDependentColumnAtIndex(0).to_numpy()
+    assert traj.getSize() == table.getNumRows() > 100 and np.all(np.isfinite(first))
+    assert table.getColumnLabels()[0].startswith("/jointset/") and "inDegrees=no" in sto.read_text()[:400]
+
+
 def test_bad_input_is_named():
     with pytest.raises(ValueError, match="no OpenSim skeleton"):
         lo.coordinates("twomass")

@@ -136,8 +136,9 @@ def write_tables(args, result) -> dict:
     if getattr(args, "opensim", None):
         from leglab.outputs import opensim
         out["opensim"] = opensim.write_jump(result, args.opensim)
-    if args.sto:
-        out["sto"] = str(export.write_storage(result, args.sto, "states"))
+    if args.sto:  # OpenSim's states: radians under state paths, what StatesTrajectory loads
+        from leglab.outputs import opensim
+        out["sto"] = str(opensim.write_states(result, args.sto))
     if args.mot:
         out["mot"] = str(export.write_storage(result, args.mot, "motion"))
     if args.csv:
@@ -198,10 +199,12 @@ def video_options(p):
 
 
 def table_options(p) -> None:
-    p.add_argument("--sto", help="write an OpenSim Storage file (.sto) of the joint angles, muscle states and GRF")
+    p.add_argument("--sto", help="write the skeleton's OpenSim states (.sto: coordinate values and speeds in rad "
+                                 "under OpenSim's state paths; StatesTrajectory loads it)")
     p.add_argument("--mot", help="write an OpenSim motion file (.mot) of the coordinates (the .osim model's names, "
                                  "angles in degrees)")
     p.add_argument("--opensim", metavar="DIR", help="write the OpenSim skeleton (.osim), its states (.sto, rad), "
                                                     "coordinates (.mot) and the GRF as ExternalLoads (grf.mot, "
                                                     "grf.xml) into DIR")
-    p.add_argument("--csv", help="write the same table as --sto as CSV (angles in rad)")
+    p.add_argument("--csv", help="write the display table as CSV: joint angles (rad), COM, muscle excitation, "
+                                 "activation, fibre length, tendon force, GRF")

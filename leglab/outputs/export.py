@@ -6,8 +6,10 @@ among them (``version=1``, ``nRows``, ``nColumns`` counting the time column, ``i
 ``.mot`` files are the same format holding the model's coordinates (angles in degrees when ``inDegrees=yes``).
 
 A ``.mot`` motion holds the skeleton's coordinates under the OpenSim model's names (``ball_x``, ``ball_z``,
-``ball``, ``ankle``, ... ; :mod:`leglab.outputs.opensim`).  States columns (SI units; angles in degrees, as
-``inDegrees=yes`` states): the joint angles under the model's joint names, the root's translation where the model
+``ball``, ``ankle``, ... ; :mod:`leglab.outputs.opensim`).  The *display* table is for reading and plotting, not
+OpenSim's states (those are :func:`leglab.outputs.opensim.write_states`: radians under state paths, what
+``StatesTrajectory`` loads; ``leglab jump --sto``).  Display columns (SI units; angles in degrees with
+``in_degrees``): the joint angles under the model's joint names, the root's translation where the model
 has one (``ball_tx``, ``ball_ty`` for the long jumper's ball), the whole-body COM (``com_x``, ``com_y``), per muscle
 ``<m>/excitation`` (STIM), ``<m>/activation`` (Hatze active state q), ``<m>/fiber_length`` (l_CE, m),
 ``<m>/tendon_force`` (F_SE, N), and the ground reaction force ``ground_force_vx``, ``ground_force_vy`` (N;
@@ -25,19 +27,21 @@ import numpy as np
 from leglab.results import MuscleJumpResult
 from leglab.util.io import atomic_path
 
-KINDS = ("states", "motion")
+#: what a Storage file of this module holds: the display table, or the motion (coordinates)
+KINDS = ("display", "motion")
 
 
-def table(result, kind: str = "states"):
+def table(result, kind: str = "display"):
     """(labels, data (n, len(labels)), angular column mask) of ``result`` for a Storage file of ``kind``.
 
     ``"motion"``: time and the skeleton's coordinates (root x, root height, foot angle, joints: the names of the
-    ``.osim`` models, :mod:`leglab.outputs.opensim`), so the file drives the OpenSim model; ``"states"``: joint
+    ``.osim`` models, :mod:`leglab.outputs.opensim`), so the file drives the OpenSim model; ``"display"``: joint
     angles, root translation, COM, muscle and GRF columns.  Angles stay in rad here; :func:`write_storage` converts
     them.
     """
     if kind not in KINDS:
-        raise ValueError(f"kind = {kind!r} is unknown; expected one of {list(KINDS)}")
+        hint = " (OpenSim's states: leglab.outputs.opensim.write_states)" if kind == "states" else ""
+        raise ValueError(f"kind = {kind!r} is unknown; expected one of {list(KINDS)}{hint}")
     if kind == "motion" and getattr(result, "coordinates", ()):
         # OpenSim's motion: the skeleton's coordinates under the .osim model's names (leglab.outputs.opensim)
         n = len(result.coordinates)
@@ -54,7 +58,7 @@ def table(result, kind: str = "states"):
         cols += [ball[:, 0], ball[:, 1]]
         labels += ["ball_tx", "ball_ty"]
         angular += [False, False]
-    if kind == "states":
+    if kind == "display":
         cols += [result.com[:, 0], result.com[:, 1]]
         labels += ["com_x", "com_y"]
         angular += [False, False]
@@ -75,17 +79,18 @@ def _check_suffix(path: Path, suffixes) -> None:
         raise ValueError(f"output file {str(path)!r} must end in {' or '.join(suffixes)}")
 
 
-def write_storage(result: MuscleJumpResult, path: str | os.PathLike, kind: str = "states",
+def write_storage(result: MuscleJumpResult, path: str | os.PathLike, kind: str = "display",
                   in_degrees: bool = True) -> Path:
-    """Write a jump as an OpenSim Storage file, atomically.
+    """Write a jump as a table in OpenSim's Storage format, atomically: the display table or the motion.
 
-    Columns: time, joint angles, ball_tx/ty, com_x/y, then per muscle excitation, activation, fiber_length and
-    tendon_force, and the GRF (ground_force_vx/vy); ``kind="motion"`` writes the coordinates alone.
+    Display columns: time, joint angles, ball_tx/ty, com_x/y, then per muscle excitation, activation, fiber_length
+    and tendon_force, and the GRF (ground_force_vx/vy) -- to read and plot, not OpenSim's states
+    (:func:`leglab.outputs.opensim.write_states`); ``kind="motion"`` writes the coordinates alone.
 
     Args:
         result: a squat or long jump.
         path: ``.sto`` (states) or ``.mot`` (motion).
-        kind: ``"states"`` or ``"motion"``.
+        kind: ``"display"`` or ``"motion"``.
         in_degrees: joint angles in degrees (OpenSim's ``inDegrees=yes``).
 
     Returns:
@@ -97,7 +102,7 @@ def write_storage(result: MuscleJumpResult, path: str | os.PathLike, kind: str =
     if in_degrees:
         data = data.copy()
         data[:, angular] = np.degrees(data[:, angular])
-    name = f"leglab {result.model} {'coordinates' if kind == 'motion' else 'states'}"
+    name = f"leglab {result.model} {'coordinates' if kind == 'motion' else 'display table'}"
     return write_table(path, labels, data, name, in_degrees=in_degrees)
 
 
@@ -129,7 +134,7 @@ def write_table(path: str | os.PathLike, labels, data: np.ndarray, name: str, *,
 
 
 def write_csv(result: MuscleJumpResult, path: str | os.PathLike, in_degrees: bool = False) -> Path:
-    """Write the states table of :func:`write_storage` as CSV (one header line of labels), atomically.
+    """Write the display table of :func:`write_storage` as CSV (one header line of labels), atomically.
 
     Args:
         result: a squat or long jump.
@@ -141,7 +146,7 @@ def write_csv(result: MuscleJumpResult, path: str | os.PathLike, in_degrees: boo
     """
     path = Path(path)
     _check_suffix(path, (".csv",))
-    labels, data, angular = table(result, "states")
+    labels, data, angular = table(result, "display")
     if in_degrees:
         data = data.copy()
         data[:, angular] = np.degrees(data[:, angular])
