@@ -2,7 +2,7 @@
 
 Blocks of :func:`leglab.sim.engine.hill_callbacks` in any thread share one installation, counted in :data:`HOLD`; a
 compile waits until no block holds them, because compiling with Python callbacks installed fails
-(shared/docs/mujoco_notes.md §0)."""
+(MuJoCo notes §0, docs/sources.md)."""
 from __future__ import annotations
 
 import contextlib

@@ -6,7 +6,7 @@ from pathlib import Path
 
 from leglab.studies.scoring import Claim, printed
 
-SRC = "VSB reference outcomes of the Casius inputs (docs/discussion.md; shared/docs/vansoest_bobbert.md §9)"
+SRC = "VSB reference outcomes of the Casius inputs (docs/discussion.md; VSB §9, docs/sources.md)"
 
 
 def squat_claims(r, fig: str = "") -> list:
