@@ -148,4 +148,4 @@ def test_no_equilibrium_is_reported_not_nan():
     s = ts.Springs.symmetric(d, 150, nu=2.0)
     assert ts.solve_configuration(d, s, 1.5, [2.0, 2.0]) is None  # longer than the leg: no solution
     with pytest.raises(RuntimeError, match="no torque equilibrium"):  # a hop that bends past the bifurcation
-        ts.simulate(ts.HopSetup(springs=ts.Springs.symmetric(d, 150, nu=1.0), v0=(0.0, -6.0), c23=200.0))
+        ts.simulate(ts.HopSetup(springs=ts.Springs.symmetric(d, 150, nu=1.0, c23=200.0), v0=(0.0, -6.0)))

@@ -147,8 +147,8 @@ def _asymmetric(args, design, png) -> dict:
 
 def _hop(args, design, png) -> dict:
     from leglab.analytic import threeseg as ts
-    setup = ts.HopSetup(design=design, springs=ts.Springs.symmetric(design, args.phi0, nu=args.nu),
-                        v0=(args.vx, args.vy), alpha0_deg=args.alpha0, c23=args.c23, mass=args.mass)
+    setup = ts.HopSetup(design=design, springs=ts.Springs.symmetric(design, args.phi0, nu=args.nu, c23=args.c23),
+                        v0=(args.vx, args.vy), alpha0_deg=args.alpha0, mass=args.mass)
     r = ts.simulate(setup)
     e = r.energy
     return dict(contact_time_s=r.contact_time, takeoff_velocity=r.takeoff_velocity,
