@@ -178,7 +178,9 @@ def test_ch3_working_range_claims_fail_with_a_wrong_bifurcation(monkeypatch):
     right = _verdicts(ch3.working_range_claims())
     true = ts.symmetric_bifurcation
     # a wrong model: the torque exponent's effect reversed (nu -> 4 - nu), so stiffer torques bifurcate earlier
-    monkeypatch.setattr(ts, "symmetric_bifurcation", lambda p, l2, nu: true(p, l2, 4.0 - nu))
+    wrong_law = lambda p, l2, nu: true(p, l2, 4.0 - nu)
+    monkeypatch.setattr(ts, "symmetric_bifurcation", wrong_law)
+    monkeypatch.setattr(ts.bifurcations, "symmetric_bifurcation", wrong_law)  # where the working range calls it
     wrong = _verdicts(ch3.working_range_claims())
     key = next(k for k in right if k.startswith("Fig. 2C"))
     changed = [k for k in right if right[k] != wrong[k]]
