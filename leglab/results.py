@@ -346,10 +346,6 @@ class Outcome:
         if self.status != TOOK_OFF and (self.distance is not None or self.contact_time is not None):
             raise ValueError(f"an Outcome with status {self.status!r} has no distance or contact time")
 
-    @property
-    def took_off(self) -> bool:
-        return self.status == TOOK_OFF
-
 
 class BatchEngine(Protocol):
     """The one engine interface of batch evaluation: a jumper, and the outcomes of many onset sets.

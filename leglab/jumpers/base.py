@@ -150,15 +150,19 @@ class JumpRun:
     @property
     def onsets(self) -> np.ndarray:
         """The onsets (s) as an array in :data:`MUSCLES` order (read-only)."""
-        if self._onsets is None:
-            raise ArgumentError(f"{type(self).__name__} has no onsets: pass them to the run or call set_onsets()")
+        self.require_onsets()
         return self._onsets
 
     @property
     def onset_map(self) -> dict:
         """The onsets as checked: muscle -> s (a copy)."""
-        self.onsets  # noqa: B018  (raises without onsets)
+        self.require_onsets()
         return dict(self._onset_map)
+
+    def require_onsets(self) -> None:
+        """Raise ArgumentError if this run has no onsets yet (a start state needs them)."""
+        if self._onsets is None:
+            raise ArgumentError(f"{type(self).__name__} has no onsets: pass them to the run or call set_onsets()")
 
     def set_onsets(self, onsets: Mapping[str, float], *, checked: bool = False) -> None:
         """Replace the onsets (validated unless ``checked``); call :meth:`reset` before the next run.

@@ -194,7 +194,7 @@ class SquatJumpRun(JumpRun):
 
     def reset(self) -> None:
         """The static start: posture, toe on the ground and held, STIM0 and l_CE0 of the jumper."""
-        self.onsets  # noqa: B018  (raises without onsets)
+        self.require_onsets()
         m, d, s = self.model, self.data, self.jumper
         mujoco.mj_resetData(m, d)
         toe_z = mjcf.joint_qpos(m, ("toe_z",))[0]

@@ -9,7 +9,7 @@ from __future__ import annotations
 from leglab.jumpers.longjump.batch import MujocoBatch
 from leglab.physics.longjumper import LongJumper
 from leglab.twins.planar import PlanarTwin
-from leglab.util.validate import choice
+from leglab.util.validate import ArgumentError, choice
 
 #: engine name -> class: ``"mujoco"`` the MJCF model (threaded rollout), ``"planar"`` the compiled planar twin
 ENGINES = {"mujoco": MujocoBatch, "planar": PlanarTwin}
@@ -30,7 +30,7 @@ def make(engine: str | object, jumper: LongJumper) -> object:
     if isinstance(engine, str):
         return ENGINES[choice("engine", engine, ENGINES)](jumper)
     if not (hasattr(engine, "outcomes") and getattr(engine, "jumper", None) == jumper):
-        raise ValueError(f"engine = {engine!r}: expected one of {list(ENGINES)} or a BatchEngine of this jumper")
+        raise ArgumentError(f"engine = {engine!r}: expected one of {list(ENGINES)} or a BatchEngine of this jumper")
     return engine
 
 

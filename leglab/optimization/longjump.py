@@ -138,12 +138,12 @@ def optimize(jumper: LongJumper | None = None, start: Mapping[str, float] | None
     objective = distance if passive_peak_max is None else PassivePeakLimited(distance, passive_peak_max)
     desc = f"long jump onsets ({method}, {engines.name_of(distance.engine)})"
     search = dict(seed=seed, progress=progress, desc=desc, executor=executor)
+    per_start = global_budget(budget, starts) if method == "global" else number("budget", budget, 1, None, integer=True)
+    limits = preactivation_limits(jumper)  # the global search's scale, and the on-bound report
     if method == "global":
-        limits = preactivation_limits(jumper)
-        res = _global_search(SearchObjective(objective, limits), global_budget(budget, starts), starts, search)
+        res = _global_search(SearchObjective(objective, limits), per_start, starts, search)
     else:
-        res = _local_search(objective, start, method, number("budget", budget, 1, None, integer=True), search)
-        limits = preactivation_limits(jumper)
+        res = _local_search(objective, start, method, per_start, search)
     if res.value <= FAILED:
         raise RuntimeError(f"no feasible onset set found in {res.n_evaluations} simulations from start = {start} "
                            f"(every jump failed, had an infeasible preactivation"

@@ -244,10 +244,30 @@ def make_touchdown(touchdown: params.TouchDown | None = None, **overrides: objec
 
 
 # ---- the definition: one jumper apart from its stimulation ----------------------------------------------
+class _Law:
+    """A contact law's constants as a frozen dataclass: checked when made by the law's one check (``CHECK``, the
+    function that also takes override mappings), made from overrides by :meth:`of`, plain values by :meth:`as_dict`."""
+
+    CHECK = staticmethod(lambda overrides: overrides)
+
+    def __post_init__(self):
+        type(self).CHECK(self.as_dict())
+
+    @classmethod
+    def of(cls, law):
+        """A law as given, or the default with the overrides of a mapping (None: the default)."""
+        return law if isinstance(law, cls) else cls(**cls.CHECK(law))
+
+    def as_dict(self) -> dict:
+        return {f: getattr(self, f) for f in self.__dataclass_fields__}
+
+
 @dataclass(frozen=True)
-class BallLaw:
+class BallLaw(_Law):
     """The ball contact's constants (thesis ch. V Eq. 1a,b with leglab's damped, friction-limited horizontal law;
     defaults :data:`leglab.physics.params.BALL_CONTACT`, docs/provenance.md D1).  Checked when made."""
+
+    CHECK = staticmethod(ball_contact_law)
 
     d_x: float = params.BALL_CONTACT["d_x"]
     d_y: float = params.BALL_CONTACT["d_y"]
@@ -257,40 +277,20 @@ class BallLaw:
     x_tau: float = params.BALL_CONTACT["x_tau"]
     mu: float = params.BALL_CONTACT["mu"]
 
-    def __post_init__(self):
-        ball_contact_law(self.as_dict())
-
-    @classmethod
-    def of(cls, law: BallLaw | Mapping | None) -> BallLaw:
-        """A law as given, or the default with the overrides of a mapping (None: the default)."""
-        return law if isinstance(law, cls) else cls(**ball_contact_law(law))
-
-    def as_dict(self) -> dict:
-        return {f: getattr(self, f) for f in self.__dataclass_fields__}
-
 
 @dataclass(frozen=True)
-class HeelLaw:
+class HeelLaw(_Law):
     """The heel: ``mode`` "fixation" (the thesis's unilateral limit on the foot angle, ch. V Methods) or "pad"
     (leglab 0.2's compliant heel pad), and the pad's constants (defaults :data:`leglab.physics.params.HEEL_PAD`).
     Checked when made."""
+
+    CHECK = staticmethod(heel_law)
 
     mode: str = params.HEEL_PAD["mode"]
     d: float = params.HEEL_PAD["d"]
     exponent: float = params.HEEL_PAD["exponent"]
     v_unit: float = params.HEEL_PAD["v_unit"]
     lever: float = params.HEEL_PAD["lever"]
-
-    def __post_init__(self):
-        heel_law(self.as_dict())
-
-    @classmethod
-    def of(cls, law: HeelLaw | Mapping | None) -> HeelLaw:
-        """A law as given, or the default with the overrides of a mapping (None: the default)."""
-        return law if isinstance(law, cls) else cls(**heel_law(law))
-
-    def as_dict(self) -> dict:
-        return {f: getattr(self, f) for f in self.__dataclass_fields__}
 
 
 @dataclass(frozen=True)
@@ -339,8 +339,19 @@ class LongJumper:
                 f"ball's level); with heel mode 'pad' expected foot_deg <= {180.0 - params.SOLE_ANGLE_DEG}")
 
     def with_(self, **changes: object) -> LongJumper:
-        """This jumper with some fields changed (checked again)."""
-        return replace(self, **changes)
+        """This jumper with some fields changed, checked again.
+
+        Args:
+            **changes: its own fields and those of its :class:`~leglab.physics.params.TouchDown` (``v0x``,
+                ``alpha0_deg``, ``knee_deg`` ..., :func:`make_touchdown`).
+
+        Returns:
+            The new jumper (this one without changes).
+        """
+        own = {k: changes.pop(k) for k in list(changes) if k in self.__dataclass_fields__}
+        if changes:
+            own["touchdown"] = make_touchdown(own.get("touchdown", self.touchdown), **changes)
+        return replace(self, **own) if own else self
 
     def as_dict(self, onsets: Mapping[str, float]) -> dict:
         """The jumper and its stimulation as plain values (a result's ``inputs``, JSON)."""

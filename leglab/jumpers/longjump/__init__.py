@@ -45,7 +45,7 @@ from leglab.jumpers.longjump.onsets import (
     save_onsets,
     stored_optimum,
 )
-from leglab.jumpers.longjump.run import LongJumpRun, preactivation_limits, simulate, with_fields
+from leglab.jumpers.longjump.run import LongJumpRun, preactivation_limits, simulate
 from leglab.jumpers.longjump.touchdown import (
     check_longjump_onsets,
     initial_muscle_state,
@@ -63,5 +63,5 @@ __all__ = [
     "ball_contact_law", "ball_force", "build_model", "check_longjump_onsets", "grf", "heel_law", "heel_moment",
     "initial_muscle_state", "load_onsets", "make_touchdown", "mtc_velocities", "muscle_set", "optimum_file",
     "preactivation_limits", "save_onsets", "simulate", "stored_optimum", "touchdown_posture", "touchdown_velocities",
-    "with_fields", "wobbling_masses",
+    "wobbling_masses",
 ]

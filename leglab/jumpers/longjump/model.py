@@ -71,7 +71,7 @@ def build_model(jumper: LongJumper | None = None, *, scene: bool = True, spec: m
     jumper = LongJumper() if jumper is None else jumper
     if not isinstance(jumper, LongJumper):
         raise ArgumentError(f"build_model: jumper = {jumper!r} is not a LongJumper")
-    jumper = jumper.with_(**fields) if fields else jumper
+    jumper = jumper.with_(**fields)
     td = jumper.touchdown
     seg = params.ONE_LEG_SEGMENTS
     law = jumper.ball_law.as_dict()

@@ -12,7 +12,6 @@ from leglab.jumpers.longjump.model import JOINTS, MODEL, MUSCLES, build_model
 from leglab.jumpers.longjump.onsets import stored_optimum
 from leglab.jumpers.longjump.touchdown import (
     check_longjump_onsets,
-    make_touchdown,
     mtc_velocities,
     touchdown_posture,
     touchdown_velocities,
@@ -305,27 +304,9 @@ def simulate(onsets: Mapping[str, float] | None = None, jumper: LongJumper | Non
         >>> round(r.distance, 3)            # doctest: +SKIP
         6.049
     """
-    jumper = with_fields(jumper, **fields)
+    jumper = (LongJumper() if jumper is None else jumper).with_(**fields)
     onsets = stored_optimum(jumper.wobbling) if onsets is None else check_longjump_onsets(onsets)
     return LongJumpRun(jumper, onsets, backend=backend).run()
-
-
-def with_fields(jumper: LongJumper | None = None, **fields: object) -> LongJumper:
-    """A jumper with fields of it and of its touch-down state changed, checked.
-
-    Args:
-        jumper: the jumper to start from; None for the default.
-        **fields: fields of :class:`~leglab.physics.longjumper.LongJumper` and of
-            :class:`~leglab.physics.params.TouchDown`.
-
-    Returns:
-        The new jumper.
-    """
-    base = LongJumper() if jumper is None else jumper
-    own = {k: fields.pop(k) for k in list(fields) if k in LongJumper.__dataclass_fields__}
-    if fields:
-        own["touchdown"] = make_touchdown(own.get("touchdown", base.touchdown), **fields)
-    return base.with_(**own) if own else base
 
 
 def preactivation_limits(jumper: LongJumper) -> dict:

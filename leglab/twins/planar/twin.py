@@ -15,14 +15,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from leglab import results
 from leglab.physics import fibres, params
 from leglab.physics import longjumper as lj
 from leglab.physics import mtc_geometry as geo
 from leglab.physics import muscle as mus
-from leglab.results import DIVERGED as DIVERGED_STATUS
-from leglab.results import INFEASIBLE as INFEASIBLE_STATUS
-from leglab.results import NO_TAKEOFF as NO_TAKEOFF_STATUS
-from leglab.results import TOOK_OFF as TOOK_OFF_STATUS
 from leglab.results import Outcome
 from leglab.twins.planar import integration as ig
 from leglab.twins.planar.integration import (
@@ -47,8 +44,8 @@ from leglab.util.errors import SimulationDiverged
 from leglab.util.validate import ArgumentError
 
 #: the twin's jump status codes as :class:`~leglab.results.Outcome` statuses
-STATUS = {TOOK_OFF: TOOK_OFF_STATUS, NO_TAKEOFF: NO_TAKEOFF_STATUS, DIVERGED: DIVERGED_STATUS,
-          INFEASIBLE: INFEASIBLE_STATUS}
+STATUS = {TOOK_OFF: results.TOOK_OFF, NO_TAKEOFF: results.NO_TAKEOFF, DIVERGED: results.DIVERGED,
+          INFEASIBLE: results.INFEASIBLE}
 
 
 @dataclass
@@ -325,7 +322,7 @@ def twin(jumper: lj.LongJumper | None = None, **fields: object) -> PlanarTwin:
         A :class:`PlanarTwin`.
     """
     base = lj.LongJumper() if jumper is None else jumper
-    return PlanarTwin(base.with_(**fields) if fields else base)
+    return PlanarTwin(base.with_(**fields))
 
 
 def simulate(onsets: Mapping[str, float] | None = None, jumper: lj.LongJumper | None = None,
