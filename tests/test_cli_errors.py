@@ -304,3 +304,34 @@ def _with_func(parser, func):
     sub = next(a for a in parser._actions if a.__class__.__name__ == "_SubParsersAction")
     sub.choices["twoseg"].set_defaults(func=func)
     return parser
+
+
+@pytest.mark.parametrize("argv, match", [
+    # the library's ranges (springmass.validate_inputs), named by the option: 1e7 and 1000 passed argparse before
+    (["springmass", "simple", "--k", "1e7"], "--k = 10000000.0 is out of range; expected a number in (0.0, 10000000.0)"),
+    (["springmass", "simple", "--mass", "1000"], "--mass = 1000.0 is out of range; expected a number in [1.0, 1000.0)"),
+    (["springmass", "lengthening", "--eps", "0.05"], "--eps = 0.05 is out of range"),
+    (["sweep", "simple", "--n", "3", "--alpha-max", "90"], "--alpha-min/--alpha-max = 90.0 is out of range"),
+    (["sweep", "twomass", "--n", "3", "--v0", "50"], "--v0 = 50.0 is out of range"),
+])
+def test_spring_mass_options_are_checked_by_the_library_and_named_by_the_option(capsys, argv, match):
+    _fails(capsys, argv, match)
+
+
+def test_a_sweep_and_a_fit_refuse_a_bad_input_before_any_simulation(monkeypatch):
+    """The grid's corners (and the fit's givens) are checked first: no simulation runs for a box partly outside the
+    valid range, and an argument error never becomes a NaN grid point or a 1e4 residual."""
+    import numpy as np
+
+    from leglab.analytic import springmass as sm
+    from leglab.util.validate import ArgumentError
+    calls = []
+    monkeypatch.setattr(sm, "_sweep_point", lambda args: calls.append(args) or (1.0, 0.1, 1.0))
+    with pytest.raises(ArgumentError, match=r"alpha0_deg = 95.0 is out of range"):
+        sm.sweep("simple", alpha0_deg=np.array([40.0, 95.0]), k=np.array([1e4]), executor="serial")
+    with pytest.raises(ArgumentError, match=r"unexpected keyword argument 'spin'"):
+        sm.sweep("simple", alpha0_deg=np.array([40.0]), k=np.array([1e4]), executor="serial", spin=1.0)
+    assert calls == []
+    t = np.linspace(0.0, 0.1, 20)
+    with pytest.raises(ArgumentError, match=r"mass = 0.5 is out of range"):
+        sm.fit(t, np.zeros(20), np.ones(20), mass=0.5, v0=8.0, alpha0_deg=60.0, executor="serial")

@@ -19,14 +19,14 @@ from dataclasses import asdict, dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from leglab.physics import contact
+from leglab.physics import contact, params
 from leglab.physics.ballistics import forward_distance
 from leglab.physics.grf import grf_peaks
 from leglab.physics.params import GRAVITY
 from leglab.results import FitResult, SimulationResult, SpringMassResult, SweepResult
 from leglab.util.parallel import executor_context, imap, pmap
 from leglab.util.progress import bar as progress_bar
-from leglab.util.validate import choice, number
+from leglab.util.validate import ArgumentError, choice, number
 
 MODELS = ("simple", "lengthening", "twomass")
 
@@ -35,13 +35,13 @@ MODELS = ("simple", "lengthening", "twomass")
 class TwoMass:
     """Two-mass parameters, defaults: ch. II Tab. 1 model means (c = d x 1 m/s and nu = 3: choices)."""
 
-    mu: float = 0.269              # m2 / m1
-    lam: float = 0.252             # r2 / r1 at touch-down
-    log10_d: float = 7.45          # coupling damping constant
+    mu: float = params.CH2_TAB1_TWOMASS["mu"]            # m2 / m1
+    lam: float = params.CH2_TAB1_TWOMASS["lam"]          # r2 / r1 at touch-down
+    log10_d: float = params.CH2_TAB1_TWOMASS["log10_d"]  # coupling damping constant
     c_over_d: float = 1.0          # m/s
     nu: float = 3.0                # coupling exponent (ch. II: 2.5-4.5)
-    v2: float = 5.31               # m/s, initial speed of the swing mass
-    alpha_v2_deg: float = 32.7     # its direction below horizontal
+    v2: float = params.CH2_TAB1_TWOMASS["v2"]            # m/s, initial speed of the swing mass
+    alpha_v2_deg: float = params.CH2_TAB1_TWOMASS["alpha_v2_deg"]  # its direction below horizontal
 
     @property
     def d(self):
@@ -52,7 +52,8 @@ class TwoMass:
         return self.d * self.c_over_d
 
 
-TAB1 = {"k": 14.6e3, "eps": 3.36e-3, "twomass": TwoMass()}  # ch. II Tab. 1 model values
+#: the reference jump's values (:data:`leglab.physics.params.CH2_REFERENCE`: ch. II Fig. 5 caption and Tab. 1)
+REF = params.CH2_REFERENCE
 
 
 def _check(name, value, low, high=None, low_open=True):
@@ -82,8 +83,9 @@ def rest_length(alpha_deg, alpha0_deg, r0, eps):
     return r0 + eps * (np.asarray(alpha_deg) - alpha0_deg)
 
 
-def simulate(model: str = "simple", *, k: float = TAB1["k"], alpha0_deg: float = 61.0, v0: float = 8.2,
-             v0y: float = 0.0, mass: float = 75.0, leg_length: float = 1.19, eps: float | None = None,
+def simulate(model: str = "simple", *, k: float = REF["k"], alpha0_deg: float = REF["alpha0_deg"],
+             v0: float = REF["v0"], v0y: float = 0.0, mass: float = REF["mass"], leg_length: float = REF["leg_length"],
+             eps: float | None = None,
              twomass: TwoMass | None = None, rtol: float = 1e-10, atol: float = 1e-12, t_max: float = 1.0,
              n_samples: int = 600) -> SpringMassResult:
     """One contact of a ch. II spring-mass model, integrated with scipy.
@@ -107,13 +109,38 @@ def simulate(model: str = "simple", *, k: float = TAB1["k"], alpha0_deg: float =
     Returns:
         A :class:`~leglab.results.SpringMassResult`.
     """
-    tm = twomass or TAB1["twomass"]
-    if eps is None:
-        eps = 0.0 if model == "simple" else TAB1["eps"]
+    eps, tm = _resolved(model, eps, twomass)
     validate_inputs(model, k, alpha0_deg, v0, v0y, mass, leg_length, eps, tm)
     if model == "twomass":
         return _simulate_twomass(k, alpha0_deg, v0, v0y, mass, leg_length, eps, tm, rtol, atol, t_max, n_samples)
     return _simulate_point(model, k, alpha0_deg, v0, v0y, mass, leg_length, eps, rtol, atol, t_max, n_samples)
+
+
+def _resolved(model, eps, twomass) -> tuple:
+    """(eps, two-mass parameters) as :func:`simulate` takes them: None for Tab. 1's (eps 0 for the simple model)."""
+    return (0.0 if model == "simple" else REF["eps"]) if eps is None else eps, twomass or TwoMass()
+
+
+def check_inputs(model: str = "simple", **kwargs: object) -> None:
+    """Check the inputs of one :func:`simulate` call without simulating (searches, sweeps and fits check theirs
+    before any work starts).
+
+    Args:
+        model: ``"simple"``, ``"lengthening"`` or ``"twomass"``.
+        **kwargs: keyword arguments of :func:`simulate`; the others take its defaults.
+
+    Raises:
+        ArgumentError: naming the parameter, its value and the valid range, or an unknown parameter.
+    """
+    import inspect
+    try:
+        bound = inspect.signature(simulate).bind(model, **kwargs)
+    except TypeError as exc:
+        raise ArgumentError(f"springmass: {exc}; expected keyword arguments of simulate()") from None
+    bound.apply_defaults()
+    a = bound.arguments
+    eps, tm = _resolved(model, a["eps"], a["twomass"])
+    validate_inputs(model, a["k"], a["alpha0_deg"], a["v0"], a["v0y"], a["mass"], a["leg_length"], eps, tm)
 
 
 def _leg_angle_deg(x, y):
@@ -282,6 +309,8 @@ def _sweep_point(args):
     model, k, alpha, fixed = args
     try:
         r = simulate(model, k=k, alpha0_deg=alpha, **fixed)
+    except ArgumentError:
+        raise  # a bad argument is a bug here (sweep checked its grid), never a NaN point
     except ValueError:
         return (math.nan, math.nan, math.nan)
     if r.distance is None:
@@ -308,7 +337,12 @@ def sweep(model: str = "simple", *, alpha0_deg: np.ndarray = np.linspace(45, 80,
     Returns:
         A :class:`~leglab.results.SweepResult`.
     """
-    alpha0_deg, k = np.asarray(alpha0_deg, float), np.asarray(k, float)
+    alpha0_deg, k = np.asarray(alpha0_deg, float).ravel(), np.asarray(k, float).ravel()
+    if alpha0_deg.size == 0 or k.size == 0:
+        raise ArgumentError(f"sweep: alpha0_deg ({alpha0_deg.size} values) and k ({k.size}) need a value each at least")
+    for kk in (k.min(), k.max()):  # every grid point lies in the box of the corners: checked before any work
+        for a in (alpha0_deg.min(), alpha0_deg.max()):
+            check_inputs(model, k=float(kk), alpha0_deg=float(a), **fixed)
     jobs = [(model, float(kk), float(a), fixed) for kk in k for a in alpha0_deg]
     with executor_context(executor, max_workers) as ex:
         it = imap(_sweep_point, jobs, ex, chunksize=max(1, len(jobs) // 64))
@@ -356,7 +390,7 @@ class _FitResidual:
 
 
 def fit(t: np.ndarray, fx: np.ndarray, fy: np.ndarray, *, mass: float, v0: float, alpha0_deg: float,
-        v0y: float = 0.0, leg_length: float = 1.19, initial: dict | None = None,
+        v0y: float = 0.0, leg_length: float = REF["leg_length"], initial: dict | None = None,
         fit_parameters: tuple = FIT_PARAMETERS, max_nfev: int = 200, rtol: float = 1e-7,
         executor: object = "process", max_workers: int | None = None) -> FitResult:
     """Least-squares fit of the two-mass model's GRF to a measured (t, Fx, Fy) (ch. II Numerical methods).
@@ -388,8 +422,8 @@ def fit(t: np.ndarray, fx: np.ndarray, fy: np.ndarray, *, mass: float, v0: float
     unknown = sorted(set(fit_parameters) - set(FIT_PARAMETERS))
     if unknown:
         raise ValueError(f"fit_parameters {unknown} unknown; allowed {list(FIT_PARAMETERS)}")
-    tm0 = TAB1["twomass"]
-    start = {"k": TAB1["k"], "eps": TAB1["eps"], **asdict(tm0), **(initial or {})}
+    check_inputs("twomass", mass=mass, v0=v0, alpha0_deg=alpha0_deg, v0y=v0y, leg_length=leg_length)  # the givens
+    start = {"k": REF["k"], "eps": REF["eps"], **asdict(TwoMass()), **(initial or {})}
     bounds = {"k": (2e3, 1e5), "eps": (-5e-3, 1.5e-2), "mu": (0.02, 1.0), "lam": (0.05, 0.8), "log10_d": (5.0, 9.5),
               "v2": (0.0, 15.0), "alpha_v2_deg": (-30.0, 80.0)}
     names = list(fit_parameters)

@@ -43,6 +43,11 @@ def number(name, lo=None, hi=None, *, lo_open=False, hi_open=False, integer=Fals
     return parse
 
 
+#: the spring-mass commands' options by the library parameter they set (for :func:`usage_error`)
+SPRINGMASS_OPTIONS = {"k": "--k", "alpha0_deg": "--alpha0", "v0": "--v0", "v0y": "--v0y", "mass": "--mass",
+                      "leg_length": "--leg-length", "eps": "--eps"}
+
+
 def usage_error(exc: Exception, options: dict) -> UsageError:
     """The library's ArgumentError as the command's usage error: the parameter that starts the message
     (``validate``'s style, ``"name = value ..."``) replaced by its option (``options``: parameter -> option)."""

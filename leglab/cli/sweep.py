@@ -1,7 +1,11 @@
 """``leglab sweep``: angle of attack x stiffness sweep of a ch. II model (Fig. 5)."""
 from __future__ import annotations
 
-from leglab.cli.common import UsageError, number, outputs, print_result
+from leglab.cli.common import SPRINGMASS_OPTIONS, UsageError, number, outputs, print_result, usage_error
+from leglab.physics.params import CH2_REFERENCE as REF
+
+#: the sweep's options by the library parameter they set (its grid's ends set alpha0_deg and k)
+OPTIONS = {**SPRINGMASS_OPTIONS, "alpha0_deg": "--alpha-min/--alpha-max", "k": "--k-min/--k-max"}
 
 
 def add_parser(sub) -> None:
@@ -11,16 +15,17 @@ def add_parser(sub) -> None:
     sw.add_argument("model", choices=list(SPRINGMASS_MODELS))
     sw.add_argument("--n", type=number("--n", 2, 400, integer=True), default=40,
                     help="grid points per axis, 2-400 (default 40)")
-    sw.add_argument("--alpha-min", type=number("--alpha-min", 0.0, 90.0, lo_open=True, hi_open=True), default=30.0,
+    # the grid's ranges are the library's (springmass.validate_inputs), checked before any work
+    sw.add_argument("--alpha-min", type=number("--alpha-min"), default=30.0,
                     help="smallest angle of attack (deg, default 30)")
-    sw.add_argument("--alpha-max", type=number("--alpha-max", 0.0, 90.0, lo_open=True, hi_open=True), default=85.0,
+    sw.add_argument("--alpha-max", type=number("--alpha-max"), default=85.0,
                     help="largest angle of attack (deg, default 85)")
-    sw.add_argument("--k-min", type=number("--k-min", 0.0, 1e7, lo_open=True), default=4e3,
+    sw.add_argument("--k-min", type=number("--k-min"), default=4e3,
                     help="smallest leg stiffness (N/m, default 4000)")
-    sw.add_argument("--k-max", type=number("--k-max", 0.0, 1e7, lo_open=True), default=40e3,
+    sw.add_argument("--k-max", type=number("--k-max"), default=40e3,
                     help="largest leg stiffness (N/m, default 40000)")
-    sw.add_argument("--v0", type=number("--v0", 0.0, 50.0, lo_open=True, hi_open=True), default=8.2,
-                    help="horizontal touch-down speed (m/s, default 8.2)")
+    sw.add_argument("--v0", type=number("--v0"), default=REF["v0"],
+                    help=f"horizontal touch-down speed (m/s, default {REF['v0']:g})")
     sw.add_argument("--workers", type=number("--workers", 1, 64, integer=True), default=1,
                     help="processes, 1-64 (default 1)")
     sw.add_argument("--png", default="sweep.png", help="figure of the three grids (default sweep.png)")
@@ -48,7 +53,7 @@ def run(args) -> int:
     try:
         s = sm.sweep(args.model, alpha0_deg=alphas, k=ks, v0=args.v0, executor=executor, progress=True)
     except (TypeError, ValueError) as exc:
-        raise UsageError(str(exc)) from None
+        raise usage_error(exc, OPTIONS) from None
     finally:
         if executor:
             executor.shutdown()

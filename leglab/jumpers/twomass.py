@@ -11,15 +11,16 @@ import math
 import mujoco
 import numpy as np
 
-from leglab.analytic.springmass import TAB1, TwoMass, passive_momentum_share, takeoff_scalars, validate_inputs
+from leglab.analytic.springmass import REF, TwoMass, passive_momentum_share, takeoff_scalars, validate_inputs
 from leglab.physics.grf import grf_peaks
 from leglab.physics.takeoff import lerp, sign_change_weight
 from leglab.results import SpringMassResult
 from leglab.sim import engine, mjcf, passive
 
 
-def build_model(*, k: float = TAB1["k"], alpha0_deg: float = 61.0, mass: float = 75.0, leg_length: float = 1.19,
-                eps: float = TAB1["eps"], twomass: TwoMass | None = None, timestep: float = 1e-4) -> mujoco.MjModel:
+def build_model(*, k: float = REF["k"], alpha0_deg: float = REF["alpha0_deg"], mass: float = REF["mass"],
+                leg_length: float = REF["leg_length"], eps: float = REF["eps"], twomass: TwoMass | None = None,
+                timestep: float = 1e-4) -> mujoco.MjModel:
     """Compile the ch. II two-mass model (leg spring on m1, m2 coupled visco-elastically; Eqs. 6, 9).
 
     Args:
@@ -34,7 +35,7 @@ def build_model(*, k: float = TAB1["k"], alpha0_deg: float = 61.0, mass: float =
     Returns:
         The compiled model.
     """
-    tm = twomass or TAB1["twomass"]
+    tm = twomass or TwoMass()
     validate_inputs("twomass", k, alpha0_deg, 1.0, 0.0, mass, leg_length, eps, tm)  # velocities: set by simulate()
     spec = mujoco.MjSpec.from_file(str(mjcf.scene_path("twomass")))
     m1 = mass / (1.0 + tm.mu)
@@ -66,8 +67,9 @@ def _passive_section(m):
     return [a[k] for k in ("q_rod", "q_r1", "v_r1", "q_dq", "v_dq", "q_ds", "v_ds", "numeric")]
 
 
-def simulate(*, k: float = TAB1["k"], alpha0_deg: float = 61.0, v0: float = 8.2, v0y: float = 0.0,
-             mass: float = 75.0, leg_length: float = 1.19, eps: float = TAB1["eps"], twomass: TwoMass | None = None,
+def simulate(*, k: float = REF["k"], alpha0_deg: float = REF["alpha0_deg"], v0: float = REF["v0"], v0y: float = 0.0,
+             mass: float = REF["mass"], leg_length: float = REF["leg_length"], eps: float = REF["eps"],
+             twomass: TwoMass | None = None,
              timestep: float = 1e-4, t_max: float = 0.5, backend: str | None = None) -> SpringMassResult:
     """One stance of the two-mass model in MuJoCo (RK4): the independent check of the scipy model.
 
@@ -88,7 +90,7 @@ def simulate(*, k: float = TAB1["k"], alpha0_deg: float = 61.0, v0: float = 8.2,
         A :class:`~leglab.results.SpringMassResult` with the fields of
         :func:`leglab.analytic.springmass.simulate`.
     """
-    tm = twomass or TAB1["twomass"]
+    tm = twomass or TwoMass()
     m = build_model(k=k, alpha0_deg=alpha0_deg, mass=mass, leg_length=leg_length, eps=eps, twomass=tm,
                     timestep=timestep)
     d = mujoco.MjData(m)

@@ -8,6 +8,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from leglab.physics import params
 from leglab.results import SweepResult
 from leglab.util.figure import save_png, subplots
 
@@ -328,10 +329,8 @@ def threeseg_fig7(path, nus=np.linspace(0.1, 3.0, 30)):
             return (np.nan, np.nan, np.nan)
     rows = np.array([crit(nu) for nu in nus])
     fig, ax = subplots(1, 3, figsize=(15, 4.2), dpi=110)
-    tab2 = {0.5: (0.483, 36.7, 100.8), 1.0: (0.464, 54.7, 135.8), 1.5: (0.442, 71.6, 157.5),
-            2.0: (0.414, 90.0, 171.0), 2.5: (0.380, 114.1, 178.2)}  # ch. III Tab. 2 (thesis values, for the eye)
-    tn = np.array(list(tab2))
-    tv = np.array(list(tab2.values()))
+    tn = np.array([float(nu) for nu in params.CH3_TAB2])  # ch. III Tab. 2 (thesis values, for the eye)
+    tv = np.array([[float(v) for v in row] for row in params.CH3_TAB2.values()])
     ax[0].plot(nus, rows[:, 0], label="leglab (Eq. A13)")
     ax[0].plot(tn, tv[:, 0], "ko", mfc="none", label="thesis Tab. 2")
     ax[0].legend(fontsize=8)

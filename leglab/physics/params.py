@@ -284,11 +284,31 @@ THESIS_OPTIMUM_ONSETS = MappingProxyType({"SOL": -0.23, "GAS": 1.0, "VAS": -0.32
                                           "GLM": -0.125, "HAM": 1.0})
 
 # Wobbling mass (leglab extension, thesis ch. II Eqs. 6, 9 and Tab. 1).
+# ---- ch. II: the spring-mass models (thesis ch. II) --------------------------------------------------------
+#: the reference jump, the spring-mass models' defaults: m (kg), r0 (m) and v0 (m/s) from the Fig. 5 caption ("mean
+#: values for the analysed jumps"), the leg stiffness k (N/m) and lengthening eps (m/deg) the Tab. 1 model means;
+#: the angle of attack (deg) is ch. V Results' 61 degrees (ch. II gives no mean angle: a choice, docs/provenance.md)
+CH2_REFERENCE = MappingProxyType({"k": 14.6e3, "eps": 3.36e-3, "alpha0_deg": 61.0, "v0": 8.2, "mass": 75.0,
+                                  "leg_length": 1.19})
+#: ch. II Tab. 1, the two-mass model's means: lam = r2 / r1, mu = m2 / m1, log10 of the coupling constant d, the
+#: swing mass's initial speed v2 (m/s) and direction alpha_v2 (deg below horizontal)
+CH2_TAB1_TWOMASS = MappingProxyType({"lam": 0.252, "mu": 0.269, "log10_d": 7.45, "v2": 5.31, "alpha_v2_deg": 32.7})
+
+# ---- ch. III: the three-segment spring leg, its tables as printed (strings: the printed digits are the claim) ----
+#: ch. III Tab. 1: lambda2 / lambda1 -> (phi23,Crit, phi12,Ref) in degrees
+CH3_TAB1 = MappingProxyType({"1.0": ("90", "0"), "1.25": ("126.9", "36.9"), "1.5": ("138.2", "48.1"),
+                             "2.0": ("150.0", "58.8"), "2.5": ("156.4", "65.1"), "3.0": ("160.5", "70.1"),
+                             "10": ("174.3", "81.2")})
+#: ch. III Tab. 2: nu -> (lambda2,Crit, phiB,Crit deg, phi0,Crit deg)
+CH3_TAB2 = MappingProxyType({"0.5": ("0.483", "36.7", "100.8"), "1.0": ("0.464", "54.7", "135.8"),
+                             "1.5": ("0.442", "71.6", "157.5"), "2.0": ("0.414", "90.0", "171.0"),
+                             "2.5": ("0.380", "114.1", "178.2")})
+
 WOBBLING = MappingProxyType({
     "fraction": 0.7,          # soft share of shank and thigh mass (choice, docs/provenance.md)
-    "log10_d": 7.45,          # ch. II Tab. 1 model value, for the lumped distal mass m2
+    "log10_d": CH2_TAB1_TWOMASS["log10_d"],  # ch. II Tab. 1 model value, for the lumped distal mass m2
     "nu": 3.0,                # ch. II: 2.5-4.5; 3 as in ch. V Eq. 1
     "c_over_d": 1.0,          # m/s: c = d * 1 m/s, the form of ch. V Eq. 1 (ch. II gives no c)
-    "mu": 0.269,              # ch. II Tab. 1: m2 / m1
-    "body_mass": 75.0,        # ch. II: m = 75 kg, to size m2 = mu / (1 + mu) m
+    "mu": CH2_TAB1_TWOMASS["mu"],            # ch. II Tab. 1: m2 / m1
+    "body_mass": CH2_REFERENCE["mass"],      # ch. II: m = 75 kg, to size m2 = mu / (1 + mu) m
 })

@@ -146,15 +146,15 @@ def run(out: Path, quick: bool, sec) -> None:
     alphas, ks = np.linspace(30, 85, n), np.linspace(4e3, 40e3, n)
     note = f"{n} × {n} grid (α0 30–85°, k 4–40 kN/m)"
     ex = "serial" if quick else "process"
-    simple = sm.sweep("simple", alpha0_deg=alphas, k=ks, v0=8.2, executor=ex)
+    simple = sm.sweep("simple", alpha0_deg=alphas, k=ks, v0=sm.REF["v0"], executor=ex)
     figures.sweep_figure(simple, out / "ch2_fig5_simple.png")
     sec.figures.append(("ch2_fig5_simple.png", "Fig. 5 A–C (simple spring-mass model, v0 = 8.2 m/s): distance, leg "
                                                "shortening and force over stiffness and angle of attack"))
-    leng = sm.sweep("lengthening", alpha0_deg=alphas, k=ks, v0=8.2, executor=ex)
+    leng = sm.sweep("lengthening", alpha0_deg=alphas, k=ks, v0=sm.REF["v0"], executor=ex)
     figures.sweep_figure(leng, out / "ch2_fig5_lengthening.png")
     sec.figures.append(("ch2_fig5_lengthening.png", "Fig. 5 D–F (spring-mass model with leg lengthening)"))
     m = 6 if quick else 12
-    two = sm.sweep("twomass", alpha0_deg=np.linspace(40, 80, m), k=np.linspace(5e3, 40e3, m), v0=8.2, executor=ex)
+    two = sm.sweep("twomass", alpha0_deg=np.linspace(40, 80, m), k=np.linspace(5e3, 40e3, m), v0=sm.REF["v0"], executor=ex)
     figures.sweep_figure(two, out / "ch2_fig5_twomass.png")
     sec.figures.append(("ch2_fig5_twomass.png", "Fig. 5 G–I (two-mass model with the wobbling mass)"))
     simple_r = sm.simulate("simple")

@@ -7,12 +7,9 @@ from pathlib import Path
 import numpy as np
 from scipy.optimize import brentq
 
+from leglab.physics import params
 from leglab.studies.scoring import Claim, about, above, below, exact, printed, span
 
-TAB1 = {"1.0": ("90", "0"), "1.25": ("126.9", "36.9"), "1.5": ("138.2", "48.1"), "2.0": ("150.0", "58.8"),
-        "2.5": ("156.4", "65.1"), "3.0": ("160.5", "70.1"), "10": ("174.3", "81.2")}
-TAB2 = {"0.5": ("0.483", "36.7", "100.8"), "1.0": ("0.464", "54.7", "135.8"), "1.5": ("0.442", "71.6", "157.5"),
-        "2.0": ("0.414", "90.0", "171.0"), "2.5": ("0.380", "114.1", "178.2")}
 PB = np.linspace(0.01, 179.99, 18000)   # bifurcation angles (deg) sampled for the extremes of phi0(phi_B)
 
 
@@ -23,14 +20,14 @@ def table_claims(knee_critical_angle=None, critical_nominal_angle=None) -> tuple
     kca = knee_critical_angle or ts.knee_critical_angle
     cna = critical_nominal_angle or ts.critical_nominal_angle
     claims, rows1, rows2 = [], [], []
-    for ratio, (p23, p12) in TAB1.items():
+    for ratio, (p23, p12) in params.CH3_TAB1.items():
         a, b = kca(float(ratio))
         rows1.append([ratio, f"{a:.1f}°", f"{p23}°", f"{b:.1f}°", f"{p12}°"])
         claims += [Claim(f"Tab. 1: φ23,Crit for λ2/λ1 = {ratio}", printed(p23), a, "°", "ch. III Tab. 1"),
                    Claim(f"Tab. 1: φ12,Ref for λ2/λ1 = {ratio}", printed(p12), b, "°", "ch. III Tab. 1",
                          "leglab's value is the exact minimum, arccos(λ1/λ2); at the thesis's φ12,Ref the h3 = 0 "
                          "line lies at most 0.008° above its minimum, so both read the same flat minimum")]
-    for nu, (l2, pb, p0) in TAB2.items():
+    for nu, (l2, pb, p0) in params.CH3_TAB2.items():
         c = cna(float(nu))
         rows2.append([nu, f"{c[0]:.3f} / {l2}", f"{c[1]:.1f}° / {pb}°", f"{c[2]:.1f}° / {p0}°"])
         claims += [Claim(f"Tab. 2: λ2,Crit for ν = {nu}", printed(l2), c[0], "", "ch. III Tab. 2"),
@@ -73,7 +70,7 @@ def region_claims(a10=None) -> list:
     f = a10 or ts.nominal_angle_at_bifurcation
     src = "ch. III Fig. 8, Results 4.1"
     out = []
-    for nu, (l2, _, _) in TAB2.items():
+    for nu, (l2, _, _) in params.CH3_TAB2.items():
         edge = _edge(lambda x, n=float(nu): has_type2(x, n, f), 0.25, min(0.4999, 1.0 / float(nu) - 1e-4))
         out.append(Claim(f"Fig. 8: lower edge of the type II region at ν = {nu} (sampled φ0(φB), bisection)",
                          printed(l2), edge, "", src + ", Tab. 2"))
