@@ -326,7 +326,7 @@ def test_a_sweep_and_a_fit_refuse_a_bad_input_before_any_simulation(monkeypatch)
     from leglab.analytic import springmass as sm
     from leglab.util.validate import ArgumentError
     calls = []
-    monkeypatch.setattr(sm, "_sweep_point", lambda args: calls.append(args) or (1.0, 0.1, 1.0))
+    monkeypatch.setattr(sm.studies, "_sweep_point", lambda args: calls.append(args) or (1.0, 0.1, 1.0))
     with pytest.raises(ArgumentError, match=r"alpha0_deg = 95.0 is out of range"):
         sm.sweep("simple", alpha0_deg=np.array([40.0, 95.0]), k=np.array([1e4]), executor="serial")
     with pytest.raises(ArgumentError, match=r"unexpected keyword argument 'spin'"):

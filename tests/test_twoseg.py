@@ -3,28 +3,29 @@ import numpy as np
 import pytest
 
 from leglab.analytic import twoseg as tw
+from leglab.physics import knee_extensor as ke
 from leglab.physics import muscle as mus
 from leglab.physics.params import GRAVITY
 
 
 def test_ch4_force_velocity_law():
     vmax, g = 1.12, 5.0
-    assert mus.ce_force_ch4(0.0, vmax, g, 1.8) == pytest.approx(1.0)
-    assert mus.ce_force_ch4(-vmax, vmax, g, 1.8) == pytest.approx(0.0)
-    assert mus.ce_force_ch4(1e6, vmax, g, 1.8) == pytest.approx(1.8 + 0.8 / (7.56 * 5), rel=1e-6)  # N_ECC ~ 1.8
+    assert ke.ce_force_ch4(0.0, vmax, g, 1.8) == pytest.approx(1.0)
+    assert ke.ce_force_ch4(-vmax, vmax, g, 1.8) == pytest.approx(0.0)
+    assert ke.ce_force_ch4(1e6, vmax, g, 1.8) == pytest.approx(1.8 + 0.8 / (7.56 * 5), rel=1e-6)  # N_ECC ~ 1.8
     v = np.concatenate([np.linspace(-vmax, 0, 50), np.linspace(1e-6, 3, 50)])
-    f = mus.ce_force_ch4(v, vmax, g, 1.8)
+    f = ke.ce_force_ch4(v, vmax, g, 1.8)
     assert np.all(np.diff(f) > 0)
-    assert np.allclose(mus.ce_velocity_ch4(f, vmax, g, 1.8), v, atol=1e-12)
+    assert np.allclose(ke.ce_velocity_ch4(f, vmax, g, 1.8), v, atol=1e-12)
 
 
 def test_ch4_stress_strain_is_continuous_with_given_modulus():
     c2, c3, ec = 1.75, 1.5e9, 0.035
-    s = mus.stress_strain(np.array([ec - 1e-9, ec + 1e-9]), c2, c3, ec)
+    s = ke.stress_strain(np.array([ec - 1e-9, ec + 1e-9]), c2, c3, ec)
     assert s[1] - s[0] == pytest.approx(c3 * 2e-9, rel=1e-3)  # continuous value and slope c3 at eps_c
-    assert mus.stress_strain(-0.01, c2, c3, ec) == 0.0
+    assert ke.stress_strain(-0.01, c2, c3, ec) == 0.0
     e = np.linspace(0.001, ec, 20)
-    ratio = mus.stress_strain(2 * e[:5], c2, c3, ec) / mus.stress_strain(e[:5], c2, c3, ec)
+    ratio = ke.stress_strain(2 * e[:5], c2, c3, ec) / ke.stress_strain(e[:5], c2, c3, ec)
     assert np.allclose(ratio, 2 ** c2)  # power law below eps_c
 
 

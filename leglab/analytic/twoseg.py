@@ -18,6 +18,7 @@ from dataclasses import asdict, dataclass, replace
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from leglab.physics import knee_extensor as ke
 from leglab.physics import muscle as mus
 from leglab.physics.ballistics import forward_distance
 from leglab.physics.params import GRAVITY
@@ -126,9 +127,9 @@ class _Leg:
         p = self.p
         l_mtc = p.l_mtc + p.moment_arm * (self.phi0 - phi)
         eps_se = (l_mtc - l_ce - self.l_t) / self.l_t
-        f_se = mus.k_stress_strain(eps_se / p.tendon_compliance, p.exponent_c2, p.modulus_c3, p.eps_c_se) * self.a_t
+        f_se = ke.k_stress_strain(eps_se / p.tendon_compliance, p.exponent_c2, p.modulus_c3, p.eps_c_se) * self.a_t
         l_pe0 = p.pe_slack * self.l_f
-        f_pe = mus.k_stress_strain((l_ce - l_pe0) / l_pe0, p.exponent_c2, p.modulus_c3, p.eps_c_pe) * self.a_pe
+        f_pe = ke.k_stress_strain((l_ce - l_pe0) / l_pe0, p.exponent_c2, p.modulus_c3, p.eps_c_pe) * self.a_pe
         return l_mtc, f_se, f_pe
 
     def rhs(self, t, s):
@@ -139,7 +140,7 @@ class _Leg:
         f_iso = self.f_max
         if self.p.fl_opt_ratio > 0.0:  # isometric force at this CE length (ch. IV Fig. 7 extension)
             f_iso *= mus.k_force_length(l_ce / (self.p.fl_opt_ratio * self.l_f), self.p.fl_width)
-        v_ce = mus.k_ce_velocity_ch4((f_se - f_pe) / f_iso, self.v_max, self.p.curvature_g, self.p.n_ecc)
+        v_ce = ke.k_ce_velocity_ch4((f_se - f_pe) / f_iso, self.v_max, self.p.curvature_g, self.p.n_ecc)
         d = self.l * math.cos(phi / 2.0)
         f_g = self.p.moment_arm * f_se / d if d > 0 else math.inf  # Eq. A5
         ax = f_g * x / length / self.p.mass

@@ -10,14 +10,21 @@ import math
 import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
-from pathlib import Path
 
 import numpy as np
 from scipy.optimize import brentq
 
 from leglab.physics import params
 from leglab.physics.chain import Chain
-from leglab.physics.stimulation import check_onsets, read_onset_file
+from leglab.physics.optima import (  # noqa: F401  (re-exported: the stored optima are long-jumper inputs)
+    DATA,
+    OPTIMUM_FILE,
+    OPTIMUM_FILE_WOBBLING,
+    OPTIMUM_KINDS,
+    optimum_file,
+    stored_optimum,
+)
+from leglab.physics.stimulation import check_longjump_onsets  # noqa: F401  (re-exported with the jumper)
 from leglab.util import validate
 from leglab.util.validate import choice, flag, number
 
@@ -173,25 +180,6 @@ def check_touchdown(td: params.TouchDown) -> None:
         number(f"touch-down {name}{unit}", v, lo, hi, note=note)
     choice("touch-down fibres", td.fibres, params.FIBRE_STATES)
     choice("touch-down velocities", td.velocities, params.TOUCHDOWN_VELOCITY_MODES)
-
-
-def check_longjump_onsets(onsets: Mapping[str, float]) -> dict:
-    """Validate the long jumper's onsets: values >= 0 are switch times (s, STIM 0 -> 1), values in [-1, 0)
-    preactivation levels N_PREACT = -onset (F_TD / F_MAX, ch. V).
-
-    Args:
-        onsets: muscle -> onset for all six muscles.
-
-    Returns:
-        A plain dict of floats in muscle order.
-
-    Raises:
-        ArgumentError: naming the muscle and its value.
-    """
-    out = check_onsets(onsets, MUSCLES, allow_negative=True)
-    for m, v in out.items():
-        number(f"onsets[{m!r}]", v, -1.0, None, note=" (a preactivation level N_PREACT = -onset is at most 1)")
-    return out
 
 
 def check_onset_rows(onset_rows: object) -> np.ndarray:
@@ -358,44 +346,3 @@ class LongJumper:
         return dict(onsets=dict(onsets), wobbling=self.wobbling, variant=self.variant,
                     touchdown=self.touchdown.__dict__, wobble_fraction=self.wobble_fraction if self.wobbling else None,
                     ball_law=self.ball_law.as_dict(), heel=self.heel.as_dict(), se_compliance=self.se_compliance)
-
-
-# ---- leglab's stored optima (package data, written by ``leglab optimize``) ----------------------------------
-DATA = Path(__file__).resolve().parents[1] / "data"
-OPTIMUM_FILE = DATA / "longjump_optimum.json"
-OPTIMUM_FILE_WOBBLING = DATA / "longjump_optimum_wobbling.json"
-#: the stored optima: ``"global"`` -- the best of many independent global searches (the default everywhere);
-#: ``"thesis_procedure"`` -- Nelder-Mead with MATLAB fmins' defaults from the thesis's reported onsets, as ch. V ran it
-OPTIMUM_KINDS = ("global", "thesis_procedure")
-
-
-def optimum_file(wobbling: bool = False, kind: str = "global") -> Path:
-    """Where leglab's stored optimum of the rigid (or wobbling-mass) long jumper lives.
-
-    Args:
-        wobbling: the wobbling-mass model's optimum.
-        kind: one of :data:`OPTIMUM_KINDS`.
-
-    Returns:
-        The JSON file inside the package.
-    """
-    kind = choice("kind", kind, OPTIMUM_KINDS)
-    if kind == "global":
-        return OPTIMUM_FILE_WOBBLING if wobbling else OPTIMUM_FILE
-    return DATA / f"longjump_thesis_procedure{'_wobbling' if wobbling else ''}.json"
-
-
-def stored_optimum(wobbling: bool = False, kind: str = "global") -> dict:
-    """leglab's optimised onsets of the rigid or wobbling-mass model, shipped with the package
-    (``scripts/optimize_longjump.py`` made them; ``leglab optimize`` writes this format).
-
-    Args:
-        wobbling: the wobbling-mass model's optimum.
-        kind: ``"global"`` (the best of independent global searches, several agreeing within 1 mm) or
-            ``"thesis_procedure"`` (Nelder-Mead with fmins' defaults from the thesis's onsets); see
-            :data:`OPTIMUM_KINDS`.
-
-    Returns:
-        muscle -> onset (s; negative = preactivation level).
-    """
-    return read_onset_file(optimum_file(wobbling, kind), check_longjump_onsets)

@@ -8,6 +8,7 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
+from leglab.physics import params
 from leglab.util.validate import keys, number
 
 
@@ -89,8 +90,7 @@ def read_onset_file(path, check=None) -> dict:
 
     from leglab.util.io import read_text
     if check is None:
-        from leglab.physics.params import MUSCLES
-        check = lambda o: check_onsets(o, MUSCLES)
+        check = lambda o: check_onsets(o, params.MUSCLES)
     try:
         obj = json.loads(read_text(path, "onset file"))
     except json.JSONDecodeError as exc:
@@ -101,3 +101,21 @@ def read_onset_file(path, check=None) -> dict:
     except ValueError as exc:
         raise ValueError(f"onset file {str(path)!r}: {exc}") from None
 
+
+def check_longjump_onsets(onsets: Mapping[str, float]) -> dict:
+    """Validate the long jumper's onsets: values >= 0 are switch times (s, STIM 0 -> 1), values in [-1, 0)
+    preactivation levels N_PREACT = -onset (F_TD / F_MAX, ch. V).
+
+    Args:
+        onsets: muscle -> onset for all six muscles.
+
+    Returns:
+        A plain dict of floats in muscle order.
+
+    Raises:
+        ArgumentError: naming the muscle and its value.
+    """
+    out = check_onsets(onsets, params.MUSCLES, allow_negative=True)
+    for m, v in out.items():
+        number(f"onsets[{m!r}]", v, -1.0, None, note=" (a preactivation level N_PREACT = -onset is at most 1)")
+    return out

@@ -14,65 +14,34 @@ moment arm is the exact r(theta) = dl/dtheta of VSB §3).
 from __future__ import annotations
 
 import contextlib
-import math
 import os
 import warnings
-import weakref
 from collections.abc import Iterator
 
 import mujoco
 import numpy as np
-from numba import njit
 
-from leglab.physics import muscle as mus
 from leglab.sim import passive
+from leglab.sim.diagnostics import (  # noqa: F401  (re-exported: the engine's state readout and checks)
+    MTC_FPE,
+    MTC_FSE,
+    MTC_GAMMA,
+    MTC_LCE,
+    MTC_LENGTH,
+    MTC_Q,
+    MTC_ROWS,
+    check_state,
+    mtc_state,
+    mtc_state_series,
+    state_name,
+)
 from leglab.sim.hold import COND as _COND
 from leglab.sim.hold import HOLD as _HOLD
 from leglab.sim.hold import LOCAL as _HOLD_LOCAL
 from leglab.sim.hold import getters as hold_getters
 from leglab.sim.hold import own_depth
-from leglab.util.errors import SimulationDiverged
-
-_structures: weakref.WeakKeyDictionary[mujoco.MjModel, _Structure] = weakref.WeakKeyDictionary()
-
-
-class _Structure:
-    """Index arrays of a compiled model (structure never changes after compile; parameters are read live)."""
-
-    def __init__(self, m: mujoco.MjModel):
-        nu = m.nu
-        self.is_mtc = np.zeros(nu, bool)
-        # the long jumper's friction anchor: a one-state user actuator without force (passive.ANCHOR)
-        self.is_anchor = np.array([m.actuator_dyntype[i] == mujoco.mjtDyn.mjDYN_USER and m.actuator_actnum[i] == 1
-                                   and mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, i) == passive.ANCHOR
-                                   for i in range(nu)], bool)
-        self.qadr = -np.ones((nu, mus.N_QUADRATIC), np.int64)
-        self.dof = -np.ones((nu, mus.N_QUADRATIC), np.int64)
-        for i in range(nu):
-            if m.actuator_dyntype[i] != mujoco.mjtDyn.mjDYN_USER or m.actuator_actnum[i] != 2:
-                continue
-            self.is_mtc[i] = True
-            if m.actuator_trntype[i] != mujoco.mjtTrn.mjTRN_TENDON:
-                raise ValueError(f"MTC actuator {i} must act on a fixed tendon")
-            tid = m.actuator_trnid[i, 0]
-            adr, num = m.tendon_adr[tid], m.tendon_num[tid]
-            if num > mus.N_QUADRATIC:
-                raise ValueError(f"tendon of MTC actuator {i} crosses {num} joints; at most {mus.N_QUADRATIC}")
-            for k in range(num):
-                if m.wrap_type[adr + k] != mujoco.mjtWrap.mjWRAP_JOINT:
-                    raise ValueError(f"tendon of MTC actuator {i} must be a fixed (joint) tendon")
-                jid = m.wrap_objid[adr + k]
-                self.qadr[i, k] = m.jnt_qposadr[jid]
-                self.dof[i, k] = m.jnt_dofadr[jid]
-        self.mtc_ids = np.flatnonzero(self.is_mtc)
-        self.actadr = m.actuator_actadr.astype(np.int64).copy()
-
-
-def structure(m: mujoco.MjModel) -> _Structure:
-    s = _structures.get(m)
-    if s is None:
-        s = _structures[m] = _Structure(m)
-    return s
+from leglab.sim.structure import layout, structure, write_layout  # noqa: F401  (re-exported)
+from leglab.util.errors import SimulationDiverged  # noqa: F401  (re-exported)
 
 
 # ---- the Python callbacks -----------------------------------------------------------------------
@@ -108,35 +77,6 @@ def _passive(m, d):
 _OURS = (_act_dyn, _act_bias, _passive)
 _GETTERS = hold_getters()
 _SETTERS = (mujoco.set_mjcb_act_dyn, mujoco.set_mjcb_act_bias, mujoco.set_mjcb_passive)
-
-
-def layout(m: mujoco.MjModel) -> np.ndarray:
-    """The model's ``leglab_layout`` numeric (a view; see :mod:`leglab.sim.passive`)."""
-    return m.numeric_data[:passive.SIZE]
-
-
-def write_layout(m: mujoco.MjModel, kind: int = passive.KIND_NONE, section=()) -> None:
-    """Write index tables and the passive-law ``kind`` with its ``section`` into ``leglab_layout``.
-
-    Derived from the same structure the Python callbacks use, so both paths describe the model alike.
-    """
-    nid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_NUMERIC, "leglab_layout")
-    if nid != 0 or m.numeric_adr[0] != 0 or m.numeric_size[0] < passive.SIZE:
-        raise ValueError(f"the model needs <numeric name=\"leglab_layout\" size=\"{passive.SIZE}\"/> as its first numeric")
-    s = structure(m)
-    rows = []
-    for i in range(m.nu):
-        row_kind = passive.ROW_MTC if s.is_mtc[i] else passive.ROW_ANCHOR if s.is_anchor[i] else 0.0
-        rows += [row_kind, float(s.actadr[i]), *s.qadr[i].astype(float), *s.dof[i].astype(float)]
-    start = 8   # the header's size (passive.H_*, two spare entries)
-    sec = start + len(rows)
-    vec = [passive.VERSION, float(m.nu), float(m.nuser_actuator), float(kind), float(start), float(sec), 0.0, 0.0]
-    vec += rows + [float(x) for x in section]
-    if len(vec) > passive.SIZE:
-        raise ValueError(f"leglab_layout needs {len(vec)} values; the numeric holds {passive.SIZE}")
-    lay = m.numeric_data[:passive.SIZE]
-    lay[:] = 0.0
-    lay[:len(vec)] = vec
 
 
 def installed() -> bool:
@@ -297,133 +237,3 @@ def fast_forward(m: mujoco.MjModel, d: mujoco.MjData, k0: int, k_end: int, contr
         prev, cur = cur, prev
         k_prev, k = k, nxt
     return k_end
-
-
-@njit(cache=True, nogil=True)
-def _first_bad(qvel, qpos, act, user, actadr, mtc_ids):
-    """0 if the state is fine; else 1 + index for qvel, 1 + nv + index for qpos, 1 + nv + nq + index for act,
-    -1 - i for the CE length of MTC actuator i outside (0, k) l_opt (the order of :func:`check_state`)."""
-    nv, nq = qvel.shape[0], qpos.shape[0]
-    for k in range(nv):
-        if not math.isfinite(qvel[k]):
-            return 1 + k
-    for k in range(nq):
-        if not math.isfinite(qpos[k]):
-            return 1 + nv + k
-    for k in range(act.shape[0]):
-        if not math.isfinite(act[k]):
-            return 1 + nv + nq + k
-    for i in mtc_ids:
-        p = user[i]
-        l_rel = act[actadr[i] + 1] / p[mus.P_LOPT]
-        if not 0.0 < l_rel < p[mus.P_HATZE_K]:
-            return -1 - i
-    return 0
-
-
-def check_state(m: mujoco.MjModel, d: mujoco.MjData, names=None) -> None:
-    """Raise :class:`SimulationDiverged` naming the first non-finite or unphysical state variable.
-
-    One compiled pass over the state (:func:`_first_bad`); the message is built only on failure.
-    """
-    s = structure(m)
-    if _first_bad(d.qvel, d.qpos, d.act, m.actuator_user, s.actadr, s.mtc_ids) == 0:
-        if d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number:
-            raise SimulationDiverged(f"simulation diverged at t = {d.time:.6f} s: MuJoCo reports a bad acceleration")
-        return
-    _raise_diverged(m, d)
-
-
-def _raise_diverged(m: mujoco.MjModel, d: mujoco.MjData) -> None:
-    # mechanical states first: a diverging contact or soft-tissue law shows there before it reaches the muscles
-    state = {"qpos": d.qpos.copy(), "qvel": d.qvel.copy(), "act": d.act.copy()}
-    for label in ("qvel", "qpos", "act"):
-        arr = state[label]
-        bad = np.flatnonzero(~np.isfinite(arr))
-        if bad.size:
-            i = int(bad[0])
-            raise SimulationDiverged(f"simulation diverged at t = {d.time:.6f} s: {state_name(m, label, i)} "
-                                     f"= {arr[i]}", time=float(d.time), variable=(label, i), value=float(arr[i]),
-                                     state=state)
-    s = structure(m)
-    for i in s.mtc_ids:
-        adr = s.actadr[i]
-        p = m.actuator_user[i]
-        l_rel = d.act[adr + 1] / p[mus.P_LOPT]
-        if not 0.0 < l_rel < p[mus.P_HATZE_K]:
-            raise SimulationDiverged(f"simulation diverged at t = {d.time:.6f} s: CE length of "
-                                     f"{_actuator_name(m, i)} = {l_rel:.4g} l_opt (valid 0 < l_CE < "
-                                     f"{p[mus.P_HATZE_K]} l_opt)", time=float(d.time), variable=("act", int(adr + 1)),
-                                     value=float(d.act[adr + 1]), state=state)
-    warn = d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number
-    if warn:
-        raise SimulationDiverged(f"simulation diverged at t = {d.time:.6f} s: MuJoCo reports a bad acceleration")
-
-
-def _actuator_name(m, i):
-    return mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, i) or f"actuator {i}"
-
-
-def state_name(m, label, idx):
-    if label == "act":
-        for i in range(m.nu):
-            a = m.actuator_actadr[i]
-            if a <= idx < a + m.actuator_actnum[i]:
-                if m.actuator_actnum[i] == 1:
-                    return f"act[{idx}] ({_actuator_name(m, i)})"
-                return f"act[{idx}] ({'gamma' if idx == a else 'l_CE'} of {_actuator_name(m, i)})"
-    if label in ("qpos", "qvel"):
-        adr = m.jnt_qposadr if label == "qpos" else m.jnt_dofadr
-        for j in range(m.njnt):
-            if adr[j] == idx:
-                return f"{label} of joint {mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, j)}"
-    return f"{label}[{idx}]"
-
-
-#: rows of :func:`mtc_state`: l_MTC (m), gamma, active state q, l_CE (m), F_SE (N), F_PE (N)
-MTC_ROWS = ("l_mtc", "gamma", "q", "l_ce", "f_se", "f_pe")
-MTC_LENGTH, MTC_GAMMA, MTC_Q, MTC_LCE, MTC_FSE, MTC_FPE = range(6)
-
-
-@njit(cache=True)
-def _mtc_state(lay, user, act, actadr, lengths, qpos, ids, out):
-    for i in ids:
-        p = user[i]
-        adr = actadr[i]
-        l_mtc = passive.mtc_length(lay, i, p, lengths[i], qpos)
-        fse, fpe = mus.mtc_forces(p, l_mtc, act[adr + 1])
-        out[MTC_LENGTH, i] = l_mtc
-        out[MTC_GAMMA, i] = act[adr]
-        out[MTC_Q, i] = mus.mtc_active_state(p, act[adr], act[adr + 1])
-        out[MTC_LCE, i] = act[adr + 1]
-        out[MTC_FSE, i] = fse
-        out[MTC_FPE, i] = fpe
-
-
-@njit(cache=True)
-def _mtc_series(lay, user, act, actadr, lengths, qpos, ids, out):
-    tmp = np.empty((6, out.shape[2]))
-    for k in range(act.shape[0]):
-        _mtc_state(lay, user, act[k], actadr, lengths[k], qpos[k], ids, tmp)
-        out[k] = tmp
-
-
-def mtc_state_series(m: mujoco.MjModel, act, actuator_length, qpos) -> np.ndarray:
-    """(n, 6, nu) :func:`mtc_state` of recorded rows of act, actuator_length and qpos (the same kernel)."""
-    s = structure(m)
-    out = np.full((act.shape[0], 6, m.nu), np.nan)
-    _mtc_series(layout(m), m.actuator_user, np.ascontiguousarray(act), s.actadr, np.ascontiguousarray(actuator_length),
-                np.ascontiguousarray(qpos), s.mtc_ids, out)
-    return out
-
-
-def mtc_state(m: mujoco.MjModel, d: mujoco.MjData) -> np.ndarray:
-    """(6, nu) array with rows l_MTC, gamma, q, l_CE, F_SE, F_PE per actuator (NaN for non-MTC actuators); index
-    the rows by :data:`MTC_LENGTH` ... :data:`MTC_FPE`.
-
-    Call on data after ``mj_forward`` (it uses ``actuator_length``).
-    """
-    s = structure(m)
-    out = np.full((6, m.nu), np.nan)
-    _mtc_state(layout(m), m.actuator_user, d.act, s.actadr, d.actuator_length, d.qpos, s.mtc_ids, out)
-    return out

@@ -1,0 +1,26 @@
+"""Thesis ch. II: spring-mass models of the long-jump take-off, in two modules: :mod:`~leglab.analytic.springmass.model`
+(the simple, lengthening and two-mass models, scipy integration) and :mod:`~leglab.analytic.springmass.studies` (the
+Fig. 5 sweep, the GRF fit).  Their public names are importable from here.
+"""
+from leglab.analytic.springmass.model import (
+    MODELS,
+    REF,
+    TwoMass,
+    check_inputs,
+    passive_momentum_share,
+    rest_length,
+    simulate,
+    takeoff_scalars,
+    validate_inputs,
+)
+from leglab.analytic.springmass.studies import (
+    FIT_PARAMETERS,
+    fit,
+    read_force_csv,
+    sweep,
+)
+
+__all__ = [
+    "FIT_PARAMETERS", "MODELS", "REF", "TwoMass", "check_inputs", "fit", "passive_momentum_share",
+    "read_force_csv", "rest_length", "simulate", "sweep", "takeoff_scalars", "validate_inputs",
+]
