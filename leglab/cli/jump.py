@@ -144,8 +144,8 @@ def _write_pictures(args, jumper, result, stats, summary, video, figure, analysi
         peaks = {"passive": (stats["passive_peak_N"], stats["passive_peak_time_s"]),
                  "active": (stats["active_peak_N"], stats["active_peak_time_s"])}
         stance = result.t <= result.contact_time + 0.005
-        summary["figure"] = render.grf_figure(result, figure, peaks=peaks, t_max=float(result.t[stance][-1]),
-                                              title=f"long jump take-off ({'wobbling' if args.wobbling else 'rigid'})")
+        summary["figure"] = figures.grf_figure(result, figure, peaks=peaks, t_max=float(result.t[stance][-1]),
+                                               title=f"long jump take-off ({'wobbling' if args.wobbling else 'rigid'})")
         summary["analysis_figure"] = figures.longjump_analysis_figure(result, analysis_png)
 
 

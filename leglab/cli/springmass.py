@@ -33,7 +33,7 @@ def add_parser(sub) -> None:
 def run(args) -> int:
     from leglab import analysis
     from leglab.analytic import springmass as sm
-    from leglab.outputs import render
+    from leglab.outputs import figures
     outputs(**{"--png": (args.png, ".png")})
     try:
         r = sm.simulate(args.model, k=args.k, alpha0_deg=args.alpha0, v0=args.v0, v0y=args.v0y, mass=args.mass,
@@ -49,6 +49,6 @@ def run(args) -> int:
         if r.contact_time:
             passive, active = analysis.grf_peaks(r.t, r.grf[:, 1], r.contact_time)
             peaks = {"passive": (passive.value, passive.time), "active": (active.value, active.time)}
-        out["figure"] = render.grf_figure(r, args.png, title=r.model, peaks=peaks)
+        out["figure"] = figures.grf_figure(r, args.png, title=r.model, peaks=peaks)
     print_result(out, args.json)
     return 0

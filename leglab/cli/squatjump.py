@@ -39,7 +39,7 @@ def add_parser(sub) -> None:
 
 def run(args) -> int:
     from leglab.jumpers import squatjump
-    from leglab.outputs import render
+    from leglab.outputs import figures, render
     _check_outputs(args)
     kwargs = _inputs(args)
     say(f"simulating the squat jump ({kwargs['variant']}) ...")
@@ -55,8 +55,8 @@ def run(args) -> int:
         summary["video"] = render.render_video(model, result, args.out, speed=args.speed, fps=args.fps, progress=True,
                                                muscles=not args.no_muscles, color_by=args.color_by, panel=args.panel)
     if args.figure:
-        summary["figure"] = render.grf_figure(result, args.figure, title="squat jump",
-                                              peaks={"peak Fy": (result.peak_grf_y, result.peak_grf_y_time)})
+        summary["figure"] = figures.grf_figure(result, args.figure, title="squat jump",
+                                               peaks={"peak Fy": (result.peak_grf_y, result.peak_grf_y_time)})
     summary.update(write_tables(args, result))
     if args.json:
         print(json.dumps(summary, sort_keys=True))

@@ -6,7 +6,26 @@ from pathlib import Path
 
 import numpy as np
 
+from leglab.studies.chapters.section import Figure
 from leglab.studies.scoring import Claim, about, above, below, plus_minus, printed, span
+
+#: the section's figures, declared once: key -> (file, caption); claims refer to them by ``FIGURES[key].file``
+FIGURES = {
+    "fig5_simple": Figure("ch2_fig5_simple.png",
+                    'Fig. 5 A–C (simple spring-mass model, v0 = 8.2 m/s): distance, leg shortening and force over '
+                    'stiffness and angle of attack'),
+    "fig5_lengthening": Figure("ch2_fig5_lengthening.png",
+                    'Fig. 5 D–F (spring-mass model with leg lengthening)'),
+    "fig5_twomass": Figure("ch2_fig5_twomass.png",
+                    'Fig. 5 G–I (two-mass model with the wobbling mass)'),
+    "fig4b_simple": Figure("ch2_fig4b_simple.png",
+                    'Fig. 4B: GRF of the simple spring-mass model'),
+    "fig6a_lengthening": Figure("ch2_fig6a_lengthening.png",
+                    'Fig. 6A: GRF of the spring-mass model with leg lengthening'),
+    "fig8a_twomass": Figure("ch2_fig8a_twomass.png",
+                    'Fig. 8A: GRF of the two-mass model with the Tab. 1 mean values'),
+}
+
 
 SRC = "ch. II Results"
 
@@ -104,71 +123,64 @@ def sweep_claims(simple, leng, r_simple, r_leng, grid_note: str) -> list:
         Claim("simple model: minimal stiffness for the optimum (99 % of the sweep's best)",
               about(10.0, "about 10 kN/m"), simple.minimal_stiffness / 1e3, "kN/m", "General Discussion, ch. II "
               "Fig. 5A", f"at {simple.k[k10] / 1e3:.1f} kN/m the best jump is {at10:.2f} % below the optimum (the 99 % "
-              "criterion is leglab's reading of 'minimal stiffness')", grid=grid_note, figure="ch2_fig5_simple.png"),
+              "criterion is leglab's reading of 'minimal stiffness')", grid=grid_note, figure=FIGURES["fig5_simple"].file),
         Claim("simple model: an optimal angle of attack exists (the optimum's margin over the best jump at either "
               "end of the angle grid)", above(0.0, "an optimum"), edge_margin(simple), "m", src, grid=grid_note,
-              figure="ch2_fig5_simple.png"),
+              figure=FIGURES["fig5_simple"].file),
         Claim("simple model: above the minimal stiffness the distance stays nearly constant or decreases slightly "
               "(best jump at the stiffest leg against the optimum; read as −5 to 0 %)",
               span(-5.0, 0.0, "nearly constant, even decreases slightly"), 100 * (hi_k / best(simple) - 1), "%",
-              src, grid=grid_note, figure="ch2_fig5_simple.png"),
+              src, grid=grid_note, figure=FIGURES["fig5_simple"].file),
         Claim("simple model: a stiffer leg needs a steeper angle (best angle at the stiffest leg minus at the minimal "
               "stiffness)", above(0.0, "steeper"), float(simple.best_alpha_per_k[-1] - simple.best_alpha_per_k[i_lo]),
-              "°", "General Discussion", grid=grid_note, figure="ch2_fig5_simple.png"),
+              "°", "General Discussion", grid=grid_note, figure=FIGURES["fig5_simple"].file),
         Claim("leg lengthening shifts the close-to-optimum jumps to larger angles of attack (best angle at the Tab. 1 "
               "stiffness, lengthening minus simple)", above(0.0, "larger angles"),
               float(leng.best_alpha_per_k[i_tab] - simple.best_alpha_per_k[i_tab]), "°", "ch. II Results, Fig. 5D",
-              grid=grid_note, figure="ch2_fig5_lengthening.png"),
+              grid=grid_note, figure=FIGURES["fig5_lengthening"].file),
         Claim("leg lengthening shifts the optimum to a low stiffness (stiffness of the lengthening optimum minus the "
               "simple model's minimal stiffness)", below(0.0, "shifts to low stiffness"),
               (leng.optimum["k"] - simple.minimal_stiffness) / 1e3, "kN/m", "ch. II Results, Fig. 5D",
               f"the lengthening optimum ({leng.optimum['distance']:.2f} m at α0 = {leng.optimum['alpha0_deg']:.1f}°, "
               f"k = {leng.optimum['k'] / 1e3:.1f} kN/m) lies on the grid's flattest angle", grid=grid_note,
-              figure="ch2_fig5_lengthening.png"),
+              figure=FIGURES["fig5_lengthening"].file),
         Claim("leg lengthening predicts longer jumps (best distance, lengthening minus simple)",
               above(0.0, "longer jumps"), best(leng) - best(simple), "m", "ch. II Fig. 5 caption", grid=grid_note,
-              figure="ch2_fig5_lengthening.png"),
+              figure=FIGURES["fig5_lengthening"].file),
         Claim("very long jumps need higher active forces (peak force at the lengthening optimum minus at the Tab. 1 "
               "jump)", above(0.0, "higher forces"), None if r_leng.peak_force is None or math.isnan(f_opt)
               else (float(f_opt) - r_leng.peak_force) / 1e3, "kN", "ch. II Results, Fig. 5F", grid=grid_note,
-              figure="ch2_fig5_lengthening.png"),
+              figure=FIGURES["fig5_lengthening"].file),
         Claim("leg lengthening gives longer contact times (Tab. 1 values; lengthening minus simple)",
               above(0.0, "longer contact"), None if not (r_leng.contact_time and r_simple.contact_time)
               else 1e3 * (r_leng.contact_time - r_simple.contact_time), "ms", "ch. II Results",
-              figure="ch2_fig6a_lengthening.png"),
+              figure=FIGURES["fig6a_lengthening"].file),
     ]
 
 
 def run(out: Path, quick: bool, sec) -> None:
     from leglab.analytic import springmass as sm
-    from leglab.outputs import figures, render
+    from leglab.outputs import figures
     n = 12 if quick else 36
     alphas, ks = np.linspace(30, 85, n), np.linspace(4e3, 40e3, n)
     note = f"{n} × {n} grid (α0 30–85°, k 4–40 kN/m)"
     ex = "serial" if quick else "process"
     simple = sm.sweep("simple", alpha0_deg=alphas, k=ks, v0=sm.REF["v0"], executor=ex)
-    figures.sweep_figure(simple, out / "ch2_fig5_simple.png")
-    sec.figures.append(("ch2_fig5_simple.png", "Fig. 5 A–C (simple spring-mass model, v0 = 8.2 m/s): distance, leg "
-                                               "shortening and force over stiffness and angle of attack"))
+    figures.sweep_figure(simple, sec.figure(FIGURES["fig5_simple"], out))
     leng = sm.sweep("lengthening", alpha0_deg=alphas, k=ks, v0=sm.REF["v0"], executor=ex)
-    figures.sweep_figure(leng, out / "ch2_fig5_lengthening.png")
-    sec.figures.append(("ch2_fig5_lengthening.png", "Fig. 5 D–F (spring-mass model with leg lengthening)"))
+    figures.sweep_figure(leng, sec.figure(FIGURES["fig5_lengthening"], out))
     m = 6 if quick else 12
     two = sm.sweep("twomass", alpha0_deg=np.linspace(40, 80, m), k=np.linspace(5e3, 40e3, m), v0=sm.REF["v0"], executor=ex)
-    figures.sweep_figure(two, out / "ch2_fig5_twomass.png")
-    sec.figures.append(("ch2_fig5_twomass.png", "Fig. 5 G–I (two-mass model with the wobbling mass)"))
+    figures.sweep_figure(two, sec.figure(FIGURES["fig5_twomass"], out))
     simple_r = sm.simulate("simple")
-    render.grf_figure(simple_r, out / "ch2_fig4b_simple.png", title="simple spring-mass model, Tab. 1 stiffness "
+    figures.grf_figure(simple_r, sec.figure(FIGURES["fig4b_simple"], out), title="simple spring-mass model, Tab. 1 stiffness "
                       "(ch. II Fig. 4B)", bands={"measured active peak 2.5–4.5 kN": (2500, 4500)})
-    sec.figures.append(("ch2_fig4b_simple.png", "Fig. 4B: GRF of the simple spring-mass model"))
-    sec.claims += simple_claims(simple_r, "ch2_fig4b_simple.png")
+    sec.claims += simple_claims(simple_r, FIGURES["fig4b_simple"].file)
     lr = sm.simulate("lengthening")
-    render.grf_figure(lr, out / "ch2_fig6a_lengthening.png", title="spring-mass model with leg lengthening "
+    figures.grf_figure(lr, sec.figure(FIGURES["fig6a_lengthening"], out), title="spring-mass model with leg lengthening "
                       "(ch. II Fig. 6A)", bands={"measured active peak 2.5–4.5 kN": (2500, 4500)})
-    sec.figures.append(("ch2_fig6a_lengthening.png", "Fig. 6A: GRF of the spring-mass model with leg lengthening"))
     sec.claims += sweep_claims(simple, leng, simple_r, lr, note)
     r = sm.simulate("twomass")
-    render.grf_figure(r, out / "ch2_fig8a_twomass.png", title="two-mass model, Tab. 1 means (ch. II Fig. 8A)",
+    figures.grf_figure(r, sec.figure(FIGURES["fig8a_twomass"], out), title="two-mass model, Tab. 1 means (ch. II Fig. 8A)",
                       bands={"passive 4–8 kN (exp.)": (4000, 8000), "active 2.5–4.5 kN": (2500, 4500)})
-    sec.figures.append(("ch2_fig8a_twomass.png", "Fig. 8A: GRF of the two-mass model with the Tab. 1 mean values"))
-    sec.claims += twomass_claims(r, "ch2_fig8a_twomass.png")
+    sec.claims += twomass_claims(r, FIGURES["fig8a_twomass"].file)

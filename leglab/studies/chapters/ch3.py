@@ -8,7 +8,37 @@ import numpy as np
 from scipy.optimize import brentq
 
 from leglab.physics import params
+from leglab.studies.chapters.section import Figure
 from leglab.studies.scoring import Claim, about, above, below, exact, printed, span
+
+#: the section's figures, declared once: key -> (file, caption); claims refer to them by ``FIGURES[key].file``
+FIGURES = {
+    "fig3_hlines": Figure("ch3_fig3_hlines.png",
+                    'Fig. 3A, B: the h1 = 0 and h3 = 0 lines for several segment ratios'),
+    "fig5_phi0_phib": Figure("ch3_fig5_phi0_phib.png",
+                    'Fig. 5: nominal angle against bifurcation angle, symmetric loading'),
+    "figs6_8_regions": Figure("ch3_figs6_8_regions.png",
+                    'Figs. 6, 8: extremes of φ0(φB) over (λ2, ν) and the regions of type I and type II bifurcations'),
+    "fig4_designs": Figure("ch3_fig4_designs.png",
+                    'Fig. 4A: the segment-length design triangle, coloured by φ23,Crit'),
+    "fig10a_rlambda": Figure("ch3_fig10a_rlambda.png",
+                    'Fig. 10A: the bifurcation angle does not depend on R_λ under stiffness equilibrium (general solver '
+                    'vs Eq. A10)'),
+    "fig10b_nu": Figure("ch3_fig10b_nu.png",
+                    'Fig. 10B: working range at φ0 = 170° against ν (closed form and traced Q = 0 paths)'),
+    "fig7_critical": Figure("ch3_fig7_critical.png",
+                    'Fig. 7A–C: λ2,Crit(ν), the critical nominal and bifurcation angles and lengths with the working '
+                    'ranges Δφ,Crit and Δλ,Crit (Tab. 2 values marked)'),
+    "fig2_map": Figure("ch3_fig2_map.png",
+                    'Fig. 2A–C: configuration spaces (1:1:1 and 2:5:5, ν = 1 and 2): Q = 0 and h = 0 lines and shortening'
+                    ' paths'),
+    "fig9_workrange": Figure("ch3_fig9_workrange.png",
+                    'Fig. 9: maximal angular and translational working range and their nominal angles against λ2'),
+    "fig11_maps": Figure("ch3_fig11_maps.png",
+                    'Fig. 11: working range, stiffness ratio R_C and direction of shortening over the nominal angles, ν ='
+                    ' 1 and 2'),
+}
+
 
 PB = np.linspace(0.01, 179.99, 18000)   # bifurcation angles (deg) sampled for the extremes of phi0(phi_B)
 
@@ -134,9 +164,10 @@ def working_range_claims() -> list:
     at175 = float(loss[int(np.argmin(np.abs(nus - 1.75)))])
     out = [Claim("Fig. 7C: the largest loss Δλ_B of translational working range at the inset of type II",
                  printed("0.25"), float(loss[k]), "", "ch. III Fig. 8 caption",
-                 f"φ0,Crit ± 0.9° at λ2 = λ2,Crit(ν) (the thesis's 1.8° step); at ν = 1.75 the loss is {at175:.3f}"),
+                 f"φ0,Crit ± 0.9° at λ2 = λ2,Crit(ν) (the thesis's 1.8° step); at ν = 1.75 the loss is {at175:.3f}",
+                 figure=FIGURES["fig7_critical"].file),
            Claim("Fig. 7C: the ν of that largest loss", printed("1.75"), float(nus[k]), "", "ch. III Fig. 8 caption",
-                 "see the loss's claim", grid="ν grid 0.01")]
+                 "see the loss's claim", grid="ν grid 0.01", figure=FIGURES["fig7_critical"].file)]
 
     def lam_b(l2, nu, lam0=0.94):
         phi0 = brentq(lambda p: float(ts.symmetric_leg_length(p, l2)) - lam0, 1.0, 179.9)
@@ -145,10 +176,10 @@ def working_range_claims() -> list:
     b111, b255, b255_2 = lam_b(1 / 3, 1.0), lam_b(5 / 12, 1.0), lam_b(5 / 12, 2.0)
     out += [Claim("Fig. 2B: the 2:5:5 design bifurcates at a shorter leg than 1:1:1 (λ_B, 2:5:5 minus 1:1:1, "
                   "λ0 = 0.94, ν = 1)", below(0.0, "shifted to smaller leg lengths"),
-                  None if None in (b111, b255) else b255 - b111, "", src + " 2, Fig. 2"),
+                  None if None in (b111, b255) else b255 - b111, "", src + " 2, Fig. 2", figure=FIGURES["fig2_map"].file),
             Claim("Fig. 2C: ν = 2 bifurcates at a shorter leg than ν = 1 (λ_B difference, 2:5:5, λ0 = 0.94)",
                   below(0.0, "shifted to smaller leg lengths"), None if None in (b255, b255_2) else b255_2 - b255, "",
-                  src + " 2, Fig. 2")]
+                  src + " 2, Fig. 2", figure=FIGURES["fig2_map"].file)]
     # Fig. 5C, D: where quadratic torques gain most working range over linear ones
     l2s, phis = np.linspace(0.1, 0.49, 40), np.linspace(100.0, 179.0, 80)
     gain = np.array([[ts.symmetric_working_range(p, l2, 2.0)[1] - ts.symmetric_working_range(p, l2, 1.0)[1]
@@ -164,17 +195,18 @@ def working_range_claims() -> list:
     seq = [ts.maximal_working_range(0.42, nu) for nu in (1.0, 1.5, 2.0, 3.0)]
     out += [Claim("Fig. 9: with increasing ν the maximal working range grows (smallest step, ν = 1, 1.5, 2, 3, "
                   "λ2 = 0.42)", above(0.0, "higher values"), min(b[1] - a[1] for a, b in zip(seq, seq[1:])), "",
-                  "ch. III Fig. 9"),
+                  "ch. III Fig. 9", figure=FIGURES["fig9_workrange"].file),
             Claim("Fig. 9: with increasing ν the optimal nominal angle φ0,MAX grows (smallest step)",
-                  above(0.0, "higher values"), min(b[0] - a[0] for a, b in zip(seq, seq[1:])), "°", "ch. III Fig. 9")]
+                  above(0.0, "higher values"), min(b[0] - a[0] for a, b in zip(seq, seq[1:])), "°", "ch. III Fig. 9",
+                  figure=FIGURES["fig9_workrange"].file)]
     seq = [ts.maximal_working_range(l2, 2.0)[1] for l2 in (0.25, 0.3, 0.35, 0.4, 0.45)]
     out.append(Claim("Fig. 9: a longer middle segment gives a larger maximal working range (smallest step, λ2 = "
                      "0.25–0.45, ν = 2)", above(0.0, "higher"), min(b - a for a, b in zip(seq, seq[1:])), "",
-                     "ch. III Fig. 9"))
+                     "ch. III Fig. 9", figure=FIGURES["fig9_workrange"].file))
     tr, an = ts.maximal_working_range(0.42, 2.0, "translational")[0], ts.maximal_working_range(0.42, 2.0, "angular")[0]
     out.append(Claim("Fig. 9: the translational optimum needs a lower nominal angle than the angular one (φ0,MAX "
                      "angular minus translational, λ2 = 0.42, ν = 2)", above(0.0, "slightly lower"), an - tr, "°",
-                     "ch. III Fig. 9"))
+                     "ch. III Fig. 9", figure=FIGURES["fig9_workrange"].file))
     lo, hi = ts.lambda2_crit(2.0), ts.lambda2_crit(1.0)
     out.append(Claim("Discussion: the human λ2 ≈ 0.42 lies where type II threatens for 1 ≤ ν ≤ 2 (distance of 0.42 "
                      "inside [λ2,Crit(2), λ2,Crit(1)])", above(0.0, "about the region"), min(0.42 - lo, hi - 0.42), "",
@@ -205,7 +237,7 @@ def fig10a_claim(lambda1s) -> Claim:
     return Claim("Fig. 10A: with R_C = R_λ the bifurcation angle does not depend on R_λ (largest difference of the "
                  "general solver from Eq. A10)", exact(0.0, 0.01, "independent of R_λ"), None if failed else worst,
                  "°", "ch. III Fig. 10A", f"designs × φ0 without a converged start: {failed} of {n} (6 starts each, "
-                 "3–9° off the closed form)", figure="ch3_fig10a_rlambda.png", absent="not reproduced")
+                 "3–9° off the closed form)", figure=FIGURES["fig10a_rlambda"].file, absent="not reproduced")
 
 
 def fig10b_claim(nus) -> Claim:
@@ -225,13 +257,13 @@ def fig10b_claim(nus) -> Claim:
                  0.5 * (nus[j] + nus[j + 1]), "", "ch. III Fig. 10B",
                  "the closed form agrees with the traced paths (jump between ν = 1.9 and 2.0 where φ0,Crit(ν) passes "
                  "170°, Tab. 2: 171° at ν = 2); the thesis's 1.7 is not found for λ2 = 5/12",
-                 grid=f"ν grid {nus[1] - nus[0]:.2g}", figure="ch3_fig10b_nu.png")
+                 grid=f"ν grid {nus[1] - nus[0]:.2g}", figure=FIGURES["fig10b_nu"].file)
 
 
 def map_claims(maps1, maps2, g, grid_note: str) -> list:
     """Fig. 11: the asymmetric working-range maps for ν = 1 (``maps1``) and ν = 2 (``maps2``) on the grid ``g``."""
     from leglab.analytic import threeseg as ts
-    fig, src = "ch3_fig11_maps.png", "ch. III Fig. 11, Results 4.2"
+    fig, src = FIGURES["fig11_maps"].file, "ch. III Fig. 11, Results 4.2"
     out = []
     p12, p23 = np.meshgrid(g, g)  # maps are (phi23, phi12)
     for nu, m in ((1.0, maps1), (2.0, maps2)):
@@ -282,50 +314,28 @@ def run(out: Path, quick: bool, sec) -> None:
     claims, tables = table_claims()
     sec.claims += claims
     sec.tables += tables
-    figures.threeseg_fig3(out / "ch3_fig3_hlines.png")
-    sec.figures.append(("ch3_fig3_hlines.png", "Fig. 3A, B: the h1 = 0 and h3 = 0 lines for several segment ratios"))
-    figures.threeseg_fig5(out / "ch3_fig5_phi0_phib.png")
-    sec.figures.append(("ch3_fig5_phi0_phib.png", "Fig. 5: nominal angle against bifurcation angle, symmetric loading"))
-    figures.threeseg_fig6_8(out / "ch3_figs6_8_regions.png", n=40 if quick else 100)
-    sec.figures.append(("ch3_figs6_8_regions.png", "Figs. 6, 8: extremes of φ0(φB) over (λ2, ν) and the regions of "
-                                                   "type I and type II bifurcations"))
+    figures.threeseg_fig3(sec.figure(FIGURES["fig3_hlines"], out))
+    figures.threeseg_fig5(sec.figure(FIGURES["fig5_phi0_phib"], out))
+    figures.threeseg_fig6_8(sec.figure(FIGURES["figs6_8_regions"], out), n=40 if quick else 100)
     for c in region_claims():
-        c.figure = "ch3_figs6_8_regions.png"
+        c.figure = FIGURES["figs6_8_regions"].file
         sec.claims.append(c)
-    figures.threeseg_fig4(out / "ch3_fig4_designs.png", n=30 if quick else 60)
-    sec.figures.append(("ch3_fig4_designs.png", "Fig. 4A: the segment-length design triangle, coloured by φ23,Crit"))
+    figures.threeseg_fig4(sec.figure(FIGURES["fig4_designs"], out), n=30 if quick else 60)
     lambda1s = np.linspace(0.12, 0.45, 4 if quick else 12)
-    figures.threeseg_fig10a(out / "ch3_fig10a_rlambda.png", lambda1s=lambda1s)
-    sec.figures.append(("ch3_fig10a_rlambda.png", "Fig. 10A: the bifurcation angle does not depend on R_λ under "
-                                                  "stiffness equilibrium (general solver vs Eq. A10)"))
+    figures.threeseg_fig10a(sec.figure(FIGURES["fig10a_rlambda"], out), lambda1s=lambda1s)
     sec.claims.append(fig10a_claim(lambda1s))
     nus = np.arange(1.0, 2.61, 0.1 if quick else 0.05)
-    figures.threeseg_fig10b(out / "ch3_fig10b_nu.png", lambda2=ts.HUMAN.lambda2, nus=nus)
-    sec.figures.append(("ch3_fig10b_nu.png", "Fig. 10B: working range at φ0 = 170° against ν (closed form and traced "
-                                             "Q = 0 paths)"))
+    figures.threeseg_fig10b(sec.figure(FIGURES["fig10b_nu"], out), lambda2=ts.HUMAN.lambda2, nus=nus)
     sec.claims.append(fig10b_claim(nus))
-    figures.threeseg_fig7(out / "ch3_fig7_critical.png")
-    sec.figures.append(("ch3_fig7_critical.png", "Fig. 7A–C: λ2,Crit(ν), the critical nominal and bifurcation angles "
-                                                 "and lengths with the working ranges Δφ,Crit and Δλ,Crit (Tab. 2 "
-                                                 "values marked)"))
-    figures.threeseg_fig2(out / "ch3_fig2_map.png")
-    sec.figures.append(("ch3_fig2_map.png", "Fig. 2A–C: configuration spaces (1:1:1 and 2:5:5, ν = 1 and 2): Q = 0 "
-                                            "and h = 0 lines and shortening paths"))
+    figures.threeseg_fig7(sec.figure(FIGURES["fig7_critical"], out))
+    figures.threeseg_fig2(sec.figure(FIGURES["fig2_map"], out))
     grid = np.linspace(0.2, 0.49, 8) if quick else np.linspace(0.2, 0.49, 16)
-    figures.threeseg_working_range_curves(grid, (1.0, 1.5, 2.0, 3.0), out / "ch3_fig9_workrange.png")
-    sec.figures.append(("ch3_fig9_workrange.png", "Fig. 9: maximal angular and translational working range and their "
-                                                  "nominal angles against λ2"))
+    figures.threeseg_working_range_curves(grid, (1.0, 1.5, 2.0, 3.0), sec.figure(FIGURES["fig9_workrange"], out))
     note = f"nominal-angle grid {15 if quick else 5}°"
     wr = working_range_claims()
-    for c in wr:
-        c.figure = c.figure or ("ch3_fig7_critical.png" if "Fig. 7" in c.claim else
-                                "ch3_fig9_workrange.png" if "Fig. 9" in c.claim else
-                                "ch3_fig2_map.png" if "Fig. 2" in c.claim else "")
     sec.claims += wr
     g = np.arange(100.0, 176.0, 15.0 if quick else 5.0)
     maps1, maps2 = ts.working_range_map(ts.HUMAN, 1.0, g, g), ts.working_range_map(ts.HUMAN, 2.0, g, g)
-    figures.threeseg_asymmetric_maps(g, g, {1.0: maps1, 2.0: maps2}, out / "ch3_fig11_maps.png",
+    figures.threeseg_asymmetric_maps(g, g, {1.0: maps1, 2.0: maps2}, sec.figure(FIGURES["fig11_maps"], out),
                                      title="2:5:5 (ch. III Fig. 11)")
-    sec.figures.append(("ch3_fig11_maps.png", "Fig. 11: working range, stiffness ratio R_C and direction of "
-                                              "shortening over the nominal angles, ν = 1 and 2"))
     sec.claims += map_claims(maps1, maps2, g, note)

@@ -5,8 +5,22 @@ from pathlib import Path
 
 import numpy as np
 
+from leglab.studies.chapters.section import Figure
 from leglab.studies.scoring import Claim, about, above, below, printed, span
-from leglab.util.figure import save_png, subplots
+
+#: the section's figures, declared once: key -> (file, caption); claims refer to them by ``FIGURES[key].file``
+FIGURES = {
+    "figs2-4": Figure("ch4_figs2-4.png",
+                    'Figs. 2–4: GRF and MTC force, CE and SE strain, work loops, power (the ch. IV case)'),
+    "fig5": Figure("ch4_fig5.png",
+                    'Fig. 5: distance, energy ratio and take-off angle over angle of attack and approach speed'),
+    "fig6": Figure("ch4_fig6.png",
+                    'Fig. 6: distance over angle of attack and muscle design (m_MTC, R_A, R_l)'),
+    "fig7_alpha_opt": Figure("ch4_fig7_alpha_opt.png",
+                    'Fig. 7: optimal angle of attack against speed: two-segment leg, spring-mass model (16 kN/m), and the'
+                    ' leg with a force-length relation (ℓ_opt = 1.4 ℓ_f)'),
+}
+
 
 SPEEDS = (6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 12.0)   # ch. IV Fig. 7's speeds (m/s)
 
@@ -215,10 +229,8 @@ def run(out: Path, quick: bool, sec) -> None:
     from leglab.analytic import twoseg as tw
     from leglab.outputs import figures
     r = tw.simulate()
-    figures.twoseg_figures(r, out / "ch4_figs2-4.png")
-    sec.figures.append(("ch4_figs2-4.png", "Figs. 2–4: GRF and MTC force, CE and SE strain, work loops, power (the "
-                                           "ch. IV case)"))
-    sec.claims += fig2_claims(r, "ch4_figs2-4.png")
+    figures.twoseg_figures(r, sec.figure(FIGURES["figs2-4"], out))
+    sec.claims += fig2_claims(r, FIGURES["figs2-4"].file)
     sec.claims += sensitivity_claims(r)
     sec.claims += knee_angle_claims(r)
     step = 2.5 if quick else 1.0
@@ -226,46 +238,29 @@ def run(out: Path, quick: bool, sec) -> None:
     alphas = np.arange(55.0, 80.1, step)
     a5 = np.arange(50.0, 85.1, 5.0 if quick else 2.5)
     speeds = np.arange(5.0, 12.1, 1.0)
-    figures.twoseg_fig5(out / "ch4_fig5.png", tw.speed_angle_grid(a5, speeds), a5, speeds)
-    sec.figures.append(("ch4_fig5.png", "Fig. 5: distance, energy ratio and take-off angle over angle of attack and "
-                                        "approach speed"))
-    claims, best = speed_claims(alphas, note, "ch4_fig7_alpha_opt.png")
+    figures.twoseg_fig5(sec.figure(FIGURES["fig5"], out), tw.speed_angle_grid(a5, speeds), a5, speeds)
+    claims, best = speed_claims(alphas, note, FIGURES["fig7_alpha_opt"].file)
     sec.claims += claims
-    figures.twoseg_fig6(out / "ch4_fig6.png", tw.design_angle_grids(a5), a5)
-    sec.figures.append(("ch4_fig6.png", "Fig. 6: distance over angle of attack and muscle design (m_MTC, R_A, R_l)"))
-    sec.claims += design_claims(alphas, note, "ch4_fig6.png")
+    figures.twoseg_fig6(sec.figure(FIGURES["fig6"], out), tw.design_angle_grids(a5), a5)
+    sec.claims += design_claims(alphas, note, FIGURES["fig6"].file)
     sm_alphas = np.arange(20.0, 80.1, step)
     best_sm, best_fl = [], []
     for v in SPEEDS:  # the thesis's spring-mass comparison: leg stiffness 16 kN/m (ch. IV Fig. 7, +)
         d = [sm.simulate("simple", k=16e3, alpha0_deg=a, v0=v).distance or np.nan for a in sm_alphas]
         best_sm.append(float(sm_alphas[int(np.nanargmax(d))]))
         best_fl.append(best_alpha(alphas, v0x=v, fl_opt_ratio=1.4)[0])  # with force-length, l_opt = 1.4 l_f (x)
-    _fig7(SPEEDS, best, best_sm, best_fl, out / "ch4_fig7_alpha_opt.png")
-    sec.figures.append(("ch4_fig7_alpha_opt.png", "Fig. 7: optimal angle of attack against speed: two-segment leg, "
-                                                  "spring-mass model (16 kN/m), and the leg with a force-length "
-                                                  "relation (ℓ_opt = 1.4 ℓ_f)"))
+    figures.twoseg_fig7(SPEEDS, best, best_sm, best_fl, sec.figure(FIGURES["fig7_alpha_opt"], out))
     spread = (lambda xs: None if None in xs else max(xs) - min(xs))
     s2, s_sm, s_fl = spread(best), spread(best_sm), spread(best_fl)
     sec.claims += [
         Claim("Fig. 7: a force-length relation (ℓ_opt = 1.4 ℓ_f) increases the speed dependency of the optimal angle "
               "(spread over 6–12 m/s, with minus without)", above(0.0, "slightly increased"),
               None if None in (s2, s_fl) else s_fl - s2, "°", "ch. IV Discussion", grid=note,
-              figure="ch4_fig7_alpha_opt.png"),
+              figure=FIGURES["fig7_alpha_opt"].file),
         Claim("Fig. 7: the spring-mass model's (16 kN/m) optimal angle depends more on speed than the two-segment "
               "leg's (spread over 6–12 m/s, spring-mass minus two-segment)",
               above(0.0, "constant stiffness: not robust"), None if None in (s2, s_sm) else s_sm - s2, "°",
-              "ch. IV Discussion, Fig. 7", grid=note, figure="ch4_fig7_alpha_opt.png"),
+              "ch. IV Discussion, Fig. 7", grid=note, figure=FIGURES["fig7_alpha_opt"].file),
     ]
 
 
-def _fig7(speeds, best, best_sm, best_fl, path):
-    fig, ax = subplots(figsize=(7.5, 4.2), dpi=110)
-    ax.axhspan(65, 70, color="C1", alpha=0.2, label="thesis (two-segment): 65–70°")
-    ax.plot(speeds, best, "o-", label="two-segment leg")
-    ax.plot(speeds, best_sm, "s--", label="spring-mass, k = 16 kN/m")
-    ax.plot(speeds, [np.nan if b is None else b for b in best_fl], "x:", label="with force-length, ℓ_opt = 1.4 ℓ_f")
-    ax.set_xlabel("approach speed (m/s)"), ax.set_ylabel("optimal angle of attack (deg)")
-    ax.set_title("ch. IV Fig. 7: optimal angle of attack", fontsize=10)
-    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
-    fig.tight_layout()
-    save_png(fig, path)

@@ -6,8 +6,25 @@ from pathlib import Path
 
 import numpy as np
 
+from leglab.studies.chapters.section import Figure
 from leglab.studies.scoring import Claim, about, above, below, exact, printed, span
-from leglab.util.figure import save_png, subplots
+
+#: the section's figures, declared once: key -> (file, caption); claims refer to them by ``FIGURES[key].file``
+FIGURES = {
+    "fig3_grf": Figure("ch5_fig3_grf.png",
+                    "Figs. 2/3A: GRF of leglab's optimal long jump (rigid model)"),
+    "fig3b_4_analysis": Figure("ch5_fig3b_4_analysis.png",
+                    'Figs. 3A, 3B, 4, 5, 8: leg force against leg length, leg stiffness, the GRF split into muscle and '
+                    'no-muscle parts, muscle forces, ankle and knee rotational stiffness with R_C'),
+    "fig6_lengths": Figure("ch5_fig6_lengths.png",
+                    'Fig. 6: SE and CE displacements of SOL, VAS, RF and GLM against L_SE,0 and L_CE,OPT during contact'),
+    "wobbling_grf": Figure("ch5_wobbling_grf.png",
+                    'Beyond the thesis: GRF of the long jumper with wobbling masses (ch. V Discussion), its own optimum'),
+    "fig7_vas_sensitivity": Figure("ch5_fig7_vas_sensitivity.png",
+                    'Fig. 7: sensitivity of the VAS force pattern to ℓ_CE,OPT, width, q(t), N_ECC, curvature and v_MAX '
+                    '(recorded ℓ_CE(t), q(t) of the optimum)'),
+}
+
 
 _STIFF = ("the default's stimulation is the global optimum of the identified model: five preactivations near their "
           "q → 1 feasibility bound (docs/discussion.md, docs/verdict.json)")
@@ -158,15 +175,29 @@ def jump_values(r) -> dict:
     return v
 
 
-def jump_claims(r, fig: str = "", thesis_run=None) -> list:
+#: the figure that shows each :data:`JUMP_TARGETS` value, by its key (declared once; the others are on the GRF figure,
+#: which marks the passive and active peaks)
+SHOWN_IN = {
+    "fig6_lengths": tuple(f"{m}_{q}" for q in ("se_stretch_cm", "ce_elong_cm", "ce_delay_ms", "ce_onset_ms")
+                          for m in ("SOL", "VAS", "RF")) + tuple(f"{m}_lce_max_rel" for m in ("SOL", "VAS", "RF", "GLM")),
+    "fig3b_4_analysis": ("k_act_kN_per_m", "stv_percent", "SOL_peak_N", "VAS_peak_N", "SOL_peak_fmax", "VAS_peak_fmax",
+                         "SOL_peak_rel", "VAS_peak_rel", "RF_peak_kN", "RF_peak_fmax", "RF_peak_ms", "GLM_peak_N",
+                         "GLM_peak_fmax", "GLM_peak_ms", "m01_share_percent", "rc_min_active", "rc_min_40_100",
+                         "rc_max_40_100", "rc_max_10_30", "c12_max_late", "c23_max_late"),
+}
+
+
+def jump_claims(r, fig: str = "", thesis_run=None, figures: dict | None = None) -> list:
     """The :data:`JUMP_TARGETS` claims of a long-jump result (a missing value is *not reproduced*).  With
-    ``thesis_run`` (the same model driven by the thesis's stimulation) every miss also states that run's value."""
+    ``thesis_run`` (the same model driven by the thesis's stimulation) every miss also states that run's value.
+    ``figures``: the figure file of a value's key (the others get ``fig``)."""
     from leglab.studies.scoring import verdict
     values = jump_values(r)
     alt = jump_values(thesis_run) if thesis_run is not None else {}
     out = []
     for key, stated, label, unit, source, reason in JUMP_TARGETS:
-        c = Claim(label, stated, values[key], unit, source, reason, figure=fig, absent="not reproduced")
+        c = Claim(label, stated, values[key], unit, source, reason, figure=(figures or {}).get(key, fig),
+                  absent="not reproduced")
         if c.verdict != "reproduced" and alt.get(key) is not None:
             v = alt[key]
             c.reason = (c.reason + "; " if c.reason else "") + (f"with the thesis's stimulation: {v:.4g} {unit}".strip()
@@ -175,14 +206,15 @@ def jump_claims(r, fig: str = "", thesis_run=None) -> list:
     return out
 
 
-def vas_sensitivity(result, path=None):
+def vas_sensitivity(result) -> dict:
     """Ch. V Fig. 7: the VAS CE force recomputed from the recorded ℓ_CE(t), q(t) of a jump with one parameter changed
     by ±10 % (ℓ_CE,OPT, width, q, N_ECC = VSB's f_asym, curvature = a_rel, v_MAX = b_rel; VSB §5).
 
     Returns {"peak": smallest peak-force change of A-D / largest of E-F, "descent": smallest descent change of E-F /
     largest of A-D (descent: RMS force change after the peak, over F_MAX), "n_ecc_early": largest force change over
     F_MAX of N_ECC ±10 % in the first 20 ms, "drift": largest difference of the recomputed baseline from the simulated
-    F_SE - F_PE, over F_MAX}.
+    F_SE - F_PE, over F_MAX, "curves": (t, baseline force, {parameter: [(factor, force)]}, peak change per
+    parameter), what :func:`leglab.outputs.figures.vas_sensitivity_figure` draws}.
     """
     from dataclasses import replace
 
@@ -213,13 +245,11 @@ def vas_sensitivity(result, path=None):
         descent[name] = max(float(np.sqrt(np.mean((f[after] - base[after]) ** 2))) / f_max for _, f in curves[name])
         if name == "N_ECC":
             n_ecc_early = max(float(np.max(np.abs(f[early] - base[early]))) / f_max for _, f in curves[name])
-    if path is not None:
-        _sensitivity_figure(t, base, curves, peak, path)
     a_d, e_f = ("ℓ_CE,OPT", "width", "q(t)", "N_ECC"), ("curvature G", "v_MAX")
     last = max(peak[k] for k in e_f)
     return {"peak": float(min(peak[k] for k in a_d) / last) if last > 0 else math.inf,
             "descent": float(min(descent[k] for k in e_f) / max(descent[k] for k in a_d)),
-            "descent_each": descent, "n_ecc_early": n_ecc_early, "drift": drift}
+            "descent_each": descent, "n_ecc_early": n_ecc_early, "drift": drift, "curves": (t, base, curves, peak)}
 
 
 def sensitivity_claims(s: dict, fig: str = "") -> list:
@@ -246,79 +276,32 @@ def sensitivity_claims(s: dict, fig: str = "") -> list:
 def run(out: Path, quick: bool, sec) -> None:
     from leglab import analysis
     from leglab.jumpers import longjump
-    from leglab.outputs import figures, render
+    from leglab.outputs import figures
     from leglab.physics import params
     r = longjump.simulate()
     s = analysis.summary(r)
     stance = r.t <= r.contact_time + 0.005
-    render.grf_figure(r, out / "ch5_fig3_grf.png", t_max=float(r.t[stance][-1]),
+    figures.grf_figure(r, sec.figure(FIGURES["fig3_grf"], out), t_max=float(r.t[stance][-1]),
                       peaks={"passive": (s["passive_peak_N"], s["passive_peak_time_s"]),
                              "active": (s["active_peak_N"], s["active_peak_time_s"])},
                       bands={"thesis passive 4–8 kN": (4000, 8000), "thesis active 2.5–4.5 kN": (2500, 4500)},
                       title="long jump take-off, rigid model, leglab's optimum")
-    sec.figures.append(("ch5_fig3_grf.png", "Figs. 2/3A: GRF of leglab's optimal long jump (rigid model)"))
-    figures.longjump_analysis_figure(r, out / "ch5_fig3b_4_analysis.png")
-    sec.figures.append(("ch5_fig3b_4_analysis.png", "Figs. 3A, 3B, 4, 5, 8: leg force against leg length, leg "
-                                                    "stiffness, the GRF split into muscle and no-muscle parts, muscle "
-                                                    "forces, ankle and knee rotational stiffness with R_C"))
-    _lengths_plot(r, out / "ch5_fig6_lengths.png")
-    sec.figures.append(("ch5_fig6_lengths.png", "Fig. 6: SE and CE displacements of SOL, VAS, RF and GLM against "
-                                                "L_SE,0 and L_CE,OPT during contact"))
-    for c in jump_claims(r, thesis_run=longjump.simulate(dict(params.THESIS_OPTIMUM_ONSETS))):
-        c.figure = ("ch5_fig6_lengths.png" if any(w in c.claim for w in ("SE stretch", "CE elong", "delay",
-                                                                         "fibre extension", "ℓ_CE /"))
-                    else "ch5_fig3b_4_analysis.png" if c.claim.startswith(("Fig. 4", "Fig. 8")) or "k_ACT" in c.claim
-                    or "STV" in c.claim or "peak force" in c.claim or "peak time" in c.claim
-                    else "ch5_fig3_grf.png")
-        sec.claims.append(c)
+    figures.longjump_analysis_figure(r, sec.figure(FIGURES["fig3b_4_analysis"], out))
+    figures.longjump_lengths_figure(r, sec.figure(FIGURES["fig6_lengths"], out))
+    shown = {key: FIGURES[fig].file for fig, keys in SHOWN_IN.items() for key in keys}
+    sec.claims += jump_claims(r, FIGURES["fig3_grf"].file, longjump.simulate(dict(params.THESIS_OPTIMUM_ONSETS)),
+                              shown)
     w = longjump.simulate(wobbling=True)
-    render.grf_figure(w, out / "ch5_wobbling_grf.png", title="long jump with wobbling masses (own optimum)",
+    figures.grf_figure(w, sec.figure(FIGURES["wobbling_grf"], out), title="long jump with wobbling masses (own optimum)",
                       bands={"passive 4–8 kN": (4000, 8000), "active 2.5–4.5 kN": (2500, 4500)},
                       t_max=w.contact_time)
-    sec.figures.append(("ch5_wobbling_grf.png", "Beyond the thesis: GRF of the long jumper with wobbling masses "
-                                                "(ch. V Discussion), its own optimum"))
-    sens = vas_sensitivity(r, out / "ch5_fig7_vas_sensitivity.png")
-    sec.figures.append(("ch5_fig7_vas_sensitivity.png", "Fig. 7: sensitivity of the VAS force pattern to ℓ_CE,OPT, "
-                                                         "width, q(t), N_ECC, curvature and v_MAX (recorded ℓ_CE(t), "
-                                                         "q(t) of the optimum)"))
-    sec.claims += sensitivity_claims(sens, "ch5_fig7_vas_sensitivity.png")
+    sens = vas_sensitivity(r)
+    figures.vas_sensitivity_figure(*sens["curves"], sec.figure(FIGURES["fig7_vas_sensitivity"], out))
+    sec.claims += sensitivity_claims(sens, FIGURES["fig7_vas_sensitivity"].file)
     rows = [[m, f"{f:.0f}", f"{lo:.3f}", f"{ls:.3f}"] for m, (f, lo, ls) in params.THESIS_MUSCLE_TABLE.items()]
     sec.tables.append(("Tab. 1: specific muscle parameters (as used; one leg)",
                        ["MTC", "F_MAX (N)", "ℓ_CE,opt (m)", "ℓ_SE,0 (m)"], rows))
 
 
-def _sensitivity_figure(t, base, curves, peak, path):
-    fig, axes = subplots(2, 3, figsize=(12, 6), dpi=100, sharex=True, sharey=True)
-    for ax, (name, cs) in zip(axes.ravel(), curves.items()):
-        ax.plot(t * 1e3, base / 1e3, "k", label="optimum")
-        for (k, f), style in zip(cs, ("--", ":")):
-            ax.plot(t * 1e3, f / 1e3, style, label=f"× {k:g}")
-        ax.set_title(f"{name}: peak ±{100 * peak[name]:.1f} %", fontsize=9)
-        ax.legend(fontsize=7)
-    for ax in axes[1]:
-        ax.set_xlabel("time (ms)")
-    for ax in axes[:, 0]:
-        ax.set_ylabel("VAS CE force (kN)")
-    fig.suptitle("ch. V Fig. 7: VAS force sensitivity (thesis: peak set by A–D, descent by E–F)")
-    fig.tight_layout()
-    save_png(fig, path)
 
 
-def _lengths_plot(r, path):
-    """Ch. V Fig. 6: SE stretch l_SE − L_SE,0 and CE displacement l_CE − L_CE,OPT (cm) during contact."""
-    from leglab.physics import params
-    st = r.t <= r.contact_time
-    fig, ax = subplots(1, 4, figsize=(16, 3.8), dpi=100, sharey=True)
-    for a, m in zip(ax, ("SOL", "VAS", "RF", "GLM")):
-        _, l_opt, l_se0 = params.THESIS_MUSCLE_TABLE[m]
-        t = r.t[st] * 1e3
-        se, ce = 100 * (r.lse[m][st] - l_se0), 100 * (r.lce[m][st] - l_opt)
-        a.plot(t, se, label="SE: l_SE − L_SE,0")
-        a.plot(t, ce, label="CE: l_CE − L_CE,OPT")
-        a.plot(t[np.argmax(se)], se.max(), "o", mfc="none", color="C0")
-        a.plot(t[np.argmax(ce)], ce.max(), "o", color="C1")
-        a.axhline(0, color="0.6", lw=0.6)
-        a.set_title(f"{m} (ch. V Fig. 6)"), a.set_xlabel("time (ms)"), a.legend(fontsize=7)
-    ax[0].set_ylabel("displacement (cm)")
-    fig.tight_layout()
-    save_png(fig, path)

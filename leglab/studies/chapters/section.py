@@ -1,7 +1,17 @@
-"""One section of the report: its claims, figures and tables."""
+"""One section of the report: its claims, figures and tables, and the declaration of a report figure."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
+
+
+@dataclass(frozen=True)
+class Figure:
+    """A report figure, declared once by its chapter: ``file`` (the PNG's name in the report folder: the identifier
+    the claims and the report use) and ``caption``."""
+
+    file: str
+    caption: str
 
 
 @dataclass
@@ -14,3 +24,8 @@ class Section:
     figures: list = field(default_factory=list)
     tables: list = field(default_factory=list)
     seconds: float = 0.0
+
+    def figure(self, fig: Figure, out: Path) -> Path:
+        """Add a declared figure to the section; returns the path to draw it to (``out / fig.file``)."""
+        self.figures.append((fig.file, fig.caption))
+        return Path(out) / fig.file

@@ -4,7 +4,15 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from leglab.studies.chapters.section import Figure
 from leglab.studies.scoring import Claim, printed
+
+#: the section's figures, declared once: key -> (file, caption); claims refer to them by ``FIGURES[key].file``
+FIGURES = {
+    "squat_grf": Figure("vsb_squat_grf.png",
+                    'Squat jump (Casius reference inputs): ground reaction force up to take-off'),
+}
+
 
 SRC = "VSB reference outcomes of the Casius inputs (docs/discussion.md; VSB §9, docs/sources.md)"
 
@@ -27,11 +35,9 @@ def squat_claims(r, fig: str = "") -> list:
 
 def run(out: Path, quick: bool, sec) -> None:
     from leglab.jumpers import squatjump
-    from leglab.outputs import render
+    from leglab.outputs import figures
     r = squatjump.simulate(**squatjump.reference_inputs("casius2013"))
-    render.grf_figure(r, out / "vsb_squat_grf.png", title="VSB squat jump, casius2013 inputs",
+    figures.grf_figure(r, sec.figure(FIGURES["squat_grf"], out), title="VSB squat jump, casius2013 inputs",
                       t_max=r.takeoff_time + 0.02,
                       peaks={"peak Fy (reference 2173 N at 89 ms)": (r.peak_grf_y, r.peak_grf_y_time)})
-    sec.figures.append(("vsb_squat_grf.png", "Squat jump (Casius reference inputs): ground reaction force up to "
-                                             "take-off"))
-    sec.claims += squat_claims(r, "vsb_squat_grf.png")
+    sec.claims += squat_claims(r, FIGURES["squat_grf"].file)

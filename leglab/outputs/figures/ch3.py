@@ -1,20 +1,19 @@
-"""Figures of the analytic models (thesis ch. II-IV); PNG, written atomically.  No force laws here: the functions
-call the models (some run the study they draw, e.g. the ch. IV grids) and plot what those return."""
+"""Thesis ch. III figures: the three-segment spring leg's configuration spaces, bifurcations and working ranges
+(Figs. 2-11).  They call the models they draw (:mod:`leglab.analytic.threeseg`)."""
 from __future__ import annotations
 
 import math
-import os
-from collections.abc import Sequence
 
 import numpy as np
+from scipy.optimize import brentq
 
+from leglab.analytic import threeseg as ts
 from leglab.physics import params
-from leglab.results import SweepResult
 from leglab.util.figure import save_png, subplots
+from leglab.util.progress import bar as progress_bar
 
 
 def _configuration_axes(ax, design, springs_list, title):
-    from leglab.analytic import threeseg as ts
     g = np.radians(np.linspace(1, 179, 300))
     p12, p23 = np.meshgrid(g, g)
     lam = ts.leg_length(design, p12, p23)
@@ -52,9 +51,7 @@ def threeseg_fig2(path, lam0: float = 0.94):
     """Ch. III Fig. 2A-C: configuration spaces at the relative nominal leg length ``lam0`` for 1:1:1 (nu = 1) and
     2:5:5 (nu = 1, 2), R_C = R_lambda, three nominal configurations around the symmetric one.  (Fig. 2D, a biarticular
     spring, is not drawn: leglab's three-segment leg has no biarticular spring.)"""
-    from scipy.optimize import brentq
 
-    from leglab.analytic import threeseg as ts
     fig, axes = subplots(1, 3, figsize=(16, 5.6), dpi=100)
     for ax, (design, nu, label) in zip(axes, ((ts.LegDesign(1 / 3, 1 / 3, 1 / 3), 1.0, "A: 1:1:1, ν = 1"),
                                               (ts.HUMAN, 1.0, "B: 2:5:5, ν = 1"), (ts.HUMAN, 2.0, "C: 2:5:5, ν = 2"))):
@@ -70,8 +67,6 @@ def threeseg_fig2(path, lam0: float = 0.94):
 def threeseg_working_range_curves(lambda2_grid, nus, path, progress=False):
     """Fig. 9: maximal angular and translational working range and their nominal angles against lambda2."""
 
-    from leglab.analytic import threeseg as ts
-    from leglab.util.progress import bar as progress_bar
     fig, axes = subplots(2, 2, figsize=(9, 7), dpi=110, sharex=True)
     data = {}
     bar = progress_bar(total=len(nus) * len(lambda2_grid), desc="working range", unit="case", enabled=progress,
@@ -124,167 +119,9 @@ def threeseg_asymmetric_maps(phi12_deg, phi23_deg, maps, path, title=""):
     return save_png(fig, path)
 
 
-def twoseg_figures(result, path):
-    """Ch. IV Figs. 2-4 in one PNG: GRF and MTC force, CE and SE strain, work loops, power."""
-    from leglab.analytic import twoseg
-    t = result.t * 1e3
-    loops = twoseg.work_loops(result)
-    fig, ax = subplots(2, 2, figsize=(10, 7), dpi=110)
-    ax[0, 0].plot(t, result.f_g / 1e3, label="GRF $F_G$")
-    ax[0, 0].plot(t, result.fse["knee_extensor"] / 1e3, label="MTC force")
-    ax[0, 0].set_ylabel("force (kN)"), ax[0, 0].legend(fontsize=8), ax[0, 0].set_title("Fig. 2A")
-    ax[0, 1].plot(t, 100 * result.ce_strain, label="CE")
-    ax[0, 1].plot(t, 100 * result.se_strain, label="SE")
-    ax[0, 1].set_ylabel("strain (%)"), ax[0, 1].legend(fontsize=8), ax[0, 1].set_title("Fig. 2B")
-    l_mtc, l_ce, l_se = result.l_mtc, result.lce["knee_extensor"], result.lse["knee_extensor"]
-    for label, x, f in (("MTC", l_mtc - l_mtc[0], result.fse["knee_extensor"]), ("CE", l_ce - l_ce[0], result.f_ce),
-                        ("SE", l_se - l_se[0], result.fse["knee_extensor"]), ("PE", l_ce - l_ce[0], result.f_pe)):
-        ax[1, 0].plot(1e3 * x, f / 1e3, label=label)
-    leg = result.leg_length
-    ax2 = ax[1, 0].twiny()
-    ax2.plot(1e3 * (leg[0] - leg), result.f_g / 1e3, "k--", lw=1, label="leg (top axis)")
-    ax2.set_xlabel("leg shortening (mm)")
-    ax[1, 0].set_xlabel("length change (mm)"), ax[1, 0].set_ylabel("force (kN)"), ax[1, 0].legend(fontsize=8)
-    ax[1, 0].set_title("Fig. 3 work loops", fontsize=9)
-    for k, p in loops["power"].items():
-        ax[1, 1].plot(t, p / 1e3, label=f"{k} ({loops['work'][k]:.0f} J)")
-    ax[1, 1].set_xlabel("time (ms)"), ax[1, 1].set_ylabel("power (kW)"), ax[1, 1].legend(fontsize=7)
-    ax[1, 1].set_title("Fig. 4 power (+ = absorbed)")
-    for a in (ax[0, 0], ax[0, 1]):
-        a.set_xlabel("time (ms)")
-    fig.tight_layout()
-    return save_png(fig, path)
-
-
-def longjump_analysis_figure(result, path):
-    """Ch. V Figs. 3, 5, 8 and 4: leg force-length, k_LEG(t), muscle forces, joint stiffness and R_C, the
-    'muscle' / 'no muscle' split of F_Y and the heel's moment M01 with the interval in which the heel is loaded."""
-    from leglab import analysis
-    from leglab.physics import params
-    from leglab.physics.chain import Chain
-    mask, t_c = analysis.contact_phase(result)
-    t = result.t[mask] * 1e3
-    fig, ax = subplots(3, 2, figsize=(10, 10), dpi=110)
-    tk, k, short = analysis.leg_stiffness(result)
-    ax[0, 0].plot(1e3 * short, np.hypot(*result.grf[mask].T) / 1e3)
-    ax[0, 0].set_xlabel("leg shortening l0 - l (mm)"), ax[0, 0].set_ylabel("|GRF| (kN)"), ax[0, 0].set_title("Fig. 3A")
-    ax[0, 1].plot(tk * 1e3, k / 1e3)
-    k_act, stv = analysis.active_stiffness(result)
-    if k_act:
-        ax[0, 1].axhline(k_act / 1e3, color="k", lw=0.8)
-        ax[0, 1].set_title(f"Fig. 3B: k_ACT {k_act / 1e3:.1f} kN/m, STV {100 * stv:.1f} %")
-    ax[0, 1].set_ylim(0, max(60, 2.5 * (k_act or 20e3) / 1e3))
-    ax[0, 1].set_xlabel("time (ms)"), ax[0, 1].set_ylabel("k_LEG (kN/m)")
-    for m, f in result.fse.items():
-        ax[1, 0].plot(t, f[mask] / 1e3, label=m)
-    ax[1, 0].set_xlabel("time (ms)"), ax[1, 0].set_ylabel("F_SE (kN)"), ax[1, 0].legend(fontsize=7, ncol=2)
-    ax[1, 0].set_title("Fig. 5")
-    tj, c = analysis.joint_stiffness(result)
-    _, rc = analysis.stiffness_ratio(result)
-    deg = np.pi / 180
-    ax[1, 1].plot(tj * 1e3, c[:, 0] * deg, label="c12 (ankle)")
-    ax[1, 1].plot(tj * 1e3, c[:, 1] * deg, label="c23 (knee)")
-    ax[1, 1].set_ylim(0, 60), ax[1, 1].set_ylabel("N m / deg"), ax[1, 1].set_xlabel("time (ms)")
-    r = ax[1, 1].twinx()
-    r.plot(tj * 1e3, rc, "k:", label="R_C (right axis)")
-    for level in (0.4, 0.8):
-        r.axhline(level, color="0.5", lw=0.8, ls="--")
-    r.axvspan(0.3 * t_c * 1e3, 0.9 * t_c * 1e3, color="0.9", zorder=0)
-    finite = rc[np.isfinite(rc) & (tj >= 0.3 * t_c) & (tj <= 0.9 * t_c)]
-    r.set_ylim(0, max(2.0, 1.1 * float(np.max(finite))) if finite.size else 2.0), r.set_ylabel("R_C")
-    lines = ax[1, 1].get_legend_handles_labels()
-    more = r.get_legend_handles_labels()
-    ax[1, 1].legend(lines[0] + more[0], lines[1] + more[1], fontsize=7, loc="upper left")
-    ax[1, 1].set_title("Fig. 8 (dashed: R_C = 0.4, 0.8; grey: 0.3-0.9 t_C)", fontsize=9)
-    if not result.inputs.get("wobbling"):  # the inverse dynamics of Fig. 4 is the rigid chain's
-        td, f_mus, f_pas = analysis.force_decomposition(result, Chain(params.ONE_LEG_SEGMENTS))
-        ax[2, 0].plot(t, result.grf[mask, 1] / 1e3, "k", lw=1.2, label="F_Y (model)")
-        ax[2, 0].plot(td * 1e3, f_mus / 1e3, label="'muscle' (M01 = 0, ball at rest)")
-        ax[2, 0].plot(td * 1e3, f_pas / 1e3, label="'no muscle' (M12 = M23 = M34 = 0)")
-        ax[2, 0].legend(fontsize=7), ax[2, 0].set_title("Fig. 4")
-    else:
-        ax[2, 0].text(0.5, 0.5, "Fig. 4: rigid model only", ha="center", va="center", transform=ax[2, 0].transAxes)
-    ax[2, 0].set_xlabel("time (ms)"), ax[2, 0].set_ylabel("F_Y (kN)")
-    ax[2, 1].plot(t, result.ball_torque[mask], "C3")
-    heel = analysis.heel_load_interval(result)
-    if heel is not None:
-        ax[2, 1].axvspan(heel[0] * 1e3, heel[1] * 1e3, color="C3", alpha=0.12, lw=0)
-        ax[2, 1].set_title(f"heel moment M01: loaded {heel[0] * 1e3:.0f}-{heel[1] * 1e3:.0f} ms")
-    else:
-        ax[2, 1].set_title("heel moment M01: never loaded")
-    ax[2, 1].set_xlabel("time (ms)"), ax[2, 1].set_ylabel("M01 (N m)")
-    fig.suptitle(f"long jump: {result.distance:.2f} m, contact {t_c * 1e3:.0f} ms")
-    fig.tight_layout()
-    return save_png(fig, path)
-
-
-def _shade_no_takeoff(ax, x, y, grid):
-    """Grey where the two-segment leg does not take off (the knee reaches full extension during contact)."""
-    missing = np.isnan(grid)
-    if missing.any():
-        ax.contourf(x, y, missing.astype(float), levels=[0.5, 1.5], colors=["0.85"])
-        ax.text(0.98, 0.02, "grey: no take-off\n(knee fully stretched)", transform=ax.transAxes, ha="right",
-                va="bottom", fontsize=7)
-
-
-def twoseg_fig5(path: str | os.PathLike, grid: np.ndarray, alphas: Sequence[float],
-                speeds: Sequence[float]) -> np.ndarray:
-    """Ch. IV Fig. 5: distance, take-off / touch-down energy and take-off angle over angle of attack x speed.
-
-    Args:
-        path: the ``.png`` file.
-        grid: (3, n_speeds, n_alphas) from :func:`leglab.analytic.twoseg.speed_angle_grid`.
-        alphas, speeds: its axes (deg, m/s).
-
-    Returns:
-        The best angle (deg) per speed.
-    """
-    fig, ax = subplots(1, 3, figsize=(14, 4.2), dpi=110)
-    for k, (label, fmt) in enumerate((("jump distance (m)", "%.1f"), ("take-off / touch-down energy (%)", "%.0f"),
-                                      ("take-off angle (deg)", "%.0f"))):
-        c = ax[k].contour(alphas, speeds, grid[k], levels=10, cmap="viridis")
-        ax[k].clabel(c, fmt=fmt, fontsize=7)
-        _shade_no_takeoff(ax[k], alphas, speeds, grid[k])
-        ax[k].set_xlabel("angle of attack (deg)"), ax[k].set_ylabel("approach speed (m/s)"), ax[k].set_title(label)
-    best = np.asarray(alphas)[np.nanargmax(grid[0], axis=1)]
-    ax[0].plot(best, speeds, "k+", ms=10)
-    fig.suptitle("two-segment leg, ch. IV Fig. 5")
-    fig.tight_layout()
-    save_png(fig, path)
-    return best
-
-
-def twoseg_fig6(path: str | os.PathLike, grids: dict, alphas: Sequence[float]) -> dict:
-    """Ch. IV Fig. 6: distance over angle of attack x muscle design (m_MTC, R_A, R_l).
-
-    Args:
-        path: the ``.png`` file.
-        grids: from :func:`leglab.analytic.twoseg.design_angle_grids`: {name: (values, label, distances)}.
-        alphas: the angles of attack (deg).
-
-    Returns:
-        {name: (values, best angle per value, best distance per value)}.
-    """
-    out = {}
-    fig, ax = subplots(1, len(grids), figsize=(14, 4.2), dpi=110)
-    for k, (name, (values, label, g)) in enumerate(grids.items()):
-        c = ax[k].contour(alphas, values, g, levels=10, cmap="viridis")
-        ax[k].clabel(c, fmt="%.1f", fontsize=7)
-        _shade_no_takeoff(ax[k], alphas, values, g)
-        best = np.asarray(alphas)[np.nanargmax(g, axis=1)]
-        ax[k].plot(best, values, "k+", ms=10)
-        ax[k].set_xlabel("angle of attack (deg)"), ax[k].set_ylabel(label)
-        out[name] = (values, best, np.nanmax(g, axis=1))
-    fig.suptitle("two-segment leg, ch. IV Fig. 6: jump distance (m)")
-    fig.tight_layout()
-    save_png(fig, path)
-    return out
-
-
 def threeseg_fig3(path, ratios=(1.25, 1.5, 2.0, 2.5, 3.0)):
     """Ch. III Fig. 3A, B: the h1 = 0 (ankle on the leg axis) and h3 = 0 (knee on the leg axis) lines in
     (phi12, phi23) for several segment length ratios (Eq. 12a, b)."""
-    from leglab.analytic import threeseg as ts
     p12 = np.radians(np.linspace(1.0, 179.0, 179))
     fig, ax = subplots(1, 2, figsize=(10, 4.4), dpi=110)
     for k in ratios:
@@ -303,7 +140,6 @@ def threeseg_fig3(path, ratios=(1.25, 1.5, 2.0, 2.5, 3.0)):
 
 def threeseg_fig5(path, lambda2s=(0.3, 0.4, 0.45), nus=(1.0, 2.0)):
     """Ch. III Fig. 5: the nominal angle phi0 at which a symmetric bifurcation lies at phi_B (Eq. A10)."""
-    from leglab.analytic import threeseg as ts
     pb = np.linspace(0.5, 179.5, 719)
     fig, ax = subplots(1, len(nus), figsize=(5 * len(nus), 4.2), dpi=110)
     for a, nu in zip(np.atleast_1d(ax), nus):
@@ -321,7 +157,6 @@ def threeseg_fig5(path, lambda2s=(0.3, 0.4, 0.45), nus=(1.0, 2.0)):
 
 def threeseg_fig7(path, nus=np.linspace(0.1, 3.0, 30)):
     """Ch. III Fig. 7A, B: lambda2,Crit(nu) (Eq. A13) and the critical nominal and bifurcation angles (Tab. 2)."""
-    from leglab.analytic import threeseg as ts
     def crit(nu):
         try:
             return ts.critical_nominal_angle(float(nu))
@@ -357,7 +192,6 @@ def threeseg_fig6_8(path, n: int = 60):
     (cos phi_B,Extr = A +- sqrt(B), Eq. A12) with their nominal angles, and the region where a type II bifurcation
     exists (the upper extreme and its nominal angle within [0, 180 deg]), with lambda2,Crit(nu) (Eq. A13).
     Returns the type II mask (n_nu, n_lambda2) and the grids."""
-    from leglab.analytic import threeseg as ts
     l2s = np.linspace(0.02, 0.95, n)
     nus = np.linspace(0.05, 3.95, n)
     pb = np.full((2, n, n), np.nan)
@@ -409,7 +243,6 @@ def threeseg_fig4(path, n: int = 60):
     """Ch. III Fig. 4A: segment-length designs (lambda1, lambda2, lambda3), lambda1 + lambda2 + lambda3 = 1, as points
     of a triangle, coloured by the critical knee angle phi23,Crit (Tab. 1; defined where lambda2 >= lambda1) with the
     equal (1:1:1) and the human-like (2:5:5) designs marked."""
-    from leglab.analytic import threeseg as ts
     xs, ys, cs = [], [], []
     for i in range(1, n):
         for j in range(1, n - i):
@@ -439,7 +272,6 @@ def threeseg_fig4(path, n: int = 60):
 def threeseg_fig10b(path, phi0_deg: float = 170.0, lambda2: float = 0.42, nus=np.linspace(1.0, 2.6, 33)):
     """Ch. III Fig. 10B analogue: the symmetric working range at nominal angle ``phi0_deg`` against the exponent nu.
     Returns (nus, dlambda) and the nu of the largest increase (where the range extends)."""
-    from leglab.analytic import threeseg as ts
     rows = np.array([ts.symmetric_working_range(phi0_deg, lambda2, float(nu)) for nu in nus])
     jump = int(np.argmax(np.diff(rows[:, 1])))
     nu_crit = float(0.5 * (nus[jump] + nus[jump + 1]))
@@ -459,7 +291,6 @@ def threeseg_fig10a(path, lambda2: float = 0.42, nu: float = 2.0, phi0s=(130.0, 
     """Ch. III Fig. 10A: the bifurcation of a symmetric nominal configuration found by the general (asymmetric)
     solver (Q = 0, grad Q = 0, R_C free; Eqs. 6, A8) for legs of equal lambda2 and different R_lambda, against the
     closed-form symmetric value (Eq. A10).  Returns the largest difference (deg) over designs and nominal angles."""
-    from leglab.analytic import threeseg as ts
     fig, ax = subplots(figsize=(6, 4.2), dpi=110)
     worst = 0.0
     for phi0 in phi0s:
@@ -483,35 +314,3 @@ def threeseg_fig10a(path, lambda2: float = 0.42, nu: float = 2.0, phi0s=(130.0, 
     fig.tight_layout()
     save_png(fig, path)
     return worst
-
-
-def sweep_figure(sweep: SweepResult, path: str | os.PathLike) -> str:
-    """The three contour maps of a spring-mass sweep (ch. II Fig. 5: distance, leg shortening, active force) with
-    the optimum marked, as one PNG (atomic).
-
-    Args:
-        sweep: the result of :func:`leglab.analytic.springmass.sweep`.
-        path: the ``.png`` file.
-
-    Returns:
-        The path as text.
-    """
-    s = sweep
-    fig, axes = subplots(1, 3, figsize=(14, 4.2), dpi=110)
-    for ax, key, label, fmt in zip(axes, ("distance", "max_leg_shortening", "max_active_force"),
-                                   ("jump distance (m)", "max. leg shortening (m)", "max. active force (N)"),
-                                   ("%.2f", "%.2f", "%.0f")):
-        c = ax.contour(s.alpha0_deg, s.k / 1e3, getattr(s, key), levels=12, cmap="viridis")
-        ax.clabel(c, fmt=fmt, fontsize=7)
-        ax.plot(s.optimum["alpha0_deg"], s.optimum["k"] / 1e3, "k+", ms=12, mew=2)
-        ax.set_xlabel("angle of attack (deg)"), ax.set_ylabel("leg stiffness (kN/m)"), ax.set_title(label)
-    edge = [name for name, v, grid in (("angle", s.optimum["alpha0_deg"], s.alpha0_deg), ("stiffness", s.optimum["k"], s.k))
-            if v in (grid[0], grid[-1])]
-    note = f" (on the grid's {' and '.join(edge)} edge: the maximum may lie outside)" if edge else ""
-    for ax in axes:
-        ax.axhline(s.minimal_stiffness / 1e3, color="k", lw=0.8, ls="--")
-    fig.suptitle(f"{s.model}: optimum {s.optimum['distance']:.2f} m at {s.optimum['alpha0_deg']:.1f} deg, "
-                 f"{s.optimum['k'] / 1e3:.1f} kN/m{note}; dashed: minimal stiffness (99 % of the optimum) "
-                 f"{s.minimal_stiffness / 1e3:.1f} kN/m", fontsize=10)
-    fig.tight_layout()
-    return save_png(fig, path)
