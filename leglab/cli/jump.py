@@ -90,11 +90,16 @@ def _check_outputs(args):
 def _simulate(args, video):
     """The jump (with the flight the video shows) and its jumper; a jump without take-off is a RunError."""
     from leglab.jumpers import longjump
-    try:
+    from leglab.util.errors import InfeasibleTouchdown
+    from leglab.util.validate import ArgumentError
+    try:  # the inputs: the onset file and the jumper
         onsets = (longjump.load_onsets(args.onsets) if args.onsets
                   else longjump.stored_optimum(args.wobbling, kind=args.optimum))
         jumper = longjump.LongJumper(wobbling=args.wobbling, heel={"mode": args.heel},
                                      touchdown=longjump.make_touchdown(velocities=args.touchdown_velocities))
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
+    try:  # the given onsets may have no touch-down state in this jumper: the user's input, named
         say(f"simulating the long jump ({'wobbling masses' if args.wobbling else 'rigid'}) ...")
         result = longjump.simulate(onsets, jumper)
         flight = args.flight
@@ -103,7 +108,7 @@ def _simulate(args, video):
             flight = min(max(2.0 * float(result.takeoff_velocity[1]) / GRAVITY, 0.0), AUTO_FLIGHT_MAX)
         if video and result.distance is not None and flight > 0.0:
             result = longjump.simulate(onsets, jumper.with_(flight=flight))
-    except ValueError as exc:
+    except (ArgumentError, InfeasibleTouchdown) as exc:
         raise UsageError(str(exc)) from None
     if result.distance is None:
         raise RunError(outcome(result, "0.4 s of contact"))

@@ -40,12 +40,13 @@ def add_parser(sub) -> None:
 def run(args) -> int:
     from leglab.jumpers import squatjump
     from leglab.outputs import figures, render
+    from leglab.util.validate import ArgumentError
     _check_outputs(args)
     kwargs = _inputs(args)
     say(f"simulating the squat jump ({kwargs['variant']}) ...")
     try:
         result = squatjump.simulate(**kwargs, t_end=args.t_end)
-    except ValueError as exc:
+    except ArgumentError as exc:  # the inputs (a failing simulation is not a usage error)
         raise UsageError(str(exc)) from None
     summary = result.to_dict()
     summary["video"] = None

@@ -24,7 +24,7 @@ from leglab.physics.takeoff import took_off
 from leglab.results import SquatJumpResult
 from leglab.sim import engine, mjcf
 from leglab.sim.recording import Recorder, mtc_result
-from leglab.util.validate import choice, number
+from leglab.util.validate import ArgumentError, choice, number
 
 MODEL = "squatjump"
 MUSCLES = params.MUSCLES
@@ -82,7 +82,7 @@ def static_equilibrium(variant: str = "casius2013", segments: int = 1, posture: 
     choice("segments", segments, params.SEGMENT_SETS)
     choice("posture", posture, params.POSTURES)
     if not (math.isfinite(biarticular_force) and biarticular_force >= 0):
-        raise ValueError(f"biarticular_force = {biarticular_force!r} N; expected a finite force >= 0")
+        raise ArgumentError(f"biarticular_force = {biarticular_force!r} N; expected a finite force >= 0")
     const = params.VARIANTS[variant]
     theta = np.asarray(params.POSTURES[posture])
     q_grav = Chain(params.SEGMENT_SETS[segments]).joint_gravity_torques(theta)
@@ -102,13 +102,13 @@ def static_equilibrium(variant: str = "casius2013", segments: int = 1, posture: 
         f_max, l_opt, l_se0 = params.MUSCLE_TABLE[m]
         f = force[m]
         if f < 0:
-            raise ValueError(f"posture {posture!r} needs a pushing force in {m} ({f:.1f} N); no static start exists")
+            raise ArgumentError(f"posture {posture!r} needs a pushing force in {m} ({f:.1f} N); no static start exists")
         l_se = l_se0 * (1.0 + const.se_strain * math.sqrt(f / f_max))
         l_rel = (l_mtc[i[m]] - l_se) / l_opt
         f_ce = f - float(mus.pe_force(l_rel, l_opt, f_max, const.width, const.pe_slack, const.pe_stress))
         q = f_ce / (f_max * float(mus.force_length(l_rel, const.width)))
         if not const.q0 <= q < 1.0:
-            raise ValueError(f"static start of {m}: active state {q:.4f} needed, outside [{const.q0}, 1)")
+            raise ArgumentError(f"static start of {m}: active state {q:.4f} needed, outside [{const.q0}, 1)")
         stim0[m] = float(mus.gamma_from_active_state(q, l_rel, const))
         lce0[m] = float(l_rel)
     return stim0, lce0

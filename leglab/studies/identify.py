@@ -22,8 +22,8 @@ import numpy as np
 
 from leglab.jumpers import longjump
 from leglab.physics import params
-from leglab.sim.engine import SimulationDiverged
-from leglab.util.validate import keys, number
+from leglab.util.errors import InfeasibleTouchdown, SimulationDiverged
+from leglab.util.validate import ArgumentError, keys, number
 
 #: fitted outcomes of the thesis's optimum (ch. V Results): key, thesis value, precision (the residual's unit), source
 TARGETS = (
@@ -125,10 +125,15 @@ def residuals(values: Mapping[str, float], onsets: Mapping[str, float] | None = 
     """
     onsets = dict(params.THESIS_OPTIMUM_ONSETS) if onsets is None else onsets
     n = len(TARGETS) + 2
-    try:
+    try:  # a candidate outside the feasible touch-down region (its ranges, a posture that exists)
         td = touchdown_of(values)
-        r = longjump.simulate(onsets, touchdown=td, heel=HEEL, se_compliance=float(values.get("se_compliance", 1.0)))
-    except (ValueError, SimulationDiverged):
+        longjump.touchdown_posture(td)
+        jumper = longjump.LongJumper(touchdown=td, heel=HEEL, se_compliance=float(values.get("se_compliance", 1.0)))
+    except ArgumentError:
+        return np.full(n, 3 * MISSING), None
+    try:
+        r = longjump.simulate(onsets, jumper)
+    except (InfeasibleTouchdown, SimulationDiverged):
         return np.full(n, 3 * MISSING), None
     if r.distance is None:
         return np.full(n, 3 * MISSING), None

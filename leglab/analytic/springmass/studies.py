@@ -17,12 +17,7 @@ from leglab.util.validate import ArgumentError
 
 def _sweep_point(args):
     model, k, alpha, fixed = args
-    try:
-        r = simulate(model, k=k, alpha0_deg=alpha, **fixed)
-    except ArgumentError:
-        raise  # a bad argument is a bug here (sweep checked its grid), never a NaN point
-    except ValueError:
-        return (math.nan, math.nan, math.nan)
+    r = simulate(model, k=k, alpha0_deg=alpha, **fixed)  # sweep checked the grid: nothing to catch here
     if r.distance is None:
         return (math.nan, r.max_leg_shortening, math.nan)
     active = r.active_peak if model == "twomass" else r.peak_force
@@ -92,6 +87,8 @@ class _FitResidual:
         try:
             r = simulate("twomass", k=p["k"], eps=p["eps"], twomass=tm, rtol=self.rtol, atol=1e-9, n_samples=400,
                          **self.kw)
+        except ArgumentError:
+            raise  # the fit's bounds lie inside the model's ranges: a bad argument is a bug, never a residual
         except (ValueError, RuntimeError):
             return np.full(2 * self.t.size, 1e4)
         mx = np.interp(self.t, r.t, r.grf[:, 0], right=0.0)
