@@ -26,7 +26,7 @@ def squat():
                          takeoff_vy_m_s=r.takeoff_velocity[1], apex_height_m=r.apex_height,
                          peak_grf_y_N=r.peak_grf_y, peak_grf_y_time_s=r.peak_grf_y_time, initial_grf_y_N=r.grf[0, 1],
                          scipy_takeoff_time_s=ode.takeoff_time, scipy_apex_m=ode.apex_height)
-    res = squatjump_opt.optimize(max_evaluations=300, progress=False)
+    res = squatjump_opt.optimize(budget=300, progress=False)
     best, apex = res.best, res.value
     out["optimised"] = dict(apex_height_m=apex, onsets=best, evaluations=res.n_evaluations)
     return out

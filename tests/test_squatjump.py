@@ -152,8 +152,8 @@ def test_divergence_stops_with_message():
 def test_optimizer_improves_or_keeps_apex():
     onsets0 = {**REF["onsets"], "VAS": 0.05, "GLM": 0.06}
     base = squatjump.simulate(onsets0, stim0=REF["stim0"], lce0=REF["lce0"], stop_at_takeoff=True).apex_height
-    res = squatjump_opt.optimize(onsets0, stim0=REF["stim0"], lce0=REF["lce0"], max_evaluations=25,
-                                         progress=False)
+    jumper = squatjump.SquatJumper.make(stim0=REF["stim0"], lce0=REF["lce0"])
+    res = squatjump_opt.optimize(jumper, onsets0, budget=25, progress=False)
     best, apex = res.best, res.value
     assert res.n_evaluations == 25 and apex >= base
     again = squatjump.simulate(best, stim0=REF["stim0"], lce0=REF["lce0"], stop_at_takeoff=True).apex_height

@@ -8,37 +8,32 @@ import numpy as np
 from leglab.jumpers.squatjump import MUSCLES, SquatJumper, SquatJumpRun, check_onsets
 from leglab.optimization.search import OptimizationResult, maximize
 from leglab.physics import params
+from leglab.util.validate import ArgumentError
 
 
-def optimize(onsets0: Mapping[str, float] | None = None, *, variant: str = "casius2013", segments: int = 1,
-             posture: str = "A", stim0: Mapping[str, float] | None = None, lce0: Mapping[str, float] | None = None,
-             method: str = "nelder-mead", max_evaluations: int = 300, progress: bool = True,
-             timestep: float | None = None) -> OptimizationResult:
-    """Switch times that maximise the squat jump's apex height (VSB §8; Nelder-Mead, as the thesis did).
+def optimize(jumper: SquatJumper | None = None, start: Mapping[str, float] | None = None, *,
+             method: str = "nelder-mead", budget: int = 300, progress: bool = True) -> OptimizationResult:
+    """Switch times that maximise a squat jumper's apex height (VSB §8; Nelder-Mead, as the thesis did).
 
     Switch times are searched as |x| so they stay >= 0.
 
     Args:
-        onsets0: start (muscle -> s); None for the Casius reference switch times.
-        variant: muscle parameter variant (VSB §6).
-        segments: VSB segment set 1 or 2.
-        posture: initial posture ``"A"`` or ``"B"``.
-        stim0: muscle -> initial STIM; None for the static equilibrium.
-        lce0: muscle -> initial l_CE / l_CE,opt; None for the static equilibrium.
+        jumper: the squat jumper (:class:`~leglab.jumpers.squatjump.SquatJumper`); None for
+            ``SquatJumper.make()`` (Casius 2013 parameters, posture A, the static equilibrium).
+        start: the start (muscle -> s); None for the Casius reference switch times.
         method: ``"nelder-mead"`` or ``"cma"``.
-        max_evaluations: simulations allowed.
-        progress: show a progress bar.
-        timestep: RK4 step (s); None for the default.
+        budget: simulations allowed.
+        progress: show progress.
 
     Returns:
         An :class:`~leglab.optimization.search.OptimizationResult`: ``best`` the switch times (muscle -> s),
         ``value`` the apex height (m), ``n_evaluations``, ``history``.
     """
-    if onsets0 is None:
-        onsets0 = params.REFERENCE_INPUTS["casius2013"].onsets
-    onsets0 = check_onsets(onsets0, MUSCLES)
-    run = SquatJumpRun(SquatJumper.make(variant, segments, posture, stim0, lce0, t_end=0.6, timestep=timestep),
-                       onsets0)
+    jumper = SquatJumper.make() if jumper is None else jumper
+    if not isinstance(jumper, SquatJumper):
+        raise ArgumentError(f"optimize: jumper = {jumper!r} is not a SquatJumper")
+    start = check_onsets(params.REFERENCE_INPUTS["casius2013"].onsets if start is None else start, MUSCLES)
+    run = SquatJumpRun(jumper, start)
 
     def apex(x):
         run.set_onsets(dict(zip(MUSCLES, np.abs(np.asarray(x, float)).tolist())), checked=True)
@@ -46,8 +41,8 @@ def optimize(onsets0: Mapping[str, float] | None = None, *, variant: str = "casi
         h = run.run(stop_at_takeoff=True, fast=True).apex_height
         return -1.0 if h is None else h
 
-    x0 = np.array([onsets0[m] for m in MUSCLES])
-    res = maximize(apex, x0, method=method, max_evaluations=max_evaluations, initial_step=0.02, progress=progress,
+    x0 = np.array([start[m] for m in MUSCLES])
+    res = maximize(apex, x0, method=method, max_evaluations=budget, initial_step=0.02, progress=progress,
                    desc="squat jump onsets")
     res.best = dict(zip(MUSCLES, np.abs(res.x).tolist()))
     return res
