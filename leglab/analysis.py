@@ -124,21 +124,45 @@ def muscle_peaks(result: SimulationResult):
     return out
 
 
+#: net CE extension has begun when l_CE exceeds its touch-down length by this much (m): 0.1 mm, far above the
+#: integration error of l_CE and far below the 1.5-2 cm the fibres extend (ch. V Results, Fig. 6)
+CE_EXTENSION_THRESHOLD = 1e-4
+
+
+def ce_extension_onsets(result: SimulationResult, threshold: float = CE_EXTENSION_THRESHOLD) -> dict:
+    """{muscle: the first time (s) in contact its CE is longer than at touch-down by ``threshold``, or None}.
+
+    Ch. V Fig. 6: "In SOL, VAS and RF extension of the muscle fibres was delayed by about 20 - 30 ms"; the text adds
+    that VAS's fibres were shortening during the first 20 ms (Fig. 7 paragraph), so the delay is read as the time until
+    the fibres are longer than at touch-down (net extension), not until any lengthening velocity."""
+    mask, _ = contact_phase(result)
+    t = result.t[mask]
+    out = {}
+    for m, lce in result.lce.items():
+        k = np.flatnonzero(lce[mask] > lce[mask][0] + threshold)
+        out[m] = float(t[k[0]]) if k.size else None
+    return out
+
+
 def force_decomposition(result: SimulationResult, chain, ball_acceleration: bool = True):
     """Ch. V Fig. 4: vertical GRF recomputed from the simulated (phi, phi') with either
     only the muscle torques (M01 = 0 and ball acceleration 0: 'muscle') or only the ball torque and the
     ball acceleration (M12 = M23 = M34 = 0: 'no muscle'; without ``ball_acceleration`` the ball torque M01 alone).
+    The ball acceleration is MuJoCo's own (``result.coordinate_accelerations`` of ball_x, ball_z), not a numerical
+    derivative: with it the chain's inverse dynamics of all recorded forces gives back the recorded GRF to 1e-8 N
+    (tests/test_mechanics_definitions.py), where np.gradient of the ball velocity is up to kN off at the impact.
     Rigid model only.  Returns (t, F_muscle, F_no_muscle).
     """
     mask, _ = contact_phase(result)
+    if result.coordinate_accelerations is None:
+        raise ValueError("force_decomposition needs the recorded accelerations (coordinate_accelerations) of a "
+                         "MuJoCo long jump")
     t = result.t[mask]
     theta = result.joint_angles[mask]
     dtheta = result.joint_velocities[mask]
     torques = result.joint_torques[mask]
     ball_torque = result.ball_torque[mask]
-    acc = np.gradient(result.ball_velocity[mask], t, axis=0)
-    if not ball_acceleration:
-        acc = np.zeros_like(acc)
+    acc = result.coordinate_accelerations[mask, 0:2] if ball_acceleration else np.zeros((t.size, 2))
     f_mus, f_pas = np.empty(t.size), np.empty(t.size)
     for k in range(t.size):
         phi, dphi = np.cumsum(theta[k]), np.cumsum(dtheta[k])
@@ -156,20 +180,24 @@ def force_decomposition(result: SimulationResult, chain, ball_acceleration: bool
 HEEL_LOAD_THRESHOLD = 1.0
 
 
-def heel_load_interval(result: SimulationResult, threshold: float = HEEL_LOAD_THRESHOLD) -> list | None:
+def heel_load_intervals(result: SimulationResult, threshold: float = HEEL_LOAD_THRESHOLD) -> list:
     """When the heel carries load: M01 < -threshold, M01 the heel's external moment about the ball (thesis ch. V
-    Methods, Fig. 4), recorded as ``result.ball_torque`` by the long jumper.
+    Methods, Fig. 4), recorded as ``result.ball_torque`` by the long jumper.  The heel is a unilateral constraint
+    (ch. V Methods): it can lift off and strike again, so the answer is every loaded interval, not a first and last time.
 
     Args:
         result: a long-jump take-off.
         threshold: moment (N m) below which the heel counts as loaded.
 
     Returns:
-        [first, last] time (s) in contact with the heel loaded, or None if it never is.
+        [[start, end], ...] (s): the first and last loaded sample of each run of loaded samples in contact, in
+        time order; [] if the heel never carries load.
     """
     mask, _ = contact_phase(result)
-    loaded = result.t[mask][result.ball_torque[mask] < -threshold]
-    return [float(loaded[0]), float(loaded[-1])] if loaded.size else None
+    t = result.t[mask]
+    loaded = np.concatenate([[False], result.ball_torque[mask] < -threshold, [False]])
+    edges = np.flatnonzero(np.diff(loaded.astype(np.int8)))
+    return [[float(t[a]), float(t[b - 1])] for a, b in zip(edges[::2], edges[1::2])]
 
 
 def passive_fx_fy_ratio(result: SimulationResult):

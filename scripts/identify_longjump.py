@@ -5,6 +5,7 @@ touch-down, params.TOUCHDOWN, holds its result).  Fit 2: the same plus the SE co
 Both: the thesis's published stimulation, heel fixation, CMA-ES starts + Nelder-Mead on the scaled residuals.
 
 Usage: python scripts/identify_longjump.py [--evaluations 3000] [--starts 3] [--out docs/identification.json]
+Targets: identify.TARGETS (since issue 30 with Fig. 6's fibre-extension delays, identify.FIG6_TARGETS).
 """
 import argparse
 import json

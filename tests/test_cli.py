@@ -65,7 +65,8 @@ def test_jump_json_video_and_figure(tmp_path, capsys):
     assert 0 < out["knee_flexion_deg"] < 90 and 0 < out["ankle_flexion_deg"] < 90
     assert set(out["preactivation"]) == {"SOL", "GAS", "VAS", "RF", "GLM", "HAM"}
     assert all(0.0 <= v <= 1.0 for v in out["preactivation"].values())
-    assert out["heel_load_interval_s"] is None or 0 <= out["heel_load_interval_s"][0] <= out["heel_load_interval_s"][1]
+    starts_ends = [x for iv in out["heel_load_intervals_s"] for x in iv]
+    assert starts_ends == sorted(starts_ends) and all(0 <= x for x in starts_ends)
     assert out["passive_fx_fy_ratio"] > 0 and 0.0 < out["foot_dy_m"] < 0.2
     assert len(out["rc_active"]) == 2 and out["rc_active"][0] <= out["rc_active"][1]
     # leglab's stored optimum preactivates SOL right up to its feasibility limit (docs/discussion.md)

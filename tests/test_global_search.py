@@ -131,9 +131,12 @@ def test_thesis_onsets_are_the_thesis_procedure_start():
 
 def test_the_default_touchdown_is_the_identified_one():
     """The stored identification (docs/identification.json) is what params.TOUCHDOWN holds (rounded to 1e-3), and the
-    thesis's stimulation in the default model meets the targets the note calls met, within their precision."""
+    thesis's stimulation in the default model meets the targets the note calls met, within their precision.  Since
+    issue 30 the active peak must rise clearly above the trough before it (physics.grf.ACTIVE_PEAK_MIN_RISE): the
+    default's 3 % bump is no active peak, a documented miss (docs/discussion.md), so its residual is the missing one."""
     from pathlib import Path
 
+    from leglab.physics.grf import ACTIVE_PEAK_MIN_RISE
     from leglab.studies import identify
     doc = json.loads((Path(__file__).resolve().parent.parent / "docs" / "identification.json").read_text())
     fitted = doc["touchdown"]["values"]
@@ -141,11 +144,19 @@ def test_the_default_touchdown_is_the_identified_one():
         assert getattr(params.TOUCHDOWN, u.name) == pytest.approx(fitted[u.name], abs=5e-4), u.name
     r, out = identify.residuals({u.name: getattr(params.TOUCHDOWN, u.name) for u in identify.UNKNOWNS})
     res = dict(zip([k for k, *_ in identify.TARGETS] + ["ball_vx", "ball_vy"], r))
-    for key in ("contact_time_s", "passive_peak_N", "passive_peak_time_s", "active_peak_N", "knee_flexion_deg",
-                "ball_vx", "ball_vy"):
+    for key in ("distance_m", "contact_time_s", "passive_peak_N", "passive_peak_time_s", "knee_flexion_deg",
+                "ankle_flexion_deg", "RF_ce_onset_s", "ball_vy"):
         assert abs(res[key]) <= 1.0, (key, res[key])
-    assert res["k_act_N_per_m"] > 2.5 and res["stv"] > 2.5  # the documented misses: the leg stays too stiff
-    assert longjump.simulate(dict(params.THESIS_OPTIMUM_ONSETS)).distance == pytest.approx(out["distance_m"], abs=1e-12)
+    # the documented misses: the leg stays too stiff, SOL's fibres extend at once, VAS's a little early, the ball's
+    # forward speed is 0.34 m/s high, and the GRF has no clear active peak
+    assert res["k_act_N_per_m"] > 4.0 and res["stv"] > 3.0 and res["SOL_ce_onset_s"] < -4.0
+    assert 1.0 < abs(res["VAS_ce_onset_s"]) < 2.0 and 1.0 < res["ball_vx"] < 1.2
+    assert out["active_peak_N"] is None and res["active_peak_N"] == identify.MISSING
+    jump = longjump.simulate(dict(params.THESIS_OPTIMUM_ONSETS))
+    assert jump.distance == pytest.approx(out["distance_m"], abs=1e-12)
+    from leglab.physics.grf import grf_peaks
+    _, active = grf_peaks(jump.t, jump.grf[:, 1], jump.contact_time, passive_until=0.04)
+    assert 0.0 < active.rise < ACTIVE_PEAK_MIN_RISE
 
 
 def test_an_identification_that_does_not_converge_says_so():

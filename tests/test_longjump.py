@@ -59,12 +59,18 @@ def test_touchdown_state_matches_the_thesis_experiment():
     assert 180 - np.degrees(theta[2]) == pytest.approx(160.0)  # inner knee angle
     thesis_ball = np.array([3.96 * np.cos(np.radians(30.05)), -3.96 * np.sin(np.radians(30.05))])  # ch. II Tab. 1
     for td, tol in ((params.TOUCHDOWN_LEGLAB_0_2, 0.01), (params.TOUCHDOWN_LEGLAB_0_1, 1e-9),
-                    (params.TOUCHDOWN, 0.3)):  # derived rates / least kinetic energy / identified (precision 0.3)
+                    (params.TOUCHDOWN_LEGLAB_0_3, 0.3), (params.TOUCHDOWN, None)):
+        # derived rates / least kinetic energy / identified (precision 0.3 m/s) / re-identified with Fig. 6 (below)
         theta = longjump.touchdown_posture(td)
         phi = np.cumsum(theta)
         v_ball, dtheta = longjump.touchdown_velocities(td, theta)
         assert np.allclose(v_ball + chain.com_velocity(phi, np.cumsum(dtheta)), [9.0, -0.4], atol=1e-12)
-        assert np.all(np.abs(v_ball - thesis_ball) <= tol), (td, v_ball)
+        if tol is not None:
+            assert np.all(np.abs(v_ball - thesis_ball) <= tol), (td, v_ball)
+    # the re-identified default (Fig. 6's timings among the targets) trades the ball's forward speed: a documented
+    # miss of 1.15 precisions (0.34 m/s, docs/discussion.md); the vertical component stays within its precision
+    miss = v_ball - thesis_ball
+    assert 0.3 < miss[0] < 0.35 and abs(miss[1]) <= 0.3
 
 
 def test_takeoff_and_distance(jump):

@@ -47,8 +47,8 @@ def test_heel_pad_loads_in_the_passive_phase_and_releases_smoothly(padded):
     r = padded
     m01 = r.ball_torque
     assert np.all(m01 <= 0.0)  # the pad only pushes the heel up
-    interval = analysis.heel_load_interval(r)
-    assert interval is not None and interval[0] < 0.04 < interval[1]
+    intervals = analysis.heel_load_intervals(r)
+    assert intervals and intervals[0][0] < 0.04 < intervals[0][1]  # the pad carries the passive phase
     # continuous: between two 0.2 ms samples M01 changes by < 10 % of its peak while loading and < 3 % through
     # release (the fixation limit switches its whole peak, 465 N m, within one step: next test)
     steps = np.abs(np.diff(m01))

@@ -27,7 +27,7 @@ PUBLIC_API = {
     "leglab.analytic.threeseg": ["knee_critical_angle", "critical_nominal_angle", "asymmetric_working_range",
                                  "symmetric_bifurcation", "simulate"],
     "leglab.twins.planar": ["simulate", "twin", "PlanarTwin.__init__", "PlanarTwin.outcomes"],
-    "leglab.analysis": ["summary", "heel_load_interval", "contact_phase"],
+    "leglab.analysis": ["summary", "heel_load_intervals", "contact_phase"],
     "leglab.physics.grf": ["grf_peaks"],
     "leglab.physics.ballistics": ["jump_distance", "apex_height", "forward_distance"],
     "leglab.physics.takeoff": ["took_off", "crossing_weight", "crossing", "first_takeoff", "TakeoffDetector.push"],

@@ -138,7 +138,7 @@ def test_ch5_jump_claims_fail_on_a_wrong_result(jump_result):
     right = _verdicts(ch5.jump_claims(jump_result))
     wrong = _verdicts(ch5.jump_claims(dataclasses.replace(jump_result, grf=1.6 * jump_result.grf)))
     assert right["active peak"] == "reproduced" and wrong["active peak"] == "not reproduced"
-    assert right["SOL peak force"] == "reproduced"
+    assert right["VAS peak force"] == "reproduced"
     lce = {m: 1.3 * v for m, v in jump_result.lce.items()}   # fibres 30 % longer: above the optimum
     wrong = _verdicts(ch5.jump_claims(dataclasses.replace(jump_result, lce=lce)))
     assert right["VAS: largest ℓ_CE / ℓ_CE,OPT in contact"] == "reproduced"

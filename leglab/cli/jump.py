@@ -126,7 +126,7 @@ def _summary(args, result, jumper, stats) -> dict:
         "takeoff_angle_deg": result.takeoff_angle_deg, "takeoff_speed_m_s": result.takeoff_speed,
         **{k: stats[k] for k in ("passive_peak_N", "passive_peak_time_s", "active_peak_N", "active_peak_time_s",
                                  "k_act_N_per_m", "stv", "ankle_flexion_deg", "knee_flexion_deg")},
-        "preactivation": result.preactivation, "heel_load_interval_s": analysis.heel_load_interval(result),
+        "preactivation": result.preactivation, "heel_load_intervals_s": analysis.heel_load_intervals(result),
         "passive_fx_fy_ratio": analysis.passive_fx_fy_ratio(result),
         "foot_dy_m": analysis.foot_vertical_displacement(result), "rc_active": stats.get("rc_active_range"),
         "optimum_on_bound": on_bound, "heel": args.heel, "touchdown_velocities": args.touchdown_velocities,
@@ -165,9 +165,8 @@ def _print(args, result, stats, summary) -> None:
     if stats["k_act_N_per_m"] is not None:
         print(f"  k_ACT, STV      {stats['k_act_N_per_m'] / 1e3:7.1f} kN/m, {stats['stv'] * 100:.1f} %")
     print(f"  knee, ankle     {stats['knee_flexion_deg']:7.1f} deg, {stats['ankle_flexion_deg']:.1f} deg flexion")
-    heel_iv = summary["heel_load_interval_s"]
-    print("  heel loaded     " + ("  never" if heel_iv is None else
-                                  f"{heel_iv[0] * 1e3:7.1f} to {heel_iv[1] * 1e3:.1f} ms"))
+    heel_iv = summary["heel_load_intervals_s"]
+    print("  heel loaded     " + (", ".join(f"{a * 1e3:.1f} to {b * 1e3:.1f} ms" for a, b in heel_iv) or "  never"))
     pre = {m: n for m, n in summary["preactivation"].items() if n > 0}
     print("  preactivation   " + (", ".join(f"{m} {n:.3f}" for m, n in pre.items()) or "none"))
     for line in summary["optimum_on_bound"]:

@@ -249,23 +249,34 @@ class TouchDown:
     v0y: float = -0.4             # m/s, small downward velocity (ch. IV Fig. 2)
     alpha0_deg: float = 61.0      # angle of attack, leg (ball -> COM) to the ground (ch. V Results)
     knee_deg: float = 160.0       # inner knee angle (ch. V Results)
-    # phi_1: "almost flat" (ch. III Discussion), identified: 4.5 deg from flat (flat = 180 - SOLE_ANGLE_DEG)
-    foot_deg: float = 149.727
+    # phi_1: "almost flat" (ch. III Discussion), identified: 4.8 deg from flat (flat = 180 - SOLE_ANGLE_DEG)
+    foot_deg: float = 149.453436
     trunk_deg: float = 90.0       # HATL orientation phi_4 (upright; choice, docs/provenance.md)
     foot_speed: float = 3.96      # m/s, ball velocity at touch-down: ch. II Tab. 1, video of the foot
     foot_dir_deg: float = 30.05   # deg below horizontal, ch. II Tab. 1
     # segment angular velocities (rad/s), identified so that the thesis's published stimulation reproduces its
-    # reported outcomes with the ball velocity it measured (scripts/identify_longjump.py, docs/identification.json,
-    # docs/provenance.md "touch-down angular velocities"); values rounded to 1e-3
-    omega_foot: float = 10.517    # heel side falling (ball-first, then heel: Hatze 1981a)
-    omega_shank: float = -13.324  # forward rotation over the ball
-    omega_thigh: float = -2.891   # backward sweep of the thigh ("active landing", Koh & Hay 1990)
-    omega_trunk: float = -0.774   # HATL (trunk, arms, swing leg)
+    # reported outcomes, Fig. 6's fibre timings included since issue 30, with the ball velocity it measured
+    # (scripts/identify_longjump.py, docs/identification.json, docs/provenance.md "touch-down angular velocities");
+    # values rounded to 1e-6 (at 1e-3 VAS's fibre-extension onset, a threshold crossing, moves from 17.6 to 2.8 ms);
+    # leglab 0.3's identification is TOUCHDOWN_LEGLAB_0_3
+    omega_foot: float = 13.426267  # heel side falling (ball-first, then heel: Hatze 1981a)
+    omega_shank: float = -9.792673 # forward rotation over the ball
+    omega_thigh: float = -7.214894 # backward sweep of the thigh ("active landing", Koh & Hay 1990)
+    omega_trunk: float = 0.159242  # HATL (trunk, arms, swing leg)
     velocities: str = "segments"
     fibres: str = "steady"        # CE velocity at touch-down = MTC velocity (choice, docs/provenance.md)
 
 
 TOUCHDOWN = TouchDown()
+#: the second identification (touch-down and SE compliance, scripts/identify_longjump.py fit 2, docs/identification.json
+#: "touchdown_and_se"): an option, not the default, because Tab. 1 prints the SE; use with ``se_compliance=SE_FIT2``
+TOUCHDOWN_FIT2 = TouchDown(foot_deg=151.977197, omega_foot=15.689, omega_shank=-10.18927, omega_thigh=-8.096806,
+                           omega_trunk=0.938957)
+SE_FIT2 = 2.027865
+#: leglab 0.3's identified touch-down (issue 20; docs/identification.json before issue 30): the default before the
+#: re-identification with Fig. 6's timings as targets and the active peak as a clear peak (identify.LEGLAB_0_3_TARGETS)
+TOUCHDOWN_LEGLAB_0_3 = TouchDown(foot_deg=149.727, omega_foot=10.517, omega_shank=-13.324, omega_thigh=-2.891,
+                                 omega_trunk=-0.774)
 #: leglab 0.2's touch-down: segment rates derived from the thesis's foot and distal-mass velocities, foot flat
 TOUCHDOWN_LEGLAB_0_2 = TouchDown(foot_deg=180.0 - SOLE_ANGLE_DEG, omega_foot=10.52, omega_shank=-7.39,
                                  omega_thigh=-6.99, omega_trunk=-3.89)

@@ -39,6 +39,17 @@ TARGETS = (
     ("knee_flexion_deg", 25.0, 5.0, "ch. V Results: knee flexion 25 deg"),
     ("ankle_flexion_deg", 30.0, 5.0, "ch. V Results: ankle flexion 30 deg"),
 )
+#: Fig. 6's timings, targets since issue 30 (before, scorecard claims only): the cause-isolation study
+#: (leglab.studies.mechanics, docs/mechanics.md) shows they carry information on the touch-down rates (omega_shank x 0.5
+#: delays RF's fibre extension from 0.4 to 35 ms) and that no touch-down fibre state moves them
+FIG6_TARGETS = (
+    ("SOL_ce_onset_s", 0.025, 0.005, "ch. V Fig. 6: SOL fibre extension delayed by about 20-30 ms"),
+    ("VAS_ce_onset_s", 0.025, 0.005, "ch. V Fig. 6: VAS fibre extension delayed by about 20-30 ms"),
+    ("RF_ce_onset_s", 0.025, 0.005, "ch. V Fig. 6: RF fibre extension delayed by about 20-30 ms"),
+)
+#: leglab 0.3's targets (issue 20), kept to reproduce its identification (``identify(targets=LEGLAB_0_3_TARGETS)``)
+LEGLAB_0_3_TARGETS = TARGETS
+TARGETS = TARGETS + FIG6_TARGETS
 #: the thesis's measured ball velocity at touch-down (ch. II Tab. 1: 3.96 m/s at 30.05 deg downward); precision
 #: 0.3 m/s per component (a video estimate; leglab's choice, docs/provenance.md)
 BALL_VELOCITY = (3.96 * math.cos(math.radians(30.05)), -3.96 * math.sin(math.radians(30.05)))
@@ -102,6 +113,7 @@ def outcomes(result) -> dict:
     out |= {"sol_peak_rel": mp["SOL"]["time_rel"], "vas_peak_rel": mp["VAS"]["time_rel"],
             "sol_peak_fmax": mp["SOL"]["force_N"] / f_sol, "vas_peak_fmax": mp["VAS"]["force_N"] / f_vas,
             "rc_active_min": None if rc is None else rc[0], "rc_active_max": None if rc is None else rc[1]}
+    out |= {f"{m}_ce_onset_s": t for m, t in analysis.ce_extension_onsets(result).items() if m in ("SOL", "VAS", "RF")}
     return out
 
 
@@ -116,15 +128,17 @@ def ball_velocity(td: params.TouchDown) -> np.ndarray:
     return np.asarray(v_ball, float)
 
 
-def residuals(values: Mapping[str, float], onsets: Mapping[str, float] | None = None) -> tuple:
-    """Scaled residuals (model - thesis) / precision of one parameter set, and the outcomes.
+def residuals(values: Mapping[str, float], onsets: Mapping[str, float] | None = None,
+              targets: Sequence[tuple] = TARGETS) -> tuple:
+    """Scaled residuals (model - thesis) / precision of one parameter set, and the outcomes (``targets``:
+    :data:`TARGETS`, or with :data:`FIG6_TARGETS` appended).
 
     Returns:
         (residual vector in the order of :data:`TARGETS` then the two ball-velocity components, outcomes dict
         or None where the jump failed).
     """
     onsets = dict(params.THESIS_OPTIMUM_ONSETS) if onsets is None else onsets
-    n = len(TARGETS) + 2
+    n = len(targets) + 2
     try:  # a candidate outside the feasible touch-down region (its ranges, a posture that exists)
         td = touchdown_of(values)
         longjump.touchdown_posture(td)
@@ -139,7 +153,7 @@ def residuals(values: Mapping[str, float], onsets: Mapping[str, float] | None = 
         return np.full(n, 3 * MISSING), None
     out = outcomes(r)
     res = [MISSING if out[k] is None else (max(out[k] - v, 0.0) if k in ONE_SIDED else out[k] - v) / p
-           for k, v, p, _ in TARGETS]
+           for k, v, p, _ in targets]
     res += list((ball_velocity(td) - np.array(BALL_VELOCITY)) / BALL_VELOCITY_PRECISION)
     return np.array(res, float), out
 
@@ -147,15 +161,15 @@ def residuals(values: Mapping[str, float], onsets: Mapping[str, float] | None = 
 class _Cost:
     """-(sum of squared scaled residuals) of a point in box-width units (for the maximiser); picklable."""
 
-    def __init__(self, unknowns, onsets):
-        self.unknowns, self.onsets = unknowns, onsets
+    def __init__(self, unknowns, onsets, targets=TARGETS):
+        self.unknowns, self.onsets, self.targets = unknowns, onsets, targets
 
     def values(self, y):
         y = np.clip(np.asarray(y, float), 0.0, 1.0)
         return {u.name: u.lo + (u.hi - u.lo) * v for u, v in zip(self.unknowns, y)}
 
     def __call__(self, y):
-        return -float(np.sum(residuals(self.values(y), self.onsets)[0] ** 2))
+        return -float(np.sum(residuals(self.values(y), self.onsets, self.targets)[0] ** 2))
 
 
 @dataclass
@@ -180,7 +194,8 @@ class Identification:
 
 def identify(*, se: bool = False, onsets: Mapping[str, float] | None = None, max_evaluations: int = 1500,
              seed: int = 0, n_starts: int = 2, progress: bool = True, start: Mapping[str, float] | None = None,
-             bounds: Mapping[str, Sequence[float]] | None = None) -> Identification:
+             bounds: Mapping[str, Sequence[float]] | None = None,
+             targets: Sequence[tuple] | None = None) -> Identification:
     """Fit the touch-down unknowns (and with ``se`` the SE compliance) so that the thesis's stimulation reproduces
     the thesis's outcomes: CMA-ES starts + Nelder-Mead polish on the summed squared scaled residuals.
 
@@ -193,6 +208,7 @@ def identify(*, se: bool = False, onsets: Mapping[str, float] | None = None, max
         progress: show a progress bar.
         start: a first start point (unknown -> value); None for the defaults.
         bounds: unknown -> (lo, hi) replacing :data:`UNKNOWNS`' ranges.
+        targets: the fitted outcomes; None for :data:`TARGETS` (leglab 0.3's: :data:`LEGLAB_0_3_TARGETS`).
 
     Returns:
         An :class:`Identification`; ``converged`` is False (with the residuals beyond one precision in
@@ -215,7 +231,8 @@ def identify(*, se: bool = False, onsets: Mapping[str, float] | None = None, max
         unknowns = new
     n_starts = number("n_starts", n_starts, 1, 100, integer=True)
     max_evaluations = number("max_evaluations", max_evaluations, MIN_PER_START * n_starts, None, integer=True)
-    cost = _Cost(unknowns, dict(params.THESIS_OPTIMUM_ONSETS) if onsets is None else dict(onsets))
+    targets = TARGETS if targets is None else tuple(targets)
+    cost = _Cost(unknowns, dict(params.THESIS_OPTIMUM_ONSETS) if onsets is None else dict(onsets), targets)
     first = start or {u.name: u.default for u in unknowns}
     y0 = np.array([(min(max(first.get(u.name, u.default), u.lo), u.hi) - u.lo) / (u.hi - u.lo) for u in unknowns])
     rng = np.random.default_rng(seed)
@@ -225,8 +242,8 @@ def identify(*, se: bool = False, onsets: Mapping[str, float] | None = None, max
                      polish_evaluations=per // 5, sigma0=0.15, seed=seed, progress=progress,
                      desc="identify the long jumper", starts=starts)
     values = cost.values(res.x)
-    r, out = residuals(values, cost.onsets)
-    labels = [k for k, *_ in TARGETS] + ["ball_vx", "ball_vy"]
+    r, out = residuals(values, cost.onsets, targets)
+    labels = [k for k, *_ in targets] + ["ball_vx", "ball_vy"]
     sens = sensitivity(cost, res.x, labels)
     converged = bool(np.all(np.abs(r) <= 1.0))
     msg = ("every target within its precision" if converged else
@@ -248,14 +265,14 @@ def sensitivity(cost: _Cost, y: np.ndarray, labels: Sequence[str], step: float =
         "pinned": {unknown: column norm}, "one_sided": [...], "failed": [...]}`` -- a small column norm means the
         targets hardly pin that unknown down.
     """
-    r0, _ = residuals(cost.values(y), cost.onsets)
+    r0, _ = residuals(cost.values(y), cost.onsets, cost.targets)
     jac, one_sided, failed = {}, [], []
     for i, u in enumerate(cost.unknowns):
         pts = []
         for sgn in (1.0, -1.0):
             z = y.copy()
             z[i] = min(1.0, max(0.0, y[i] + sgn * step))
-            r, out = residuals(cost.values(z), cost.onsets)
+            r, out = residuals(cost.values(z), cost.onsets, cost.targets)
             if out is not None and z[i] != y[i]:
                 pts.append((z[i], r))
         if len(pts) == 2:

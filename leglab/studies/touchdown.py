@@ -26,11 +26,11 @@ RATE_FIELDS = {"segments": ("omega_foot", "omega_shank", "omega_thigh", "omega_t
 def jump_metrics(result) -> dict:
     """Distance, contact time, k_ACT, STV, passive peak, heel load and joint flexion of one jump (SI units)."""
     s = analysis.summary(result)
-    heel = analysis.heel_load_interval(result)
+    heel = analysis.heel_load_intervals(result)
     mask, _ = analysis.contact_phase(result)
     return dict(distance_m=result.distance, contact_time_s=result.contact_time, k_act_N_per_m=s["k_act_N_per_m"],
                 stv=s["stv"], passive_peak_N=s["passive_peak_N"], passive_peak_time_s=s["passive_peak_time_s"],
-                active_peak_N=s["active_peak_N"], heel_load_interval_s=heel,
+                active_peak_N=s["active_peak_N"], heel_load_intervals_s=heel,
                 heel_moment_min_Nm=float(np.min(result.ball_torque[mask])),
                 knee_flexion_deg=s["knee_flexion_deg"], ankle_flexion_deg=s["ankle_flexion_deg"])
 
@@ -96,8 +96,7 @@ def markdown_table(rows) -> str:
             lines.append(f"| {r['case']} | failed: {r.get('error', '')} | | | | | | |")
             continue
         pp = "none" if m["passive_peak_N"] is None else f"{m['passive_peak_N'] / 1e3:.2f} at {m['passive_peak_time_s'] * 1e3:.1f}"
-        heel_iv = m["heel_load_interval_s"]
-        heel = "never" if heel_iv is None else "{:.0f}-{:.0f}".format(*np.multiply(heel_iv, 1e3))
+        heel = ", ".join(f"{a * 1e3:.1f}-{b * 1e3:.1f}" for a, b in m["heel_load_intervals_s"]) or "never"
         k = "–" if m["k_act_N_per_m"] is None else f"{m['k_act_N_per_m'] / 1e3:.1f}"
         stv = "–" if m["stv"] is None else f"{m['stv'] * 100:.1f}"
         lines.append(f"| {r['case']} | {m['distance_m']:.3f} | {m['contact_time_s'] * 1e3:.1f} | {k} | {stv} | {pp} | "

@@ -291,11 +291,12 @@ def _simulate_twomass(k, alpha0_deg, v0, v0y, m, r0, eps, tm, rtol, atol, t_max,
 
 
 def passive_momentum_share(result: SimulationResult) -> float | None:
-    """Share of the vertical impulse delivered before the minimum between passive and active peak."""
+    """Share of the vertical impulse delivered before the minimum between passive and active peak (None without two
+    peaks: no passive peak, or no active peak that rises clearly above the trough, :func:`leglab.physics.grf.grf_peaks`)."""
     t, fy = result.t, result.grf[:, 1]
     t_c = result.contact_time
     passive, active = grf_peaks(t, fy, t_c)
-    if passive.time is None:
+    if passive.time is None or active.time is None:
         return None
     sel = (t >= passive.time) & (t <= active.time)
     t_min = t[sel][np.argmin(fy[sel])]

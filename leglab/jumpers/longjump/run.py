@@ -302,7 +302,7 @@ def simulate(onsets: Mapping[str, float] | None = None, jumper: LongJumper | Non
     Example:
         >>> r = simulate()                  # doctest: +SKIP
         >>> round(r.distance, 3)            # doctest: +SKIP
-        6.049
+        6.195
     """
     jumper = (LongJumper() if jumper is None else jumper).with_(**fields)
     onsets = stored_optimum(jumper.wobbling) if onsets is None else check_longjump_onsets(onsets)

@@ -57,10 +57,11 @@ def longjump_analysis_figure(result, path):
         ax[2, 0].text(0.5, 0.5, "Fig. 4: rigid model only", ha="center", va="center", transform=ax[2, 0].transAxes)
     ax[2, 0].set_xlabel("time (ms)"), ax[2, 0].set_ylabel("F_Y (kN)")
     ax[2, 1].plot(t, result.ball_torque[mask], "C3")
-    heel = analysis.heel_load_interval(result)
-    if heel is not None:
-        ax[2, 1].axvspan(heel[0] * 1e3, heel[1] * 1e3, color="C3", alpha=0.12, lw=0)
-        ax[2, 1].set_title(f"heel moment M01: loaded {heel[0] * 1e3:.0f}-{heel[1] * 1e3:.0f} ms")
+    heel = analysis.heel_load_intervals(result)
+    for a, b in heel:
+        ax[2, 1].axvspan(a * 1e3, b * 1e3, color="C3", alpha=0.12, lw=0)
+    if heel:
+        ax[2, 1].set_title("heel moment M01: loaded " + ", ".join(f"{a * 1e3:.1f}-{b * 1e3:.1f}" for a, b in heel) + " ms")
     else:
         ax[2, 1].set_title("heel moment M01: never loaded")
     ax[2, 1].set_xlabel("time (ms)"), ax[2, 1].set_ylabel("M01 (N m)")

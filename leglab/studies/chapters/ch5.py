@@ -33,25 +33,29 @@ _STIFF = ("the default's stimulation is the global optimum of the identified mod
 # the claim in the same model (the report prints that run's value beside each miss)
 _OPT = "the stimulation: the thesis's own stimulation reproduces it in this model"
 _MODEL = "the model: the thesis's own stimulation misses it too in this model (cause not isolated further)"
+#: Fig. 6's fibre-extension onsets are identification targets since issue 30 (leglab.studies.identify.FIG6_TARGETS)
+_CE_ONSET = {"SOL": _MODEL.replace(" (cause not isolated further)", "") + ": SOL's fibres extend from 0.2 ms in every "
+             "touch-down state and fibre reading tried (docs/mechanics.md)",
+             "VAS": _MODEL + "; a fitted target (the identification reaches 17.6 ms, a threshold crossing)",
+             "RF": _OPT + "; a fitted target"}
 
 #: Thesis ch. V claims on the default (rigid) long jumper: (key of :func:`jump_values`, stated value, label, unit,
 #: source, measured cause of a miss ("" where leglab reproduces it)).  tests/test_longjump.py asserts each (misses
 #: as strict xfails, so that a fix shows).
 JUMP_TARGETS = (
     ("distance_m", printed("5.72"), "jump distance", "m", "ch. V Fig. 2",
-     "the global optimum jumps farther (6.05 m, 23 of 24 starts within 1 mm); the thesis's own stimulation gives "
-     "5.52 m in this model (docs/discussion.md)"),
-    ("contact_time_ms", about(115.0, "about 115 ms"), "contact time", "ms", "ch. V Results", ""),
+     "the global optimum of the identified model jumps farther (docs/discussion.md, docs/verdict.json)"),
+    ("contact_time_ms", about(115.0, "about 115 ms"), "contact time", "ms", "ch. V Results", _OPT),
     ("passive_peak_kN", span(4.0, 8.0, "4000–8000 N, described precisely"), "passive peak (largest local maximum "
-     "in the first half of contact)", "kN", "ch. V Results", _STIFF + " (9.5 kN); the thesis's stimulation gives 5.5 kN"),
+     "in the first half of contact)", "kN", "ch. V Results", _STIFF),
     ("passive_peak_ms", below(40.0, "within the first 30–40 ms"), "passive peak time", "ms", "ch. V Results", ""),
     ("active_peak_kN", span(2.5, 4.5, "2500–4500 N"), "active peak", "kN", "ch. V Results", ""),
     ("active_peak_rel", below(0.5, "somewhat earlier than the measured half contact time"), "active peak time / t_C",
      "", "ch. V Results", ""),
     ("k_act_kN_per_m", printed("17.8"), "active leg stiffness k_ACT", "kN/m", "ch. V Fig. 3",
-     _STIFF + "; the thesis's stimulation gives 28.9 kN/m"),
+     _STIFF),
     ("stv_percent", printed("15.4"), "stiffness variation STV", "%", "ch. V Fig. 3",
-     _STIFF + "; the thesis's stimulation gives 31 %, the identified aponeurosis compliance 16.1 %"),
+     _STIFF + "; the identified aponeurosis compliance lowers it (docs/discussion.md)"),
     ("knee_flexion_deg", printed("25"), "knee flexion", "°", "ch. V Results", _STIFF),
     ("ankle_flexion_deg", printed("30"), "ankle flexion", "°", "ch. V Results", _STIFF),
     ("pre_VAS", printed("32"), "preactivation N_PREACT of VAS", "%", "ch. V Results", _STIFF),
@@ -63,13 +67,13 @@ JUMP_TARGETS = (
     ("stim_HAM", exact(0.0, 1e-9, "dropped out (0)"), "largest stimulation of HAM during stance", "",
      "ch. V Results", "the optimum preactivates HAM (docs/discussion.md)"),
     ("pre_ratio_VAS_SOL", about(1.5, "about 50 % higher"), "preactivation VAS / SOL", "", "ch. V Discussion",
-     _STIFF + " (VAS near its bound, SOL not)"),
+     _STIFF),
     ("pre_RF_minus_GLM", below(0.0, "RF slightly less preactivated than GLM"), "preactivation RF − GLM", "%",
      "ch. V Discussion", _STIFF + " (RF highest)"),
-    ("SOL_peak_N", about(7000.0, "almost 7000 N"), "SOL peak force", "N", "ch. V Results", ""),
+    ("SOL_peak_N", about(7000.0, "almost 7000 N"), "SOL peak force", "N", "ch. V Results", _OPT),
     ("VAS_peak_N", about(7000.0, "almost 7000 N"), "VAS peak force", "N", "ch. V Results", ""),
     ("SOL_peak_fmax", printed("1.3"), "SOL peak force / F_MAX", "", "ch. V Results", _OPT),
-    ("VAS_peak_fmax", printed("1.2"), "VAS peak force / F_MAX", "", "ch. V Results", ""),
+    ("VAS_peak_fmax", printed("1.2"), "VAS peak force / F_MAX", "", "ch. V Results", _OPT),
     ("SOL_peak_rel", printed("0.47"), "SOL peak time / t_C", "", "ch. V Discussion", _MODEL),
     ("VAS_peak_rel", printed("0.43"), "VAS peak time / t_C", "", "ch. V Discussion", _MODEL),
     ("RF_peak_kN", printed("2.6"), "RF peak force", "kN", "ch. V Results", _OPT),
@@ -77,9 +81,9 @@ JUMP_TARGETS = (
     ("RF_peak_ms", printed("60"), "RF peak time", "ms", "ch. V Results", _MODEL),
     ("GLM_peak_N", about(1800.0, "about 1800 N"), "GLM early peak force", "N", "ch. V Results", _OPT),
     ("GLM_peak_fmax", about(0.55, "about 0.55 F_MAX"), "GLM peak force / F_MAX", "", "ch. V Results", _OPT),
-    ("GLM_peak_ms", about(35.0, "at about 35 ms"), "GLM peak time", "ms", "ch. V Results", ""),
+    ("GLM_peak_ms", about(35.0, "at about 35 ms"), "GLM peak time", "ms", "ch. V Results", _MODEL),
     ("GLM_vce_max", below(0.0, "shortening during the whole contact"), "GLM: largest CE lengthening velocity in "
-     "contact", "m/s", "ch. V Results, Fig. 6D", _OPT),
+     "contact", "m/s", "ch. V Results, Fig. 6D", _MODEL),
     *[(f"{m}_se_stretch_cm", span(0.4, 1.0, "about 0.4–1 cm"), f"{m}: largest SE stretch l_SE − L_SE,0", "cm",
        "ch. V Results, Fig. 6", "" if m == "VAS" else _MODEL) for m in ("SOL", "VAS", "RF")],
     *[(f"{m}_ce_elong_cm", span(1.5, 2.0, "about 1.5–2 cm"), f"{m}: largest CE elongation from touch-down", "cm",
@@ -87,31 +91,27 @@ JUMP_TARGETS = (
     *[(f"{m}_ce_delay_ms", span(20.0, 40.0, "20–40 ms"), f"{m}: CE maximum after the SE maximum (delay)", "ms",
        "ch. V Results, Fig. 6", _OPT if m == "SOL" else "") for m in ("SOL", "VAS", "RF")],
     *[(f"{m}_ce_onset_ms", span(20.0, 30.0, "about 20–30 ms"), f"{m}: fibre extension starts (ℓ_CE 0.1 mm "
-       "beyond its touch-down length)", "ms", "ch. V Fig. 6 caption", _MODEL + "; the preactivated fibres are "
-       "stretched by the impact from the first millisecond") for m in ("SOL", "VAS", "RF")],
+       "beyond its touch-down length)", "ms", "ch. V Fig. 6 caption", _CE_ONSET[m]) for m in ("SOL", "VAS", "RF")],
     *[(f"{m}_lce_max_rel", below(1.0, "below ℓ_CE,OPT"), f"{m}: largest ℓ_CE / ℓ_CE,OPT in contact", "",
        "ch. V Results", "") for m in ("SOL", "VAS", "RF", "GLM")],
     ("m01_share_percent", about(80.0, "about 80 %"), "Fig. 4: share of the passive peak from the ball torque M01 "
-     "(inverse dynamics, M12 = M23 = M34 = 0, ball at rest)", "%", "ch. V Results, Fig. 4", _MODEL),
+     "(inverse dynamics, M12 = M23 = M34 = 0, ball at rest)", "%", "ch. V Results, Fig. 4", ""),
     ("rc_min_active", above(0.4, "well above 0.4"), "Fig. 8: smallest R_C = c12 / c23 during 0.3–0.9 t_C", "",
      "ch. V Fig. 8", _MODEL),
-    ("rc_min_40_100", span(0.4, 0.8, "0.4–0.8"), "Fig. 8: smallest R_C during 40–100 ms", "", "ch. V Results", _OPT),
+    ("rc_min_40_100", span(0.4, 0.8, "0.4–0.8"), "Fig. 8: smallest R_C during 40–100 ms", "", "ch. V Results", _MODEL),
     ("rc_max_40_100", span(0.4, 0.8, "0.4–0.8"), "Fig. 8: largest R_C during 40–100 ms", "", "ch. V Results", ""),
     ("rc_max_10_30", below(0.4, "< 0.4"), "Fig. 8: largest R_C during 10–30 ms", "", "ch. V Results", _MODEL),
     ("c12_max_late", below(20.0, "less than 20 N m/deg"), "Fig. 8: largest ankle stiffness c12 after 40 ms "
      "(until 10 ms before take-off)", "N m/deg", "ch. V Results", ""),
     ("c23_max_late", below(20.0, "less than 20 N m/deg"), "Fig. 8: largest knee stiffness c23 after 40 ms", "N m/deg",
      "ch. V Results", _OPT),
-    ("foot_drop_cm", about(7.0, "Δy ≈ 7 cm"), "vertical displacement of the foot (ball)", "cm", "ch. V Discussion", ""),
+    ("foot_drop_cm", about(7.0, "Δy ≈ 7 cm"), "vertical displacement of the foot (ball)", "cm", "ch. V Discussion",
+     _OPT),
     ("q_VAS_0", printed("0.31"), "Fig. 7: VAS active state q at touch-down", "", "ch. V Results",
-     _STIFF + " (q = 1); the thesis's stimulation gives 0.324, outside the printed 0.31 ± 0.005"),
+     _STIFF + " (q = 1); the thesis's stimulation misses too: steady fibres are the nearest reading the text "
+     "supports, isometric ones give 0.46 (docs/discussion.md, touch-down fibre state)"),
     ("q_VAS_mid", about(1.0, "q ≈ 1 at midstance"), "Fig. 7: VAS active state q at t_C / 2", "", "ch. V Results", ""),
 )
-
-
-def _first(mask):
-    k = np.flatnonzero(mask)
-    return int(k[0]) if k.size else None
 
 
 def jump_values(r) -> dict:
@@ -127,6 +127,7 @@ def jump_values(r) -> dict:
     k_act, stv = analysis.active_stiffness(r)
     ank, knee = analysis.flexion(r)
     pre = {m: 100 * v for m, v in r.preactivation.items()}
+    onsets = analysis.ce_extension_onsets(r)
     v = dict(distance_m=r.distance, contact_time_ms=1e3 * t_c,
              passive_peak_kN=None if passive.value is None else passive.value / 1e3,
              passive_peak_ms=None if passive.time is None else passive.time * 1e3,
@@ -145,12 +146,11 @@ def jump_values(r) -> dict:
         lce, lse = r.lce[m][mask], r.lse[m][mask]
         vce = np.gradient(lce, t)
         k_ce, k_se = int(np.argmax(lce)), int(np.argmax(lse))
-        onset = _first(lce > lce[0] + 1e-4)   # net fibre extension begins (0.1 mm beyond the touch-down length)
         v.update({f"{m}_peak_N": float(f[k]), f"{m}_peak_kN": float(f[k]) / 1e3, f"{m}_peak_fmax": float(f[k]) / f_max,
                   f"{m}_peak_rel": float(t[k] / t_c), f"{m}_peak_ms": float(t[k] * 1e3),
                   f"{m}_vce_max": float(np.max(vce)), f"{m}_se_stretch_cm": 100 * float(np.max(lse) - l_se0),
                   f"{m}_ce_elong_cm": 100 * float(lce[k_ce] - lce[0]), f"{m}_ce_delay_ms": 1e3 * float(t[k_ce] - t[k_se]),
-                  f"{m}_ce_onset_ms": None if onset is None else 1e3 * float(t[onset]),
+                  f"{m}_ce_onset_ms": None if onsets[m] is None else 1e3 * onsets[m],
                   f"{m}_lce_max_rel": float(np.max(lce) / l_opt)})
     # Fig. 4: the ball torque's share of the passive peak (inverse dynamics of the rigid chain)
     v["m01_share_percent"] = None
