@@ -72,7 +72,8 @@ def main():
     thesis = dict(params.THESIS_OPTIMUM_ONSETS)
     runs = {"before": lj.simulate(thesis, lj.LongJumper(touchdown=params.TOUCHDOWN_LEGLAB_0_3)),
             "after": lj.simulate(thesis, lj.LongJumper())}
-    claims = {k: [c.to_dict() for c in ch5.jump_claims(r)] for k, r in runs.items()}
+    claims = {k: [c.to_dict() for c in ch5.jump_claims(r) + ch5.sensitivity_claims(ch5.vas_sensitivity(r))]
+              for k, r in runs.items()}
     models = [{k: v for k, v in c.items() if k != "result"} for c in s["models"]]
     doc = {"mujoco": mujoco.__version__, "definitions": s["definitions"], "models": models, "fibres": s["fibres"],
            "claims": claims, "counts": {k: {v: sum(c["verdict"] == v for c in cl) for v in

@@ -176,3 +176,15 @@ def test_the_one_way_heel_never_fixes_the_foot_again():
     assert foot.max() > limit + np.radians(1.0)
     held = longjump.simulate(dict(params.THESIS_OPTIMUM_ONSETS), jumper)
     assert held.joint_angles[:, 0].max() <= limit + np.radians(0.5)  # the default's limit holds (soft: < 0.5 deg)
+
+
+def test_the_stored_study_is_of_this_model(thesis_jump):
+    """docs/mechanics.json (scripts/mechanics_study.py) is the study of the current default: its reference case is
+    this jump, to the last digits (regenerate it when the model changes)."""
+    import json
+    from pathlib import Path
+    doc = json.loads((Path(__file__).resolve().parents[1] / "docs" / "mechanics.json").read_text())
+    ref = doc["models"][0]
+    assert ref["choice"] == "reference"
+    assert ref["outcomes"]["distance_m"] == pytest.approx(thesis_jump.distance, abs=1e-9)
+    assert ref["outcomes"]["k_act_kN_per_m"] == pytest.approx(analysis.active_stiffness(thesis_jump)[0] / 1e3, rel=1e-9)
