@@ -296,6 +296,23 @@ class SweepResult:
     minimal_stiffness: float
     best_alpha_per_k: np.ndarray
 
+    def edges(self, i: int | None = None, j: int | None = None) -> str:
+        """Where grid point (row ``i`` of k, column ``j`` of alpha0_deg) lies on the grid's edge, as text ("" if
+        inside); None for ``i`` and ``j``: the optimum's point.  A value taken at an edge depends on where the grid
+        stops, so the scorecard shows it as not comparable."""
+        if i is None and j is None:
+            i, j = np.unravel_index(np.nanargmax(self.distance), self.distance.shape)
+        out = []
+        if i is not None and self.k.size > 1 and i in (0, self.k.size - 1):
+            out.append(f"k = {self.k[i] / 1e3:g} kN/m ({'softest' if i == 0 else 'stiffest'} on the grid)")
+        if j is not None and self.alpha0_deg.size > 1 and j in (0, self.alpha0_deg.size - 1):
+            out.append(f"α0 = {self.alpha0_deg[j]:g}° ({'flattest' if j == 0 else 'steepest'} on the grid)")
+        return ", ".join(out)
+
+    def row_best_edge(self, i: int) -> str:
+        """:meth:`edges` of the best angle of attack in row ``i`` (its stiffness k[i])."""
+        return self.edges(j=int(np.nanargmax(self.distance[i])))
+
     def save(self, path) -> str:
         """Write the grids to one ``.npz``, atomically.  Returns the path as text."""
         arrays = {k: v for k, v in self.__dict__.items() if isinstance(v, np.ndarray)}

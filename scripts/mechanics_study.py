@@ -57,8 +57,12 @@ def cases_table(models) -> list:
 def claims_table(before, after) -> list:
     lines = ["| statement | thesis | band | before (leglab 0.3 touch-down) | after (default) |", "|---|---|---|---|---|"]
     for b, a in zip(before, after):
-        lines.append(f"| {a['claim']} | {a['thesis']} | {band_text(a)} | {fmt(b['value'])} ({b['verdict']}) | "
+        lines.append(f"| {a['claim']}{' (fitted)' if a['kind'] == 'fitted' else ''} | {a['thesis']} | "
+                     f"{band_text(a) if 'parts' not in a else 'every part'} | {fmt(b['value'])} ({b['verdict']}) | "
                      f"{fmt(a['value'])} ({a['verdict']}) |")
+        for pb, pa in zip(b.get("parts", ()), a.get("parts", ())):
+            lines.append(f"| ↳ {pa['claim']} | {pa['thesis']} | {band_text(pa)} | {fmt(pb['value'])} ({pb['verdict']}) "
+                         f"| {fmt(pa['value'])} ({pa['verdict']}) |")
     return lines
 
 
@@ -72,11 +76,11 @@ def main():
     thesis = dict(params.THESIS_OPTIMUM_ONSETS)
     runs = {"before": lj.simulate(thesis, lj.LongJumper(touchdown=params.TOUCHDOWN_LEGLAB_0_3)),
             "after": lj.simulate(thesis, lj.LongJumper())}
-    claims = {k: [c.to_dict() for c in ch5.jump_claims(r) + ch5.sensitivity_claims(ch5.vas_sensitivity(r))]
-              for k, r in runs.items()}
+    claims = {k: [c.to_dict() for c in ch5.jump_claims(r) + ch5.discussion_claims(r)
+                  + ch5.sensitivity_claims(ch5.vas_sensitivity(r))] for k, r in runs.items()}
     models = [{k: v for k, v in c.items() if k != "result"} for c in s["models"]]
     doc = {"mujoco": mujoco.__version__, "definitions": s["definitions"], "models": models, "fibres": s["fibres"],
-           "claims": claims, "counts": {k: {v: sum(c["verdict"] == v for c in cl) for v in
+           "claims": claims, "counts": {k: {v: sum(c["verdict"] == v and c["kind"] == "thesis" for c in cl) for v in
                                             ("reproduced", "close", "not reproduced", "not comparable")}
                                         for k, cl in claims.items()},
            "wall_time_s": round(time.time() - t0, 1)}
@@ -97,8 +101,9 @@ def main():
            "## Modelling choices (one jump each)", ""]
     md += cases_table(models)
     md += ["", "## The thesis's stimulation against every scored ch. V statement", "",
-           "Counts before: " + ", ".join(f"{k} {v}" for k, v in doc["counts"]["before"].items())
-           + "; after: " + ", ".join(f"{k} {v}" for k, v in doc["counts"]["after"].items()) + ".", ""]
+           "Counted statements (fitted values and self-checks apart) before: "
+           + ", ".join(f"{k} {v}" for k, v in doc["counts"]["before"].items()) + "; after: "
+           + ", ".join(f"{k} {v}" for k, v in doc["counts"]["after"].items()) + ".", ""]
     md += claims_table(claims["before"], claims["after"])
     io.write_text(args.out_md, "\n".join(md) + "\n")
     print("\n".join(md))

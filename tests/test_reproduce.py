@@ -52,7 +52,7 @@ def test_quick_report_has_every_figure_and_a_consistent_scorecard(report):
     assert by_name["Tab. 2: φ0,Crit for ν = 2.0"]["verdict"] == "reproduced"
     jd = by_name["jump distance"]  # the default model's stored global optimum, scored against the thesis's 5.72 m
     assert jd["value"] == pytest.approx(json.loads(longjump.optimum_file().read_text())["distance_m"], abs=1e-9)
-    assert by_name["Fig. 2 case: jump distance"]["kind"] == "calibrated"   # fitted: shown, never counted
+    assert by_name["Fig. 2 case: jump distance"]["kind"] == "fitted"   # calibrated: shown, never counted
     assert by_name["Fig. 2 case: jump distance"]["reason"]                 # its caveat is kept
 
 

@@ -43,7 +43,7 @@ def test_verdicts_close_only_for_two_sided_bands_and_strict_inequalities():
 
 
 def test_reasons_are_kept_on_reproduced_claims_and_kinds_are_checked():
-    c = Claim("x", printed("6.3"), 6.3, "m", "src", "calibrated to this value", kind="calibrated")
+    c = Claim("x", printed("6.3"), 6.3, "m", "src", "calibrated to this value", kind="fitted")
     assert c.verdict == "reproduced" and c.reason == "calibrated to this value"
     assert not c.counted and c.to_dict()["reason"] == "calibrated to this value"
     assert Claim("y", above(1.0), None, absent="not reproduced").verdict == "not reproduced"
@@ -53,7 +53,7 @@ def test_reasons_are_kept_on_reproduced_claims_and_kinds_are_checked():
 
 def test_counts_take_one_kind():
     claims = [Claim("a", printed("1"), 1.0), Claim("b", printed("1"), 3.0),
-              Claim("c", printed("1"), 1.0, kind="self"), Claim("d", printed("1"), 1.0, kind="calibrated")]
+              Claim("c", printed("1"), 1.0, kind="self"), Claim("d", printed("1"), 1.0, kind="fitted")]
     assert scoring.count(claims) == {"reproduced": 1, "close": 0, "not reproduced": 1, "not comparable": 0}
     assert scoring.count(claims, "self")["reproduced"] == 1
 
@@ -138,11 +138,58 @@ def test_ch5_jump_claims_fail_on_a_wrong_result(jump_result):
     right = _verdicts(ch5.jump_claims(jump_result))
     wrong = _verdicts(ch5.jump_claims(dataclasses.replace(jump_result, grf=1.6 * jump_result.grf)))
     assert right["active peak"] == "reproduced" and wrong["active peak"] == "not reproduced"
-    assert right["VAS peak force"] == "reproduced"
     lce = {m: 1.3 * v for m, v in jump_result.lce.items()}   # fibres 30 % longer: above the optimum
     wrong = _verdicts(ch5.jump_claims(dataclasses.replace(jump_result, lce=lce)))
-    assert right["VAS: largest ℓ_CE / ℓ_CE,OPT in contact"] == "reproduced"
-    assert wrong["VAS: largest ℓ_CE / ℓ_CE,OPT in contact"] == "not reproduced"
+    assert right["fibres below the optimal length"] == "reproduced"
+    assert wrong["fibres below the optimal length"] == "not reproduced"
+
+
+def test_a_composite_statement_holds_only_if_every_part_holds():
+    from leglab.studies.scoring import Claim, about, combined, composite, printed
+    good = Claim("a", printed("35"), 35.2, "ms")
+    close = Claim("b", printed("35"), 35.7, "ms")
+    bad = Claim("c", about(1800.0), 2500.0, "N")
+    none = Claim("d", printed("1.3"), None)
+    assert composite("s", "words", [good, good]).verdict == "reproduced"
+    assert composite("s", "words", [good, close]).verdict == "close"
+    assert composite("s", "words", [good, close, bad]).verdict == "not reproduced"
+    assert composite("s", "words", [good, none]).verdict == "not comparable"
+    c = composite("s", "the thesis's words", [good, bad])
+    assert c.value is None and c.to_dict()["thesis"] == "the thesis's words" and len(c.to_dict()["parts"]) == 2
+    assert combined(["reproduced"]) == "reproduced"
+    with pytest.raises(ValueError, match="no parts"):
+        composite("s", "words", [])
+
+
+def test_the_qualifier_binds_to_the_number_it_precedes():
+    """ch. V: "an early peak of about 1800 N (0.55 F_MAX) at 35 ms": about 1800 N, the 35 ms as printed."""
+    from leglab.studies.chapters import ch5
+    bands = {key: (st.lo, st.hi, st.form) for key, st, *_ in ch5.JUMP_TARGETS}
+    assert bands["GLM_peak_ms"] == (34.5, 35.5, "printed")
+    assert bands["GLM_peak_N"] == (pytest.approx(1620.0), pytest.approx(1980.0), "about")
+
+
+def test_each_ch5_statement_is_scored_once_and_the_fitted_values_are_the_identifications_targets():
+    from leglab.studies import identify
+    from leglab.studies.chapters import ch5
+    keys = [k for k, *_ in ch5.JUMP_TARGETS]
+    assert len(keys) == len(set(keys))
+    grouped = [k for st in ch5.STATEMENTS for k in st[3]]
+    assert len(grouped) == len(set(grouped)) and set(grouped) <= set(keys)
+    assert set(ch5.FITTED) == {k for k, *_ in identify.TARGETS}   # every target of the fit, and nothing else
+    assert set(ch5.FITTED.values()) <= set(keys)
+
+
+def test_fitted_ch5_claims_are_shown_with_their_residual_and_not_counted(jump_result):
+    from leglab.studies.chapters import ch5
+    from leglab.studies.scoring import count
+    claims = ch5.jump_claims(jump_result)
+    fitted = [c for c in claims if c.kind == "fitted"]
+    names = {c.claim for c in fitted}
+    assert {"contact time", "active leg stiffness and its variation", "knee and ankle flexion",
+            "fibre extension delayed in SOL, VAS, RF"} <= names
+    assert all("residual" in p.reason for c in fitted for p in (c.parts or [c]))
+    assert sum(count(claims).values()) == len(claims) - len(fitted)
 
 
 def test_ch5_sensitivity_self_check_fails_on_a_wrong_result(jump_result):
@@ -208,3 +255,38 @@ def test_ch4_design_claims_fail_on_a_wrong_leg():
     wrong = _verdicts(ch4.design_claims(alphas, "2.5°", sigma_max=60e3))   # weak fibres: the optimum steepens
     key = "Fig. 6A: optimal angle of attack at m_MTC = 4 kg"
     assert right[key] == "reproduced" and wrong[key] == "not reproduced"
+
+
+def _sweep(i_best, j_best, n=7):
+    from leglab.results import SweepResult
+    k, a = np.linspace(5e3, 40e3, n), np.linspace(30.0, 80.0, n)
+    kk, aa = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
+    dist = 7.0 - 0.01 * ((kk - i_best) ** 2 + (aa - j_best) ** 2)
+    i, j = np.unravel_index(np.nanargmax(dist), dist.shape)
+    best_k = np.nanmax(dist, axis=1)
+    return SweepResult("simple", a, k, dist, 0 * dist, 1e3 + 0 * dist, dict(k=k[i], alpha0_deg=a[j], distance=dist[i, j]),
+                       float(k[np.argmax(best_k >= 0.99 * dist[i, j])]), a[np.nanargmax(dist, axis=1)])
+
+
+def test_a_value_on_the_edge_of_its_grid_is_not_comparable():
+    """Every ch. II sweep claim that reads an optimum's position flags it when the optimum sits on the grid's edge
+    (the value then depends on where the grid stops), and only then; ch. IV's best angles the same way."""
+    from types import SimpleNamespace
+
+    from leglab.studies.chapters import ch2, ch4
+    from leglab.studies.scoring import Claim, printed
+    assert _sweep(3, 3).edges() == "" and "stiffest" in _sweep(6, 3).edges() and "flattest" in _sweep(3, 0).edges()
+    assert _sweep(6, 3).row_best_edge(2) == "" and "steepest" in _sweep(3, 6).row_best_edge(2)
+    tab = SimpleNamespace(inputs={"k": 14.6e3}, peak_force=2000.0, contact_time=0.1)
+    inside = {c.claim: c for c in ch2.sweep_claims(_sweep(3, 3), _sweep(2, 4), tab, tab, "")}
+    stiff = {c.claim: c for c in ch2.sweep_claims(_sweep(6, 3), _sweep(2, 4), tab, tab, "")}
+    flat = {c.claim: c for c in ch2.sweep_claims(_sweep(3, 3), _sweep(2, 0), tab, tab, "")}
+    const = next(k for k in inside if "nearly constant" in k)
+    low_k = next(k for k in inside if "shifts the optimum to a low stiffness" in k)
+    assert not inside[const].edge and "stiffest" in stiff[const].edge and stiff[const].verdict == "not comparable"
+    assert not inside[low_k].edge and "flattest" in flat[low_k].edge and flat[low_k].verdict == "not comparable"
+    assert all(not c.edge for c in inside.values())
+    grid = np.arange(55.0, 80.1, 2.5)
+    assert ch4.grid_edge(65.0, grid) == "" and "steepest" in ch4.grid_edge(80.0, grid) and ch4.grid_edge(None, grid) == ""
+    c = Claim("x", printed("70"), 70.0, "°", edge="α0 = 70° (steepest of the grid)")
+    assert c.verdict == "not comparable" and "grid's edge" in c.reason and c.to_dict()["edge"]

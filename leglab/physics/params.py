@@ -301,6 +301,8 @@ THESIS_OPTIMUM_ONSETS = MappingProxyType({"SOL": -0.23, "GAS": 1.0, "VAS": -0.32
 #: the angle of attack (deg) is ch. V Results' 61 degrees (ch. II gives no mean angle: a choice, docs/provenance.md)
 CH2_REFERENCE = MappingProxyType({"k": 14.6e3, "eps": 3.36e-3, "alpha0_deg": 61.0, "v0": 8.2, "mass": 75.0,
                                   "leg_length": 1.19})
+#: ch. II Tab. 1, the measured leg stiffness of the 30 jumps: mean, SD (N/m)
+CH2_TAB1_MEASURED_K = (16.2e3, 3.80e3)
 #: ch. II Tab. 1, the two-mass model's means: lam = r2 / r1, mu = m2 / m1, log10 of the coupling constant d, the
 #: swing mass's initial speed v2 (m/s) and direction alpha_v2 (deg below horizontal)
 CH2_TAB1_TWOMASS = MappingProxyType({"lam": 0.252, "mu": 0.269, "log10_d": 7.45, "v2": 5.31, "alpha_v2_deg": 32.7})

@@ -40,8 +40,15 @@ def header_lines(card: dict) -> list:
 
 
 def _rows(claims, quick):
-    return [[c["claim"], c["thesis"], _value(c), scoring.band_text(c), _verdict(c, quick), c["reason"], c["source"]]
-            for c in claims]
+    """One row per claim; a composite statement's parts follow it as indented rows (shown, not counted)."""
+    rows = []
+    for c in claims:
+        rows.append([c["claim"], c["thesis"], _value(c) if not c.get("parts") else f"{len(c['parts'])} parts",
+                     scoring.band_text(c) if not c.get("parts") else "every part", _verdict(c, quick), c["reason"],
+                     c["source"]])
+        rows += [["↳ " + p["claim"], p["thesis"], _value(p), scoring.band_text(p), _verdict(p, quick), p["reason"],
+                  p["source"]] for p in c.get("parts", ())]
+    return rows
 
 
 COLUMNS = ["claim", "thesis", "leglab", "band", "verdict", "reason / caveat", "source"]
@@ -118,7 +125,8 @@ def _html_table(header, rows, classes=None) -> str:
 
 
 def _claims_html(claims, quick) -> str:
-    return _html_table(COLUMNS, _rows(claims, quick), [c["verdict"].replace(" ", "-") for c in claims])
+    classes = [v.replace(" ", "-") for c in claims for v in [c["verdict"]] + [p["verdict"] for p in c.get("parts", ())]]
+    return _html_table(COLUMNS, _rows(claims, quick), classes)
 
 
 def index_html(card: dict) -> str:

@@ -11,9 +11,15 @@ A claim's band follows only from how the thesis states the value:
   given with the claim.
 
 Qualitative statements become a measured quantity with the threshold the words imply, written in the claim text.
+The qualifier binds to the number it precedes ("an early peak of about 1800 N ... at 35 ms": "about" 1800 N, the
+35 ms printed).  The unit is the statement: a thesis statement with several numbers is one composite claim
+(:func:`composite`) that holds only if every part holds; its parts are shown beneath it and are not counted.
 Verdicts: *reproduced* inside the band; *close* inside the band widened by half its width on each side (two-sided
 bands only: an inequality is met or not); *not reproduced* otherwise; *not comparable* where leglab has no value
-(long-jump claims count a missing value as *not reproduced*).
+(long-jump claims count a missing value as *not reproduced*), and where the value sits on the edge of the grid it
+was searched on (``edge``: it depends on where the grid stops) or where the statement holds in leglab's model by
+construction (``construction``: it cannot fail).  A capability leglab lacks is a claim without a value: not
+comparable (long-jump studies not run: not reproduced, the long-jump rule).
 
 Why 10 % for "about": the thesis says "about" of numbers rounded to one or two significant figures ("about 10 kN/m",
 "about 115 ms", "about 25 percent"); half a unit of the leading digit would give up to ±50 % ("about 10" → 5–15),
@@ -33,7 +39,8 @@ VERDICTS = ("reproduced", "close", "not reproduced", "not comparable")
 KINDS = {"thesis": "thesis claims (counted)",
          "foundation": "foundation checks (the muscle model against its published reference; not thesis claims)",
          "self": "self-checks (leglab against itself; not thesis claims)",
-         "calibrated": "calibrated values (fitted to the thesis; shown, never counted as reproduced)"}
+         "fitted": "fitted values (targets of a fit or a calibration to the thesis, with their residual; shown, never "
+                   "counted)"}
 RULE = ("printed number: ± half a unit of its last digit; x ± d: [x − d, x + d]; about/~/approximately/almost: "
         f"± {100 * ABOUT:g} %; a stated range: the range; an inequality: the inequality; an exact relation: ± the "
         "stated numerical tolerance. close: inside the band widened by half its width on each side (two-sided bands "
@@ -120,11 +127,30 @@ class Claim:
     figure: str = ""
     grid: str = ""
     absent: str = "not comparable"
+    parts: list = field(default_factory=list)
+    edge: str = ""
+    construction: str = ""
     verdict: str = field(default="", init=False)
 
     def __post_init__(self):
         if self.kind not in KINDS:
             raise ValueError(f"kind {self.kind!r} is unknown; expected one of {list(KINDS)}")
+        if self.construction:   # the statement holds in leglab's model by construction: it cannot fail, no verdict
+            self.value = None if self.value is None else float(self.value)
+            self.verdict = "not comparable"
+            self.reason = f"cannot fail in leglab's model: {self.construction}" + ("; " + self.reason if self.reason
+                                                                                   else "")
+            return
+        if self.edge:   # the value depends on where a grid stops: no verdict
+            self.value = None if self.value is None else float(self.value)
+            self.verdict = "not comparable"
+            self.reason = (f"the value sits on the grid's edge ({self.edge}): not comparable until the grid contains "
+                           "it" + ("; " + self.reason if self.reason else ""))
+            return
+        if self.parts:
+            self.value = None
+            self.verdict = combined([p.verdict for p in self.parts])
+            return
         if self.value is not None:
             self.value = float(self.value)
         self.verdict = verdict(self.value, self.stated.lo, self.stated.hi) if self.value is not None else self.absent
@@ -136,9 +162,40 @@ class Claim:
     def to_dict(self) -> dict:
         s = self.stated
         finite = (lambda x: x if math.isfinite(x) else None)
-        return {"claim": self.claim, "thesis": s.text, "form": s.form, "lo": finite(s.lo), "hi": finite(s.hi),
-                "value": self.value, "unit": self.unit, "verdict": self.verdict, "reason": self.reason,
-                "source": self.source, "kind": self.kind, "figure": self.figure, "grid": self.grid}
+        out = {"claim": self.claim, "thesis": s.text, "form": s.form, "lo": finite(s.lo), "hi": finite(s.hi),
+               "value": self.value, "unit": self.unit, "verdict": self.verdict, "reason": self.reason,
+               "source": self.source, "kind": self.kind, "figure": self.figure, "grid": self.grid, "edge": self.edge,
+               "construction": self.construction}
+        if self.parts:
+            out["parts"] = [p.to_dict() for p in self.parts]
+        return out
+
+
+def combined(verdicts) -> str:
+    """The verdict of a composite statement from its parts': reproduced only if every part is; not reproduced if any
+    part is not; else not comparable if a part has no value; else close."""
+    verdicts = list(verdicts)
+    if not verdicts:
+        raise ValueError("a composite claim needs at least one part")
+    if all(v == "reproduced" for v in verdicts):
+        return "reproduced"
+    if "not reproduced" in verdicts:
+        return "not reproduced"
+    return "not comparable" if "not comparable" in verdicts else "close"
+
+
+def composite(claim: str, words: str, parts: list, source: str = "", reason: str = "", kind: str = "thesis",
+              figure: str = "") -> Claim:
+    """One thesis statement with several numbers (``words``: the thesis's words it scores) as one claim over its
+    ``parts`` (claims of their own, shown beneath it, not counted).  The parts' reasons stay with the parts; the
+    statement's ``reason`` is the caveat of the whole (or the first failing part's cause)."""
+    if not parts:
+        raise ValueError(f"composite claim {claim!r} has no parts")
+    c = Claim(claim, Stated(words, math.nan, math.nan, "composite"), None, "", source, reason, kind=kind,
+              figure=figure or parts[0].figure, grid="; ".join(sorted({p.grid for p in parts if p.grid})), parts=parts)
+    if not c.reason and c.verdict != "reproduced":
+        c.reason = next((f"{p.claim}: {p.reason}" for p in parts if p.verdict == c.verdict and p.reason), "")
+    return c
 
 
 def band_text(c: dict) -> str:

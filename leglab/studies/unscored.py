@@ -17,53 +17,28 @@ NOT_SCORED = (
     ("ch2", "Fig. 8C", "model and measured c.g. positions", _EXP),
     ("ch2", "Results", "the predicted initial velocity of the distal mass is similar to the video-graphic leg "
      "velocity (Tab. 1)", _EXP),
-    ("ch2", "Results, Fig. 5G", "measured leg stiffnesses come fairly close to the predicted optimum", _EXP),
     ("ch2", "Fig. 5 caption", "jumpers with x_JUMP < 5 m and > 6 m placed by angle of attack and stiffness", _EXP),
-    ("ch2", "Discussion", "many strategies with different angles of attack reach up to 95 % of the maximum",
-     "no range of angles or stiffness is stated to measure 'many strategies' against"),
-    ("ch2", "Fig. 4B", "the simple model has no passive peak",
-     "cannot fail: a single linear spring on a point mass has one force maximum by construction"),
     ("ch2", "Discussion", "running leg stiffness 12–15 kN/m, leg shortening 14 cm (Farley and González)",
      "literature values for running, no model output"),
-    ("ch3", "Results 2, Fig. 2D", "a biarticular spring (c13 = 0.05 c23) aligns the solutions without moving the "
-     "bifurcation", "leglab's three-segment leg has no biarticular spring"),
     ("ch3", "Results 1.1, 3", "foci of types (1)–(3) attract the Q = 0 solutions",
      "qualitative description of the configuration space (shown in Figs. 2 and 3)"),
     ("ch3", "Results 4.2, Fig. 11C/D", "the more flexed joint is stiffened about in proportion to the angular "
      "difference", "'about proportional' gives no tolerance for a fit; the map is shown in Fig. 11"),
-    ("ch3", "Discussion", "a heel pad deformation of about 1 cm corresponds to full extension from a knee angle of "
-     "about 165°", "needs a heel-pad model in the three-segment leg, which leglab does not have"),
     ("ch3", "Discussion", "exponents above 2 would improve stability below 40° joint angles", "qualitative"),
     ("ch3", "Discussion", "the effective human foot length varies between 8 and 20 cm", "anatomy, no model output"),
     ("ch4", "Results, Fig. 2A", "the measured force curve starts 10 ms earlier than the simulated one", _EXP),
     ("ch4", "Results", "measured take-off angle 21° for the 6.9 m jump", _EXP),
     ("ch4", "Discussion", "the predicted angle of attack agrees with the experiment within about 5°", _EXP),
-    ("ch4", "Discussion", "a preactivation of 60 % (F_MAX 10 kN) does not reproduce the 7–8 kN first peak; full "
-     "preactivation does", "leglab's two-segment leg is fully activated from touch-down (no activation parameter)"),
     ("ch4", "Shortcomings", "the model jumps 9 % shorter and 7° flatter than measured",
      "the 6.3 m is calibrated (the moment arm) and the 6.9 m / 21° are measured: " + _EXP),
-    ("ch4", "Results, Fig. 6", "at R_A > 140 and α < 65° slightly higher distances", "'slightly' has no measure; "
-     "the R_A dependence is shown in Fig. 6"),
     ("ch4", "Fig. 8", "the chosen angle of attack against distance in 30 jumps", _EXP),
     ("ch5", "Results", "measured distances 3.78–6.90 m, contact times 120–176 ms, knee angle ≈ 160° and angle of "
      "attack ≈ 61° at touch-down", _NOTMODEL + "; leglab's touch-down is identified from the thesis's own jump "
      "(docs/identification.json)"),
     ("ch5", "Results, Fig. 3", "measured k_ACT = 16.6 ± 3.0 kN/m, STV = 6.6 ± 3.7 %, leg lengthening 12.6 %", _EXP),
+    ("ch5", "Results", "the predicted segment kinematics is similar to the experiment (Fig. 1)", _EXP),
     ("ch5", "Results", "the contact time is about 17 % shorter than in the experiment", "compares with the "
      "measured 139 ms, which is not in the repository (leglab's contact time is scored against the 115 ms)"),
-    ("ch5", "Results", "the predicted segment kinematics is similar to the experiment; the HATL segment aligns with "
-     "the leg axis", "qualitative, and the measured kinematics are not in the repository"),
-    ("ch5", "Discussion", "VAS and SOL are fully activated during the whole stance",
-     "cannot fail: leglab's stimulation switches each muscle fully on at its onset (the thesis's parametrisation)"),
-    ("ch5", "Discussion", "heel contact compensates the ankle's stiffness shortfall during 10–30 ms",
-     "cannot fail: the default heel is a fixation that loads whenever the foot is flat"),
-    ("ch5", "Discussion", "aponeurosis and tendon compliance would reduce STV below 10 %",
-     "needs a re-optimisation per compliance (scripts/longjump_verdict.py: with the fitted ×2.18 SE compliance "
-     "STV = 16.1 %, not below 10 %)"),
-    ("ch5", "Discussion", "a delayed onset of GAS reduces the variance of leg stiffness",
-     "the study (GAS onset sweep with re-optimised other muscles) is not implemented"),
-    ("ch5", "Discussion", "an SE exponent of about 1.7 would give a linear leg force-length relation",
-     "needs a re-optimised long jump per SE exponent; not run"),
     ("ch5", "Discussion", "Stefanyshyn and Nigg: knee torque peak at 0.45–0.5 t_C, ankle at 0.5–0.6 t_C",
      "literature values; leglab's muscle peak times are scored against the thesis's 0.43 / 0.47 t_C"),
     ("ch5", "Discussion", "symmetric VAS force requires (1)-(6): operating below ℓ_opt, width ≈ 0.5, maximal "

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from leglab.studies.chapters.section import Figure
-from leglab.studies.scoring import Claim, about, above, below, plus_minus, printed, span
+from leglab.studies.scoring import Claim, about, above, below, exact, plus_minus, printed, span
 
 #: the section's figures, declared once: key -> (file, caption); claims refer to them by ``FIGURES[key].file``
 FIGURES = {
@@ -119,42 +119,69 @@ def sweep_claims(simple, leng, r_simple, r_leng, grid_note: str) -> list:
     i_tab = int(np.argmin(np.abs(simple.k - r_simple.inputs["k"])))
     at10 = 100 * (float(np.nanmax(simple.distance[k10])) / best(simple) - 1)
     f_opt = leng.max_active_force[tuple(np.unravel_index(np.nanargmax(leng.distance), leng.distance.shape))]
+    both = ", ".join(e for e in (simple.edges() and f"simple: {simple.edges()}", leng.edges() and
+                                 f"lengthening: {leng.edges()}") if e)
     return [
         Claim("simple model: minimal stiffness for the optimum (99 % of the sweep's best)",
               about(10.0, "about 10 kN/m"), simple.minimal_stiffness / 1e3, "kN/m", "General Discussion, ch. II "
               "Fig. 5A", f"at {simple.k[k10] / 1e3:.1f} kN/m the best jump is {at10:.2f} % below the optimum (the 99 % "
-              "criterion is leglab's reading of 'minimal stiffness')", grid=grid_note, figure=FIGURES["fig5_simple"].file),
+              "criterion is leglab's reading of 'minimal stiffness')", grid=grid_note, edge=simple.edges(),
+              figure=FIGURES["fig5_simple"].file),
         Claim("simple model: an optimal angle of attack exists (the optimum's margin over the best jump at either "
               "end of the angle grid)", above(0.0, "an optimum"), edge_margin(simple), "m", src, grid=grid_note,
               figure=FIGURES["fig5_simple"].file),
         Claim("simple model: above the minimal stiffness the distance stays nearly constant or decreases slightly "
               "(best jump at the stiffest leg against the optimum; read as −5 to 0 %)",
               span(-5.0, 0.0, "nearly constant, even decreases slightly"), 100 * (hi_k / best(simple) - 1), "%",
-              src, grid=grid_note, figure=FIGURES["fig5_simple"].file),
+              src, grid=grid_note, edge=simple.edges(), figure=FIGURES["fig5_simple"].file),
         Claim("simple model: a stiffer leg needs a steeper angle (best angle at the stiffest leg minus at the minimal "
               "stiffness)", above(0.0, "steeper"), float(simple.best_alpha_per_k[-1] - simple.best_alpha_per_k[i_lo]),
-              "°", "General Discussion", grid=grid_note, figure=FIGURES["fig5_simple"].file),
+              "°", "General Discussion", grid=grid_note,
+              edge=", ".join(e for e in (simple.row_best_edge(len(simple.k) - 1), simple.row_best_edge(i_lo)) if e),
+              figure=FIGURES["fig5_simple"].file),
         Claim("leg lengthening shifts the close-to-optimum jumps to larger angles of attack (best angle at the Tab. 1 "
               "stiffness, lengthening minus simple)", above(0.0, "larger angles"),
               float(leng.best_alpha_per_k[i_tab] - simple.best_alpha_per_k[i_tab]), "°", "ch. II Results, Fig. 5D",
-              grid=grid_note, figure=FIGURES["fig5_lengthening"].file),
+              grid=grid_note, edge=", ".join(e for e in (leng.row_best_edge(i_tab), simple.row_best_edge(i_tab)) if e),
+              figure=FIGURES["fig5_lengthening"].file),
         Claim("leg lengthening shifts the optimum to a low stiffness (stiffness of the lengthening optimum minus the "
               "simple model's minimal stiffness)", below(0.0, "shifts to low stiffness"),
               (leng.optimum["k"] - simple.minimal_stiffness) / 1e3, "kN/m", "ch. II Results, Fig. 5D",
               f"the lengthening optimum ({leng.optimum['distance']:.2f} m at α0 = {leng.optimum['alpha0_deg']:.1f}°, "
-              f"k = {leng.optimum['k'] / 1e3:.1f} kN/m) lies on the grid's flattest angle", grid=grid_note,
+              f"k = {leng.optimum['k'] / 1e3:.1f} kN/m)", grid=grid_note, edge=both,
               figure=FIGURES["fig5_lengthening"].file),
         Claim("leg lengthening predicts longer jumps (best distance, lengthening minus simple)",
               above(0.0, "longer jumps"), best(leng) - best(simple), "m", "ch. II Fig. 5 caption", grid=grid_note,
-              figure=FIGURES["fig5_lengthening"].file),
+              edge=both, figure=FIGURES["fig5_lengthening"].file),
         Claim("very long jumps need higher active forces (peak force at the lengthening optimum minus at the Tab. 1 "
               "jump)", above(0.0, "higher forces"), None if r_leng.peak_force is None or math.isnan(f_opt)
               else (float(f_opt) - r_leng.peak_force) / 1e3, "kN", "ch. II Results, Fig. 5F", grid=grid_note,
-              figure=FIGURES["fig5_lengthening"].file),
+              edge=leng.edges(), figure=FIGURES["fig5_lengthening"].file),
         Claim("leg lengthening gives longer contact times (Tab. 1 values; lengthening minus simple)",
               above(0.0, "longer contact"), None if not (r_leng.contact_time and r_simple.contact_time)
               else 1e3 * (r_leng.contact_time - r_simple.contact_time), "ms", "ch. II Results",
               figure=FIGURES["fig6a_lengthening"].file),
+    ]
+
+
+def more_claims(simple, two, fig_simple: str = "", fig_two: str = "", grid_note: str = "") -> list:
+    """ch. II statements on the sweeps beyond :func:`sweep_claims`: the measured stiffness near the predicted optimum,
+    many angles within 95 % at a stiff leg, and the simple model's single force maximum (by construction)."""
+    from leglab.physics import params
+    k_mean, k_sd = params.CH2_TAB1_MEASURED_K
+    stiff = simple.distance[-1]
+    span95 = simple.alpha0_deg[stiff >= 0.95 * np.nanmax(simple.distance)]
+    return [
+        Claim("measured leg stiffness (Tab. 1: 16.2 ± 3.8 kN/m) is fairly close to the predicted optimum (the two-mass "
+              "sweep's optimal k, Fig. 5G, within the measured mean ± SD)", plus_minus(k_mean / 1e3, k_sd / 1e3,
+              "16.2 ± 3.80 kN/m (measured), fairly close"), two.optimum["k"] / 1e3, "kN/m", "ch. II Discussion, "
+              "Tab. 1", grid=grid_note, edge=two.edges(), figure=fig_two),
+        Claim("for a stiff leg many angles of attack come close (up to 95 %) to the maximum (span of the angles whose "
+              "jump at the stiffest leg reaches 95 % of the sweep's best; 'many strategies' read as at least 10°)",
+              above(10.0, "many strategies"), float(span95.max() - span95.min()) if span95.size else 0.0, "°",
+              "ch. II Discussion", grid=grid_note, edge=simple.edges(), figure=fig_simple),
+        Claim("the simple model has no passive peak", exact(0.0, 0.0, "no passive peak"), None, "", "ch. II Fig. 4B",
+              construction="a single linear spring on a point mass has one force maximum", figure=fig_simple),
     ]
 
 
@@ -180,6 +207,8 @@ def run(out: Path, quick: bool, sec) -> None:
     figures.grf_figure(lr, sec.figure(FIGURES["fig6a_lengthening"], out), title="spring-mass model with leg lengthening "
                       "(ch. II Fig. 6A)", bands={"measured active peak 2.5–4.5 kN": (2500, 4500)})
     sec.claims += sweep_claims(simple, leng, simple_r, lr, note)
+    sec.claims += more_claims(simple, two, FIGURES["fig5_simple"].file, FIGURES["fig5_twomass"].file,
+                              f"{m} × {m} grid (α0 40–80°, k 5–40 kN/m) for the two-mass sweep; " + note)
     r = sm.simulate("twomass")
     figures.grf_figure(r, sec.figure(FIGURES["fig8a_twomass"], out), title="two-mass model, Tab. 1 means (ch. II Fig. 8A)",
                       bands={"passive 4–8 kN (exp.)": (4000, 8000), "active 2.5–4.5 kN": (2500, 4500)})

@@ -103,7 +103,8 @@ def region_claims(a10=None) -> list:
     for nu, (l2, _, _) in params.CH3_TAB2.items():
         edge = _edge(lambda x, n=float(nu): has_type2(x, n, f), 0.25, min(0.4999, 1.0 / float(nu) - 1e-4))
         out.append(Claim(f"Fig. 8: lower edge of the type II region at ν = {nu} (sampled φ0(φB), bisection)",
-                         printed(l2), edge, "", src + ", Tab. 2"))
+                         printed(l2), edge, "", src + ", Tab. 2", "Tab. 2's λ2,Crit (scored there from the closed form) "
+                         "found again by sampling: a self-check, not a new thesis claim", kind="self"))
     for nu in (1.25, 1.5):
         edge = _edge(lambda x, n=nu: has_type2(x, n, f), 0.51, 0.99)
         out.append(Claim(f"Fig. 8: upper edge of the type II region at ν = {nu:g} (sampled)",
@@ -339,3 +340,10 @@ def run(out: Path, quick: bool, sec) -> None:
     figures.threeseg_asymmetric_maps(g, g, {1.0: maps1, 2.0: maps2}, sec.figure(FIGURES["fig11_maps"], out),
                                      title="2:5:5 (ch. III Fig. 11)")
     sec.claims += map_claims(maps1, maps2, g, note)
+    sec.claims += [
+        Claim("Fig. 2D: a biarticular spring (c13 = 0.05 c23) aligns the solutions without moving the bifurcation",
+              exact(0.0, 0.0, "aligns, bifurcation unchanged"), None, "", "ch. III Results 2",
+              "leglab's three-segment leg has no biarticular spring (a missing capability)"),
+        Claim("a heel pad deformation of about 1 cm corresponds to full knee extension from about 165°",
+              about(165.0, "about 165°"), None, "°", "ch. III Discussion",
+              "leglab's three-segment leg has no heel pad (a missing capability)")]

@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 
 from leglab.studies.chapters.section import Figure
-from leglab.studies.scoring import Claim, about, above, below, printed, span
+from leglab.studies.scoring import Claim, about, above, below, composite, printed, span
 
 #: the section's figures, declared once: key -> (file, caption); claims refer to them by ``FIGURES[key].file``
 FIGURES = {
@@ -42,6 +42,14 @@ def best_alpha(alphas, **kw):
     return float(a), float(r.distance), r
 
 
+def grid_edge(a, alphas) -> str:
+    """"" if the best angle ``a`` lies inside the angle grid ``alphas``, else where it sits (a value taken there
+    depends on where the grid stops: the scorecard shows it as not comparable)."""
+    if a is None or len(alphas) < 2 or alphas[0] < a < alphas[-1]:
+        return ""
+    return f"α0 = {a:g}° ({'flattest' if a <= alphas[0] else 'steepest'} of the grid {alphas[0]:g}–{alphas[-1]:g}°)"
+
+
 def fig2_claims(r, fig: str = "") -> list:
     """Claims of the Fig. 2 case (ch. IV Results, Figs. 2-4) from its two-segment result ``r``."""
     from leglab.analytic import twoseg as tw
@@ -73,7 +81,7 @@ def fig2_claims(r, fig: str = "") -> list:
     return [
         Claim("Fig. 2 case: jump distance", printed("6.3"), r.distance, "m", "ch. IV Fig. 2",
               "the patella moment arm (not given in the thesis) is calibrated to this distance "
-              "(leglab.analytic.twoseg.calibrate_moment_arm)", kind="calibrated", figure=fig),
+              "(leglab.analytic.twoseg.calibrate_moment_arm)", kind="fitted", figure=fig),
         Claim("Fig. 2 case: take-off angle", about(14.0, "approximately 14°"), r.takeoff_angle_deg, "°", src,
               figure=fig),
         Claim("Fig. 2 case: leg-force peak in the first 20 ms", about(5.0, "up to approximately 5 kN"),
@@ -86,20 +94,25 @@ def fig2_claims(r, fig: str = "") -> list:
         Claim("Fig. 2B: the tendon strain stays positive during contact (its minimum before the take-off event, "
               "where it returns to 0 by definition)", above(0.0, "positive during the whole contact"),
               float(np.min(r.se_strain[inside])) if inside.any() else None, "", src, figure=fig),
-        Claim("Fig. 2B: duration of the final concentric phase of the fibres", span(30.0, 35.0, "last 30 (caption) "
-              "– 35 ms (text)"), final_short, "ms", src, figure=fig),
-        Claim("Fig. 2B: the fibres start lengthening at", about(10.0, "approximately 10 ms"), l_start, "ms", src,
-              "the caption's 'concentric only within the first 10 ms' holds; the text's 'approximately 10 ms' start "
-              "of lengthening does not", figure=fig),
-        Claim("Fig. 2B: the fibres stop lengthening at", about(80.0, "approximately 80 ms"), l_end, "ms", src,
-              figure=fig),
-        Claim("energy lost in contact", about(280.0, "approximately 280 J"), lost, "J", src, figure=fig),
-        Claim("energy lost / total muscle work (work absorbed + work released by the MTC)", about(44.0, "44 %"),
-              None if lost is None else 100 * lost / (absorbed["MTC"] + released["MTC"]), "%", src,
-              f"MTC work absorbed {absorbed['MTC']:.0f} J, released {released['MTC']:.0f} J; 'total muscle work' read "
-              "as their sum (280 J / 44 % = 636 J)", figure=fig),
-        Claim("energy lost / initial kinetic energy", about(9.0, "9 %"), None if lost is None else 100 * lost / ke0,
-              "%", src, figure=fig),
+        Claim("Fig. 2B: duration of the final concentric phase of the fibres", printed("35"), final_short, "ms", src,
+              "the text's 'during the last 35 ms before take-off' is scored; the caption says 30 ms", figure=fig),
+        composite("Fig. 2B: the fibres lengthen during approximately 10 – 80 ms", "During most of the ground contact "
+                  "period (approximately 10 - 80 ms), the muscle fibres were lengthening", [
+                      Claim("the fibres start lengthening at", about(10.0, "approximately 10 ms"), l_start, "ms", src,
+                            "the caption's 'concentric only within the first 10 ms' holds; the text's 'approximately "
+                            "10 ms' start of lengthening does not", figure=fig),
+                      Claim("the fibres stop lengthening at", about(80.0, "approximately 80 ms"), l_end, "ms", src,
+                            figure=fig)], src),
+        composite("energy lost in contact", "The total energy lost (approximately 280 J, i.e. 44 % of the total muscle "
+                  "work or 9 % of the initial kinetic energy)", [
+                      Claim("energy lost", about(280.0, "approximately 280 J"), lost, "J", src, figure=fig),
+                      Claim("energy lost / total muscle work (work absorbed + work released by the MTC)",
+                            about(44.0, "44 %"),
+                            None if lost is None else 100 * lost / (absorbed["MTC"] + released["MTC"]), "%", src,
+                            f"MTC work absorbed {absorbed['MTC']:.0f} J, released {released['MTC']:.0f} J; 'total "
+                            "muscle work' read as their sum (280 J / 44 % = 636 J)", figure=fig),
+                      Claim("energy lost / initial kinetic energy", about(9.0, "9 %"),
+                            None if lost is None else 100 * lost / ke0, "%", src, figure=fig)], src),
         Claim("share of the energy taken up by the CE that it gives back", printed("8"),
               100 * released["CE"] / absorbed["CE"] if absorbed["CE"] > 0 else None, "%", src, figure=fig),
         Claim("share of the energy stored in the SE that is reused (SE release less the CE's simultaneous uptake, "
@@ -108,7 +121,8 @@ def fig2_claims(r, fig: str = "") -> list:
               "the thesis's 'the remainder was absorbed by the CE' is read as the CE's uptake while the SE recoils",
               figure=fig),
         Claim("Fig. 3B: the leg shows a negative work loop (net work done on the leg)", above(0.0, "negative loop"),
-              net["leg"], "J", src, figure=fig),
+              net["leg"], "J", src, "the net work on the leg is the energy lost in contact (scored above) by another "
+              "route: a self-check", kind="self", figure=fig),
         Claim("Fig. 3B: after maximal knee flexion the leg's force-length curve is almost linear (R² of a line; "
               "'almost linear' read as R² ≥ 0.95)", above(0.95, "almost linear"), r2, "", src, figure=fig),
     ]
@@ -171,23 +185,24 @@ def speed_claims(alphas, grid_note, fig="", **fixed) -> tuple[list, list]:
         best.append(a)
         ratio.append(None if r is None else 100 * (r.energy_ratio - 1))
         out.append(Claim(f"Fig. 7: optimal angle of attack at {v:g} m/s", span(65.0, 70.0, "approximately 65–70°"),
-                         a, "°", "ch. IV Fig. 5, 7", grid=grid_note, figure=fig))
+                         a, "°", "ch. IV Fig. 5, 7", grid=grid_note, edge=grid_edge(a, alphas), figure=fig))
     r9 = ratio[SPEEDS.index(9.0)]
     out.append(Claim("Fig. 5B: size of the energy change at the optimal angle (9 m/s)",
                      below(5.5, "approximately ± 5 % (about 5 → ≤ 5.5)"), None if r9 is None else abs(r9), "%",
-                     "ch. IV Fig. 5B", grid=grid_note))
+                     "ch. IV Fig. 5B", grid=grid_note, edge=grid_edge(best[SPEEDS.index(9.0)], alphas)))
     finite = [(x, v) for x, v in zip(ratio, SPEEDS) if x is not None]
     worst = max(finite) if finite else (None, None)
     out.append(Claim("Fig. 5B: above 5 m/s the optimum loses energy (largest energy change at the optimum, 6–12 m/s)",
                      below(0.0, "net loss"), worst[0], "%", "ch. IV Fig. 5B",
                      "" if worst[0] is None else f"largest at {worst[1]:g} m/s", grid=grid_note))
-    a4, _, r4 = best_alpha(np.arange(60.0, 88.1, alphas[1] - alphas[0]), v0x=4.0, **fixed)
+    grid4 = np.arange(60.0, 88.1, alphas[1] - alphas[0])
+    a4, _, r4 = best_alpha(grid4, v0x=4.0, **fixed)
     out += [Claim("Fig. 5B: at a low speed (4 m/s) the optimum gains energy (take-off / touch-down − 1)",
                   above(0.0, "net positive work"), None if r4 is None else 100 * (r4.energy_ratio - 1), "%",
-                  "ch. IV Fig. 5B", grid=grid_note),
+                  "ch. IV Fig. 5B", grid=grid_note, edge=grid_edge(a4, grid4)),
             Claim("Fig. 5B: at a low speed (4 m/s) the optimal angle is steeper than 70°", above(70.0, "> 70°"), a4,
                   "°", "ch. IV Fig. 5B", "the 4 m/s optimum already gains energy at this flatter angle",
-                  grid=grid_note)]
+                  grid=grid_note, edge=grid_edge(a4, grid4))]
     for v, stated, words in ((6.0, above(0.0, "increases for flatter angles"), "increases"),
                              (11.0, below(1.0, "insensitive or decreasing slightly"), "does not increase (< 1°)")):
         r60, r70 = _sim(alpha0_deg=60.0, v0x=v, v0y=0.0, **fixed), _sim(alpha0_deg=70.0, v0x=v, v0y=0.0, **fixed)
@@ -197,6 +212,20 @@ def speed_claims(alphas, grid_note, fig="", **fixed) -> tuple[list, list]:
     return out, best
 
 
+def preactivation_claims(r) -> list:
+    """ch. IV Discussion on preactivation: the fully activated leg's first peak (``r``: the Fig. 2 case, which leglab
+    activates fully from touch-down) and the 60 % case, which leglab's leg cannot compute (no activation parameter)."""
+    src = "ch. IV Discussion"
+    return [composite("a preactivation of 60 % (F_MAX 10 kN) does not reproduce the 7–8 kN first peak; full "
+                      "preactivation does", "a preactivation of 60 % ... full preactivation", [
+                          Claim("full preactivation: first leg-force peak", span(7.0, 8.0, "7–8 kN"),
+                                None if r.first_peak is None else r.first_peak / 1e3, "kN", src,
+                                "leglab's leg is fully activated from touch-down: this is its first peak"),
+                          Claim("60 % preactivation: the first peak stays below 7 kN", below(7.0, "does not reproduce"),
+                                None, "kN", src, "leglab's two-segment leg has no activation parameter (a missing "
+                                "capability)")], src)]
+
+
 def design_claims(alphas, grid_note, fig="", **fixed) -> list:
     """Fig. 6: the optimal angle and distance for muscle designs the thesis names (ch. IV Results)."""
     src = "ch. IV Fig. 6, Results"
@@ -204,23 +233,29 @@ def design_claims(alphas, grid_note, fig="", **fixed) -> list:
     for m in (4.0, 6.0, 8.0):
         a, _, _ = best_alpha(alphas, **{**fixed, "m_mtc": m})
         out.append(Claim(f"Fig. 6A: optimal angle of attack at m_MTC = {m:g} kg", about(65.0, "approximately 65°"), a,
-                         "°", src, grid=grid_note, figure=fig))
+                         "°", src, grid=grid_note, edge=grid_edge(a, alphas), figure=fig))
     a, _, _ = best_alpha(alphas, **{**fixed, "area_ratio": 100.0})
     out.append(Claim("Fig. 6B: optimal angle of attack at R_A = 100", span(65.0, 70.0, "approximately 65–70°"), a,
-                     "°", src, grid=grid_note, figure=fig))
-    a, _, _ = best_alpha(np.arange(60.0, 85.1, alphas[1] - alphas[0]), **{**fixed, "area_ratio": 25.0})
+                     "°", src, grid=grid_note, edge=grid_edge(a, alphas), figure=fig))
+    d150, d100 = (_sim(alpha0_deg=60.0, v0y=0.0, **{**fixed, "area_ratio": ra}).distance for ra in (150.0, 100.0))
+    out.append(Claim("Fig. 6B: at R_A > 140 and α0 < 65° slightly higher distances (R_A = 150 minus R_A = 100 at "
+                     "α0 = 60°)", above(0.0, "slightly higher"), None if None in (d150, d100) else 100 * (d150 - d100),
+                     "cm", src, figure=fig))
+    grid25 = np.arange(60.0, 85.1, alphas[1] - alphas[0])
+    a, _, _ = best_alpha(grid25, **{**fixed, "area_ratio": 25.0})
     out.append(Claim("Fig. 6B: thick tendons (R_A = 25 < 30) shift the optimum to steeper angles",
                      above(70.0, "more than 70°"), a, "°", src, "the optimum shifts to steeper angles but stops at "
-                     "70° (not more) on this grid", grid=grid_note, figure=fig))
+                     "70° (not more) on this grid", grid=grid_note, edge=grid_edge(a, grid25), figure=fig))
     for rl, (d_stated, a_stated) in ((0.01, (above(9.0, "more than 9 m"), span(60.0, 65.0, "60–65°"))),
                                      (0.05, (about(9.0, "approximately 9 m"), about(60.0, "approximately 60°"))),
                                      (0.15, (printed("6.7"), span(65.0, 70.0, "65–70°")))):
-        a, d, _ = best_alpha(np.arange(50.0, 80.1, alphas[1] - alphas[0]), **{**fixed, "fibre_ratio": rl})
+        grid_c = np.arange(50.0, 80.1, alphas[1] - alphas[0])
+        a, d, _ = best_alpha(grid_c, **{**fixed, "fibre_ratio": rl})
         out += [Claim(f"Fig. 6C: distance at R_ℓ = {100 * rl:g} % (best angle)", d_stated, d, "m", src,
                       "cause of the difference not isolated (the R_ℓ trend of Fig. 6C is reproduced: shorter fibres "
-                      "jump farther)", grid=grid_note, figure=fig),
+                      "jump farther)", grid=grid_note, edge=grid_edge(a, grid_c), figure=fig),
                 Claim(f"Fig. 6C: optimal angle of attack at R_ℓ = {100 * rl:g} %", a_stated, a, "°", src,
-                      grid=grid_note, figure=fig)]
+                      grid=grid_note, edge=grid_edge(a, grid_c), figure=fig)]
     return out
 
 
@@ -243,6 +278,7 @@ def run(out: Path, quick: bool, sec) -> None:
     sec.claims += claims
     figures.twoseg_fig6(sec.figure(FIGURES["fig6"], out), tw.design_angle_grids(a5), a5)
     sec.claims += design_claims(alphas, note, FIGURES["fig6"].file)
+    sec.claims += preactivation_claims(r)
     sm_alphas = np.arange(20.0, 80.1, step)
     best_sm, best_fl = [], []
     for v in SPEEDS:  # the thesis's spring-mass comparison: leg stiffness 16 kN/m (ch. IV Fig. 7, +)
@@ -252,15 +288,18 @@ def run(out: Path, quick: bool, sec) -> None:
     figures.twoseg_fig7(SPEEDS, best, best_sm, best_fl, sec.figure(FIGURES["fig7_alpha_opt"], out))
     spread = (lambda xs: None if None in xs else max(xs) - min(xs))
     s2, s_sm, s_fl = spread(best), spread(best_sm), spread(best_fl)
+    edges = (lambda xs, g: ", ".join(sorted({e for x in xs for e in [grid_edge(x, g)] if e})))
     sec.claims += [
         Claim("Fig. 7: a force-length relation (ℓ_opt = 1.4 ℓ_f) increases the speed dependency of the optimal angle "
               "(spread over 6–12 m/s, with minus without)", above(0.0, "slightly increased"),
               None if None in (s2, s_fl) else s_fl - s2, "°", "ch. IV Discussion", grid=note,
-              figure=FIGURES["fig7_alpha_opt"].file),
+              edge=edges(best + best_fl, alphas), figure=FIGURES["fig7_alpha_opt"].file),
         Claim("Fig. 7: the spring-mass model's (16 kN/m) optimal angle depends more on speed than the two-segment "
               "leg's (spread over 6–12 m/s, spring-mass minus two-segment)",
               above(0.0, "constant stiffness: not robust"), None if None in (s2, s_sm) else s_sm - s2, "°",
-              "ch. IV Discussion, Fig. 7", grid=note, figure=FIGURES["fig7_alpha_opt"].file),
+              "ch. IV Discussion, Fig. 7", grid=note,
+              edge=", ".join(e for e in (edges(best, alphas), edges(best_sm, sm_alphas)) if e),
+              figure=FIGURES["fig7_alpha_opt"].file),
     ]
 
 

@@ -81,7 +81,7 @@ JUMP_TARGETS = (
     ("RF_peak_ms", printed("60"), "RF peak time", "ms", "ch. V Results", _MODEL),
     ("GLM_peak_N", about(1800.0, "about 1800 N"), "GLM early peak force", "N", "ch. V Results", _OPT),
     ("GLM_peak_fmax", about(0.55, "about 0.55 F_MAX"), "GLM peak force / F_MAX", "", "ch. V Results", _OPT),
-    ("GLM_peak_ms", about(35.0, "at about 35 ms"), "GLM peak time", "ms", "ch. V Results", _MODEL),
+    ("GLM_peak_ms", printed("35"), "GLM peak time", "ms", "ch. V Results", _MODEL),
     ("GLM_vce_max", below(0.0, "shortening during the whole contact"), "GLM: largest CE lengthening velocity in "
      "contact", "m/s", "ch. V Results, Fig. 6D", _MODEL),
     *[(f"{m}_se_stretch_cm", span(0.4, 1.0, "about 0.4–1 cm"), f"{m}: largest SE stretch l_SE − L_SE,0", "cm",
@@ -187,23 +187,132 @@ SHOWN_IN = {
 }
 
 
+#: one thesis statement with several numbers: (claim, the thesis's words, source, the :data:`JUMP_TARGETS` keys it
+#: holds); each is one composite claim (:func:`leglab.studies.scoring.composite`), its parts shown beneath it
+STATEMENTS = (
+    ("preactivation levels", "The maximum level of preactivation N_PREACT was observed in VAS (32%) and SOL (23%), "
+     "followed by GLM (12.5%) and RF (7.1%)", "ch. V Results", ("pre_VAS", "pre_SOL", "pre_GLM", "pre_RF")),
+    ("GAS and HAM dropped out", "(GAS and HAM) completely dropped out during the whole stance phase", "ch. V Results",
+     ("stim_GAS", "stim_HAM")),
+    ("knee and ankle flexion", "a similar range of flexion (knee: 25°; ankle: 30°)", "ch. V Results",
+     ("knee_flexion_deg", "ankle_flexion_deg")),
+    ("active leg stiffness and its variation", "(k_ACT = 17.8 kN/m, STV = 15.4%)", "ch. V Fig. 3",
+     ("k_act_kN_per_m", "stv_percent")),
+    ("SOL and VAS peak forces", "The highest forces were produced by SOL and VAS (almost 7000 N, 1.3 and 1.2 F_MAX)",
+     "ch. V Results", ("SOL_peak_N", "VAS_peak_N", "SOL_peak_fmax", "VAS_peak_fmax")),
+    ("SOL and VAS peak times", "maximum forces present at about half the contact time (VAS 0.43 t_C, SOL 0.47 t_C)",
+     "ch. V Discussion", ("VAS_peak_rel", "SOL_peak_rel")),
+    ("RF maximum", "RF had broad maximum of 2.6 kN (1.33 F_MAX) at 60 ms after touch-down", "ch. V Results",
+     ("RF_peak_kN", "RF_peak_fmax", "RF_peak_ms")),
+    ("GLM early peak", "an early peak of about 1800 N (0.55 F_MAX) at 35 ms after touch-down", "ch. V Results",
+     ("GLM_peak_N", "GLM_peak_fmax", "GLM_peak_ms")),
+    ("SE stretch of SOL, VAS, RF", "the stretch occurred first in the serial elements (SE) with maximum displacements "
+     "of about 0.4 - 1 cm", "ch. V Results, Fig. 6", tuple(f"{m}_se_stretch_cm" for m in ("SOL", "VAS", "RF"))),
+    ("CE elongation of SOL, VAS, RF", "(CE) ... reach their maximum elongations (about 1.5 - 2 cm)",
+     "ch. V Results, Fig. 6", tuple(f"{m}_ce_elong_cm" for m in ("SOL", "VAS", "RF"))),
+    ("CE delay after the SE of SOL, VAS, RF", "The contractile elements (CE) followed the stretch with a delay of "
+     "20 - 40 ms", "ch. V Results, Fig. 6", tuple(f"{m}_ce_delay_ms" for m in ("SOL", "VAS", "RF"))),
+    ("fibre extension delayed in SOL, VAS, RF", "(A–C) In SOL, VAS and RF extension of the muscle fibres was delayed "
+     "by about 20 – 30 ms", "ch. V Fig. 6 caption", tuple(f"{m}_ce_onset_ms" for m in ("SOL", "VAS", "RF"))),
+    ("fibres below the optimal length", "In all four muscles, muscle fibres were operating below the optimal fibre "
+     "length", "ch. V Results", tuple(f"{m}_lce_max_rel" for m in ("SOL", "VAS", "RF", "GLM"))),
+    ("R_C during 40–100 ms", "Fig. 8: R_C between 0.4 and 0.8 during 40–100 ms", "ch. V Results",
+     ("rc_min_40_100", "rc_max_40_100")),
+)
+
+#: the identification's targets (leglab.studies.identify.TARGETS keys) and the :data:`JUMP_TARGETS` key of each: these
+#: claims are fitted values (kind "fitted"), shown with their residual, never counted (tests check the two lists agree)
+FITTED = {"distance_m": "distance_m", "contact_time_s": "contact_time_ms", "passive_peak_N": "passive_peak_kN",
+          "passive_peak_time_s": "passive_peak_ms", "active_peak_N": "active_peak_kN",
+          "active_peak_rel": "active_peak_rel", "k_act_N_per_m": "k_act_kN_per_m", "stv": "stv_percent",
+          "knee_flexion_deg": "knee_flexion_deg", "ankle_flexion_deg": "ankle_flexion_deg",
+          "SOL_ce_onset_s": "SOL_ce_onset_ms", "VAS_ce_onset_s": "VAS_ce_onset_ms", "RF_ce_onset_s": "RF_ce_onset_ms"}
+
+
+def _fitted_reason(key: str, value, unit: str, optimum) -> str:
+    from leglab.studies import identify
+    ident = {FITTED[k]: (k, v, p) for k, v, p, _ in identify.TARGETS}
+    k, target, precision = ident[key]
+    scale = {"contact_time_s": 1e3, "passive_peak_N": 1e-3, "active_peak_N": 1e-3, "k_act_N_per_m": 1e-3,
+             "stv": 100.0, "passive_peak_time_s": 1e3, "SOL_ce_onset_s": 1e3, "VAS_ce_onset_s": 1e3,
+             "RF_ce_onset_s": 1e3}.get(k, 1.0)
+    res = "missing" if value is None else f"{(value / scale - target) / precision:+.2f} precisions"
+    opt = "–" if optimum is None else f"{optimum:.4g} {unit}".strip()
+    return (f"a target of the touch-down identification (leglab.studies.identify, precision {precision * scale:g} "
+            f"{unit}): the value is the thesis's stimulation's, residual {res}; leglab's optimum gives {opt}")
+
+
 def jump_claims(r, fig: str = "", thesis_run=None, figures: dict | None = None) -> list:
-    """The :data:`JUMP_TARGETS` claims of a long-jump result (a missing value is *not reproduced*).  With
-    ``thesis_run`` (the same model driven by the thesis's stimulation) every miss also states that run's value.
+    """The thesis's ch. V statements on a long-jump result: :data:`JUMP_TARGETS`, grouped into one composite claim per
+    statement (:data:`STATEMENTS`), a missing value *not reproduced*.  The identification's targets (:data:`FITTED`)
+    are fitted values: with ``thesis_run`` (the same model driven by the thesis's stimulation, the run they were
+    fitted on) they show that run's value and residual; every other miss states that run's value beside its own.
     ``figures``: the figure file of a value's key (the others get ``fig``)."""
-    from leglab.studies.scoring import verdict
+    from leglab.studies.scoring import composite, verdict
     values = jump_values(r)
     alt = jump_values(thesis_run) if thesis_run is not None else {}
-    out = []
+    fitted = set(FITTED.values())
+    parts = {}
     for key, stated, label, unit, source, reason in JUMP_TARGETS:
-        c = Claim(label, stated, values[key], unit, source, reason, figure=(figures or {}).get(key, fig),
-                  absent="not reproduced")
-        if c.verdict != "reproduced" and alt.get(key) is not None:
-            v = alt[key]
-            c.reason = (c.reason + "; " if c.reason else "") + (f"with the thesis's stimulation: {v:.4g} {unit}".strip()
-                                                                + f" ({verdict(v, stated.lo, stated.hi)})")
-        out.append(c)
+        fig_k = (figures or {}).get(key, fig)
+        if key in fitted:
+            value = alt[key] if thesis_run is not None else values[key]
+            c = Claim(label, stated, value, unit, source, _fitted_reason(key, value, unit, values[key]), kind="fitted",
+                      figure=fig_k, absent="not reproduced")
+        else:
+            c = Claim(label, stated, values[key], unit, source, reason, figure=fig_k, absent="not reproduced")
+            if c.verdict != "reproduced" and alt.get(key) is not None:
+                v = alt[key]
+                c.reason = (c.reason + "; " if c.reason else "") + (
+                    f"with the thesis's stimulation: {v:.4g} {unit}".strip() + f" ({verdict(v, stated.lo, stated.hi)})")
+        parts[key] = c
+    grouped = {k: st for st in STATEMENTS for k in st[3]}
+    out = []
+    for key, *_ in JUMP_TARGETS:
+        if key not in grouped:
+            out.append(parts[key])
+        elif key == grouped[key][3][0]:
+            label, words, source, keys = grouped[key]
+            members = [parts[k] for k in keys]
+            kind = "fitted" if all(p.kind == "fitted" for p in members) else "thesis"
+            out.append(composite(label, words, members, source, kind=kind))
     return out
+
+
+def discussion_claims(r, fig: str = "") -> list:
+    """Ch. V statements beyond :data:`JUMP_TARGETS`: the HATL's alignment, the heel during the passive peak, the fully
+    activated monoarticular muscles (by construction) and the Discussion's studies leglab does not run."""
+    from leglab import analysis
+    mask, t_c = analysis.contact_phase(r)
+    phi4 = np.cumsum(r.joint_angles[mask], axis=1)[-1, 3]
+    leg = r.com[mask][-1] - r.ball[mask][-1]
+    hatl = abs(math.degrees(phi4 - math.atan2(leg[1], leg[0])))
+    t = r.t[mask]
+    window = (t >= 0.010) & (t <= 0.030)
+    heel = 100.0 * float(np.mean(r.ball_torque[mask][window] < -analysis.HEEL_LOAD_THRESHOLD)) if window.any() \
+        else None
+    leg0 = r.com[mask][0] - r.ball[mask][0]
+    hatl0 = abs(math.degrees(np.cumsum(r.joint_angles[mask][0])[3] - math.atan2(leg0[1], leg0[0])))
+    study = "the study (a re-optimised long jump per setting) is not implemented"
+    return [
+        Claim("the HATL segment aligns with the leg axis (angle between the HATL and ball → COM at take-off; "
+              "'aligned' read as within 10°)", below(10.0, "aligned with the leg axis"), hatl, "°", "ch. V Results",
+              f"the HATL is {hatl0:.0f}° off the leg axis at touch-down", figure=fig),
+        Claim("heel contact during the passive peak: share of 10–30 ms with the heel loaded ('compensated by heel "
+              "contact' read as loaded for more than half of it)", above(50.0, "compensated by heel contact"), heel, "%",
+              "ch. V Discussion", figure=fig),
+        Claim("VAS and SOL are fully activated during the whole stance", exact(1.0, 1e-12, "fully activated"),
+              float(min(np.min(r.stim["VAS"][mask]), np.min(r.stim["SOL"][mask]))), "", "ch. V Discussion",
+              construction="every muscle's STIM switches once to 1 and stays there (the thesis's parametrisation)",
+              figure=fig),
+        Claim("aponeurosis and tendon compliance reduce STV below 10 %", below(10.0, "below 10 %"), None, "%",
+              "ch. V Discussion", study + " (the identification's fit 2, 2.03 × SE strain, gives STV 19.1 % with the "
+              "thesis's stimulation: docs/discussion.md)", absent="not reproduced", figure=fig),
+        Claim("a delayed onset of GAS reduces the variance of leg stiffness", below(0.0, "reduced STV"), None, "%",
+              "ch. V Discussion", study, absent="not reproduced", figure=fig),
+        Claim("an SE exponent of about 1.7 gives a linear leg force-length relation", above(0.95, "linear"), None, "",
+              "ch. V Discussion", study, absent="not reproduced", figure=fig),
+    ]
 
 
 def vas_sensitivity(result) -> dict:
@@ -295,6 +404,7 @@ def run(out: Path, quick: bool, sec) -> None:
     figures.grf_figure(w, sec.figure(FIGURES["wobbling_grf"], out), title="long jump with wobbling masses (own optimum)",
                       bands={"passive 4–8 kN": (4000, 8000), "active 2.5–4.5 kN": (2500, 4500)},
                       t_max=w.contact_time)
+    sec.claims += discussion_claims(r, FIGURES["fig3b_4_analysis"].file)
     sens = vas_sensitivity(r)
     figures.vas_sensitivity_figure(*sens["curves"], sec.figure(FIGURES["fig7_vas_sensitivity"], out))
     sec.claims += sensitivity_claims(sens, FIGURES["fig7_vas_sensitivity"].file)
