@@ -13,6 +13,8 @@ NOT_SCORED = (
      "they are fits to the measured force curves; leglab uses them as inputs (fitting needs the data: " + _EXP + ")"),
     ("ch2", "Results", "the distal mass sits at about 25 % of the leg length and is about 27 % of the body mass",
      "these are the Tab. 1 inputs λ = 0.252, μ = 0.269 (calibrated by the thesis's fit, not predicted)"),
+    ("ch2", "Methods", "30 long jumps of 5.49 ± 0.86 m (SD)", _NOTMODEL + " (the sample's spread is no tolerance "
+     "on a model value; leglab's Tab. 1-mean two-mass jump is in docs/discussion.md)"),
     ("ch2", "Fig. 8B", "during heel strike the measured GRF points more steeply than the model's", _EXP),
     ("ch2", "Fig. 8C", "model and measured c.g. positions", _EXP),
     ("ch2", "Results", "the predicted initial velocity of the distal mass is similar to the video-graphic leg "

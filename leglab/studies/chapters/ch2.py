@@ -87,8 +87,6 @@ def twomass_claims(r, fig: str = "") -> list:
               "length; the thesis's figures may be the measured (cinematographic) shortening", figure=fig),
         Claim("two-mass model: leg shortening Δr_MAX", about(17.0, "ca. 17 cm (jumping)"),
               100 * r.max_leg_shortening, "cm", "ch. II Discussion", "see Δr_MAX / r0", figure=fig),
-        Claim("two-mass model (Tab. 1 means): jump distance", plus_minus(5.49, 0.86, "5.49 ± 0.86 m (the 30 jumps)"),
-              r.distance, "m", "ch. II Methods"),
     ]
 
 

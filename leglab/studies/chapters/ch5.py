@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from leglab.studies.chapters.section import Figure
-from leglab.studies.scoring import Claim, about, above, below, exact, printed, span
+from leglab.studies.scoring import Claim, about, above, below, composite, exact, printed, span
 
 #: the section's figures, declared once: key -> (file, caption); claims refer to them by ``FIGURES[key].file``
 FIGURES = {
@@ -248,7 +248,7 @@ def jump_claims(r, fig: str = "", thesis_run=None, figures: dict | None = None) 
     are fitted values: with ``thesis_run`` (the same model driven by the thesis's stimulation, the run they were
     fitted on) they show that run's value and residual; every other miss states that run's value beside its own.
     ``figures``: the figure file of a value's key (the others get ``fig``)."""
-    from leglab.studies.scoring import composite, verdict
+    from leglab.studies.scoring import verdict
     values = jump_values(r)
     alt = jump_values(thesis_run) if thesis_run is not None else {}
     fitted = set(FITTED.values())
@@ -259,6 +259,9 @@ def jump_claims(r, fig: str = "", thesis_run=None, figures: dict | None = None) 
             value = alt[key] if thesis_run is not None else values[key]
             c = Claim(label, stated, value, unit, source, _fitted_reason(key, value, unit, values[key]), kind="fitted",
                       figure=fig_k, absent="not reproduced")
+        elif key == "q_VAS_mid" and values["q_VAS_0"] is not None and values["q_VAS_0"] >= 1.0 - 1e-3:
+            c = Claim(label, stated, values[key], unit, source, reason, figure=fig_k, absent="not reproduced",
+                      construction=f"VAS is at q = {values['q_VAS_0']:.3f} from touch-down (preactivated to its limit)")
         else:
             c = Claim(label, stated, values[key], unit, source, reason, figure=fig_k, absent="not reproduced")
             if c.verdict != "reproduced" and alt.get(key) is not None:
@@ -294,7 +297,31 @@ def discussion_claims(r, fig: str = "") -> list:
     leg0 = r.com[mask][0] - r.ball[mask][0]
     hatl0 = abs(math.degrees(np.cumsum(r.joint_angles[mask][0])[3] - math.atan2(leg0[1], leg0[0])))
     study = "the study (a re-optimised long jump per setting) is not implemented"
+    tk, k, _ = analysis.leg_stiffness(r)
+    act = (tk >= 0.3 * t_c) & (tk <= 0.9 * t_c) & np.isfinite(k)
+    slope = r2 = None
+    if act.sum() > 3:
+        coef = np.polyfit(tk[act], k[act], 1)
+        fit = np.polyval(coef, tk[act])
+        slope, r2 = float(coef[0]) * 1e-3 * 1e-3, float(1.0 - np.sum((k[act] - fit) ** 2) / np.sum((k[act] - k[act].mean()) ** 2))
+    tj, c = analysis.joint_stiffness(r)
+    cw = (tj >= 0.3 * t_c) & (tj <= 0.9 * t_c)
+    factor = [None if not np.any(cw & np.isfinite(c[:, j]) & (c[:, j] > 0)) else
+              float(np.nanmax(c[cw, j]) / np.nanmin(np.where(c[cw, j] > 0, c[cw, j], np.nan))) for j in (0, 1)]
     return [
+        composite("an almost linear decrease in leg stiffness during the active phase", "An almost linear decrease in "
+                  "leg stiffness was found during the active phase (Fig. 3B)", [
+                      Claim("k_LEG(t) decreases over 0.3–0.9 t_C (slope of a line)", below(0.0, "decrease"), slope,
+                            "kN/m per ms", "ch. V Results", figure=fig),
+                      Claim("k_LEG(t) is almost linear over 0.3–0.9 t_C (R² of that line; 'almost linear' read as "
+                            "R² ≥ 0.95)", above(0.95, "almost linear"), r2, "", "ch. V Results", figure=fig)],
+                  "ch. V Results"),
+        composite("the joint stiffnesses change by a factor 2–3 during the active phase", "although the instantaneous "
+                  "joint stiffness values were changing by a factor 2 - 3", [
+                      Claim(f"{name}: largest / smallest value over 0.3–0.9 t_C", span(2.0, 3.0, "a factor 2 - 3"), f_,
+                            "", "ch. V Discussion", figure=fig)
+                      for name, f_ in (("ankle stiffness c12", factor[0]), ("knee stiffness c23", factor[1]))],
+                  "ch. V Discussion"),
         Claim("the HATL segment aligns with the leg axis (angle between the HATL and ball → COM at take-off; "
               "'aligned' read as within 10°)", below(10.0, "aligned with the leg axis"), hatl, "°", "ch. V Results",
               f"the HATL is {hatl0:.0f}° off the leg axis at touch-down", figure=fig),
