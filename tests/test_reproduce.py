@@ -28,7 +28,8 @@ def test_quick_report_has_every_figure_and_a_consistent_scorecard(report):
     thesis = [c for c in claims if c["kind"] == "thesis"]
     assert sum(card["counts"].values()) == len(thesis) > 150   # only thesis claims are counted
     assert all(c["kind"] == "foundation" for c in card["sections"]["vsb"]["claims"])
-    assert len(card["not_scored"]) > 25 and all(r["reason"] for r in card["not_scored"])
+    from leglab.studies.unscored import NOT_SCORED
+    assert [tuple(r.values()) for r in card["not_scored"]] == list(NOT_SCORED) and all(r[3] for r in NOT_SCORED)
     for key, sec in card["sections"].items():
         assert sum(sec["counts"].values()) == sum(c["kind"] == "thesis" for c in sec["claims"])
         names = [c["claim"] for c in sec["claims"]]
@@ -37,8 +38,14 @@ def test_quick_report_has_every_figure_and_a_consistent_scorecard(report):
         for f in figures:
             assert (report / f).stat().st_size > 5000, f
         for c in sec["claims"]:
-            assert c["verdict"] == scoring.verdict(c["value"], -math.inf if c["lo"] is None else c["lo"],
-                                                   math.inf if c["hi"] is None else c["hi"]) or c["value"] is None
+            if c.get("parts"):   # a composite statement: the combined verdict of its parts, each checked as a claim
+                assert c["verdict"] == scoring.combined(p["verdict"] for p in c["parts"]), c["claim"]
+            for p in c.get("parts") or [c]:
+                if p["edge"] or p["construction"]:   # a grid edge or a truth by construction: no verdict, a reason
+                    assert p["verdict"] == "not comparable" and p["reason"], p["claim"]
+                    continue
+                assert p["verdict"] == scoring.verdict(p["value"], -math.inf if p["lo"] is None else p["lo"],
+                                                       math.inf if p["hi"] is None else p["hi"]) or p["value"] is None
             assert c["source"] and (not c["figure"] or c["figure"] in figures), c["claim"]
             if c["kind"] == "thesis" and c["verdict"] in ("not reproduced", "close"):
                 assert c["reason"], f"{key}: {c['claim']} misses without a reason"
@@ -50,8 +57,13 @@ def test_quick_report_has_every_figure_and_a_consistent_scorecard(report):
     assert (report / "scorecard.md").read_text().startswith("# Scorecard")
     by_name = {c["claim"]: c for c in claims}
     assert by_name["Tab. 2: φ0,Crit for ν = 2.0"]["verdict"] == "reproduced"
-    jd = by_name["jump distance"]  # the default model's stored global optimum, scored against the thesis's 5.72 m
-    assert jd["value"] == pytest.approx(json.loads(longjump.optimum_file().read_text())["distance_m"], abs=1e-9)
+    # the distance is a target of the touch-down identification: a fitted value, the thesis's stimulation's (fitted to
+    # the 5.72 m to 1e-6 rad/s rounding), with leglab's stored optimum beside it in the reason
+    jd = by_name["jump distance"]
+    ident = json.loads((Path(__file__).resolve().parents[1] / "docs" / "identification.json").read_text())
+    assert jd["kind"] == "fitted" and "residual" in jd["reason"]
+    assert jd["value"] == pytest.approx(ident["touchdown"]["outcomes"]["distance_m"], abs=1e-7)
+    assert f"{json.loads(longjump.optimum_file().read_text())['distance_m']:.4g}" in jd["reason"]
     assert by_name["Fig. 2 case: jump distance"]["kind"] == "fitted"   # calibrated: shown, never counted
     assert by_name["Fig. 2 case: jump distance"]["reason"]                 # its caveat is kept
 

@@ -250,11 +250,13 @@ def test_ch3_map_claims_fail_on_swapped_maps():
 @pytest.mark.slow  # ~5 s
 def test_ch4_design_claims_fail_on_a_wrong_leg():
     from leglab.studies.chapters import ch4
-    alphas = np.arange(55.0, 80.1, 2.5)
+    alphas = np.arange(55.0, 85.1, 2.5)   # wide enough that the wrong leg's optimum (80°) lies inside the grid
     right = _verdicts(ch4.design_claims(alphas, "2.5°"))
     wrong = _verdicts(ch4.design_claims(alphas, "2.5°", sigma_max=60e3))   # weak fibres: the optimum steepens
     key = "Fig. 6A: optimal angle of attack at m_MTC = 4 kg"
     assert right[key] == "reproduced" and wrong[key] == "not reproduced"
+    narrow = {c.claim: c for c in ch4.design_claims(np.arange(55.0, 80.1, 2.5), "2.5°", sigma_max=60e3)}
+    assert narrow[key].verdict == "not comparable" and "steepest" in narrow[key].edge   # on the edge: flagged
 
 
 def _sweep(i_best, j_best, n=7):

@@ -173,11 +173,15 @@ def more_claims(simple, two, fig_simple: str = "", fig_two: str = "", grid_note:
         Claim("measured leg stiffness (Tab. 1: 16.2 ± 3.8 kN/m) is fairly close to the predicted optimum (the two-mass "
               "sweep's optimal k, Fig. 5G, within the measured mean ± SD)", plus_minus(k_mean / 1e3, k_sd / 1e3,
               "16.2 ± 3.80 kN/m (measured), fairly close"), two.optimum["k"] / 1e3, "kN/m", "ch. II Discussion, "
-              "Tab. 1", grid=grid_note, edge=two.edges(), figure=fig_two),
+              "Tab. 1", f"the two-mass sweep's best jump: {two.optimum['distance']:.2f} m at k = "
+              f"{two.optimum['k'] / 1e3:.1f} kN/m, α0 = {two.optimum['alpha0_deg']:.1f}° (cause not isolated)",
+              grid=grid_note, edge=two.edges(), figure=fig_two),
         Claim("for a stiff leg many angles of attack come close (up to 95 %) to the maximum (span of the angles whose "
               "jump at the stiffest leg reaches 95 % of the sweep's best; 'many strategies' read as at least 10°)",
               above(10.0, "many strategies"), float(span95.max() - span95.min()) if span95.size else 0.0, "°",
-              "ch. II Discussion", grid=grid_note, edge=simple.edges(), figure=fig_simple),
+              "ch. II Discussion", f"angles reaching 95 % at k = {simple.k[-1] / 1e3:g} kN/m: "
+              + ("none" if not span95.size else f"{span95.min():g}–{span95.max():g}°") + " (cause not isolated)",
+              grid=grid_note, edge=simple.edges(), figure=fig_simple),
         Claim("the simple model has no passive peak", exact(0.0, 0.0, "no passive peak"), None, "", "ch. II Fig. 4B",
               construction="a single linear spring on a point mass has one force maximum", figure=fig_simple),
     ]

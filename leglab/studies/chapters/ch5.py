@@ -314,12 +314,14 @@ def discussion_claims(r, fig: str = "") -> list:
                       Claim("k_LEG(t) decreases over 0.3–0.9 t_C (slope of a line)", below(0.0, "decrease"), slope,
                             "kN/m per ms", "ch. V Results", figure=fig),
                       Claim("k_LEG(t) is almost linear over 0.3–0.9 t_C (R² of that line; 'almost linear' read as "
-                            "R² ≥ 0.95)", above(0.95, "almost linear"), r2, "", "ch. V Results", figure=fig)],
+                            "R² ≥ 0.95)", above(0.95, "almost linear"), r2, "", "ch. V Results",
+                            "leglab's optimum (cause not isolated; its k_ACT and STV miss too)", figure=fig)],
                   "ch. V Results"),
         composite("the joint stiffnesses change by a factor 2–3 during the active phase", "although the instantaneous "
                   "joint stiffness values were changing by a factor 2 - 3", [
                       Claim(f"{name}: largest / smallest value over 0.3–0.9 t_C", span(2.0, 3.0, "a factor 2 - 3"), f_,
-                            "", "ch. V Discussion", figure=fig)
+                            "", "ch. V Discussion", "leglab's optimum (cause not isolated; R_C misses in this phase "
+                            "too)", figure=fig)
                       for name, f_ in (("ankle stiffness c12", factor[0]), ("knee stiffness c23", factor[1]))],
                   "ch. V Discussion"),
         Claim("the HATL segment aligns with the leg axis (angle between the HATL and ball → COM at take-off; "
