@@ -148,7 +148,10 @@ def heel_release_latched(jumper: lj.LongJumper):
 
 
 class _Latched(lj.LongJumpRun):
-    """A long-jump run whose heel limit is removed (range to pi) from the first step with the heel unloaded."""
+    """A long-jump run whose heel limit is removed (range to pi) from the first step with the heel unloaded.
+
+    A study reading only: it swaps :func:`leglab.sim.engine.advance` for the run's duration (restored on any exit), so
+    it must not run beside other simulations in the same process's threads."""
 
     def run(self, fast: bool = False):
         from leglab.sim import engine
