@@ -292,3 +292,17 @@ def test_a_value_on_the_edge_of_its_grid_is_not_comparable():
     assert ch4.grid_edge(65.0, grid) == "" and "steepest" in ch4.grid_edge(80.0, grid) and ch4.grid_edge(None, grid) == ""
     c = Claim("x", printed("70"), 70.0, "°", edge="α0 = 70° (steepest of the grid)")
     assert c.verdict == "not comparable" and "grid's edge" in c.reason and c.to_dict()["edge"]
+
+
+def test_ch4_peaks_separated_claim_counts_local_minima():
+    """ch. IV: "the two peaks were not separated by a local minimum": a trace that dips between them fails."""
+    from types import SimpleNamespace
+
+    from leglab.studies.chapters import ch4
+    t = np.linspace(0.0, 0.1, 501)
+    plateau = 3000.0 * (0.1 - t) / 0.1   # a prolonged force, strictly falling
+    merged = 4500.0 * np.exp(-0.5 * ((t - 0.012) / 0.004) ** 2) + plateau * np.clip(t / 0.012, 0, 1)
+    dip = merged - 1500.0 * np.exp(-0.5 * ((t - 0.03) / 0.004) ** 2)
+    as_result = (lambda fy: SimpleNamespace(t=t, grf=np.column_stack([0 * t, fy])))
+    assert ch4._minima_after_first_peak(as_result(merged)) == 0.0
+    assert ch4._minima_after_first_peak(as_result(dip)) >= 1.0

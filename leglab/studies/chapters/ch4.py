@@ -50,6 +50,18 @@ def grid_edge(a, alphas) -> str:
     return f"α0 = {a:g}° ({'flattest' if a <= alphas[0] else 'steepest'} of the grid {alphas[0]:g}–{alphas[-1]:g}°)"
 
 
+def _minima_after_first_peak(r) -> float | None:
+    """The number of local minima of the vertical GRF after its largest value within 20 ms (ch. IV Results: "the two
+    peaks were not separated by a local minimum in the simulation"); None without a contact."""
+    fy, t = r.grf[:, 1], r.t
+    early = t <= 0.020
+    if not early.any() or fy.size < 3:
+        return None
+    kp = int(np.argmax(fy[early]))
+    inner = (fy[kp + 1:-1] < fy[kp:-2]) & (fy[kp + 1:-1] <= fy[kp + 2:])
+    return float(np.count_nonzero(inner))
+
+
 def fig2_claims(r, fig: str = "") -> list:
     """Claims of the Fig. 2 case (ch. IV Results, Figs. 2-4) from its two-segment result ``r``."""
     from leglab.analytic import twoseg as tw
@@ -86,6 +98,9 @@ def fig2_claims(r, fig: str = "") -> list:
               figure=fig),
         Claim("Fig. 2 case: leg-force peak in the first 20 ms", about(5.0, "up to approximately 5 kN"),
               None if r.first_peak is None else r.first_peak / 1e3, "kN", src, figure=fig),
+        Claim("Fig. 2A: the first peak and the prolonged second peak are not separated by a local minimum (local "
+              "minima of F_Y between the first peak, within 20 ms, and take-off)", below(0.5, "not separated by a "
+              "local minimum"), _minima_after_first_peak(r), "", src, figure=fig),
         Claim("Fig. 2 case: the muscle force reaches its maximum by 15 ms after touch-down", below(15.0, "by 15 ms"),
               float(t[np.argmax(f)] * 1e3), "ms", src, figure=fig),
         Claim("Fig. 2 case: the muscle force peaks when the fibres stretch fastest (|t(max F) − t(max v_CE)|; "
