@@ -69,7 +69,8 @@ def test_touchdown_state_matches_the_thesis_experiment():
             assert np.all(np.abs(v_ball - thesis_ball) <= tol), (td, v_ball)
     # the re-identified default (Fig. 6's timings among the targets) trades the ball's forward speed: a documented
     # miss of 1.15 precisions (0.34 m/s, docs/discussion.md); the vertical component stays within its precision
-    miss = v_ball - thesis_ball
+    v_default, _ = longjump.touchdown_velocities(params.TOUCHDOWN, longjump.touchdown_posture(params.TOUCHDOWN))
+    miss = v_default - thesis_ball
     assert 0.3 < miss[0] < 0.35 and abs(miss[1]) <= 0.3
 
 
