@@ -26,7 +26,7 @@ def test_quick_report_has_every_figure_and_a_consistent_scorecard(report):
     assert set(card["sections"]) == set(reproduce.SECTIONS)
     claims = [c for s in card["sections"].values() for c in s["claims"]]
     thesis = [c for c in claims if c["kind"] == "thesis"]
-    assert sum(card["counts"].values()) == len(thesis) > 150   # only thesis claims are counted
+    assert sum(card["counts"].values()) == len(thesis) > 120   # only thesis statements are counted
     assert all(c["kind"] == "foundation" for c in card["sections"]["vsb"]["claims"])
     from leglab.studies.unscored import NOT_SCORED
     assert [tuple(r.values()) for r in card["not_scored"]] == list(NOT_SCORED) and all(r[3] for r in NOT_SCORED)
@@ -69,6 +69,21 @@ def test_quick_report_has_every_figure_and_a_consistent_scorecard(report):
 
 
 FULL_SCORECARD = Path(__file__).resolve().parents[1] / "docs" / "scorecard.json"
+
+
+def test_every_counted_claim_quotes_its_own_thesis_words(report):
+    """Each counted statement stores the thesis's words it scores, with every stated number in them; no two claims
+    score one statement (with the thesis beside the checkout: the words are the thesis's and do not overlap); every
+    stored quote belongs to a claim of the report."""
+    from leglab.studies import quotes
+    card = json.loads((report / "scorecard.json").read_text())
+    claims = [c for s in card["sections"].values() for c in s["claims"]]
+    assert not quotes.problems(claims, quotes.thesis_text())
+    texts = [quotes.normalise(c["quote"]) for c in claims if c["kind"] == "thesis"]
+    assert len(set(texts)) == len(texts)
+    for key, table in quotes.QUOTES.items():
+        names = {c["claim"] for c in card["sections"][key]["claims"]}
+        assert set(table) <= names, f"{key}: quotes of claims that no longer exist: {sorted(set(table) - names)[:3]}"
 
 
 def test_quick_agrees_with_the_full_report_or_marks_the_claim(report):

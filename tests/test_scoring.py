@@ -95,13 +95,16 @@ def test_ch3_fig10a_fails_when_the_solver_cannot_converge(monkeypatch):
 def test_ch2_twomass_and_simple_claims_fail_on_a_wrong_model():
     from leglab.analytic import springmass as sm
     from leglab.studies.chapters import ch2
-    right = _verdicts(ch2.twomass_claims(sm.simulate("twomass")))
-    wrong = _verdicts(ch2.twomass_claims(sm.simulate("twomass", k=40e3)))   # a leg spring 2.7 x too stiff
-    assert right["two-mass model: active peak"] == "reproduced"
-    assert wrong["two-mass model: active peak"] == "not reproduced"
+    def active(claims):   # the active peak: a part of the statement "a maximum of 2500 - 4500 N at about half ..."
+        return next(p for c in claims for p in c.parts if p.claim == "two-mass model: active peak").verdict
+    right = ch2.twomass_claims(sm.simulate("twomass"))
+    wrong = ch2.twomass_claims(sm.simulate("twomass", k=40e3))   # a leg spring 2.7 x too stiff
+    assert active(right) == "reproduced" and active(wrong) == "not reproduced"
     stiff = ch2.simple_claims(sm.simulate("simple", k=40e3))[0]
-    assert stiff.verdict == "reproduced"   # a stiff spring's peak is too high: the claim's test passes ...
-    soft = ch2.simple_claims(sm.simulate("simple", k=8e3))[0]
+    assert stiff.parts[0].verdict == "not comparable"   # "the passive peak is missing": true by construction
+    assert stiff.parts[1].verdict == "reproduced"   # a stiff spring's peak is too high: the claim's test passes ...
+    assert stiff.verdict == "not comparable"   # ... and the statement as a whole has a part that cannot fail
+    soft = ch2.simple_claims(sm.simulate("simple", k=8e3))[0].parts[1]
     assert soft.verdict != "reproduced" or soft.value > 1   # ... and its value is the measured ratio
 
 
@@ -110,12 +113,11 @@ def test_ch2_sweep_claims_fail_when_the_models_are_swapped():
     from leglab.studies.chapters import ch2
     grid = dict(alpha0_deg=np.linspace(40, 80, 6), k=np.linspace(6e3, 30e3, 5), v0=8.2, executor="serial")
     simple, leng = sm.sweep("simple", **grid), sm.sweep("lengthening", **grid)
-    rs, rl = sm.simulate("simple"), sm.simulate("lengthening")
-    right, wrong = _verdicts(ch2.sweep_claims(simple, leng, rs, rl, "")), _verdicts(ch2.sweep_claims(leng, simple,
-                                                                                                     rl, rs, ""))
-    for key in ("leg lengthening predicts longer jumps", "leg lengthening gives longer contact times"):
-        name = next(k for k in right if k.startswith(key))
-        assert right[name] == "reproduced" and wrong[name] == "not reproduced"
+    rs, rl, rt = sm.simulate("simple"), sm.simulate("lengthening"), sm.simulate("twomass")
+    right = _verdicts(ch2.sweep_claims(simple, leng, rs, rl, rt, ""))
+    wrong = _verdicts(ch2.sweep_claims(simple, leng, rs, rt, rl, ""))   # the two-mass and lengthening runs swapped
+    name = next(k for k in right if k.startswith("leg lengthening predicts longer jumps"))
+    assert right[name] == "reproduced" and wrong[name] == "not reproduced"
 
 
 def test_ch4_claims_fail_on_a_wrong_leg():
@@ -279,10 +281,10 @@ def test_a_value_on_the_edge_of_its_grid_is_not_comparable():
     from leglab.studies.scoring import Claim, printed
     assert _sweep(3, 3).edges() == "" and "stiffest" in _sweep(6, 3).edges() and "flattest" in _sweep(3, 0).edges()
     assert _sweep(6, 3).row_best_edge(2) == "" and "steepest" in _sweep(3, 6).row_best_edge(2)
-    tab = SimpleNamespace(inputs={"k": 14.6e3}, peak_force=2000.0, contact_time=0.1)
-    inside = {c.claim: c for c in ch2.sweep_claims(_sweep(3, 3), _sweep(2, 4), tab, tab, "")}
-    stiff = {c.claim: c for c in ch2.sweep_claims(_sweep(6, 3), _sweep(2, 4), tab, tab, "")}
-    flat = {c.claim: c for c in ch2.sweep_claims(_sweep(3, 3), _sweep(2, 0), tab, tab, "")}
+    tab = SimpleNamespace(inputs={"k": 14.6e3}, peak_force=2000.0, contact_time=0.1, distance=5.0)
+    inside = {c.claim: c for c in ch2.sweep_claims(_sweep(3, 3), _sweep(2, 4), tab, tab, tab, "")}
+    stiff = {c.claim: c for c in ch2.sweep_claims(_sweep(6, 3), _sweep(2, 4), tab, tab, tab, "")}
+    flat = {c.claim: c for c in ch2.sweep_claims(_sweep(3, 3), _sweep(2, 0), tab, tab, tab, "")}
     const = next(k for k in inside if "nearly constant" in k)
     low_k = next(k for k in inside if "shifts the optimum to a low stiffness" in k)
     assert not inside[const].edge and "stiffest" in stiff[const].edge and stiff[const].verdict == "not comparable"
@@ -306,3 +308,47 @@ def test_ch4_peaks_separated_claim_counts_local_minima():
     as_result = (lambda fy: SimpleNamespace(t=t, grf=np.column_stack([0 * t, fy])))
     assert ch4._minima_after_first_peak(as_result(merged)) == 0.0
     assert ch4._minima_after_first_peak(as_result(dip)) >= 1.0
+
+
+def test_grouped_makes_one_statement_of_its_parts_and_refuses_a_missing_part():
+    from leglab.studies.scoring import Claim, grouped, printed
+    a, b, c = (Claim(n, printed("1"), v) for n, v in (("a", 1.0), ("b", 1.0), ("c", 9.0)))
+    out = grouped([a, b, c], [("a and c", "the words of a and c", ("a", "c"), "src")])
+    assert [x.claim for x in out] == ["a and c", "b"] and out[0].verdict == "not reproduced"
+    assert out[0].quote == "the words of a and c" and [p.claim for p in out[0].parts] == ["a", "c"]
+    with pytest.raises(ValueError, match="no claim named 'd'"):
+        grouped([a, b], [("a and d", "w", ("a", "d"), "src")])
+
+
+def test_ch3_proportionality_holds_for_a_line_and_fails_for_a_curve():
+    from leglab.analytic import threeseg as ts
+    from leglab.studies.chapters import ch3
+    g = np.arange(100.0, 176.0, 15.0)
+    p12, p23 = np.meshgrid(g, g)
+    dlam = np.full(p12.shape, 0.6)
+
+    def maps(r_c):
+        return {"dlambda": dlam, "r_c": r_c, "alpha_dphi_deg": np.full(p12.shape, 45.0)}
+    x = np.radians(p23 - p12)
+    line = [maps(ts.HUMAN.r_lambda * (1.0 + k * x)) for k in (0.9, 1.8)]
+    curve = [maps(ts.HUMAN.r_lambda * np.exp(k * x)) for k in (1.5, 3.0)]
+    prop_line, scale_line = ch3.proportional_claims(*line, g, "")
+    prop_curve, _ = ch3.proportional_claims(*curve, g, "")
+    assert prop_line.verdict == "reproduced" and scale_line.verdict == "reproduced"   # slope ratio 2
+    assert prop_curve.verdict == "not reproduced"
+
+
+def test_ch4_fig6_claims_follow_the_distance_ranges_and_sharpness():
+    from leglab.studies.chapters import ch4
+    alphas = np.arange(50.0, 85.1, 2.5)
+
+    def rows(best, width):   # a peaked distance curve per design value: height best[i], width width[i]
+        return np.array([b - ((alphas - 65.0) / w) ** 2 for b, w in zip(best, width)])
+    strong = {"m_mtc": ((2.0, 8.0), "m", rows((6.0, 8.0), (20, 20))),
+              "area_ratio": ((30.0, 140.0), "R_A", rows((6.8, 7.0), (20, 20))),
+              "fibre_ratio": ((0.05, 0.25), "R_l", rows((7.0, 7.1), (30, 10)))}
+    claims = {c.claim.split(" (")[0]: c for c in ch4.fig6_claims(strong, alphas, "")}
+    assert all(c.verdict == "reproduced" for c in claims.values())
+    weak = {**strong, "fibre_ratio": ((0.05, 0.25), "R_l", rows((9.0, 6.0), (10, 30)))}
+    claims = {c.claim.split(" (")[0]: c for c in ch4.fig6_claims(weak, alphas, "")}
+    assert all(c.verdict == "not reproduced" for c in claims.values())

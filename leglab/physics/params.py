@@ -306,6 +306,8 @@ CH2_TAB1_MEASURED_K = (16.2e3, 3.80e3)
 #: ch. II Tab. 1, the two-mass model's means: lam = r2 / r1, mu = m2 / m1, log10 of the coupling constant d, the
 #: swing mass's initial speed v2 (m/s) and direction alpha_v2 (deg below horizontal)
 CH2_TAB1_TWOMASS = MappingProxyType({"lam": 0.252, "mu": 0.269, "log10_d": 7.45, "v2": 5.31, "alpha_v2_deg": 32.7})
+#: ch. II Tab. 1, the SDs of the two-mass model's lam and mu over the 30 fits
+CH2_TAB1_TWOMASS_SD = MappingProxyType({"lam": 0.049, "mu": 0.064})
 
 # ---- ch. III: the three-segment spring leg, its tables as printed (strings: the printed digits are the claim) ----
 #: ch. III Tab. 1: lambda2 / lambda1 -> (phi23,Crit, phi12,Ref) in degrees

@@ -39,11 +39,19 @@ def header_lines(card: dict) -> list:
     return lines
 
 
+def _words(c: dict) -> str:
+    """The thesis column: the quoted thesis words, and the stated value the band comes from where it is not them."""
+    quote = c.get("quote") or ""
+    if not quote or quote == c["thesis"]:
+        return f"“{quote}”" if quote else c["thesis"]
+    return f"“{quote}” (scored: {c['thesis']})"
+
+
 def _rows(claims, quick):
     """One row per claim; a composite statement's parts follow it as indented rows (shown, not counted)."""
     rows = []
     for c in claims:
-        rows.append([c["claim"], c["thesis"], _value(c) if not c.get("parts") else f"{len(c['parts'])} parts",
+        rows.append([c["claim"], _words(c), _value(c) if not c.get("parts") else f"{len(c['parts'])} parts",
                      scoring.band_text(c) if not c.get("parts") else "every part", _verdict(c, quick), c["reason"],
                      c["source"]])
         rows += [["↳ " + p["claim"], p["thesis"], _value(p), scoring.band_text(p), _verdict(p, quick), p["reason"],

@@ -24,7 +24,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from leglab.results import jsonable
-from leglab.studies import report, scoring
+from leglab.studies import quotes, report, scoring
 from leglab.studies.chapters import ch2, ch3, ch4, ch5, vsb
 from leglab.studies.chapters.section import Section
 from leglab.studies.unscored import NOT_SCORED
@@ -120,6 +120,7 @@ def run(out: str | os.PathLike, only: Sequence[str] = (), quick: bool = False, p
             sec = Section(key)
             t0 = time.perf_counter()
             RUNNERS[key](tmp, quick, sec)
+            quotes.attach(key, sec.claims)
             sec.seconds = time.perf_counter() - t0
             results.append(sec)
         bar.close()

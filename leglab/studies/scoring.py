@@ -115,6 +115,8 @@ class Claim:
 
     ``reason``: the caveat of a reproduced claim or the measured cause of a miss (never cleared).  ``figure``: the
     report figure the claim belongs to.  ``grid``: non-empty when the value depends on a grid's resolution (what grid).
+    ``quote``: the thesis's words the claim scores (:mod:`leglab.studies.quotes` holds them, a test finds each in the
+    thesis).
     """
 
     claim: str
@@ -130,6 +132,7 @@ class Claim:
     parts: list = field(default_factory=list)
     edge: str = ""
     construction: str = ""
+    quote: str = ""
     verdict: str = field(default="", init=False)
 
     def __post_init__(self):
@@ -165,7 +168,7 @@ class Claim:
         out = {"claim": self.claim, "thesis": s.text, "form": s.form, "lo": finite(s.lo), "hi": finite(s.hi),
                "value": self.value, "unit": self.unit, "verdict": self.verdict, "reason": self.reason,
                "source": self.source, "kind": self.kind, "figure": self.figure, "grid": self.grid, "edge": self.edge,
-               "construction": self.construction}
+               "construction": self.construction, "quote": self.quote}
         if self.parts:
             out["parts"] = [p.to_dict() for p in self.parts]
         return out
@@ -192,10 +195,32 @@ def composite(claim: str, words: str, parts: list, source: str = "", reason: str
     if not parts:
         raise ValueError(f"composite claim {claim!r} has no parts")
     c = Claim(claim, Stated(words, math.nan, math.nan, "composite"), None, "", source, reason, kind=kind,
-              figure=figure or parts[0].figure, grid="; ".join(sorted({p.grid for p in parts if p.grid})), parts=parts)
+              figure=figure or parts[0].figure, grid="; ".join(sorted({p.grid for p in parts if p.grid})), parts=parts,
+              quote=words)
     if not c.reason and c.verdict != "reproduced":
         c.reason = next((f"{p.claim}: {p.reason}" for p in parts if p.verdict == c.verdict and p.reason), "")
     return c
+
+
+def grouped(claims: list, groups) -> list:
+    """``claims`` with each group's parts replaced, at the first part's place, by one composite claim (:func:`composite`).
+
+    ``groups``: (claim, words, part names, source) per thesis statement whose numbers the chapter scores as separate
+    claims; a part name that is not among ``claims`` is a ValueError (a renamed claim must not leave its statement
+    split)."""
+    out = list(claims)
+    for name, words, part_names, source in groups:
+        by_name = {c.claim: c for c in out}
+        missing = [n for n in part_names if n not in by_name]
+        if missing:
+            raise ValueError(f"statement {name!r}: no claim named {missing[0]!r}")
+        parts = [by_name[n] for n in part_names]
+        ids = {id(p) for p in parts}
+        at = min(i for i, c in enumerate(out) if id(c) in ids)
+        rest = [c for c in out if id(c) not in ids]
+        rest.insert(at, composite(name, words, parts, source))
+        out = rest
+    return out
 
 
 def band_text(c: dict) -> str:

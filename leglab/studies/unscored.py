@@ -15,6 +15,9 @@ NOT_SCORED = (
      "these are the Tab. 1 inputs λ = 0.252, μ = 0.269 (calibrated by the thesis's fit, not predicted)"),
     ("ch2", "Methods", "30 long jumps of 5.49 ± 0.86 m (SD)", _NOTMODEL + " (the sample's spread is no tolerance "
      "on a model value; leglab's Tab. 1-mean two-mass jump is in docs/discussion.md)"),
+    ("ch2", "Results", "leg lengthening results on average in a more compliant spring and thus in longer contact times",
+     "the lower stiffness is the lengthening model's fit to the 30 measured jumps (Tab. 1), which needs the data: "
+     + _EXP + "; at one stiffness leglab's lengthening model's contact is longer (docs/results.md, Fig. 6A)"),
     ("ch2", "Fig. 8B", "during heel strike the measured GRF points more steeply than the model's", _EXP),
     ("ch2", "Fig. 8C", "model and measured c.g. positions", _EXP),
     ("ch2", "Results", "the predicted initial velocity of the distal mass is similar to the video-graphic leg "
@@ -22,11 +25,6 @@ NOT_SCORED = (
     ("ch2", "Fig. 5 caption", "jumpers with x_JUMP < 5 m and > 6 m placed by angle of attack and stiffness", _EXP),
     ("ch2", "Discussion", "running leg stiffness 12–15 kN/m, leg shortening 14 cm (Farley and González)",
      "literature values for running, no model output"),
-    ("ch3", "Results 1.1, 3", "foci of types (1)–(3) attract the Q = 0 solutions",
-     "qualitative description of the configuration space (shown in Figs. 2 and 3)"),
-    ("ch3", "Results 4.2, Fig. 11C/D", "the more flexed joint is stiffened about in proportion to the angular "
-     "difference", "'about proportional' gives no tolerance for a fit; the map is shown in Fig. 11"),
-    ("ch3", "Discussion", "exponents above 2 would improve stability below 40° joint angles", "qualitative"),
     ("ch3", "Discussion", "the effective human foot length varies between 8 and 20 cm", "anatomy, no model output"),
     ("ch4", "Results, Fig. 2A", "the measured force curve starts 10 ms earlier than the simulated one", _EXP),
     ("ch4", "Results", "measured take-off angle 21° for the 6.9 m jump", _EXP),
@@ -43,9 +41,10 @@ NOT_SCORED = (
      "measured 139 ms, which is not in the repository (leglab's contact time is scored against the 115 ms)"),
     ("ch5", "Discussion", "Stefanyshyn and Nigg: knee torque peak at 0.45–0.5 t_C, ankle at 0.5–0.6 t_C",
      "literature values; leglab's muscle peak times are scored against the thesis's 0.43 / 0.47 t_C"),
-    ("ch5", "Discussion", "symmetric VAS force requires (1)-(6): operating below ℓ_opt, width ≈ 0.5, maximal "
-     "activation at midstance, N_ECC ≥ 1.5, v_MAX reached at take-off, G adapted", "conditions for the muscle "
-     "parameters, not outcomes; (1) and (3) are scored as ℓ_CE / ℓ_CE,OPT and q at midstance"),
-    ("ch5", "General Discussion", "an almost constant angle of attack (about 65°) for 6–12 m/s; subjects used about "
-     "the same angle", "the model part is scored per speed in ch. IV Fig. 7; the subjects' part is experimental"),
+    ("ch5", "Discussion", "favourable for a symmetric VAS force: (2) a width of about 0.5, (4) N_ECC about 1.5 or higher, "
+     "(6) G adapted to v_MAX (here 2.44), v_MAX here 12.7", "inputs (VSB's muscle constants: width 0.56, N_ECC = f_asym "
+     "1.5, G = 1 / A_REL = 2.44, v_MAX = B_REL / A_REL = 12.7 ℓ_CE,OPT/s); the outcomes (1), (3) and (5) are scored "
+     "(ℓ_CE / ℓ_CE,OPT, q at midstance, the shortening speed at take-off)"),
+    ("ch5", "General Discussion", "the subjects used about the same angle of attack independent of distance (3.8 - 6.9 m) "
+     "and speed (6.5 - 9.1 m/s)", _EXP + " (the model's about 65° for 6 - 12 m/s is scored in ch. IV)"),
 )

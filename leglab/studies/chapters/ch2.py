@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from leglab.studies.chapters.section import Figure
-from leglab.studies.scoring import Claim, about, above, below, exact, plus_minus, printed, span
+from leglab.studies.scoring import Claim, about, above, below, composite, exact, plus_minus, printed, span
 
 #: the section's figures, declared once: key -> (file, caption); claims refer to them by ``FIGURES[key].file``
 FIGURES = {
@@ -54,11 +54,14 @@ def twomass_claims(r, fig: str = "") -> list:
     r0 = r.inputs["leg_length"]
     share = None if r.passive_momentum_share is None else 100 * r.passive_momentum_share
     return [
-        Claim("two-mass model: passive peak", span(4.0, 8.0, "4–8 kN (measured; ch. II: the model describes the "
-              "measured forces)"), None if not ok else passive.value / 1e3, "kN", "ch. V Results (experiment), "
-              "ch. II Fig. 8A", "the Tab. 1 means give a short, high impact (8.07 kN at 11 ms)", figure=fig),
-        Claim("two-mass model: passive peak time", below(40.0, "within the first 30–40 ms"),
-              None if not ok else passive.time * 1e3, "ms", "ch. V Results (experiment), ch. II Fig. 8A", figure=fig),
+        composite("two-mass model: passive peak and its time (the thesis's measured first peak, which the model "
+                  "describes)", "A first high force peak (4000 – 8000 N) was observed within the first 30 - 40 ms",
+                  [Claim("two-mass model: passive peak", span(4.0, 8.0, "4000 – 8000 N"),
+                         None if not ok else passive.value / 1e3, "kN", "ch. V Results (experiment), ch. II Fig. 8A",
+                         "the Tab. 1 means give a short, high impact (8.07 kN at 11 ms)", figure=fig),
+                   Claim("two-mass model: passive peak time", below(40.0, "within the first 30 - 40 ms"),
+                         None if not ok else passive.time * 1e3, "ms", "ch. V Results (experiment), ch. II Fig. 8A",
+                         figure=fig)], "ch. V Results (experiment), ch. II Fig. 8A", figure=fig),
         Claim("two-mass model: the GRF rises gradually over the first 10 ms (passive peak not before 10 ms)",
               above(10.0, "gradual rise within the first 10 ms"), rise if rise is None else rise * 1e3, "ms",
               "ch. II Results (requirement 1 of Eq. 6)", figure=fig),
@@ -70,14 +73,21 @@ def twomass_claims(r, fig: str = "") -> list:
         Claim("two-mass model: passive and active peaks are clearly separated (minimum between them / the lower "
               "peak; 'clearly' read as < 0.9)", below(0.9, "clearly separated"), depth, "",
               "ch. II Results (requirement 3)", figure=fig),
-        Claim("two-mass model: active peak", span(2.5, 4.5, "2.5–4.5 kN (measured)"),
-              None if not ok else active.value / 1e3, "kN", "ch. V Results (experiment), ch. II Fig. 8A", figure=fig),
-        Claim("two-mass model: active peak time / t_C", about(0.5, "at about half contact time"),
-              None if not ok else active.time / t_c, "", "ch. V Results (experiment)", figure=fig),
-        Claim("two-mass model: share of the vertical impulse before the minimum after the passive peak",
-              printed("25"), share, "%", "ch. II Discussion (general significance)",
-              "leglab cuts the passive phase at the minimum between the peaks; measured as a share of the change in "
-              "momentum ∫(F_y − mg) instead it is " + ("–" if share_dp is None else f"{share_dp:.1f} %"), figure=fig),
+        composite("two-mass model: active peak and its time", "The sinusoidal second force peak reached a maximum "
+                  "of 2500 - 4500 N at about half contact time",
+                  [Claim("two-mass model: active peak", span(2.5, 4.5, "2500 - 4500 N"),
+                         None if not ok else active.value / 1e3, "kN", "ch. V Results (experiment), ch. II Fig. 8A",
+                         figure=fig),
+                   Claim("two-mass model: active peak time / t_C", about(0.5, "at about half contact time"),
+                         None if not ok else active.time / t_c, "", "ch. V Results (experiment)", figure=fig)],
+                  "ch. V Results (experiment), ch. II Fig. 8A", figure=fig),
+        Claim("two-mass model: share of the vertical impulse ∫F_y before the minimum after the passive peak "
+              "('contribution to the total momentum')", about(25.0, "about 25 percent"), share, "%",
+              "ch. II Introduction", "leglab cuts the passive phase at the minimum between the peaks", figure=fig),
+        Claim("two-mass model: share of the change in vertical momentum ∫(F_y − mg) before the minimum after the "
+              "passive peak", printed("25"), share_dp, "%", "ch. II Discussion (general significance)",
+              "leglab cuts the passive phase at the minimum between the peaks; as a share of the impulse ∫F_y it is "
+              + ("–" if share is None else f"{share:.1f} %"), figure=fig),
         Claim("two-mass model: the GRF turns away from the leg axis in the first 40 ms (largest angle; "
               "'significant' read as > 5°)", above(5.0, "significant deviations"),
               float(np.max(ang[first])) if first.any() else None, "°", SRC, figure=fig),
@@ -85,7 +95,7 @@ def twomass_claims(r, fig: str = "") -> list:
               100 * r.max_leg_shortening / r0, "%", "ch. II Discussion",
               f"with the Tab. 1 means the two-mass leg shortens {100 * r.max_leg_shortening:.1f} cm against its rest "
               "length; the thesis's figures may be the measured (cinematographic) shortening", figure=fig),
-        Claim("two-mass model: leg shortening Δr_MAX", about(17.0, "ca. 17 cm (jumping)"),
+        Claim("two-mass model: leg shortening Δr_MAX", about(17.0, "in jumping: ca. 17 cm"),
               100 * r.max_leg_shortening, "cm", "ch. II Discussion", "see Δr_MAX / r0", figure=fig),
     ]
 
@@ -97,14 +107,20 @@ def simple_claims(r, fig: str = "") -> list:
         value = max(r.peak_force / 4500.0, 0.120 / r.contact_time)
         why = (f"with k = {r.inputs['k'] / 1e3:g} kN/m the peak is {r.peak_force / 1e3:.2f} kN and the contact "
                f"{1e3 * r.contact_time:.0f} ms: inside the measured ranges")
-    return [Claim("Fig. 4B: the simple model's peak is too short or too high: max(peak / 4.5 kN, 120 ms / t_C), "
-                  "against the measured active peak ≤ 4.5 kN and contact ≥ 120 ms", above(1.0, "too short or too "
-                  "high"), value, "", "ch. II Fig. 4B", why if value is not None and value <= 1 else "",
-                  figure=fig)]
+    short = Claim("Fig. 4B: the simple model's peak is too short or too high: max(peak / 4.5 kN, 120 ms / t_C), "
+                  "against the measured active peak ≤ 4.5 kN and contact ≥ 120 ms", above(1.0, "either to short or "
+                  "to high"), value, "", "ch. II Fig. 4B", why if value is not None and value <= 1 else "",
+                  figure=fig)
+    missing = Claim("the simple model has no passive peak", exact(0.0, 0.0, "The passive peak is missing"), None, "",
+                    "ch. II Fig. 4B", construction="a single linear spring on a point mass has one force maximum",
+                    figure=fig)
+    return [composite("Fig. 4B: the simple model misses the passive peak, and its active peak is too short or too "
+                      "high", "The passive peak is missing and the active peak is either to short or to high",
+                      [missing, short], "ch. II Fig. 4B", figure=fig)]
 
 
-def sweep_claims(simple, leng, r_simple, r_leng, grid_note: str) -> list:
-    """Fig. 5 claims from the simple and lengthening sweeps and the Tab. 1 runs of both models."""
+def sweep_claims(simple, leng, r_simple, r_leng, r_two, grid_note: str) -> list:
+    """Fig. 5 claims from the simple and lengthening sweeps and the Tab. 1 runs of the three models."""
     def best(s):
         return float(np.nanmax(s.distance))
 
@@ -148,23 +164,20 @@ def sweep_claims(simple, leng, r_simple, r_leng, grid_note: str) -> list:
               f"the lengthening optimum ({leng.optimum['distance']:.2f} m at α0 = {leng.optimum['alpha0_deg']:.1f}°, "
               f"k = {leng.optimum['k'] / 1e3:.1f} kN/m)", grid=grid_note, edge=both,
               figure=FIGURES["fig5_lengthening"].file),
-        Claim("leg lengthening predicts longer jumps (best distance, lengthening minus simple)",
-              above(0.0, "longer jumps"), best(leng) - best(simple), "m", "ch. II Fig. 5 caption", grid=grid_note,
-              edge=both, figure=FIGURES["fig5_lengthening"].file),
+        Claim("leg lengthening predicts longer jumps than the two-mass model, whose passive peak it lacks (Tab. 1 "
+              "values, lengthening minus two-mass)", above(0.0, "longer jumps"),
+              None if r_two.distance is None or r_leng.distance is None else r_leng.distance - r_two.distance, "m",
+              "ch. II Fig. 5 caption", figure=FIGURES["fig6a_lengthening"].file),
         Claim("very long jumps need higher active forces (peak force at the lengthening optimum minus at the Tab. 1 "
               "jump)", above(0.0, "higher forces"), None if r_leng.peak_force is None or math.isnan(f_opt)
               else (float(f_opt) - r_leng.peak_force) / 1e3, "kN", "ch. II Results, Fig. 5F", grid=grid_note,
               edge=leng.edges(), figure=FIGURES["fig5_lengthening"].file),
-        Claim("leg lengthening gives longer contact times (Tab. 1 values; lengthening minus simple)",
-              above(0.0, "longer contact"), None if not (r_leng.contact_time and r_simple.contact_time)
-              else 1e3 * (r_leng.contact_time - r_simple.contact_time), "ms", "ch. II Results",
-              figure=FIGURES["fig6a_lengthening"].file),
     ]
 
 
 def more_claims(simple, two, fig_simple: str = "", fig_two: str = "", grid_note: str = "") -> list:
     """ch. II statements on the sweeps beyond :func:`sweep_claims`: the measured stiffness near the predicted optimum,
-    many angles within 95 % at a stiff leg, and the simple model's single force maximum (by construction)."""
+    and many angles within 95 % at a stiff leg."""
     from leglab.physics import params
     k_mean, k_sd = params.CH2_TAB1_MEASURED_K
     stiff = simple.distance[-1]
@@ -182,8 +195,78 @@ def more_claims(simple, two, fig_simple: str = "", fig_two: str = "", grid_note:
               "ch. II Discussion", f"angles reaching 95 % at k = {simple.k[-1] / 1e3:g} kN/m: "
               + ("none" if not span95.size else f"{span95.min():g}–{span95.max():g}°") + " (cause not isolated)",
               grid=grid_note, edge=simple.edges(), figure=fig_simple),
-        Claim("the simple model has no passive peak", exact(0.0, 0.0, "no passive peak"), None, "", "ch. II Fig. 4B",
-              construction="a single linear spring on a point mass has one force maximum", figure=fig_simple),
+    ]
+
+
+def technique_claims(alphas, executor, grid_note: str, fig: str = "") -> list:
+    """ch. IV Introduction on the ch. II two-mass model (Seyfarth et al., 1999): its optimal angle of attack at
+    k = 20 kN/m and 10 m/s, the angle's trends with speed and stiffness, and the distal mass's small influence
+    (against the lengthening model, which has none); all on the 1-D angle grid ``alphas``."""
+    from leglab.analytic import springmass as sm
+
+    def best(model, k, v0):
+        s = sm.sweep(model, alpha0_deg=alphas, k=np.array([k]), v0=v0, executor=executor)
+        j = int(np.nanargmax(s.distance[0]))
+        return float(alphas[j]), s.edges(j=j)
+    a, e = best("twomass", 20e3, 10.0)
+    a_fast, e_fast = best("twomass", 20e3, 11.0)
+    a_stiff, e_stiff = best("twomass", 25e3, 10.0)
+    a_leng, e_leng = best("lengthening", 20e3, 10.0)
+    src = "ch. IV Introduction (the ch. II model)"
+    return [
+        Claim("two-mass model: optimal angle of attack at k = 20 kN/m and v0 = 10 m/s", span(45.0, 55.0,
+              "approximately 45 - 55°"), a, "°", src, grid=grid_note, edge=e, figure=fig),
+        composite("two-mass model: the optimal angle falls with speed, rises with stiffness and hardly depends on the "
+                  "distal mass", "The optimal angle decreased for a higher approach speed and increased for a higher "
+                  "leg stiffness, but was not much influenced by the representation of the distal mass", [
+                      Claim("optimal angle at 11 m/s minus at 10 m/s (k = 20 kN/m)", below(0.0, "decreased"),
+                            a_fast - a, "°", src, grid=grid_note, edge=", ".join(x for x in (e, e_fast) if x),
+                            figure=fig),
+                      Claim("optimal angle at 25 kN/m minus at 20 kN/m (10 m/s)", above(0.0, "increased"), a_stiff - a,
+                            "°", src, grid=grid_note, edge=", ".join(x for x in (e, e_stiff) if x), figure=fig),
+                      Claim("|optimal angle with minus without the distal mass| (two-mass minus lengthening model, "
+                            "20 kN/m, 10 m/s; 'not much' read as less than half the width of the 45–55° range)",
+                            below(5.0, "not much influenced"), abs(a - a_leng), "°", src, grid=grid_note,
+                            edge=", ".join(x for x in (e, e_leng) if x), figure=fig)], src, figure=fig),
+    ]
+
+
+def distal_mass_claims(fig: str = "") -> list:
+    """ch. II Results on the two-mass model: the results' stability to the distal mass's position (λ) and size (μ)
+    over their Tab. 1 SDs, and Fig. 5I's growing dominance of the passive peak at steep angles and a soft leg."""
+    from dataclasses import replace
+
+    from leglab.analytic import springmass as sm
+    from leglab.physics import params
+    base = sm.simulate("twomass")
+    parts = []
+    for name, what in (("lam", "position λ"), ("mu", "size μ")):
+        change = []
+        for sign in (-1.0, 1.0):
+            tm = replace(sm.TwoMass(), **{name: params.CH2_TAB1_TWOMASS[name] + sign * params.CH2_TAB1_TWOMASS_SD[name]})
+            d = sm.simulate("twomass", twomass=tm).distance
+            change.append(None if d is None or base.distance is None else abs(100 * (d / base.distance - 1)))
+        parts.append(Claim(f"largest change of the distance for the distal mass's {what} at its Tab. 1 mean ± SD "
+                           "('fairly stable' read as below 10 %, the scorecard's 'about' precision)",
+                           below(10.0, "fairly stable"), None if None in change else max(change), "%", SRC,
+                           figure=fig))
+
+    def ratio(k, a):
+        r = sm.simulate("twomass", k=k, alpha0_deg=a)
+        return None if r.passive_peak is None or not r.active_peak else r.passive_peak / r.active_peak
+    r50, r70, r70_stiff = ratio(8e3, 50.0), ratio(8e3, 70.0), ratio(20e3, 70.0)
+    diff = (lambda x, y: None if x is None or y is None else x - y)
+    return [
+        composite("two-mass model: the results are fairly stable to the distal mass's position and size",
+                  "The results are fairly stable with respect to the position and size of the second mass", parts,
+                  SRC, figure=fig),
+        composite("Fig. 5I: the passive peak dominates more at larger angles of attack and a low stiffness",
+                  "an increasing dominance of the passive peak for larger angles of attack at low leg stiffness", [
+                      Claim("passive / active peak at α0 = 70° minus at 50° (k = 8 kN/m)", above(0.0, "increasing "
+                            "for larger angles"), diff(r70, r50), "", "ch. II Discussion, Fig. 5I", figure=fig),
+                      Claim("passive / active peak at k = 8 minus 20 kN/m (α0 = 70°)", above(0.0, "at low leg "
+                            "stiffness"), diff(r70, r70_stiff), "", "ch. II Discussion, Fig. 5I", figure=fig)],
+                  "ch. II Discussion, Fig. 5I", figure=fig),
     ]
 
 
@@ -208,10 +291,14 @@ def run(out: Path, quick: bool, sec) -> None:
     lr = sm.simulate("lengthening")
     figures.grf_figure(lr, sec.figure(FIGURES["fig6a_lengthening"], out), title="spring-mass model with leg lengthening "
                       "(ch. II Fig. 6A)", bands={"measured active peak 2.5–4.5 kN": (2500, 4500)})
-    sec.claims += sweep_claims(simple, leng, simple_r, lr, note)
+    r = sm.simulate("twomass")
+    sec.claims += sweep_claims(simple, leng, simple_r, lr, r, note)
     sec.claims += more_claims(simple, two, FIGURES["fig5_simple"].file, FIGURES["fig5_twomass"].file,
                               f"{m} × {m} grid (α0 40–80°, k 5–40 kN/m) for the two-mass sweep; " + note)
-    r = sm.simulate("twomass")
     figures.grf_figure(r, sec.figure(FIGURES["fig8a_twomass"], out), title="two-mass model, Tab. 1 means (ch. II Fig. 8A)",
                       bands={"passive 4–8 kN (exp.)": (4000, 8000), "active 2.5–4.5 kN": (2500, 4500)})
     sec.claims += twomass_claims(r, FIGURES["fig8a_twomass"].file)
+    step = 2.0 if quick else 0.5
+    sec.claims += technique_claims(np.arange(30.0, 80.01, step), ex, f"angle grid {step:g}° (30–80°)",
+                                   FIGURES["fig5_twomass"].file)
+    sec.claims += distal_mass_claims(FIGURES["fig5_twomass"].file)

@@ -9,7 +9,7 @@ from scipy.optimize import brentq
 
 from leglab.physics import params
 from leglab.studies.chapters.section import Figure
-from leglab.studies.scoring import Claim, about, above, below, exact, printed, span
+from leglab.studies.scoring import Claim, about, above, below, composite, exact, grouped, printed, span
 
 #: the section's figures, declared once: key -> (file, caption); claims refer to them by ``FIGURES[key].file``
 FIGURES = {
@@ -39,6 +39,43 @@ FIGURES = {
                     ' 1 and 2'),
 }
 
+
+_MAP = "ch. III Fig. 11, Results 4.2"
+#: thesis statements whose numbers the section scores as separate claims: (statement, the thesis's words, its parts'
+#: names, source); each becomes one composite claim (:func:`leglab.studies.scoring.grouped`)
+GROUPS = (
+    ("Eq. A10, property 2: one pole in φ0(φB) if λ2 ≥ 1/2 (and none below)", "(2) there is one pole in φ0(φB) if "
+     "λ2 ≥ 1/2", ("Eq. A10: φ0(φB) has one pole for λ2 ≥ 1/2 (λ2 = 0.55, poles counted)",
+                  "Eq. A10: no pole for λ2 < 1/2 (λ2 = 0.45)"), "ch. III Results 4.1, property 2"),
+    ("Fig. 8: the type II region ends at λ2 = 1/ν (sampled at ν = 1.25 and 1.5)", "(3) In a region within "
+     "λ2,Crit(ν) < λ2 < 1/ν a sudden decrease in angular working range occurs",
+     ("Fig. 8: upper edge of the type II region at ν = 1.25 (sampled)",
+      "Fig. 8: upper edge of the type II region at ν = 1.5 (sampled)"), "ch. III Fig. 8 caption"),
+    ("Fig. 7C: at ν = 1.75 the largest loss Δλ_B = 0.25 of translational working range", "At v = 1.75 there is a "
+     "maximum loss of Δλ_B = 0.25 in translational working range",
+     ("Fig. 7C: the largest loss Δλ_B of translational working range at the inset of type II",
+      "Fig. 7C: the ν of that largest loss"), "ch. III Fig. 8 caption"),
+    ("Fig. 5C/D: the quadratic torque design gains most at λ2 = 0.3–0.5 and λ0 > 0.8", "The highest advantage of "
+     "nonlinear (quadratic) torque design is found for λ2 = 0.3 - 0.5 and λ0 > 0.8",
+     ("Fig. 5C/D: λ2 of the largest gain of ν = 2 over ν = 1 in working range", "Fig. 5C/D: nominal leg length λ0 "
+      "there"), "ch. III Fig. 5 caption"),
+    ("Fig. 9: with increasing ν the optimal nominal angle and the maximal working range grow", "With increasing v the "
+     "nominal angle φ0,MAX (A, B) and the corresponding maximum working ranges Δφ_MAX (C) or Δλ_MAX (D) are shifted to "
+     "higher values", ("Fig. 9: with increasing ν the maximal working range grows (smallest step, ν = 1, 1.5, 2, 3, "
+                       "λ2 = 0.42)", "Fig. 9: with increasing ν the optimal nominal angle φ0,MAX grows (smallest "
+                       "step)"), "ch. III Fig. 9"),
+    ("Fig. 11: for ν = 1 and 2 the optimum flexes the ankle more than the knee", "In both cases flexing the ankle more "
+     "than the knee is of advantage", tuple(f"Fig. 11: ν = {n}: the optimum flexes the ankle more than the knee "
+                                            "(φ23⁰ − φ12⁰ at the largest Δλ)" for n in (1, 2)), _MAP),
+    ("Fig. 11B/D: ν = 2: the optimum beside the symmetric axis at φ12⁰ ≈ 120°, φ23⁰ ≈ 160°, R_C ≈ 0.8", "But still "
+     "for v = 2 the optimum in working range is observed beside the symmetrical axis for φ12⁰ ≈ 120°, φ23⁰ ≈ 160° and "
+     "R_C ≈ 0.8", ("Fig. 11B: ν = 2: nominal ankle angle of the optimum", "Fig. 11B: ν = 2: nominal knee angle of the "
+                   "optimum", "Fig. 11D: ν = 2: stiffness ratio R_C at the optimum"), _MAP),
+    ("Fig. 11: on the symmetric axis the working range is Fig. 5's, with R_C = 0.4", "The working range on the "
+     "symmetrical axis (φ12⁰ = φ23⁰) corresponds to the findings in Fig. 5C, D fulfilling R_C = 0.4",
+     ("Fig. 11: on the symmetric axis the working range is Fig. 5's (general solver minus Eq. A10)",
+      "Fig. 11: on the symmetric axis R_C = R_λ = 0.4 (general solver at φ12⁰ = φ23⁰ = 140°, ν = 2)"), _MAP),
+)
 
 PB = np.linspace(0.01, 179.99, 18000)   # bifurcation angles (deg) sampled for the extremes of phi0(phi_B)
 
@@ -300,13 +337,111 @@ def map_claims(maps1, maps2, g, grid_note: str) -> list:
                   exact(0.4, 1e-3, "R_C = 0.4"), None if not sym else sym["r_c"], "", src),
             Claim("Fig. 11: on the symmetric axis the working range is Fig. 5's (general solver minus Eq. A10)",
                   exact(0.0, 1e-3, "corresponds to Fig. 5C, D"), None if not sym else sym["dlambda"] - ref, "", src)]
-    for nu, stated, words in ((2.0, above(45.0, "> 45° (reduced asymmetry)"), "reduces"),
-                              (1.0, below(45.0, "< 45° (increased asymmetry)"), "increases")):
+    for nu, stated, words in ((2.0, above(45.0, "R_Δφ > 45°"), "reduces"),
+                              (1.0, below(45.0, "an increased asymmetry"), "increases")):
         w = ts.asymmetric_working_range(ts.HUMAN, 130.0, 150.0, nu)
         out.append(Claim(f"Fig. 11{'F' if nu == 2 else 'E'}: ν = {nu:g}: loading {words} the asymmetry of "
                          "φ12⁰ = 130° < φ23⁰ = 150° (angle of leg shortening α_Δφ)", stated,
                          None if not w else w["alpha_dphi_deg"], "°", src))
     return out
+
+
+def biarticular_claim() -> Claim:
+    """Fig. 2D: a biarticular spring (c13 = 0.05 c23, ν = 1, 2:5:5, symmetric nominal angles at λ0 = 0.94) and the
+    bifurcation's leg length, from the traced Q = 0 path (the bifurcation where grad Q reverses)."""
+    from leglab.analytic import threeseg as ts
+    from leglab.analytic.threeseg.statics import Springs, shortening_path
+    d = ts.HUMAN
+    phi0 = math.radians(brentq(lambda p: float(ts.symmetric_leg_length(p, d.lambda2)) - 0.94, 1.0, 179.9))
+    ends = []
+    for c13 in (0.0, 0.05):
+        path = shortening_path(d, Springs(phi0, phi0, r_c=d.r_lambda, nu=1.0, c13=c13))
+        ends.append(float(path.length[-1]) if path.ended_at_bifurcation else None)
+    ok = None not in ends
+    return Claim("Fig. 2D: a biarticular spring (c13 = 0.05 c23) leaves the bifurcation where it is (|λ_B with − "
+                 "without|, 2:5:5, ν = 1, λ0 = 0.94; 'not influenced' read as below 0.01)", below(0.01, "not "
+                 "influenced"), abs(ends[1] - ends[0]) if ok else None, "", "ch. III Results 2",
+                 "" if not ok else f"λ_B = {ends[0]:.3f} without and {ends[1]:.3f} with the spring: on the symmetric "
+                 "path the spring exerts no torque (Δφ12 = Δφ23), but its stiffness adds to the asymmetric mode "
+                 "whose softening is the bifurcation", figure=FIGURES["fig2_map"].file)
+
+
+def focus_claim() -> Claim:
+    """Results 3: a type (3) focus (a joint on the leg's line of action at its nominal angle) lies on Q = 0 for any
+    other nominal angle, R_C and ν; in leglab's torque equilibrium that is an identity of Eq. 5, shown by |Q| there."""
+    from leglab.analytic import threeseg as ts
+    from leglab.analytic.threeseg.statics import Springs, h_zero_lines, q_function
+    d = ts.HUMAN
+    p12 = math.radians(130.0)
+    p23 = float(h_zero_lines(d, np.array([p12]))[0][0])
+    worst = max(abs(float(q_function(d, Springs(p12, math.radians(b), r_c=rc, nu=nu), p12, p23)))
+                for b in (140.0, 160.0, 175.0) for rc in (0.2, 0.4, 1.0) for nu in (1.0, 2.0))
+    return Claim("Results 3: the focus where the ankle lies on the leg axis at its nominal angle attracts the Q = 0 "
+                 "solutions of any knee angle, R_C and ν (largest |Q| there over 18 settings)", exact(0.0, 1e-9,
+                 "no influence"), worst, "", "ch. III Results 3", construction="Eq. 5 vanishes identically where "
+                 "h1 = 0 and M12 = 0 (the thesis's own argument)", figure=FIGURES["fig3_hlines"].file)
+
+
+def proportional_claims(maps1, maps2, g, grid_note: str) -> list:
+    """Fig. 11C, D: the R_C adjustment against the difference of the nominal angles, from the ν = 1 and ν = 2 maps
+    (``working_range_map`` dicts on the grid ``g``): about proportional, and scaling with the exponent."""
+    from leglab.analytic import threeseg as ts
+    p12, p23 = np.meshgrid(g, g)
+    slopes, prop = {}, []
+    for nu, m in ((1.0, maps1), (2.0, maps2)):
+        ok = np.isfinite(m["dlambda"]) & np.isfinite(m["r_c"]) & (p12 != p23)
+        ok &= m["dlambda"] >= 0.5 * np.nanmax(m["dlambda"])
+        x, y = np.radians(p23 - p12)[ok], (m["r_c"] / ts.HUMAN.r_lambda - 1.0)[ok]
+        slopes[nu] = float(np.sum(x * y) / np.sum(x * x)) if x.size else None
+        rel = None if not x.size else float(np.sqrt(np.mean((y - slopes[nu] * x) ** 2)) / np.sqrt(np.mean(y ** 2)))
+        prop.append(Claim(f"ν = {nu:g}: RMS deviation of R_C / R_λ − 1 from the best line through the origin over "
+                          "φ23⁰ − φ12⁰, relative to its RMS (nominal angles with at least half the map's largest Δλ; "
+                          "'about' read as 10 %)", below(0.10, "about proportional"), rel, "", "ch. III Results 4.2",
+                          "R_C grows monotonically but faster than linearly with the angular difference"
+                          if rel is not None and rel >= 0.10 else "", grid=grid_note,
+                          figure=FIGURES["fig11_maps"].file))
+    src = "ch. III Results 4.2, Fig. 11C, D"
+    return [
+        composite("Fig. 11C/D: the more flexed joint is stiffened about in proportion to the angular difference",
+                  "The more flexed joint has to be stiffened with respect to the other joint about proportional to "
+                  "the angular differences between both joints (Fig. 11C, D)", prop, src),
+        Claim("Fig. 11C/D: the R_C adjustment scales with the exponent (slope of R_C / R_λ − 1 over φ23⁰ − φ12⁰ at "
+              "ν = 2 over ν = 1; 'scales with' read as in proportion to ν)", about(2.0, "scales with the exponent"),
+              None if None in slopes.values() else slopes[2.0] / slopes[1.0], "", src,
+              "the slopes are those of the lines through the origin, which miss R_C's faster-than-linear growth (the "
+              "proportionality claim)", grid=grid_note, figure=FIGURES["fig11_maps"].file)]
+
+
+def more_claims(maps1, maps2, g, grid_note: str, quick: bool) -> list:
+    """ch. III statements beyond the tables and maps: the design that an optimal working range needs (λ2 > 0.4,
+    ν > 1), bent ankles under ν = 1, the R_C adjustment (:func:`proportional_claims`), the biarticular spring
+    (Fig. 2D) and the type (3) focus."""
+    from leglab.analytic import threeseg as ts
+    lam2 = np.array([0.25, 0.3, 0.35, 0.4, 0.42, 0.45, 0.48]) if not quick else np.array([0.3, 0.4, 0.45, 0.48])
+    nus = np.array([0.75, 1.0, 1.5, 2.0, 2.5, 3.0]) if not quick else np.array([1.0, 1.5, 3.0])
+    excluded = (lam2[:, None] <= 0.4) | (nus[None, :] <= 1.0)
+    design = []
+    for kind, unit in (("translational", "Δλ_MAX"), ("angular", "Δφ_MAX")):
+        w = np.array([[ts.maximal_working_range(x, n, kind)[1] for n in nus] for x in lam2])
+        design.append(Claim(f"Fig. 9: the best {kind} working range {unit} with λ2 ≤ 0.4 or ν ≤ 1 over the best of "
+                            f"all designs (λ2 {lam2[0]:g}–{lam2[-1]:g}, ν {nus[0]:g}–{nus[-1]:g}; 'optimum' read as "
+                            "within 10 %)", below(0.9, "necessary"), float(np.nanmax(w[excluded]) / np.nanmax(w)), "",
+                            "ch. III Discussion", grid=f"λ2 × ν grid {lam2.size} × {nus.size}",
+                            figure=FIGURES["fig9_workrange"].file))
+    bent = [ts.asymmetric_working_range(ts.HUMAN, a, b, 1.0) for a in (80.0, 90.0, 95.0) for b in (110.0, 130.0, 150.0)]
+    angles = [w["alpha_dphi_deg"] for w in bent if w]
+    src = "ch. III Results 4.2, Fig. 11C, D"
+    return [
+        composite("Fig. 9: an optimal working range needs λ2 > 0.4 and ν > 1", "To reach an optimum angular or "
+                  "translational working range relative middle segment lengths higher than 0.4 and exponents of the "
+                  "torque characteristic larger than one are necessary (Fig. 9)", design, "ch. III Discussion"),
+        Claim("Fig. 11E: ν = 1: only clearly bent ankles (φ12⁰ 80–95°, φ23⁰ 110–150°) shorten with α_Δφ above 45° "
+              "(smallest α_Δφ there)", above(45.0, "higher than 45°"), min(angles) if len(angles) == len(bent)
+              else None, "°", src, figure=FIGURES["fig11_maps"].file),
+        *proportional_claims(maps1, maps2, g, grid_note),
+        biarticular_claim(),
+        focus_claim(),
+    ]
 
 
 def run(out: Path, quick: bool, sec) -> None:
@@ -340,10 +475,9 @@ def run(out: Path, quick: bool, sec) -> None:
     figures.threeseg_asymmetric_maps(g, g, {1.0: maps1, 2.0: maps2}, sec.figure(FIGURES["fig11_maps"], out),
                                      title="2:5:5 (ch. III Fig. 11)")
     sec.claims += map_claims(maps1, maps2, g, note)
+    sec.claims += more_claims(maps1, maps2, g, note, quick)
     sec.claims += [
-        Claim("Fig. 2D: a biarticular spring (c13 = 0.05 c23) aligns the solutions without moving the bifurcation",
-              exact(0.0, 0.0, "aligns, bifurcation unchanged"), None, "", "ch. III Results 2",
-              "leglab's three-segment leg has no biarticular spring (a missing capability)"),
         Claim("a heel pad deformation of about 1 cm corresponds to full knee extension from about 165°",
               about(165.0, "about 165°"), None, "°", "ch. III Discussion",
               "leglab's three-segment leg has no heel pad (a missing capability)")]
+    sec.claims = grouped(sec.claims, GROUPS)

@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 
 from leglab.studies.chapters.section import Figure
-from leglab.studies.scoring import Claim, about, above, below, composite, printed, span
+from leglab.studies.scoring import Claim, about, above, below, composite, grouped, printed, span
 
 #: the section's figures, declared once: key -> (file, caption); claims refer to them by ``FIGURES[key].file``
 FIGURES = {
@@ -23,6 +23,53 @@ FIGURES = {
 
 
 SPEEDS = (6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 12.0)   # ch. IV Fig. 7's speeds (m/s)
+_SENS = "ch. IV Results (sensitivity)"
+_KNEE = "ch. IV Results (initial knee angle)"
+#: thesis statements whose numbers the section scores as separate claims: (statement, the thesis's words, its parts'
+#: names, source); each becomes one composite claim (:func:`leglab.studies.scoring.grouped`)
+GROUPS = (
+    ("Fig. 2 case: the muscle force peaks by 15 ms, when the fibres stretch fastest", "The predicted muscle force had "
+     "achieved the maximum value by 15 ms after touch-down, when the muscle fibres were at their maximum stretching "
+     "velocity", ("Fig. 2 case: the muscle force reaches its maximum by 15 ms after touch-down",
+                  "Fig. 2 case: the muscle force peaks when the fibres stretch fastest (|t(max F) − t(max v_CE)|; "
+                  "'when' read as within 2 ms)"), "ch. IV Results"),
+    ("change of the distance for v_MAX × 2 and × 0.5", "less than 1% change in distance for twice or half the original "
+     "speed", ("change of the distance for v_MAX × 2 (its size)", "change of the distance for v_MAX × 0.5 (its size)"),
+     _SENS),
+    ("change of the distance for tendon compliance × 2 and × 0.5", "Halving or doubling of the tendon compliance led "
+     "to a surprisingly small change in jumping distance (less than 3%)",
+     ("change of the distance for tendon compliance × 2 (its size)",
+      "change of the distance for tendon compliance × 0.5 (its size)"), _SENS),
+    ("change of the distance for m_MTC, σ_MAX and N_ECC", "led to a considerable change in jumping distance (m_MTC : "
+     "-24 % or +25 %, σ_MAX : -22 % or +35 %, N_ECC : -8 % or +8 %)",
+     tuple(f"change of the distance for {x}" for x in ("m_MTC × 0.5", "m_MTC × 2", "σ_MAX × 0.5", "σ_MAX × 2",
+                                                       "N_ECC 1.4", "N_ECC 2.2")), _SENS),
+    ("φ0 = 160° and 150°: shorter jumps with flatter take-off angles", "a smaller knee angle φ0 led to a shorter "
+     "jumping distance (for φ0 = 160° a difference of -19 cm and for φ0 = 150° a difference of -38 cm) and a decreased "
+     "angle of take-off velocity (for φ0 = 160° a difference of -2° and for φ0 = 150° a difference of -4°)",
+     tuple(f"φ0 = {k}°: change of the {q}" for k in (160, 150) for q in ("distance", "take-off angle")), _KNEE),
+    ("φ0 = 160° and 150°: more of the touch-down energy kept", "the percentage of the take-off to touch-down "
+     "mechanical energy increased for smaller knee angles φ0 (for φ0 = 160° a difference of +1.7% and for φ0 = 150° "
+     "a difference of +3.2%)", tuple(f"φ0 = {k}°: change of take-off / touch-down energy" for k in (160, 150)), _KNEE),
+    ("Fig. 5A/7: above 6 m/s the optimal angle of attack is approximately 65–70° at every speed", "For high approach "
+     "speeds (greater than 6 m/s), the optimal angle of attack (approximately 65 - 70°) was insensitive to the approach "
+     "speed", tuple(f"Fig. 7: optimal angle of attack at {v:g} m/s" for v in SPEEDS), "ch. IV Results, Fig. 5A, 7"),
+    ("Fig. 6A: above 4 kg the optimal angle of attack is approximately 65°", "For masses higher than 4 kg, the optimal "
+     "angle of attack (approximately 65°) was fairly insensitive to changes in muscle mass",
+     tuple(f"Fig. 6A: optimal angle of attack at m_MTC = {m} kg" for m in (4, 6, 8)), "ch. IV Results, Fig. 6A"),
+    ("Fig. 6C: R_ℓ = 1 %: more than 9 m at optimal angles of 60–65°", "Very short muscle fibres (R_ℓ = 1 %) led to "
+     "unrealistically large jumping distances (for humans more than 9 m at 9 m/s approach speed) at realistic optimal "
+     "angles of attack α_opt of 60 – 65°", ("Fig. 6C: distance at R_ℓ = 1 % (best angle)",
+                                            "Fig. 6C: optimal angle of attack at R_ℓ = 1 %"), "ch. IV Results, Fig. 6C"),
+    ("Fig. 6C: R_ℓ = 5 %: the smallest optimal angle, approximately 60°, and approximately 9 m", "A relative fibre "
+     "length of approximately 5 % predicted the smallest α_opt of approximately 60° and a jumping distance of "
+     "approximately 9 m", ("Fig. 6C: optimal angle of attack at R_ℓ = 5 %", "Fig. 6C: distance at R_ℓ = 5 % (best "
+                           "angle)"), "ch. IV Results, Fig. 6C"),
+    ("Fig. 6C: R_ℓ = 15 %: 6.7 m at an optimal angle of 65–70°", "at R_ℓ = 15 % a realistic jumping distance (6.7 m) "
+     "with an α_opt of 65 – 70° was calculated", ("Fig. 6C: distance at R_ℓ = 15 % (best angle)",
+                                                  "Fig. 6C: optimal angle of attack at R_ℓ = 15 %"),
+     "ch. IV Results, Fig. 6C"),
+)
 
 
 def _sim(**kw):
@@ -122,11 +169,11 @@ def fig2_claims(r, fig: str = "") -> list:
                   "work or 9 % of the initial kinetic energy)", [
                       Claim("energy lost", about(280.0, "approximately 280 J"), lost, "J", src, figure=fig),
                       Claim("energy lost / total muscle work (work absorbed + work released by the MTC)",
-                            about(44.0, "44 %"),
+                            printed("44"),
                             None if lost is None else 100 * lost / (absorbed["MTC"] + released["MTC"]), "%", src,
                             f"MTC work absorbed {absorbed['MTC']:.0f} J, released {released['MTC']:.0f} J; 'total "
                             "muscle work' read as their sum (280 J / 44 % = 636 J)", figure=fig),
-                      Claim("energy lost / initial kinetic energy", about(9.0, "9 %"),
+                      Claim("energy lost / initial kinetic energy", printed("9"),
                             None if lost is None else 100 * lost / ke0, "%", src, figure=fig)], src),
         Claim("share of the energy taken up by the CE that it gives back", printed("8"),
               100 * released["CE"] / absorbed["CE"] if absorbed["CE"] > 0 else None, "%", src, figure=fig),
@@ -203,7 +250,7 @@ def speed_claims(alphas, grid_note, fig="", **fixed) -> tuple[list, list]:
                          a, "°", "ch. IV Fig. 5, 7", grid=grid_note, edge=grid_edge(a, alphas), figure=fig))
     r9 = ratio[SPEEDS.index(9.0)]
     out.append(Claim("Fig. 5B: size of the energy change at the optimal angle (9 m/s)",
-                     below(5.5, "approximately ± 5 % (about 5 → ≤ 5.5)"), None if r9 is None else abs(r9), "%",
+                     below(5.5, "approximately ± 5 %"), None if r9 is None else abs(r9), "%",
                      "ch. IV Fig. 5B", grid=grid_note, edge=grid_edge(best[SPEEDS.index(9.0)], alphas)))
     finite = [(x, v) for x, v in zip(ratio, SPEEDS) if x is not None]
     worst = max(finite) if finite else (None, None)
@@ -232,7 +279,9 @@ def preactivation_claims(r) -> list:
     activates fully from touch-down) and the 60 % case, which leglab's leg cannot compute (no activation parameter)."""
     src = "ch. IV Discussion"
     return [composite("a preactivation of 60 % (F_MAX 10 kN) does not reproduce the 7–8 kN first peak; full "
-                      "preactivation does", "a preactivation of 60 % ... full preactivation", [
+                      "preactivation does", "a realistic preactivation of 60 % did not reproduce the high force peak "
+                      "observed experimentally of approximately 7 – 8 kN … Only the unrealistic assumption of a "
+                      "completely preactivated extensor without an antagonist produced an appropriate initial peak", [
                           Claim("full preactivation: first leg-force peak", span(7.0, 8.0, "7–8 kN"),
                                 None if r.first_peak is None else r.first_peak / 1e3, "kN", src,
                                 "leglab's leg is fully activated from touch-down: this is its first peak"),
@@ -274,6 +323,53 @@ def design_claims(alphas, grid_note, fig="", **fixed) -> list:
     return out
 
 
+def fig6_claims(grids: dict, alphas, grid_note: str, fig: str = "") -> list:
+    """Fig. 6 caption: the distance's dependence on muscle mass against the tissue partitioning (R_A, R_ℓ), and the
+    optimum's sharpness for longer fibres, from :func:`leglab.analytic.twoseg.design_angle_grids` (``grids``)."""
+    src = "ch. IV Fig. 6 caption"
+
+    def spread(name):   # range of the best distance over the design values
+        best = np.nanmax(grids[name][2], axis=1)
+        return float(np.nanmax(best) - np.nanmin(best))
+
+    def loss(row):      # mean relative loss 5° either side of the row's best angle
+        j = int(np.nanargmax(row))
+        side = [np.interp(alphas[j] + s, alphas, row) for s in (-5.0, 5.0)]
+        return float(100 * (1 - np.mean(side) / row[j]))
+    m = spread("m_mtc")
+    values, _, fibre = grids["fibre_ratio"]
+    edge = ", ".join(e for e in (grid_edge(float(alphas[int(np.nanargmax(fibre[i]))]), alphas)
+                                 for i in (0, len(values) - 1)) if e)
+    return [
+        composite("Fig. 6: the distance depends strongly on muscle mass and much less on the tissue partitioning",
+                  "Jumping distance depends strongly on muscle mass (A) and much less on the partitioning between "
+                  "elastic and contractile tissues (B, C)", [
+                      Claim(f"range of the best distance over {label} / over m_MTC (the Fig. 6 values; 'much less' "
+                            "read as below one half)", below(0.5, "much less"), spread(name) / m if m > 0 else None,
+                            "", src, f"ranges: m_MTC {m:.2f} m, {label} {spread(name):.2f} m", grid=grid_note,
+                            figure=fig)
+                      for name, label in (("area_ratio", "R_A"), ("fibre_ratio", "R_ℓ"))], src, figure=fig),
+        Claim(f"Fig. 6C: the optimum is sharper for longer fibres (mean distance loss 5° either side of the best "
+              f"angle at R_ℓ = {100 * values[-1]:g} % minus at {100 * values[0]:g} %)", above(0.0, "more "
+              "pronounced"), loss(fibre[-1]) - loss(fibre[0]), "% points", src,
+              f"losses {loss(fibre[0]):.2f} % at R_ℓ = {100 * values[0]:g} % and {loss(fibre[-1]):.2f} % at "
+              f"{100 * values[-1]:g} %: leglab's optimum flattens for longer fibres", grid=grid_note, edge=edge,
+              figure=fig),
+    ]
+
+
+def general_discussion_claims(best, alphas, grid_note: str, fig: str = "") -> list:
+    """General Discussion: the two-segment leg's almost constant optimal angle (about 65°) for 6-12 m/s (``best``:
+    the best angle per speed of :data:`SPEEDS`, from :func:`speed_claims`)."""
+    src = "General Discussion"
+    return [composite("General Discussion: an almost constant optimal angle of attack of about 65° for 6–12 m/s",
+                      "This led to an almost constant angle of attack (about 65°) predicted to result in maximum "
+                      "jumping performance for largely different run-up speeds (6 - 12 m/s)", [
+                          Claim(f"General Discussion: optimal angle of attack at {v:g} m/s", about(65.0, "about 65°"),
+                                a, "°", src, grid=grid_note, edge=grid_edge(a, alphas), figure=fig)
+                          for v, a in zip(SPEEDS, best)], src, figure=fig)]
+
+
 def run(out: Path, quick: bool, sec) -> None:
     from leglab.analytic import springmass as sm
     from leglab.analytic import twoseg as tw
@@ -291,8 +387,11 @@ def run(out: Path, quick: bool, sec) -> None:
     figures.twoseg_fig5(sec.figure(FIGURES["fig5"], out), tw.speed_angle_grid(a5, speeds), a5, speeds)
     claims, best = speed_claims(alphas, note, FIGURES["fig7_alpha_opt"].file)
     sec.claims += claims
-    figures.twoseg_fig6(sec.figure(FIGURES["fig6"], out), tw.design_angle_grids(a5), a5)
+    grids = tw.design_angle_grids(a5)
+    figures.twoseg_fig6(sec.figure(FIGURES["fig6"], out), grids, a5)
     sec.claims += design_claims(alphas, note, FIGURES["fig6"].file)
+    sec.claims += fig6_claims(grids, a5, f"angle of attack grid {a5[1] - a5[0]:g}°", FIGURES["fig6"].file)
+    sec.claims += general_discussion_claims(best, alphas, note, FIGURES["fig7_alpha_opt"].file)
     sec.claims += preactivation_claims(r)
     sm_alphas = np.arange(20.0, 80.1, step)
     best_sm, best_fl = [], []
@@ -318,3 +417,4 @@ def run(out: Path, quick: bool, sec) -> None:
     ]
 
 
+    sec.claims = grouped(sec.claims, GROUPS)

@@ -100,7 +100,14 @@ JUMP_TARGETS = (
      "ch. V Fig. 8", _MODEL),
     ("rc_min_40_100", span(0.4, 0.8, "0.4–0.8"), "Fig. 8: smallest R_C during 40–100 ms", "", "ch. V Results", _MODEL),
     ("rc_max_40_100", span(0.4, 0.8, "0.4–0.8"), "Fig. 8: largest R_C during 40–100 ms", "", "ch. V Results", ""),
-    ("rc_max_10_30", below(0.4, "< 0.4"), "Fig. 8: largest R_C during 10–30 ms", "", "ch. V Results", _MODEL),
+    ("rc_max_10_30", below(0.4, "lower than 0.4"), "Fig. 8: largest R_C during 10–30 ms", "", "ch. V Results", _MODEL),
+    ("rc_max_last_10", below(0.4, "lower than 0.4"), "Fig. 8: largest R_C in the last 10 ms of contact", "",
+     "ch. V Results", ""),
+    *[(f"{j}_early_ratio", above(1.0, "high rotational stiffnesses"), f"Fig. 8: {name} in the first 10 ms over its "
+       "largest value after 40 ms ('high' read as above every later value)", "", "ch. V Results", why)
+      for j, name, why in (("c12", "largest ankle stiffness c12", ""),
+                           ("c23", "largest knee stiffness c23", "in leglab's jumps c23 is negative in the first 10 ms: "
+                            "the knee extends past Eq. 4's linearly moving rest angle φ⁰ while its extensors pull"))],
     ("c12_max_late", below(20.0, "less than 20 N m/deg"), "Fig. 8: largest ankle stiffness c12 after 40 ms "
      "(until 10 ms before take-off)", "N m/deg", "ch. V Results", ""),
     ("c23_max_late", below(20.0, "less than 20 N m/deg"), "Fig. 8: largest knee stiffness c23 after 40 ms", "N m/deg",
@@ -111,6 +118,9 @@ JUMP_TARGETS = (
      _STIFF + " (q = 1); the thesis's stimulation misses too: steady fibres are the nearest reading the text "
      "supports, isometric ones give 0.46 (docs/discussion.md, touch-down fibre state)"),
     ("q_VAS_mid", about(1.0, "q ≈ 1 at midstance"), "Fig. 7: VAS active state q at t_C / 2", "", "ch. V Results", ""),
+    ("leg_lengthening_percent", below(12.6, "a limited ability of leg lengthening"),
+     "leg lengthening from touch-down to take-off, (ℓ(t_E) − ℓ(0)) / ℓ(0) ('limited' read as less than the measured "
+     "12.6 %)", "%", "ch. V Results, Fig. 3A", ""),
 )
 
 
@@ -169,7 +179,13 @@ def jump_values(r) -> dict:
     v.update(rc_min_active=window(rc, 0.3 * t_c, 0.9 * t_c, np.min), rc_min_40_100=window(rc, 0.040, 0.100, np.min),
              rc_max_40_100=window(rc, 0.040, 0.100, np.max), rc_max_10_30=window(rc, 0.010, 0.030, np.max),
              c12_max_late=window(c[:, 0] * deg, 0.040, t_c - 0.010, np.max),
-             c23_max_late=window(c[:, 1] * deg, 0.040, t_c - 0.010, np.max))
+             c23_max_late=window(c[:, 1] * deg, 0.040, t_c - 0.010, np.max),
+             rc_max_last_10=window(rc, t_c - 0.010, t_c, np.max))
+    for j, name in ((0, "c12"), (1, "c23")):
+        early, late = window(c[:, j], 0.0, 0.010, np.max), window(c[:, j], 0.040, t_c - 0.010, np.max)
+        v[f"{name}_early_ratio"] = None if early is None or not late else early / late
+    length = analysis.leg_length(r)[mask]
+    v["leg_lengthening_percent"] = 100 * float(length[-1] / length[0] - 1)
     q = r.q["VAS"][mask]
     v.update(q_VAS_0=float(q[0]), q_VAS_mid=float(np.interp(0.5 * t_c, t, q)))
     return v
@@ -183,7 +199,8 @@ SHOWN_IN = {
     "fig3b_4_analysis": ("k_act_kN_per_m", "stv_percent", "SOL_peak_N", "VAS_peak_N", "SOL_peak_fmax", "VAS_peak_fmax",
                          "SOL_peak_rel", "VAS_peak_rel", "RF_peak_kN", "RF_peak_fmax", "RF_peak_ms", "GLM_peak_N",
                          "GLM_peak_fmax", "GLM_peak_ms", "m01_share_percent", "rc_min_active", "rc_min_40_100",
-                         "rc_max_40_100", "rc_max_10_30", "c12_max_late", "c23_max_late"),
+                         "rc_max_40_100", "rc_max_10_30", "rc_max_last_10", "c12_max_late", "c23_max_late",
+                         "c12_early_ratio", "c23_early_ratio", "leg_lengthening_percent"),
 }
 
 
@@ -192,32 +209,42 @@ SHOWN_IN = {
 STATEMENTS = (
     ("preactivation levels", "The maximum level of preactivation N_PREACT was observed in VAS (32%) and SOL (23%), "
      "followed by GLM (12.5%) and RF (7.1%)", "ch. V Results", ("pre_VAS", "pre_SOL", "pre_GLM", "pre_RF")),
-    ("GAS and HAM dropped out", "(GAS and HAM) completely dropped out during the whole stance phase", "ch. V Results",
-     ("stim_GAS", "stim_HAM")),
+    ("GAS and HAM dropped out", "or completely dropped out during the whole stance phase (GAS and HAM)",
+     "ch. V Results", ("stim_GAS", "stim_HAM")),
     ("knee and ankle flexion", "a similar range of flexion (knee: 25°; ankle: 30°)", "ch. V Results",
      ("knee_flexion_deg", "ankle_flexion_deg")),
-    ("active leg stiffness and its variation", "(k_ACT = 17.8 kN/m, STV = 15.4%)", "ch. V Fig. 3",
-     ("k_act_kN_per_m", "stv_percent")),
+    ("active leg stiffness and its variation", "the variation in leg stiffness (STV) took 15.4 % of the mean "
+     "stiffness k_ACT = 17.8 kN/m", "ch. V Results, Fig. 3", ("k_act_kN_per_m", "stv_percent")),
     ("SOL and VAS peak forces", "The highest forces were produced by SOL and VAS (almost 7000 N, 1.3 and 1.2 F_MAX)",
      "ch. V Results", ("SOL_peak_N", "VAS_peak_N", "SOL_peak_fmax", "VAS_peak_fmax")),
     ("SOL and VAS peak times", "maximum forces present at about half the contact time (VAS 0.43 t_C, SOL 0.47 t_C)",
      "ch. V Discussion", ("VAS_peak_rel", "SOL_peak_rel")),
     ("RF maximum", "RF had broad maximum of 2.6 kN (1.33 F_MAX) at 60 ms after touch-down", "ch. V Results",
      ("RF_peak_kN", "RF_peak_fmax", "RF_peak_ms")),
-    ("GLM early peak", "an early peak of about 1800 N (0.55 F_MAX) at 35 ms after touch-down", "ch. V Results",
-     ("GLM_peak_N", "GLM_peak_fmax", "GLM_peak_ms")),
-    ("SE stretch of SOL, VAS, RF", "the stretch occurred first in the serial elements (SE) with maximum displacements "
-     "of about 0.4 - 1 cm", "ch. V Results, Fig. 6", tuple(f"{m}_se_stretch_cm" for m in ("SOL", "VAS", "RF"))),
-    ("CE elongation of SOL, VAS, RF", "(CE) ... reach their maximum elongations (about 1.5 - 2 cm)",
-     "ch. V Results, Fig. 6", tuple(f"{m}_ce_elong_cm" for m in ("SOL", "VAS", "RF"))),
-    ("CE delay after the SE of SOL, VAS, RF", "The contractile elements (CE) followed the stretch with a delay of "
-     "20 - 40 ms", "ch. V Results, Fig. 6", tuple(f"{m}_ce_delay_ms" for m in ("SOL", "VAS", "RF"))),
+    ("GLM early peak", "The force shape of GLM was characterised by an early peak of about 1800 N (0.55 F_MAX) at "
+     "35 ms after touch-down", "ch. V Results", ("GLM_peak_N", "GLM_peak_fmax", "GLM_peak_ms")),
+    ("SE stretch of SOL, VAS, RF", "Within the MTC's of SOL, VAS and RF the stretch occurred first in the serial "
+     "elements (SE) with maximum displacements of about 0.4 - 1 cm", "ch. V Results, Fig. 6",
+     tuple(f"{m}_se_stretch_cm" for m in ("SOL", "VAS", "RF"))),
+    ("CE delay after the SE and CE elongation of SOL, VAS, RF", "The contractile elements (CE) followed the stretch "
+     "with a delay of 20 - 40 ms and reach their maximum elongations (about 1.5 - 2 cm) in the second half of the "
+     "stance phase", "ch. V Results, Fig. 6",
+     tuple(f"{m}_{q}" for q in ("ce_delay_ms", "ce_elong_cm") for m in ("SOL", "VAS", "RF"))),
     ("fibre extension delayed in SOL, VAS, RF", "(A–C) In SOL, VAS and RF extension of the muscle fibres was delayed "
      "by about 20 – 30 ms", "ch. V Fig. 6 caption", tuple(f"{m}_ce_onset_ms" for m in ("SOL", "VAS", "RF"))),
     ("fibres below the optimal length", "In all four muscles, muscle fibres were operating below the optimal fibre "
      "length", "ch. V Results", tuple(f"{m}_lce_max_rel" for m in ("SOL", "VAS", "RF", "GLM"))),
-    ("R_C during 40–100 ms", "Fig. 8: R_C between 0.4 and 0.8 during 40–100 ms", "ch. V Results",
-     ("rc_min_40_100", "rc_max_40_100")),
+    ("high joint stiffness in the first 10 ms", "muscle preactivation resulted in high rotational stiffnesses at knee "
+     "and ankle joint (c_12, c_23) during the first 10 ms after touch-down", "ch. V Results",
+     ("c12_early_ratio", "c23_early_ratio")),
+    ("joint stiffness after 30–40 ms", "After 30 – 40 ms steadily descending stiffness values of less than 20 Nm/deg "
+     "(1146 Nm/rad) were observed", "ch. V Results", ("c12_max_late", "c23_max_late")),
+    ("R_C during 40–100 ms", "During the active phase (40 – 100 ms) stiffness ratios R_C between 0.4 and 0.8 were "
+     "observed", "ch. V Results", ("rc_min_40_100", "rc_max_40_100")),
+    ("R_C below 0.4 early and late", "The first 10–30 ms and at the end of the ground contact (last 10 ms) R_C values "
+     "lower than 0.4 were found", "ch. V Results", ("rc_max_10_30", "rc_max_last_10")),
+    ("VAS activation from touch-down to midstance", "The increasing activation level (q = 0.31 for t=0) till midstance "
+     "(q ≈ 1)", "ch. V Results", ("q_VAS_0", "q_VAS_mid")),
 )
 
 #: the identification's targets (leglab.studies.identify.TARGETS keys) and the :data:`JUMP_TARGETS` key of each: these
@@ -344,18 +371,9 @@ def discussion_claims(r, fig: str = "") -> list:
     ]
 
 
-def vas_sensitivity(result) -> dict:
-    """Ch. V Fig. 7: the VAS CE force recomputed from the recorded ℓ_CE(t), q(t) of a jump with one parameter changed
-    by ±10 % (ℓ_CE,OPT, width, q, N_ECC = VSB's f_asym, curvature = a_rel, v_MAX = b_rel; VSB §5).
-
-    Returns {"peak": smallest peak-force change of A-D / largest of E-F, "descent": smallest descent change of E-F /
-    largest of A-D (descent: RMS force change after the peak, over F_MAX), "n_ecc_early": largest force change over
-    F_MAX of N_ECC ±10 % in the first 20 ms, "drift": largest difference of the recomputed baseline from the simulated
-    F_SE - F_PE, over F_MAX, "curves": (t, baseline force, {parameter: [(factor, force)]}, peak change per
-    parameter), what :func:`leglab.outputs.figures.vas_sensitivity_figure` draws}.
-    """
-    from dataclasses import replace
-
+def _vas_recompute(result):
+    """The VAS CE force recomputed from a jump's recorded ℓ_CE(t), q(t) over the contact (VSB §5): (t, the contact
+    mask, the muscle constants, F_MAX, ℓ_CE,OPT, q(t), force(c=constants, lo=ℓ_CE,OPT, qq=q) -> F_CE(t) in N)."""
     from leglab.jumpers import longjump
     from leglab.physics import params
     from leglab.physics.muscle import ce_force
@@ -368,6 +386,74 @@ def vas_sensitivity(result) -> dict:
 
     def force(c=const, lo=l_opt, qq=q):
         return f_max * np.maximum(ce_force(vel / lo, np.clip(qq, 1e-6, 1.0), lce / lo, c), 0.0)
+    return t, st, const, f_max, l_opt, q, force
+
+
+def fig7_design_claims(result, fig: str = "") -> list:
+    """Ch. V Fig. 7 and Discussion on the VAS force recomputed from the recorded ℓ_CE(t), q(t) (VSB §5):
+    ℓ_CE,OPT = 10.3 cm or width 0.28 synchronise its peak with the maximum knee flexion, at a considerable loss of
+    force; higher G or v_MAX steepen its descent; (5) the fibres reach v_MAX at take-off."""
+    from dataclasses import replace
+
+    from leglab import analysis
+    t, st, const, f_max, l_opt, q, force = _vas_recompute(result)
+    base = force()
+    knee = analysis.inner_angles(result.joint_angles[st])[:, 1]
+    t_flex = float(t[int(np.argmin(knee))])
+    cases = {"ℓ_CE,OPT = 10.3 cm": force(lo=0.103), "width = 0.28": force(c=replace(const, width=0.28))}
+    src = "ch. V Results (Fig. 7A, B)"
+
+    def descent(f):     # mean slope from the peak to take-off (N/s; more negative: steeper)
+        k = int(np.argmax(f))
+        return float((f[-1] - f[k]) / (t[-1] - t[k])) if t[-1] > t[k] else None
+    # G = 1 / A_REL and v_MAX = B_REL / A_REL (VSB §5): each raised and lowered by 10 % with the other fixed
+    g_hi, g_lo = (force(c=replace(const, a_rel=const.a_rel / k, b_rel=const.b_rel / k)) for k in (1.1, 0.9))
+    v_hi, v_lo = (force(c=replace(const, b_rel=const.b_rel * k)) for k in (1.1, 0.9))
+    diff = (lambda a, b: None if a is None or b is None else (a - b) / f_max)
+    v_ce = np.gradient(result.lce["VAS"][st], t)
+    v_max = const.b_rel / const.a_rel * l_opt
+    return [
+        composite("Fig. 7A/B: ℓ_CE,OPT = 10.3 cm or width 0.28 synchronise the VAS force peak with the maximum knee "
+                  "flexion", "Within the force time series (Fig. 7A: ℓ_CE,OPT = 10.3 cm; Fig. 7B: width = 0.28) "
+                  "this could synchronise the force peak with the maximum joint flexion", [
+                      Claim(f"{name}: |peak time − time of the maximum knee flexion| ('synchronise' read as within "
+                            "5 ms)", below(5.0, "synchronise"), 1e3 * abs(float(t[int(np.argmax(f))]) - t_flex), "ms",
+                            src, f"baseline peak {1e3 * float(t[int(np.argmax(base))]):.0f} ms, maximum knee flexion "
+                            f"{1e3 * t_flex:.0f} ms", figure=fig) for name, f in cases.items()], src, figure=fig),
+        composite("Fig. 7A/B: both cost a considerable loss of muscle force", "In both cases a considerable loss in "
+                  "muscle force is observed", [
+                      Claim(f"{name}: peak VAS force below the baseline's ('considerable' read as more than 10 %)",
+                            above(10.0, "a considerable loss"), 100 * (1 - float(f.max() / base.max())), "%", src,
+                            figure=fig) for name, f in cases.items()], src, figure=fig),
+        composite("Fig. 7E/F: higher G and v_MAX steepen the descent of the VAS force", "A steeper decent of the "
+                  "muscle force was observed for higher values for G and v_MAX", [
+                      Claim(f"{name} + 10 % minus − 10 %: mean slope from the peak to take-off / F_MAX (negative: "
+                            "steeper)", below(0.0, "steeper"), diff(descent(hi), descent(lo)), "1/s",
+                            "ch. V Results (Fig. 7E, F)", why, figure=fig)
+                      for name, hi, lo, why in (("G", g_hi, g_lo, ""),
+                                                ("v_MAX", v_hi, v_lo, "at the recorded shortening speeds a higher v_MAX "
+                                                 "leaves more concentric force (VSB's Hill law), so the descent is "
+                                                 "shallower"))], "ch. V Results (Fig. 7E, F)",
+                  figure=fig),
+        Claim("(5) VAS's fibres reach v_MAX at take-off (shortening speed at take-off / v_MAX = B_REL / A_REL × "
+              "ℓ_CE,OPT; 'reach' read as at least 0.9)", above(0.9, "to reach the maximum shortening velocity"),
+              float(-v_ce[-1] / v_max), "", "ch. V Discussion", f"v_MAX = {const.b_rel / const.a_rel:.1f} ℓ_CE,OPT/s "
+              "(the thesis's '12.7 m/s' is this value in ℓ_CE,OPT/s)", figure=fig),
+    ]
+
+
+def vas_sensitivity(result) -> dict:
+    """Ch. V Fig. 7: the VAS CE force recomputed from the recorded ℓ_CE(t), q(t) of a jump with one parameter changed
+    by ±10 % (ℓ_CE,OPT, width, q, N_ECC = VSB's f_asym, curvature = a_rel, v_MAX = b_rel; VSB §5).
+
+    Returns {"peak": smallest peak-force change of A-D / largest of E-F, "descent": smallest descent change of E-F /
+    largest of A-D (descent: RMS force change after the peak, over F_MAX), "n_ecc_early": largest force change over
+    F_MAX of N_ECC ±10 % in the first 20 ms, "drift": largest difference of the recomputed baseline from the simulated
+    F_SE - F_PE, over F_MAX, "curves": (t, baseline force, {parameter: [(factor, force)]}, peak change per
+    parameter), what :func:`leglab.outputs.figures.vas_sensitivity_figure` draws}.
+    """
+    from dataclasses import replace
+    t, st, const, f_max, l_opt, q, force = _vas_recompute(result)
     base = force()
     drift = float(np.max(np.abs(base - (result.fse["VAS"][st] - result.f_pe["VAS"][st]))) / f_max)
     cases = {"ℓ_CE,OPT": lambda k: force(lo=l_opt * k), "width": lambda k: force(c=replace(const, width=const.width * k)),
@@ -437,6 +523,7 @@ def run(out: Path, quick: bool, sec) -> None:
     sens = vas_sensitivity(r)
     figures.vas_sensitivity_figure(*sens["curves"], sec.figure(FIGURES["fig7_vas_sensitivity"], out))
     sec.claims += sensitivity_claims(sens, FIGURES["fig7_vas_sensitivity"].file)
+    sec.claims += fig7_design_claims(r, FIGURES["fig7_vas_sensitivity"].file)
     rows = [[m, f"{f:.0f}", f"{lo:.3f}", f"{ls:.3f}"] for m, (f, lo, ls) in params.THESIS_MUSCLE_TABLE.items()]
     sec.tables.append(("Tab. 1: specific muscle parameters (as used; one leg)",
                        ["MTC", "F_MAX (N)", "ℓ_CE,opt (m)", "ℓ_SE,0 (m)"], rows))
