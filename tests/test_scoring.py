@@ -285,11 +285,11 @@ def test_a_value_on_the_edge_of_its_grid_is_not_comparable():
     inside = {c.claim: c for c in ch2.sweep_claims(_sweep(3, 3), _sweep(2, 4), tab, tab, tab, "")}
     stiff = {c.claim: c for c in ch2.sweep_claims(_sweep(6, 3), _sweep(2, 4), tab, tab, tab, "")}
     flat = {c.claim: c for c in ch2.sweep_claims(_sweep(3, 3), _sweep(2, 0), tab, tab, tab, "")}
-    const = next(k for k in inside if "nearly constant" in k)
-    low_k = next(k for k in inside if "shifts the optimum to a low stiffness" in k)
-    assert not inside[const].edge and "stiffest" in stiff[const].edge and stiff[const].verdict == "not comparable"
-    assert not inside[low_k].edge and "flattest" in flat[low_k].edge and flat[low_k].verdict == "not comparable"
-    assert all(not c.edge for c in inside.values())
+    low_k = next(k for k in inside if "shifts it to a low stiffness" in k)
+    part = (lambda claims: next(p for p in claims[low_k].parts if "minimal stiffness" in p.claim))
+    assert not part(inside).edge and "flattest" in part(flat).edge and part(flat).verdict == "not comparable"
+    assert all(not c.edge for c in inside.values()) and not stiff[low_k].parts[1].edge   # the simple sweep's edge
+    # no longer matters: the minimal stiffness comes from a scan up to a rigid leg (stiffness_claims)
     grid = np.arange(55.0, 80.1, 2.5)
     assert ch4.grid_edge(65.0, grid) == "" and "steepest" in ch4.grid_edge(80.0, grid) and ch4.grid_edge(None, grid) == ""
     c = Claim("x", printed("70"), 70.0, "°", edge="α0 = 70° (steepest of the grid)")
@@ -352,3 +352,31 @@ def test_ch4_fig6_claims_follow_the_distance_ranges_and_sharpness():
     weak = {**strong, "fibre_ratio": ((0.05, 0.25), "R_l", rows((9.0, 6.0), (10, 30)))}
     claims = {c.claim.split(" (")[0]: c for c in ch4.fig6_claims(weak, alphas, "")}
     assert all(c.verdict == "not reproduced" for c in claims.values())
+
+
+def test_ch2_stiffness_claims_need_a_fall_and_the_minimal_stiffness_interpolates():
+    from leglab.studies.chapters import ch2
+    k = np.array([5e3, 10e3, 20e3, 40e3, 1000e3])
+    rising = (k, np.array([20.0, 30.0, 40.0, 45.0, 50.0]), np.array([7.0, 7.35, 7.40, 7.42, 7.45]))
+    falling = (k, rising[1], np.array([7.0, 7.44, 7.45, 7.43, 7.42]))
+    assert ch2.minimal_stiffness(k, rising[2]) == pytest.approx(
+        np.exp(np.log(10e3) + (0.99 * 7.45 - 7.35) / 0.05 * np.log(2.0)), rel=1e-12)
+    verdicts = {name: {c.claim.split(" (")[0]: c for c in ch2.stiffness_claims(scan, "")}
+                for name, scan in (("rising", rising), ("falling", falling))}
+    const = "simple model: above the minimal stiffness the distance stays nearly constant and even decreases slightly"
+    assert verdicts["rising"][const].verdict == "not reproduced" and verdicts["falling"][const].verdict == "reproduced"
+
+
+def test_springmass_best_angle_refuses_an_optimum_on_its_bound_and_the_lengthening_bound_holds():
+    from leglab.analytic import springmass as sm
+    from leglab.util.validate import ArgumentError
+    with pytest.raises(ArgumentError, match="on the search's bound"):
+        sm.best_angle("simple", 4e3, lo=40.0, hi=60.0, step=5.0)   # a soft leg's best angle is flatter than 40°
+    a, d = sm.best_angle("simple", 20e3, lo=20.0, hi=70.0, step=5.0, xtol=0.5)
+    assert 35.0 < a < 55.0 and d > 7.0
+    cap = sm.reference_lengthening()
+    flat = sm.simulate("lengthening", alpha0_deg=30.0, k=4e3, max_lengthening=cap)
+    assert flat.rest_length.max() <= flat.inputs["leg_length"] + cap + 1e-12   # Eq. 2 alone lengthens 35 cm here
+    assert sm.simulate("lengthening", alpha0_deg=30.0, k=4e3).rest_length.max() > 1.19 + 1.5 * cap
+    with pytest.raises(ArgumentError, match="max_lengthening"):
+        sm.simulate("lengthening", max_lengthening=-0.1)

@@ -23,7 +23,7 @@ from leglab.physics import muscle as mus
 from leglab.physics.ballistics import forward_distance
 from leglab.physics.params import GRAVITY
 from leglab.results import TwoSegResult
-from leglab.util.validate import number
+from leglab.util.validate import choice, number
 
 DEFAULT_MOMENT_ARM = 0.0421  # m; calibrated to the Fig. 2 example (6.3 m), scripts/twoseg_studies.py
 
@@ -52,6 +52,10 @@ class TwoSegLeg:
     strain_rate_max: float = 14.0    # v_max = 14 l_f / s
     n_ecc: float = 1.8               # N_ECC = F_ECC / F_MAX (Eq. A2)
     tendon_compliance: float = 1.0   # factor on the SE compliance (1 = Appendix 2 values)
+    # how the factor acts: "strain" scales the SE's strain at every stress (the compliance dε/dσ x factor everywhere,
+    # ε_c too); "modulus" divides the tangent modulus c3 (c1 follows, ε_c fixed: Appendix 2's given variables).
+    # Both readings are in docs/causes.md; "strain" doubles the compliance at every stress (choice, provenance)
+    compliance_reading: str = "strain"
     exponent_c2: float = 1.75        # Appendix 2
     modulus_c3: float = 1.5e9        # Pa, Appendix 2
     eps_c_se: float = 0.035
@@ -82,6 +86,7 @@ class TwoSegLeg:
         if self.fl_opt_ratio != 0.0:
             number("fl_opt_ratio", self.fl_opt_ratio, 0.5, 3.0)  # l_opt / l_f; 0 switches the force-length off
         number("fl_width", self.fl_width, 0.1, 2.0)
+        choice("compliance_reading", self.compliance_reading, ("strain", "modulus"))
 
     # Appendix 4 and Eq. A3
     @property
@@ -127,7 +132,10 @@ class _Leg:
         p = self.p
         l_mtc = p.l_mtc + p.moment_arm * (self.phi0 - phi)
         eps_se = (l_mtc - l_ce - self.l_t) / self.l_t
-        f_se = ke.k_stress_strain(eps_se / p.tendon_compliance, p.exponent_c2, p.modulus_c3, p.eps_c_se) * self.a_t
+        if p.compliance_reading == "modulus":
+            f_se = ke.k_stress_strain(eps_se, p.exponent_c2, p.modulus_c3 / p.tendon_compliance, p.eps_c_se) * self.a_t
+        else:
+            f_se = ke.k_stress_strain(eps_se / p.tendon_compliance, p.exponent_c2, p.modulus_c3, p.eps_c_se) * self.a_t
         l_pe0 = p.pe_slack * self.l_f
         f_pe = ke.k_stress_strain((l_ce - l_pe0) / l_pe0, p.exponent_c2, p.modulus_c3, p.eps_c_pe) * self.a_pe
         return l_mtc, f_se, f_pe

@@ -89,27 +89,19 @@ def _tables() -> dict:
 #: section -> claim name -> the thesis's words it scores (composite claims carry their own words)
 QUOTES = {
     "ch2": {
-        "simple model: minimal stiffness for the optimum (99 % of the sweep's best)":
+        "simple model: minimal stiffness for the optimum (99 % of the longest jump up to a rigid leg)":
             "a minimal stiffness is necessary to achieve the maximum jumping distance for a given run-up speed (about "
             "10 kN/m for a speed of 8.2 m/s)",
         "simple model: an optimal angle of attack exists (the optimum's margin over the best jump at either end of "
         "the angle grid)":
             "There is an optimum in jumping distance for a proper angle of attack and the appropriate leg stiffness.",
-        "simple model: above the minimal stiffness the distance stays nearly constant or decreases slightly (best "
-        "jump at the stiffest leg against the optimum; read as −5 to 0 %)":
-            "With a higher stiffness and a corresponding optimal angle of attack (that is steeper angles and shorter "
-            "contact times) the jumping distance remains nearly constant and even decreases slightly.",
-        "simple model: a stiffer leg needs a steeper angle (best angle at the stiffest leg minus at the minimal "
-        "stiffness)":
+        "simple model: a stiffer leg needs a steeper angle (best angle at a rigid leg minus at the minimal stiffness)":
             "A further increase in leg stiffness will not improve the performance of the jump and requires a steeper "
             "angle of attack for maximum distance.",
         "leg lengthening shifts the close-to-optimum jumps to larger angles of attack (best angle at the Tab. 1 "
         "stiffness, lengthening minus simple)":
             "Introduction of the leg lengthening shifts the range of close to optimum jumps to larger angles of attack "
             "(Fig. 5D).",
-        "leg lengthening shifts the optimum to a low stiffness (stiffness of the lengthening optimum minus the simple "
-        "model's minimal stiffness)":
-            "The optimum itself becomes more pronounced and shifts to low stiffness.",
         "leg lengthening predicts longer jumps than the two-mass model, whose passive peak it lacks (Tab. 1 values, "
         "lengthening minus two-mass)":
             "The spring-mass model with leg lengthening predicts longer jumps due to the absence of the passive peak "
@@ -117,7 +109,8 @@ QUOTES = {
         "very long jumps need higher active forces (peak force at the lengthening optimum minus at the Tab. 1 jump)":
             "In general very long jumps require higher active forces (Fig. 5F)",
         "for a stiff leg many angles of attack come close (up to 95 %) to the maximum (span of the angles whose jump "
-        "at the stiffest leg reaches 95 % of the sweep's best; 'many strategies' read as at least 10°)":
+        "at the sweep's stiffest leg reaches 95 % of a rigid leg's longest jump; 'many strategies' read as at least "
+        "10°)":
             "For sufficient high stiffness values many strategies with different angles of attack are possible to "
             "achieve distances which come close (up to 95 percent) to the theoretical maximum.",
         "measured leg stiffness (Tab. 1: 16.2 ± 3.8 kN/m) is fairly close to the predicted optimum (the two-mass "
@@ -263,7 +256,8 @@ QUOTES = {
             f"{GAP}the optimal angle of attack was approximately 65 - 70° (Fig. 6B).",
         "Fig. 6B: at R_A > 140 and α0 < 65° slightly higher distances (R_A = 150 minus R_A = 100 at α0 = 60°)":
             "At high ratios (R_A > 140) and angles of attack less than 65° slightly higher distances can be achieved.",
-        "Fig. 6B: thick tendons (R_A = 25 < 30) shift the optimum to steeper angles":
+        "Fig. 6B: thick tendons (R_A < 30: 10, 20, 25) shift the optimum to steeper angles (the smallest best angle "
+        "of the three)":
             "In contrast, for thick tendons (R_A < 30) this optimum shifted to steeper angles (more than 70°).",
         "Fig. 6C: the optimum is sharper for longer fibres (mean distance loss 5° either side of the best angle at "
         "R_ℓ = 25 % minus at 5 %)":

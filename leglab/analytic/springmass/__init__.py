@@ -8,6 +8,7 @@ from leglab.analytic.springmass.model import (
     TwoMass,
     check_inputs,
     passive_momentum_share,
+    reference_lengthening,
     rest_length,
     simulate,
     takeoff_scalars,
@@ -15,12 +16,15 @@ from leglab.analytic.springmass.model import (
 )
 from leglab.analytic.springmass.studies import (
     FIT_PARAMETERS,
+    best_angle,
     fit,
     read_force_csv,
+    stiffness_scan,
     sweep,
 )
 
 __all__ = [
-    "FIT_PARAMETERS", "MODELS", "REF", "TwoMass", "check_inputs", "fit", "passive_momentum_share",
-    "read_force_csv", "rest_length", "simulate", "sweep", "takeoff_scalars", "validate_inputs",
+    "FIT_PARAMETERS", "MODELS", "REF", "TwoMass", "best_angle", "check_inputs", "fit", "passive_momentum_share",
+    "read_force_csv", "reference_lengthening", "rest_length", "simulate", "stiffness_scan", "sweep",
+    "takeoff_scalars", "validate_inputs",
 ]

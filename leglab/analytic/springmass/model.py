@@ -59,7 +59,7 @@ def _check(name, value, low, high=None, low_open=True):
     number(name, value, low, high, lo_open=low_open, hi_open=True)
 
 
-def validate_inputs(model, k, alpha0_deg, v0, v0y, mass, leg_length, eps, tm) -> None:
+def validate_inputs(model, k, alpha0_deg, v0, v0y, mass, leg_length, eps, tm, max_lengthening=None) -> None:
     """Check the inputs of a spring-mass ``model`` (ch. II Tab. 1 quantities, SI; ``tm`` the two-mass coupling);
     raises ArgumentError naming the parameter, its value and the valid range."""
     choice("model", model, MODELS)
@@ -70,6 +70,8 @@ def validate_inputs(model, k, alpha0_deg, v0, v0y, mass, leg_length, eps, tm) ->
     _check("mass", mass, 1.0, 1000.0, low_open=False)  # kg; below 1 kg the stiff ODE crawls (fuzz suite)
     _check("leg_length", leg_length, 0.1, 10.0, low_open=False)
     _check("eps", eps, -0.05, 0.05)  # m/deg; Tab. 1: 3.36e-3 +- 1.44e-3 (1 m/deg gave a -1361 m "jump")
+    if max_lengthening is not None:
+        _check("max_lengthening", max_lengthening, 0.0, leg_length, low_open=False)  # m, at most doubling the leg
     if model == "twomass":
         _check("mu", tm.mu, 0.0)
         _check("lam", tm.lam, 0.0, 1.0)
@@ -77,14 +79,17 @@ def validate_inputs(model, k, alpha0_deg, v0, v0y, mass, leg_length, eps, tm) ->
         _check("v2", tm.v2, 0.0, 50.0, low_open=False)
 
 
-def rest_length(alpha_deg, alpha0_deg, r0, eps):
-    """Relaxed leg length l(alpha) = r0 + eps (alpha - alpha0) (Eq. 2, eps in m/deg)."""
-    return r0 + eps * (np.asarray(alpha_deg) - alpha0_deg)
+def rest_length(alpha_deg, alpha0_deg, r0, eps, max_lengthening=None):
+    """Relaxed leg length l(alpha) = r0 + eps (alpha - alpha0) (Eq. 2, eps in m/deg), at most r0 + ``max_lengthening``
+    (m) when given: the leg takes off "with a completely straight leg" (ch. II Discussion), so it cannot lengthen
+    beyond it (Eq. 2's r_+ = r_E - r0 is the jump's lengthening)."""
+    ell = r0 + eps * (np.asarray(alpha_deg) - alpha0_deg)
+    return ell if max_lengthening is None else np.minimum(ell, r0 + max_lengthening)
 
 
 def simulate(model: str = "simple", *, k: float = REF["k"], alpha0_deg: float = REF["alpha0_deg"],
              v0: float = REF["v0"], v0y: float = 0.0, mass: float = REF["mass"], leg_length: float = REF["leg_length"],
-             eps: float | None = None,
+             eps: float | None = None, max_lengthening: float | None = None,
              twomass: TwoMass | None = None, rtol: float = 1e-10, atol: float = 1e-12, t_max: float = 1.0,
              n_samples: int = 600) -> SpringMassResult:
     """One contact of a ch. II spring-mass model, integrated with scipy.
@@ -100,6 +105,8 @@ def simulate(model: str = "simple", *, k: float = REF["k"], alpha0_deg: float = 
         leg_length: leg length at touch-down (m).
         eps: leg lengthening (m/deg); None for Tab. 1's 3.36e-3 (``"lengthening"``, ``"twomass"``) or 0
             (``"simple"``).
+        max_lengthening: the most the relaxed leg lengthens (m; None: Eq. 2 unbounded, leglab's default;
+            :func:`reference_lengthening` is the Tab. 1 jump's own r_+).
         twomass: the two-mass coupling parameters; None for Tab. 1's.
         rtol, atol: integrator tolerances.
         t_max: longest contact simulated (s).
@@ -109,10 +116,12 @@ def simulate(model: str = "simple", *, k: float = REF["k"], alpha0_deg: float = 
         A :class:`~leglab.results.SpringMassResult`.
     """
     eps, tm = _resolved(model, eps, twomass)
-    validate_inputs(model, k, alpha0_deg, v0, v0y, mass, leg_length, eps, tm)
+    validate_inputs(model, k, alpha0_deg, v0, v0y, mass, leg_length, eps, tm, max_lengthening)
     if model == "twomass":
-        return _simulate_twomass(k, alpha0_deg, v0, v0y, mass, leg_length, eps, tm, rtol, atol, t_max, n_samples)
-    return _simulate_point(model, k, alpha0_deg, v0, v0y, mass, leg_length, eps, rtol, atol, t_max, n_samples)
+        return _simulate_twomass(k, alpha0_deg, v0, v0y, mass, leg_length, eps, tm, rtol, atol, t_max, n_samples,
+                                 max_lengthening)
+    return _simulate_point(model, k, alpha0_deg, v0, v0y, mass, leg_length, eps, rtol, atol, t_max, n_samples,
+                           max_lengthening)
 
 
 def _resolved(model, eps, twomass) -> tuple:
@@ -139,21 +148,29 @@ def check_inputs(model: str = "simple", **kwargs: object) -> None:
     bound.apply_defaults()
     a = bound.arguments
     eps, tm = _resolved(model, a["eps"], a["twomass"])
-    validate_inputs(model, a["k"], a["alpha0_deg"], a["v0"], a["v0y"], a["mass"], a["leg_length"], eps, tm)
+    validate_inputs(model, a["k"], a["alpha0_deg"], a["v0"], a["v0y"], a["mass"], a["leg_length"], eps, tm,
+                    a["max_lengthening"])
+
+
+def reference_lengthening() -> float:
+    """r_+ = r_E - r0 (m, Eq. 1) of the Tab. 1 jump of the lengthening model: the leg of the mean jump, which takes
+    off "with a completely straight leg" (ch. II Discussion); the bound :func:`simulate`'s ``max_lengthening`` takes."""
+    r = simulate("lengthening")
+    return float(r.rest_length[-1] - r.inputs["leg_length"])
 
 
 def _leg_angle_deg(x, y):
     return math.degrees(math.atan2(y, -x))
 
 
-def _simulate_point(model, k, alpha0_deg, v0, v0y, m, r0, eps, rtol, atol, t_max, n):
+def _simulate_point(model, k, alpha0_deg, v0, v0y, m, r0, eps, rtol, atol, t_max, n, cap=None):
     a0 = math.radians(alpha0_deg)
     y0 = np.array([-r0 * math.cos(a0), r0 * math.sin(a0), v0, v0y])
 
     def force(s):
         x, y = s[0], s[1]
         r = math.hypot(x, y)
-        ell = rest_length(_leg_angle_deg(x, y), alpha0_deg, r0, eps)
+        ell = rest_length(_leg_angle_deg(x, y), alpha0_deg, r0, eps, cap)
         f = k * (ell - r)  # Eq. 5 with the (lengthening) rest length of Eq. 2
         return (f * x / r, f * y / r), f
 
@@ -169,8 +186,10 @@ def _simulate_point(model, k, alpha0_deg, v0, v0y, m, r0, eps, rtol, atol, t_max
         return s[1] - 0.05 * r0
     fall.terminal = True
     sol = solve_ivp(rhs, (0, t_max), y0, rtol=rtol, atol=atol, events=(liftoff, fall), dense_output=True)
-    return _point_result(model, sol, force, m, dict(k=k, alpha0_deg=alpha0_deg, v0=v0, v0y=v0y, mass=m,
-                                                    leg_length=r0, eps=eps), n)
+    inputs = dict(k=k, alpha0_deg=alpha0_deg, v0=v0, v0y=v0y, mass=m, leg_length=r0, eps=eps)
+    if cap is not None:
+        inputs["max_lengthening"] = cap
+    return _point_result(model, sol, force, m, inputs, n)
 
 
 def _point_result(model, sol, force, m, inputs, n):
@@ -182,8 +201,8 @@ def _point_result(model, sol, force, m, inputs, n):
     com, vel = s[:2].T, s[2:4].T
     scalars = takeoff_scalars(took_off, t_end, com[-1], vel[-1])
     r = np.hypot(*com.T)
-    ell = np.array([rest_length(_leg_angle_deg(*c), inputs["alpha0_deg"], inputs["leg_length"], inputs["eps"])
-                    for c in com])
+    ell = np.array([rest_length(_leg_angle_deg(*c), inputs["alpha0_deg"], inputs["leg_length"], inputs["eps"],
+                                inputs.get("max_lengthening")) for c in com])
     scalars["max_leg_shortening"] = float(np.max(ell - r))
     scalars["peak_force"] = float(np.max(np.hypot(*grf.T)))
     return SpringMassResult(model=f"springmass/{model}", t=t, grf=grf, com=com, com_velocity=vel, inputs=inputs,
@@ -201,7 +220,7 @@ def takeoff_scalars(took_off: bool, t_end: float, com, vel) -> dict:
 
 
 # ---- two-mass model -----------------------------------------------------------------------------
-def _simulate_twomass(k, alpha0_deg, v0, v0y, m, r0, eps, tm, rtol, atol, t_max, n):
+def _simulate_twomass(k, alpha0_deg, v0, v0y, m, r0, eps, tm, rtol, atol, t_max, n, cap=None):
     m1 = m / (1.0 + tm.mu)
     m2 = m - m1
     r2 = tm.lam * r0
@@ -219,7 +238,7 @@ def _simulate_twomass(k, alpha0_deg, v0, v0y, m, r0, eps, tm, rtol, atol, t_max,
     def parts(s):
         r1, th, dq, ds, dr1, w, ddq, dds = s
         alpha_deg = 180.0 - math.degrees(th)
-        f_leg = k * (rest_length(alpha_deg, alpha0_deg, r0, eps) - r1)
+        f_leg = k * (rest_length(alpha_deg, alpha0_deg, r0, eps, cap) - r1)
         fq = contact.coupling_force(dq, ddq, tm.c, tm.d, tm.nu)
         fs = contact.coupling_force(ds, dds, tm.c, tm.d, tm.nu)
         return f_leg, fq, fs
@@ -275,12 +294,12 @@ def _simulate_twomass(k, alpha0_deg, v0, v0y, m, r0, eps, tm, rtol, atol, t_max,
     com, cvel = np.array(pos), np.array(vel)
     scalars = takeoff_scalars(took_off, t_end, com[-1], cvel[-1])
     r1 = S[0]
-    ell = rest_length(180.0 - np.degrees(S[1]), alpha0_deg, r0, eps)
+    ell = rest_length(180.0 - np.degrees(S[1]), alpha0_deg, r0, eps, cap)
     scalars["max_leg_shortening"] = float(np.max(ell - r1))
     scalars["peak_force"] = float(np.max(np.hypot(*force.T)))
     res = SpringMassResult(model="springmass/twomass", t=t, grf=force, com=com, com_velocity=cvel,
                            inputs=dict(k=k, alpha0_deg=alpha0_deg, v0=v0, v0y=v0y, mass=m, leg_length=r0, eps=eps,
-                                       twomass=asdict(tm)),
+                                       twomass=asdict(tm), **({} if cap is None else {"max_lengthening": cap})),
                            m1=np.array(p1s), m2=np.array(p2s), dq=S[2], ds=S[3], r1=r1, rest_length=ell, **scalars)
     if took_off:
         passive, active = grf_peaks(t, force[:, 1], t_end)

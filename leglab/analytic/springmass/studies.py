@@ -65,6 +65,41 @@ def sweep(model: str = "simple", *, alpha0_deg: np.ndarray = np.linspace(45, 80,
                        best_alpha_per_k=alpha0_deg[np.nanargmax(dist, axis=1)])
 
 
+def best_angle(model: str, k: float, *, lo: float = 2.5, hi: float = 88.0, step: float = 2.5, xtol: float = 0.05,
+               **fixed: object) -> tuple:
+    """(angle of attack in deg, distance in m) of the longest jump at stiffness ``k`` (N/m): a grid of ``step``
+    over [lo, hi], then a bounded golden-section search around its best point to ``xtol`` (deg).  (None, None)
+    without a take-off.  Raises ArgumentError when the best angle lies on ``lo`` or ``hi`` (the search did not
+    contain its optimum)."""
+    from scipy.optimize import minimize_scalar
+
+    def dist(a):
+        d = simulate(model, k=k, alpha0_deg=float(a), **fixed).distance
+        return -np.inf if d is None else d
+    grid = np.arange(lo, hi + 1e-9, step)
+    vals = np.array([dist(a) for a in grid])
+    if not np.isfinite(vals).any():
+        return None, None
+    j = int(np.argmax(vals))
+    if j in (0, grid.size - 1):
+        raise ArgumentError(f"best_angle: the best angle of attack at k = {k:g} N/m lies on the search's bound "
+                            f"{grid[j]:g}° (searched {lo:g}–{hi:g}°); widen lo/hi")
+    res = minimize_scalar(lambda a: -dist(a), bounds=(grid[j - 1], grid[j + 1]), method="bounded",
+                          options={"xatol": xtol})
+    a, d = (float(res.x), float(-res.fun)) if -res.fun >= vals[j] else (float(grid[j]), float(vals[j]))
+    return a, d
+
+
+def stiffness_scan(model: str, k, **kw: object) -> tuple:
+    """(k, best angle (deg), best distance (m)) arrays over the stiffnesses ``k`` (N/m), each by :func:`best_angle`
+    (``kw``: its options and :func:`simulate`'s).  With k up to a rigid leg it contains the optimum over stiffness
+    wherever that lies (the grids of Fig. 5 stop at 40 kN/m)."""
+    k = np.asarray(k, float).ravel()
+    best = [best_angle(model, float(kk), **kw) for kk in k]
+    return (k, np.array([np.nan if a is None else a for a, _ in best]),
+            np.array([np.nan if d is None else d for _, d in best]))
+
+
 FIT_PARAMETERS = ("k", "eps", "mu", "lam", "log10_d", "v2", "alpha_v2_deg")
 
 

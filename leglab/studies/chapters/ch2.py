@@ -32,6 +32,7 @@ SRC = "ch. II Results"
 
 def twomass_claims(r, fig: str = "") -> list:
     """Claims of the two-mass model with the Tab. 1 means (``r``: its scipy result)."""
+    from leglab.physics import params
     from leglab.physics.grf import grf_peaks
     t, fy = r.t, r.grf[:, 1]
     t_c = r.contact_time
@@ -52,6 +53,13 @@ def twomass_claims(r, fig: str = "") -> list:
     ang = np.degrees(np.abs(np.arctan2(r.grf[:, 0], r.grf[:, 1]) - np.arctan2(leg[:, 0], leg[:, 1])))
     first = (t <= 0.040) & (np.hypot(*r.grf.T) > 100.0)
     r0 = r.inputs["leg_length"]
+    k_tab, k_meas = r.inputs["k"], params.CH2_TAB1_MEASURED_K[0]
+    shortening_why = "" if not ok else (
+        f"Δr_MAX = F_MAX,r / k (Eq. 3): the model's active peak {active.value / 1e3:.2f} kN over the Tab. 1 model "
+        f"stiffness {k_tab / 1e3:.1f} kN/m is {100 * active.value / k_tab:.1f} cm (the simulated "
+        f"{100 * r.max_leg_shortening:.1f} cm); 17 cm needs {0.17 * k_tab / 1e3:.2f} kN at that stiffness, or "
+        f"{0.17 * k_meas / 1e3:.2f} kN at the measured {k_meas / 1e3:.1f} kN/m: the thesis's 17 cm and 15 % fit the "
+        "measured stiffness with an active peak inside the measured 2.5–4.5 kN, not the model mean's stiffness and peak")
     share = None if r.passive_momentum_share is None else 100 * r.passive_momentum_share
     return [
         composite("two-mass model: passive peak and its time (the thesis's measured first peak, which the model "
@@ -93,10 +101,9 @@ def twomass_claims(r, fig: str = "") -> list:
               float(np.max(ang[first])) if first.any() else None, "°", SRC, figure=fig),
         Claim("two-mass model: leg shortening Δr_MAX / r0", about(15.0, "about 15 %"),
               100 * r.max_leg_shortening / r0, "%", "ch. II Discussion",
-              f"with the Tab. 1 means the two-mass leg shortens {100 * r.max_leg_shortening:.1f} cm against its rest "
-              "length; the thesis's figures may be the measured (cinematographic) shortening", figure=fig),
+              shortening_why, figure=fig),
         Claim("two-mass model: leg shortening Δr_MAX", about(17.0, "in jumping: ca. 17 cm"),
-              100 * r.max_leg_shortening, "cm", "ch. II Discussion", "see Δr_MAX / r0", figure=fig),
+              100 * r.max_leg_shortening, "cm", "ch. II Discussion", shortening_why, figure=fig),
     ]
 
 
@@ -119,51 +126,89 @@ def simple_claims(r, fig: str = "") -> list:
                       [missing, short], "ch. II Fig. 4B", figure=fig)]
 
 
-def sweep_claims(simple, leng, r_simple, r_leng, r_two, grid_note: str) -> list:
-    """Fig. 5 claims from the simple and lengthening sweeps and the Tab. 1 runs of the three models."""
+def minimal_stiffness(k, best) -> float:
+    """The smallest stiffness (N/m) whose best jump reaches 99 % of the longest of the scan (``k``, ``best``: a
+    :func:`leglab.analytic.springmass.stiffness_scan`), interpolated in log k between scan points."""
+    target = 0.99 * float(np.nanmax(best))
+    i = int(np.argmax(best >= target))
+    if i == 0:
+        return float(k[0])
+    f = (target - best[i - 1]) / (best[i] - best[i - 1])
+    return float(math.exp(math.log(k[i - 1]) + f * (math.log(k[i]) - math.log(k[i - 1]))))
+
+
+def stiffness_claims(scan, grid_note: str, fig: str = "") -> list:
+    """The simple model over stiffness, from a scan reaching a rigid leg (``scan``: k, best angle, best distance of
+    :func:`leglab.analytic.springmass.stiffness_scan`): the minimal stiffness, the distance above it, the angle."""
+    k, alpha, best = scan
+    k_min = minimal_stiffness(k, best)
+    above_min = k >= k_min
+    drops = -np.diff(best[above_min])
+    i_min = int(np.argmax(above_min))
+    src = "ch. II Fig. 5, General Discussion"
+    rigid = f"the best jump rises monotonically towards the rigid leg's {best[-1]:.3f} m at {k[-1] / 1e3:g} kN/m"
+    return [
+        Claim("simple model: minimal stiffness for the optimum (99 % of the longest jump up to a rigid leg)",
+              about(10.0, "about 10 kN/m"), k_min / 1e3, "kN/m", "General Discussion, ch. II Fig. 5A",
+              f"{rigid}; 99 % of the best up to 40 kN/m (Fig. 5's axis) would give "
+              f"{minimal_stiffness(k[k <= 40e3], best[k <= 40e3]) / 1e3:.1f} kN/m: the minimal stiffness follows the "
+              "reference the 99 % is taken of, and the simple model has no optimum at a finite stiffness", grid=grid_note,
+              figure=fig),
+        composite("simple model: above the minimal stiffness the distance stays nearly constant and even decreases "
+                  "slightly", "With a higher stiffness and a corresponding optimal angle of attack (that is steeper "
+                  "angles and shorter contact times) the jumping distance remains nearly constant and even decreases "
+                  "slightly", [
+                      Claim("range of the best distance from the minimal stiffness to a rigid leg, over its largest "
+                            "('nearly constant' read as below 10 %)", below(10.0, "remains nearly constant"),
+                            100 * float(np.ptp(best[above_min]) / np.nanmax(best)), "%", src, grid=grid_note,
+                            figure=fig),
+                      Claim("largest fall of the best distance between successive stiffer legs above the minimal "
+                            "stiffness", above(0.0, "even decreases slightly"), 100 * float(drops.max()) if drops.size
+                            else None, "cm", src, rigid + ": an energy-conserving spring approaches the rigid strut "
+                            "without passing a maximum", grid=grid_note, figure=fig)], src, figure=fig),
+        Claim("simple model: a stiffer leg needs a steeper angle (best angle at a rigid leg minus at the minimal "
+              "stiffness)", above(0.0, "steeper"), float(alpha[-1] - alpha[i_min]), "°", "General Discussion",
+              grid=grid_note, figure=fig),
+    ]
+
+
+def sweep_claims(simple, leng, r_simple, r_leng, r_two, grid_note: str, k_min: float | None = None) -> list:
+    """Fig. 5 claims from the simple and lengthening sweeps and the Tab. 1 runs of the three models (``k_min``: the
+    simple model's minimal stiffness, N/m; None: the sweep's own)."""
     def best(s):
         return float(np.nanmax(s.distance))
 
     def edge_margin(s):  # the optimum's margin over the best jump at either end of the angle grid
         return best(s) - max(np.nanmax(s.distance[:, 0]), np.nanmax(s.distance[:, -1]))
-    hi_k = float(np.nanmax(simple.distance[-1]))
+
+    def drop(s):  # relative fall of the best jump from the optimum to the stiffest leg of the grid
+        return float(np.nanmax(s.distance[-1])) / best(s) - 1.0
+    k_min = simple.minimal_stiffness if k_min is None else k_min
     src = "ch. II Fig. 5"
-    i_lo = int(np.argmin(np.abs(simple.k - simple.minimal_stiffness)))
-    k10 = int(np.argmin(np.abs(simple.k - 10e3)))
     i_tab = int(np.argmin(np.abs(simple.k - r_simple.inputs["k"])))
-    at10 = 100 * (float(np.nanmax(simple.distance[k10])) / best(simple) - 1)
     f_opt = leng.max_active_force[tuple(np.unravel_index(np.nanargmax(leng.distance), leng.distance.shape))]
-    both = ", ".join(e for e in (simple.edges() and f"simple: {simple.edges()}", leng.edges() and
-                                 f"lengthening: {leng.edges()}") if e)
     return [
-        Claim("simple model: minimal stiffness for the optimum (99 % of the sweep's best)",
-              about(10.0, "about 10 kN/m"), simple.minimal_stiffness / 1e3, "kN/m", "General Discussion, ch. II "
-              "Fig. 5A", f"at {simple.k[k10] / 1e3:.1f} kN/m the best jump is {at10:.2f} % below the optimum (the 99 % "
-              "criterion is leglab's reading of 'minimal stiffness')", grid=grid_note, edge=simple.edges(),
-              figure=FIGURES["fig5_simple"].file),
         Claim("simple model: an optimal angle of attack exists (the optimum's margin over the best jump at either "
               "end of the angle grid)", above(0.0, "an optimum"), edge_margin(simple), "m", src, grid=grid_note,
-              figure=FIGURES["fig5_simple"].file),
-        Claim("simple model: above the minimal stiffness the distance stays nearly constant or decreases slightly "
-              "(best jump at the stiffest leg against the optimum; read as −5 to 0 %)",
-              span(-5.0, 0.0, "nearly constant, even decreases slightly"), 100 * (hi_k / best(simple) - 1), "%",
-              src, grid=grid_note, edge=simple.edges(), figure=FIGURES["fig5_simple"].file),
-        Claim("simple model: a stiffer leg needs a steeper angle (best angle at the stiffest leg minus at the minimal "
-              "stiffness)", above(0.0, "steeper"), float(simple.best_alpha_per_k[-1] - simple.best_alpha_per_k[i_lo]),
-              "°", "General Discussion", grid=grid_note,
-              edge=", ".join(e for e in (simple.row_best_edge(len(simple.k) - 1), simple.row_best_edge(i_lo)) if e),
               figure=FIGURES["fig5_simple"].file),
         Claim("leg lengthening shifts the close-to-optimum jumps to larger angles of attack (best angle at the Tab. 1 "
               "stiffness, lengthening minus simple)", above(0.0, "larger angles"),
               float(leng.best_alpha_per_k[i_tab] - simple.best_alpha_per_k[i_tab]), "°", "ch. II Results, Fig. 5D",
               grid=grid_note, edge=", ".join(e for e in (leng.row_best_edge(i_tab), simple.row_best_edge(i_tab)) if e),
               figure=FIGURES["fig5_lengthening"].file),
-        Claim("leg lengthening shifts the optimum to a low stiffness (stiffness of the lengthening optimum minus the "
-              "simple model's minimal stiffness)", below(0.0, "shifts to low stiffness"),
-              (leng.optimum["k"] - simple.minimal_stiffness) / 1e3, "kN/m", "ch. II Results, Fig. 5D",
-              f"the lengthening optimum ({leng.optimum['distance']:.2f} m at α0 = {leng.optimum['alpha0_deg']:.1f}°, "
-              f"k = {leng.optimum['k'] / 1e3:.1f} kN/m)", grid=grid_note, edge=both,
-              figure=FIGURES["fig5_lengthening"].file),
+        composite("leg lengthening makes the optimum more pronounced and shifts it to a low stiffness", "The optimum "
+                  "itself becomes more pronounced and shifts to low stiffness", [
+                      Claim("fall from the optimum to the stiffest leg of the grid, lengthening minus simple model "
+                            "(relative)", below(0.0, "more pronounced"), 100 * (drop(leng) - drop(simple)), "% points",
+                            "ch. II Results, Fig. 5D", grid=grid_note, edge=leng.edges(),
+                            figure=FIGURES["fig5_lengthening"].file),
+                      Claim("stiffness of the lengthening optimum minus the simple model's minimal stiffness",
+                            below(0.0, "shifts to low stiffness"), (leng.optimum["k"] - k_min) / 1e3, "kN/m",
+                            "ch. II Results, Fig. 5D", f"the lengthening optimum ({leng.optimum['distance']:.2f} m at "
+                            f"α0 = {leng.optimum['alpha0_deg']:.1f}°, k = {leng.optimum['k'] / 1e3:.1f} kN/m) against "
+                            f"the simple model's minimal stiffness {k_min / 1e3:.1f} kN/m", grid=grid_note,
+                            edge=leng.edges(), figure=FIGURES["fig5_lengthening"].file)],
+                  "ch. II Results, Fig. 5D", figure=FIGURES["fig5_lengthening"].file),
         Claim("leg lengthening predicts longer jumps than the two-mass model, whose passive peak it lacks (Tab. 1 "
               "values, lengthening minus two-mass)", above(0.0, "longer jumps"),
               None if r_two.distance is None or r_leng.distance is None else r_leng.distance - r_two.distance, "m",
@@ -175,26 +220,30 @@ def sweep_claims(simple, leng, r_simple, r_leng, r_two, grid_note: str) -> list:
     ]
 
 
-def more_claims(simple, two, fig_simple: str = "", fig_two: str = "", grid_note: str = "") -> list:
+def more_claims(simple, two, scan, fig_simple: str = "", fig_two: str = "", grid_note: str = "") -> list:
     """ch. II statements on the sweeps beyond :func:`sweep_claims`: the measured stiffness near the predicted optimum,
-    and many angles within 95 % at a stiff leg."""
+    and many angles within 95 % of the theoretical maximum (a rigid leg's, from the stiffness ``scan``) at a stiff
+    leg."""
     from leglab.physics import params
     k_mean, k_sd = params.CH2_TAB1_MEASURED_K
     stiff = simple.distance[-1]
-    span95 = simple.alpha0_deg[stiff >= 0.95 * np.nanmax(simple.distance)]
+    top = float(np.nanmax(scan[2]))
+    span95 = simple.alpha0_deg[stiff >= 0.95 * top]
     return [
         Claim("measured leg stiffness (Tab. 1: 16.2 ± 3.8 kN/m) is fairly close to the predicted optimum (the two-mass "
               "sweep's optimal k, Fig. 5G, within the measured mean ± SD)", plus_minus(k_mean / 1e3, k_sd / 1e3,
-              "16.2 ± 3.80 kN/m (measured), fairly close"), two.optimum["k"] / 1e3, "kN/m", "ch. II Discussion, "
-              "Tab. 1", f"the two-mass sweep's best jump: {two.optimum['distance']:.2f} m at k = "
-              f"{two.optimum['k'] / 1e3:.1f} kN/m, α0 = {two.optimum['alpha0_deg']:.1f}° (cause not isolated)",
-              grid=grid_note, edge=two.edges(), figure=fig_two),
+              "16.2 ± 3.80"), two.optimum["k"] / 1e3, "kN/m", "ch. II Discussion, Tab. 1",
+              f"the two-mass sweep's best jump: {two.optimum['distance']:.2f} m at k = {two.optimum['k'] / 1e3:.1f} kN/m, "
+              f"α0 = {two.optimum['alpha0_deg']:.1f}°; at k = 16.2 kN/m its best is "
+              f"{float(np.nanmax(two.distance[int(np.argmin(np.abs(two.k - k_mean)))])):.2f} m: the two-mass "
+              "distance keeps rising with stiffness, like the simple model's", grid=grid_note, edge=two.edges(),
+              figure=fig_two),
         Claim("for a stiff leg many angles of attack come close (up to 95 %) to the maximum (span of the angles whose "
-              "jump at the stiffest leg reaches 95 % of the sweep's best; 'many strategies' read as at least 10°)",
-              above(10.0, "many strategies"), float(span95.max() - span95.min()) if span95.size else 0.0, "°",
-              "ch. II Discussion", f"angles reaching 95 % at k = {simple.k[-1] / 1e3:g} kN/m: "
-              + ("none" if not span95.size else f"{span95.min():g}–{span95.max():g}°") + " (cause not isolated)",
-              grid=grid_note, edge=simple.edges(), figure=fig_simple),
+              "jump at the sweep's stiffest leg reaches 95 % of a rigid leg's longest jump; 'many strategies' read as "
+              "at least 10°)", above(10.0, "many strategies"), float(span95.max() - span95.min()) if span95.size
+              else 0.0, "°", "ch. II Discussion", f"angles reaching 95 % at k = {simple.k[-1] / 1e3:g} kN/m: "
+              + ("none" if not span95.size else f"{span95.min():g}–{span95.max():g}°"), grid=grid_note,
+              figure=fig_simple),
     ]
 
 
@@ -279,10 +328,16 @@ def run(out: Path, quick: bool, sec) -> None:
     ex = "serial" if quick else "process"
     simple = sm.sweep("simple", alpha0_deg=alphas, k=ks, v0=sm.REF["v0"], executor=ex)
     figures.sweep_figure(simple, sec.figure(FIGURES["fig5_simple"], out))
-    leng = sm.sweep("lengthening", alpha0_deg=alphas, k=ks, v0=sm.REF["v0"], executor=ex)
+    cap = sm.reference_lengthening()   # the leg takes off "with a completely straight leg" (Discussion)
+    leng = sm.sweep("lengthening", alpha0_deg=alphas, k=ks, v0=sm.REF["v0"], executor=ex, max_lengthening=cap)
     figures.sweep_figure(leng, sec.figure(FIGURES["fig5_lengthening"], out))
     m = 6 if quick else 12
-    two = sm.sweep("twomass", alpha0_deg=np.linspace(40, 80, m), k=np.linspace(5e3, 40e3, m), v0=sm.REF["v0"], executor=ex)
+    two = sm.sweep("twomass", alpha0_deg=np.linspace(40, 80, m), k=np.geomspace(5e3, 100e3, m), v0=sm.REF["v0"],
+                   executor=ex, max_lengthening=cap)
+    k_scan = np.array([6, 10, 15, 20, 40, 100, 1000] if quick else [4, 6, 8, 10, 12, 15, 20, 30, 40, 60, 100, 200,
+                                                                       500, 1000]) * 1e3
+    scan = sm.stiffness_scan("simple", k_scan, xtol=0.2 if quick else 0.05)
+    scan_note = f"stiffness scan {k_scan.size} legs, 4–1000 kN/m"
     figures.sweep_figure(two, sec.figure(FIGURES["fig5_twomass"], out))
     simple_r = sm.simulate("simple")
     figures.grf_figure(simple_r, sec.figure(FIGURES["fig4b_simple"], out), title="simple spring-mass model, Tab. 1 stiffness "
@@ -292,9 +347,10 @@ def run(out: Path, quick: bool, sec) -> None:
     figures.grf_figure(lr, sec.figure(FIGURES["fig6a_lengthening"], out), title="spring-mass model with leg lengthening "
                       "(ch. II Fig. 6A)", bands={"measured active peak 2.5–4.5 kN": (2500, 4500)})
     r = sm.simulate("twomass")
-    sec.claims += sweep_claims(simple, leng, simple_r, lr, r, note)
-    sec.claims += more_claims(simple, two, FIGURES["fig5_simple"].file, FIGURES["fig5_twomass"].file,
-                              f"{m} × {m} grid (α0 40–80°, k 5–40 kN/m) for the two-mass sweep; " + note)
+    sec.claims += stiffness_claims(scan, scan_note, FIGURES["fig5_simple"].file)
+    sec.claims += sweep_claims(simple, leng, simple_r, lr, r, note, minimal_stiffness(scan[0], scan[2]))
+    sec.claims += more_claims(simple, two, scan, FIGURES["fig5_simple"].file, FIGURES["fig5_twomass"].file,
+                              f"{m} × {m} grid (α0 40–80°, k 5–100 kN/m) for the two-mass sweep; " + note)
     figures.grf_figure(r, sec.figure(FIGURES["fig8a_twomass"], out), title="two-mass model, Tab. 1 means (ch. II Fig. 8A)",
                       bands={"passive 4–8 kN (exp.)": (4000, 8000), "active 2.5–4.5 kN": (2500, 4500)})
     sec.claims += twomass_claims(r, FIGURES["fig8a_twomass"].file)

@@ -162,7 +162,9 @@ def fig2_claims(r, fig: str = "") -> list:
                   "period (approximately 10 - 80 ms), the muscle fibres were lengthening", [
                       Claim("the fibres start lengthening at", about(10.0, "approximately 10 ms"), l_start, "ms", src,
                             "the caption's 'concentric only within the first 10 ms' holds; the text's 'approximately "
-                            "10 ms' start of lengthening does not", figure=fig),
+                            "10 ms' start of lengthening does not: 6.2–6.5 ms under every ingredient the text leaves "
+                            "open, 8.7 ms only with the Fig. 2 case at v0y = 0, which its caption rules out (" + _OPEN
+                            + ")", figure=fig),
                       Claim("the fibres stop lengthening at", about(80.0, "approximately 80 ms"), l_end, "ms", src,
                             figure=fig)], src),
         composite("energy lost in contact", "The total energy lost (approximately 280 J, i.e. 44 % of the total muscle "
@@ -201,6 +203,26 @@ SENSITIVITY = (("v_MAX × 2", dict(strain_rate_max=28.0), below(1.0, "less than 
                ("N_ECC 1.4", dict(n_ecc=1.4), printed("−8")), ("N_ECC 2.2", dict(n_ecc=2.2), printed("+8")))
 
 
+_OPEN = "docs/causes.md: the moment arm's calibration band, the PE slack, the tendon reading, v0y, the tolerance, a " \
+        "re-optimised angle"
+#: the measured cause of each sensitivity's difference (leglab.studies.causes, docs/causes.md)
+SENSITIVITY_CAUSE = {
+    "v_MAX": "insensitive under every ingredient (" + _OPEN + ")",
+    "tendon compliance": "no reading of 'compliance' keeps both within 3 %: scaled strain (leglab) −3.9 / +2.2 %, "
+                         "scaled tangent modulus c3 −2.9 / +5.1 %; the other ingredients move × 0.5 by < 0.2 points "
+                         "(" + _OPEN + ")",
+    "m_MTC": "within 0.7–1.5 points of the thesis; only the moment arm's calibration band (6.25–6.35 m) moves it, by up "
+             "to ± 0.8 points, never both × 0.5 and × 2 into their bands (" + _OPEN + ")",
+    "σ_MAX": "within 0.5–2.1 points of the thesis; × 0.5 does not move under any text-supported ingredient (−24.1 %), "
+             "× 2 reaches the band with the 6.25 m calibration (" + _OPEN + ")",
+    "N_ECC": "inside the band under the moment arm, PE slack, tendon and tolerance ingredients (" + _OPEN + ")",
+}
+_KNEE_CAUSE = ("every fixed-angle ingredient the text leaves open moves the distance change by at most 1.2 cm, and a "
+               "re-optimised angle moves it away (−31 and −61 cm; " + _OPEN + "); the text excludes a prestretched "
+               "MTC at touch-down ('prestretch was excluded'), so the tendon is slack at every φ0 as in leglab: the "
+               "model as specified misses it")
+
+
 def sensitivity_claims(base=None, **fixed) -> list:
     """The distance's sensitivity to muscle properties around the Fig. 2 case (ch. IV Results); ``fixed``
     overrides the case (a test's wrong input)."""
@@ -212,7 +234,8 @@ def sensitivity_claims(base=None, **fixed) -> list:
         change = None if d is None or d0 is None else 100 * (d / d0 - 1)
         if stated.form == "inequality" and change is not None:
             change = abs(change)   # "less than x %" bounds the size of the change
-        why = "" if change is None else (f"distances {d0:.3f} → {d:.3f} m; cause of the difference not isolated")
+        cause = next(v for k, v in SENSITIVITY_CAUSE.items() if label.startswith(k))
+        why = "" if change is None else f"distances {d0:.3f} → {d:.3f} m; {cause}"
         out.append(Claim(f"change of the distance for {label}" + (" (its size)" if stated.form == "inequality" else ""),
                          stated, change, "%", "ch. IV Results (sensitivity)", why))
     return out
@@ -227,8 +250,7 @@ def knee_angle_claims(base=None, **fixed) -> list:
         r = tw.simulate(**{**fixed, "knee0_deg": knee})
         ok = r.distance is not None and r0.distance is not None
         src = "ch. IV Results (initial knee angle)"
-        why = ("" if not ok else f"distance {r0.distance:.3f} → {r.distance:.3f} m; the patella moment arm is "
-               "calibrated at φ0 = 170° only (cause of the difference not isolated)")
+        why = "" if not ok else f"distance {r0.distance:.3f} → {r.distance:.3f} m; " + _KNEE_CAUSE
         out += [Claim(f"φ0 = {knee:g}°: change of the distance", printed(dd),
                       100 * (r.distance - r0.distance) if ok else None, "cm", src, why),
                 Claim(f"φ0 = {knee:g}°: change of the take-off angle", printed(da),
@@ -256,14 +278,18 @@ def speed_claims(alphas, grid_note, fig="", **fixed) -> tuple[list, list]:
     worst = max(finite) if finite else (None, None)
     out.append(Claim("Fig. 5B: above 5 m/s the optimum loses energy (largest energy change at the optimum, 6–12 m/s)",
                      below(0.0, "net loss"), worst[0], "%", "ch. IV Fig. 5B",
-                     "" if worst[0] is None else f"largest at {worst[1]:g} m/s", grid=grid_note))
+                     "" if worst[0] is None else f"largest at {worst[1]:g} m/s; its sign follows the moment arm "
+                     "within the printed 6.3 m's band (6.25 m: +0.07 %, 6.35 m: −0.0004 %; " + _OPEN + "), so the "
+                     "statement is not decided at the thesis's precision", grid=grid_note))
     grid4 = np.arange(60.0, 88.1, alphas[1] - alphas[0])
     a4, _, r4 = best_alpha(grid4, v0x=4.0, **fixed)
     out += [Claim("Fig. 5B: at a low speed (4 m/s) the optimum gains energy (take-off / touch-down − 1)",
                   above(0.0, "net positive work"), None if r4 is None else 100 * (r4.energy_ratio - 1), "%",
                   "ch. IV Fig. 5B", grid=grid_note, edge=grid_edge(a4, grid4)),
             Claim("Fig. 5B: at a low speed (4 m/s) the optimal angle is steeper than 70°", above(70.0, "> 70°"), a4,
-                  "°", "ch. IV Fig. 5B", "the 4 m/s optimum already gains energy at this flatter angle",
+                  "°", "ch. IV Fig. 5B", "leglab's optimum gets flatter at lower speeds (68° at 5 m/s, 63° at 4 m/s; "
+                  "no take-off below 4 m/s) under every ingredient the text leaves open (" + _OPEN + "); the 4 m/s "
+                  "optimum already gains energy at this flatter angle",
                   grid=grid_note, edge=grid_edge(a4, grid4))]
     for v, stated, words in ((6.0, above(0.0, "increases for flatter angles"), "increases"),
                              (11.0, below(1.0, "insensitive or decreasing slightly"), "does not increase (< 1°)")):
@@ -305,19 +331,24 @@ def design_claims(alphas, grid_note, fig="", **fixed) -> list:
     out.append(Claim("Fig. 6B: at R_A > 140 and α0 < 65° slightly higher distances (R_A = 150 minus R_A = 100 at "
                      "α0 = 60°)", above(0.0, "slightly higher"), None if None in (d150, d100) else 100 * (d150 - d100),
                      "cm", src, figure=fig))
-    grid25 = np.arange(60.0, 85.1, alphas[1] - alphas[0])
-    a, _, _ = best_alpha(grid25, **{**fixed, "area_ratio": 25.0})
-    out.append(Claim("Fig. 6B: thick tendons (R_A = 25 < 30) shift the optimum to steeper angles",
-                     above(70.0, "more than 70°"), a, "°", src, "the optimum shifts to steeper angles but stops at "
-                     "70° (not more) on this grid", grid=grid_note, edge=grid_edge(a, grid25), figure=fig))
+    grid25 = np.arange(60.0, 88.1, alphas[1] - alphas[0])
+    thick = [best_alpha(grid25, **{**fixed, "area_ratio": ra})[0] for ra in (10.0, 20.0, 25.0)]
+    a = None if None in thick else min(thick)
+    out.append(Claim("Fig. 6B: thick tendons (R_A < 30: 10, 20, 25) shift the optimum to steeper angles (the smallest "
+                     "best angle of the three)", above(70.0, "more than 70°"), a, "°", src,
+                     "" if a is None else "best angles " + ", ".join(f"{x:g}°" for x in thick) + " at R_A = 10, 20, "
+                     "25 (67.5° at R_A = 100): the optimum steepens but reaches 'more than 70°' at most at R_A = 10; "
+                     "robust to every ingredient the text leaves open (docs/causes.md)", grid=grid_note,
+                     edge=", ".join(e for e in (grid_edge(x, grid25) for x in thick) if e), figure=fig))
     for rl, (d_stated, a_stated) in ((0.01, (above(9.0, "more than 9 m"), span(60.0, 65.0, "60–65°"))),
                                      (0.05, (about(9.0, "approximately 9 m"), about(60.0, "approximately 60°"))),
                                      (0.15, (printed("6.7"), span(65.0, 70.0, "65–70°")))):
         grid_c = np.arange(50.0, 80.1, alphas[1] - alphas[0])
         a, d, _ = best_alpha(grid_c, **{**fixed, "fibre_ratio": rl})
         out += [Claim(f"Fig. 6C: distance at R_ℓ = {100 * rl:g} % (best angle)", d_stated, d, "m", src,
-                      "cause of the difference not isolated (the R_ℓ trend of Fig. 6C is reproduced: shorter fibres "
-                      "jump farther)", grid=grid_note, edge=grid_edge(a, grid_c), figure=fig),
+                      "robust to every ingredient the text leaves open (" + _OPEN + "); the trend of Fig. 6C is "
+                      "reproduced (shorter fibres jump farther)", grid=grid_note, edge=grid_edge(a, grid_c),
+                      figure=fig),
                 Claim(f"Fig. 6C: optimal angle of attack at R_ℓ = {100 * rl:g} %", a_stated, a, "°", src,
                       grid=grid_note, edge=grid_edge(a, grid_c), figure=fig)]
     return out
