@@ -380,3 +380,45 @@ def test_springmass_best_angle_refuses_an_optimum_on_its_bound_and_the_lengtheni
     assert sm.simulate("lengthening", alpha0_deg=30.0, k=4e3).rest_length.max() > 1.19 + 1.5 * cap
     with pytest.raises(ArgumentError, match="max_lengthening"):
         sm.simulate("lengthening", max_lengthening=-0.1)
+
+
+def test_the_bounded_lengthening_sweep_contains_its_optimum_and_eq2_alone_does_not():
+    """Issue 31: Eq. 2 alone lengthens the leg with the swept angle, so the optimum runs to the flattest angle; bounded
+    by the Tab. 1 jump's r_+ (the straight leg at take-off) the optimum is interior."""
+    from leglab.analytic import springmass as sm
+    grid = dict(alpha0_deg=np.arange(30.0, 70.1, 5.0), k=np.array([8e3, 15e3, 25e3, 40e3]), v0=8.2, executor="serial")
+    free = sm.sweep("lengthening", **grid)
+    bound = sm.sweep("lengthening", **grid, max_lengthening=sm.reference_lengthening())
+    assert free.edges() and bound.edges() == ""   # Eq. 2 alone: on the soft or flat edge of any grid
+    assert bound.optimum["distance"] < free.optimum["distance"]
+
+
+def test_twoseg_compliance_readings_agree_at_one_and_differ_otherwise():
+    from leglab.analytic import twoseg as tw
+    from leglab.util.validate import ArgumentError
+    base = tw.simulate()
+    assert tw.simulate(compliance_reading="modulus").distance == base.distance   # factor 1: the same law
+    strain, modulus = (tw.simulate(tendon_compliance=0.5, compliance_reading=r).distance for r in ("strain", "modulus"))
+    assert abs(strain - modulus) > 0.05   # −3.9 % against −2.9 % (docs/causes.md)
+    with pytest.raises(ArgumentError, match="compliance_reading"):
+        tw.TwoSegLeg(compliance_reading="stress")
+
+
+@pytest.mark.slow
+def test_the_cause_study_recomputes_the_scorecard_s_ch4_values():
+    """leglab.studies.causes' default column is the scorecard's own ch. IV value by another route (rtol 1e-8 against
+    1e-10): they agree to 0.01 points, and each variant changes only what it names."""
+    from leglab.studies import causes
+    from leglab.studies.chapters import ch4
+    m = causes.misses({}, {})
+    for c in ch4.sensitivity_claims() + ch4.knee_angle_claims():
+        label = c.claim.replace("change of the distance for ", "distance change, ").replace(" (its size)", "")
+        key = next((k for k in m if k.startswith(label)), None)
+        if key is None:   # the knee-angle claims' names
+            knee, what = c.claim.split(": change of ")
+            key = {"the distance": f"{knee}: distance change (cm)", "the take-off angle": f"{knee}: take-off angle "
+                   "change (°)", "take-off / touch-down energy": f"{knee}: energy change (% points)"}[what]
+        assert m[key] == pytest.approx(c.value, abs=0.01), key
+    tendon = causes.misses({}, {"modulus": True})
+    assert tendon["distance change, tendon compliance × 0.5 (%)"] == pytest.approx(2.91, abs=0.02)
+    assert tendon["φ0 = 160°: distance change (cm)"] == pytest.approx(m["φ0 = 160°: distance change (cm)"], abs=1e-9)

@@ -174,7 +174,9 @@ def fig2_claims(r, fig: str = "") -> list:
                             printed("44"),
                             None if lost is None else 100 * lost / (absorbed["MTC"] + released["MTC"]), "%", src,
                             f"MTC work absorbed {absorbed['MTC']:.0f} J, released {released['MTC']:.0f} J; 'total "
-                            "muscle work' read as their sum (280 J / 44 % = 636 J)", figure=fig),
+                            f"muscle work' read as their sum, {absorbed['MTC'] + released['MTC']:.0f} J against the "
+                            "thesis's implied 280 J / 44 % = 636 J: the share follows the energy lost "
+                            + ("–" if lost is None else f"({lost:.0f} J, 'approximately 280 J')"), figure=fig),
                       Claim("energy lost / initial kinetic energy", printed("9"),
                             None if lost is None else 100 * lost / ke0, "%", src, figure=fig)], src),
         Claim("share of the energy taken up by the CE that it gives back", printed("8"),

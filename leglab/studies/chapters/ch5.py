@@ -32,9 +32,10 @@ _STIFF = ("the default's stimulation is the global optimum of the identified mod
 # the measured cause of a miss, by whether the thesis's own stimulation (params.THESIS_OPTIMUM_ONSETS) reproduces
 # the claim in the same model (the report prints that run's value beside each miss)
 _OPT = "the stimulation: the thesis's own stimulation reproduces it in this model"
-_MODEL = "the model: the thesis's own stimulation misses it too in this model (cause not isolated further)"
+_MODEL = ("the model, not the stimulation: the thesis's own stimulation misses it too in this model (its value under "
+          "each open modelling choice: docs/mechanics.md)")
 #: Fig. 6's fibre-extension onsets are identification targets since issue 30 (leglab.studies.identify.FIG6_TARGETS)
-_CE_ONSET = {"SOL": _MODEL.replace(" (cause not isolated further)", "") + ": SOL's fibres extend from 0.2 ms in every "
+_CE_ONSET = {"SOL": "the model, not the stimulation: SOL's fibres extend from 0.2 ms in every "
              "touch-down state and fibre reading tried (docs/mechanics.md)",
              "VAS": _MODEL + "; a fitted target (the identification reaches 17.6 ms, a threshold crossing)",
              "RF": _OPT + "; a fitted target"}
@@ -342,13 +343,14 @@ def discussion_claims(r, fig: str = "") -> list:
                             "kN/m per ms", "ch. V Results", figure=fig),
                       Claim("k_LEG(t) is almost linear over 0.3–0.9 t_C (R² of that line; 'almost linear' read as "
                             "R² ≥ 0.95)", above(0.95, "almost linear"), r2, "", "ch. V Results",
-                            "leglab's optimum (cause not isolated; its k_ACT and STV miss too)", figure=fig)],
+                            "the model's stiff leg, whose k_ACT and STV (fitted targets) miss too (docs/mechanics.md)",
+                            figure=fig)],
                   "ch. V Results"),
         composite("the joint stiffnesses change by a factor 2–3 during the active phase", "although the instantaneous "
                   "joint stiffness values were changing by a factor 2 - 3", [
                       Claim(f"{name}: largest / smallest value over 0.3–0.9 t_C", span(2.0, 3.0, "a factor 2 - 3"), f_,
-                            "", "ch. V Discussion", "leglab's optimum (cause not isolated; R_C misses in this phase "
-                            "too)", figure=fig)
+                            "", "ch. V Discussion", "R_C misses in this phase too; the thesis's own stimulation misses "
+                            "R_C as well (the model, not the stimulation: docs/mechanics.md)", figure=fig)
                       for name, f_ in (("ankle stiffness c12", factor[0]), ("knee stiffness c23", factor[1]))],
                   "ch. V Discussion"),
         Claim("the HATL segment aligns with the leg axis (angle between the HATL and ball → COM at take-off; "
