@@ -71,6 +71,6 @@ def load(name: str, **options: object):
     if name == "longjump":
         jumper = longjump.LongJumper(**options)
         onsets = longjump.stored_optimum(jumper.wobbling) if onsets is None else onsets
-        return longjump.LongJumpRun(jumper, longjump.check_longjump_onsets(dict(onsets)))
+        return longjump.LongJumpRun(jumper, longjump.check_longjump_onsets(onsets))
     jumper, ref_onsets = squatjump.reference("casius2013", **options)
     return squatjump.SquatJumpRun(jumper, ref_onsets if onsets is None else onsets)

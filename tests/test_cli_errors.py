@@ -335,3 +335,40 @@ def test_a_sweep_and_a_fit_refuse_a_bad_input_before_any_simulation(monkeypatch)
     t = np.linspace(0.0, 0.1, 20)
     with pytest.raises(ArgumentError, match=r"mass = 0.5 is out of range"):
         sm.fit(t, np.zeros(20), np.ones(20), mass=0.5, v0=8.0, alpha0_deg=60.0, executor="serial")
+
+
+def _subcommand_options():
+    """(subcommand, positional arguments that make a valid line, option) for every option that takes a value,
+    from the parser itself: a new option is covered without new test code."""
+    import argparse
+    parser = cli.build_parser()
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    for name, p in sub.choices.items():
+        positionals = [a.choices and next(iter(a.choices)) for a in p._actions if not a.option_strings
+                       and not isinstance(a, argparse._HelpAction)]
+        for a in p._actions:
+            if a.option_strings and a.nargs is None and not isinstance(a, (argparse._StoreTrueAction,
+                                                                           argparse._StoreFalseAction,
+                                                                           argparse._HelpAction)):
+                yield name, [str(x) for x in positionals], a.option_strings[-1]
+
+
+@pytest.mark.parametrize("sub,positionals,option", list(_subcommand_options()))
+def test_an_empty_value_is_refused_naming_the_option(sub, positionals, option, capsys):
+    """Issue 35, class 2: an empty name ("--opensim ''") was taken as no option and ran the defaults."""
+    assert cli.main([sub, *positionals, option, ""]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("leglab: error:") and err.count("\n") == 1 and (option in err or "''" in err), err
+
+
+def test_threeseg_refuses_every_option_its_action_ignores(capsys):
+    """Issue 35, class 2: 'threeseg tables --nu 7' printed the tables and ignored --nu."""
+    from leglab.cli import threeseg
+    values = {"--design": "2:5:5", "--png": "x.png"}
+    options = [o for _, pos, o in _subcommand_options() if _ == "threeseg"]
+    for what, uses in threeseg.USES.items():
+        for option in options:
+            if option in uses or option == "--json":
+                continue
+            assert cli.main(["threeseg", what, option, values.get(option, "5")]) == 2, (what, option)
+            assert f"{option} does not apply to 'threeseg {what}'" in capsys.readouterr().err

@@ -96,3 +96,27 @@ def test_version_is_one_number_everywhere(capsys):
     assert re.search(rf"^version: {re.escape(version)}$", (root / "CITATION.cff").read_text(), re.M)
     assert f"## {version} (" in (root / "CHANGELOG.md").read_text()
     assert "[project.urls]" not in (root / "pyproject.toml").read_text()   # no invented project URLs
+
+
+def test_a_read_only_home_reports_the_fallback_cache_it_uses(tmp_path, monkeypatch, capsys):
+    """Issue 35, class 6: with a home that cannot be written the kernels come from the fallback cache; the compile
+    note must look there (it said "first run" on every run) and name it."""
+    from leglab.util import jitcache
+    monkeypatch.setenv("HOME", "/dev/null")   # ~/.cache cannot be created, even by root
+    monkeypatch.delenv("XDG_CACHE_HOME", raising=False)
+    monkeypatch.delenv("LEGLAB_CACHE_DIR", raising=False)
+    monkeypatch.setattr(jitcache.tempfile, "gettempdir", lambda: str(tmp_path))
+    assert jitcache.active_cache_dir() == jitcache._fallback_dir() == tmp_path / f"leglab-{os.getuid()}" / "numba"
+    folders = [jitcache._cache_folder_of(jitcache._SOURCE_DIR / name) for name in jitcache.KERNEL_FOLDERS]
+    if None in folders:
+        pytest.skip("NUMBA_CACHE_DIR is set: numba's own folder applies")
+    for f in folders:
+        f.mkdir(parents=True, exist_ok=True)
+        (f / "kernel.nbi").touch()
+    assert jitcache.is_warm()
+    jitcache.announce_compilation()
+    assert capsys.readouterr().err == ""
+    (folders[0] / "kernel.nbi").unlink()
+    jitcache.announce_compilation()
+    err = capsys.readouterr().err
+    assert "compiling" in err and str(jitcache._fallback_dir()) in err and "first run" not in err

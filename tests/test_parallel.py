@@ -1,5 +1,6 @@
 """Executors: results are identical whichever runs them (serial, process pool, Dask LocalCluster)."""
 import logging
+import os
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
@@ -147,3 +148,52 @@ def test_one_onset_set_gives_the_same_bits_on_serial_thread_and_process_executor
     with ProcessPoolExecutor(2) as ex:
         processes = list(ex.map(obj, [x] * 2))
     assert serial[0] > 5.0 and set(serial + threads + processes) == {serial[0]}
+
+
+_ORPHAN_PARENT = """
+import os, sys, time
+from leglab.util.parallel import executor_context
+def slow(_):
+    time.sleep(60)
+    return os.getpid()
+with executor_context("process", 2) as ex:
+    futures = [ex.submit(slow, i) for i in range(2)]
+    time.sleep(3)   # the workers have started
+    print(" ".join(str(p) for p in ex._processes), flush=True)
+    time.sleep(60)
+"""
+
+
+def test_pool_workers_die_with_a_killed_parent(tmp_path):
+    """Issue 35, class 4: a parent killed by SIGKILL cannot shut its pool down; its workers must not run on."""
+    import signal
+    import subprocess
+    import sys
+    import time
+    parent = subprocess.Popen([sys.executable, "-c", _ORPHAN_PARENT], stdout=subprocess.PIPE, text=True)
+    workers = []
+    try:
+        workers = [int(p) for p in parent.stdout.readline().split()]
+        assert len(workers) == 2
+        os.kill(parent.pid, signal.SIGKILL)
+        parent.wait(timeout=10)
+        deadline = time.monotonic() + 10.0
+        alive = workers
+        while alive and time.monotonic() < deadline:
+            time.sleep(0.2)
+            alive = [p for p in workers if _running(p)]
+        assert not alive, f"pool workers {alive} outlived their killed parent"
+    finally:
+        if parent.poll() is None:
+            parent.kill()
+        for p in workers:   # a failing run must not leave its orphans behind
+            if _running(p):
+                os.kill(p, signal.SIGKILL)
+
+
+def _running(pid: int) -> bool:
+    try:
+        with open(f"/proc/{pid}/stat") as fh:   # a zombie (reaped later by init) counts as gone
+            return fh.read().split()[2] != "Z"
+    except OSError:
+        return False

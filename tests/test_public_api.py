@@ -4,6 +4,7 @@ import importlib
 import inspect
 import json
 
+import numpy as np
 import pytest
 
 PUBLIC_API = {
@@ -98,3 +99,18 @@ def test_the_front_door_loads_each_model_and_names_the_rest():
     for name in ("leglab.tasks.load", "leglab/LongJump-v0", "leglab/SquatJump-v0", "load"):
         assert name in leglab.__doc__
     assert not {"version", "PackageNotFoundError"} & set(dir(leglab))   # leaked before (issue 24)
+
+
+@pytest.mark.parametrize("option,value,match", [
+    ("onsets", np.zeros(6), "onsets must be a mapping"),          # numpy's "truth value is ambiguous" before
+    ("onsets", {}, "missing switch time"),                        # not the stored optimum without a word
+    ("wobbling", "no", "wobbling = 'no' is not a boolean"),
+    ("t_max", float("nan"), "t_max"), ("flight", -1.0, "flight"),
+    ("touchdown", {"v0x": 9.0}, "is not a TouchDown"),
+])
+def test_the_front_door_names_a_bad_option_before_any_work(option, value, match):
+    """Issue 35, classes 2 and 3: every bad value of leglab.load is one ArgumentError naming the option."""
+    import leglab
+    from leglab.util.validate import ArgumentError
+    with pytest.raises(ArgumentError, match=match):
+        leglab.load("longjump", **{option: value})

@@ -77,6 +77,14 @@ def _one_line_warnings(debug: bool):
         warnings.showwarning = previous
 
 
+def _refuse_empty(args) -> None:
+    """An empty value ("--opensim ''") is refused: taken as no option it ran the defaults without a word."""
+    for key, value in vars(args).items():
+        if isinstance(value, str) and value == "":
+            raise UsageError(f"--{key.replace('_', '-')} = '' is empty; give a name, or leave the option out for "
+                             "its default")
+
+
 def _run(argv, debug, terminated) -> int:
     try:
         gl = os.environ.get("MUJOCO_GL", "egl")
@@ -89,6 +97,9 @@ def _run(argv, debug, terminated) -> int:
         except ValueError as exc:
             raise UsageError(str(exc)) from None
         args = build_parser().parse_args(argv)
+        _refuse_empty(args)
+        args.given = {a.split("=", 1)[0] for a in argv if a.startswith("--")}   # what the user typed, for the
+        # subcommands that refuse options their action ignores (threeseg)
         from leglab.util.jitcache import announce_compilation
         announce_compilation()  # after the usage checks: a bad option is refused at once, not after a compile note
         code = args.func(args)

@@ -64,7 +64,18 @@ def _ratio_text(design) -> str:
 FIGURE_DEFAULT = {"map": "threeseg_map.png", "workrange": "threeseg_fig9.png", "asymmetric": "threeseg_fig11.png"}
 
 
+#: the options each ``threeseg WHAT`` uses (``--json`` always); any other option given is refused, not ignored
+USES = {"tables": set(), "bifurcation": {"--design", "--nu", "--phi0", "--phi23"},
+        "map": {"--design", "--nu", "--phi0", "--png"}, "workrange": {"--png"},
+        "asymmetric": {"--design", "--nu", "--step", "--png"},
+        "hop": {"--design", "--nu", "--phi0", "--c23", "--vx", "--vy", "--alpha0", "--mass"}}
+
+
 def run(args) -> int:
+    ignored = sorted(o for o in getattr(args, "given", ()) if o not in USES[args.what] | {"--json"})
+    if ignored:
+        uses = ", ".join(sorted(USES[args.what])) or "no option but --json"
+        raise UsageError(f"{ignored[0]} does not apply to 'threeseg {args.what}', which uses {uses}")
     design = _design(args.design)
     if args.png and args.what not in FIGURE_DEFAULT:
         raise UsageError(f"--png {args.png!r}: 'threeseg {args.what}' draws no figure; --png is for "

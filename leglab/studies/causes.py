@@ -136,7 +136,8 @@ def ch4_causes(workers: int | None = None) -> dict:
     the ch. IV cause-isolation table (about 2 minutes on 2 cores)."""
     from leglab.studies.scoring import verdict
     vs = variants()
-    with ProcessPoolExecutor(max_workers=workers) as pool:
+    from leglab.util.parallel import quiet_worker
+    with ProcessPoolExecutor(max_workers=workers, initializer=quiet_worker) as pool:
         results = dict(pool.map(_run, vs.items()))
     rows = []
     for miss, stated in bands().items():

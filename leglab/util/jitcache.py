@@ -44,6 +44,19 @@ def _fallback_dir() -> Path:
     return Path(tempfile.gettempdir()) / f"leglab-{uid}" / "numba"
 
 
+def active_cache_dir() -> Path:
+    """The folder leglab's kernels are cached in this process: :func:`cache_dir` where it can be written, else the
+    fallback (the locator's order, :func:`install`)."""
+    for root in (cache_dir(), _fallback_dir()):
+        try:
+            root.mkdir(parents=True, exist_ok=True)
+        except OSError:
+            continue
+        if os.access(root, os.W_OK | os.X_OK):
+            return root
+    return cache_dir()
+
+
 def _numba_internals():
     from numba.core import caching
     impl = getattr(caching, "CacheImpl", None) or getattr(caching, "_CacheImpl", None)
@@ -114,7 +127,7 @@ def _cache_folder_of(source_folder: Path) -> Path | None:
     if found is None:  # pragma: no cover
         return None
     _, _, base = found
-    return cache_dir() / base.get_suitable_cache_subpath(str(probe))
+    return active_cache_dir() / base.get_suitable_cache_subpath(str(probe))
 
 
 def is_warm() -> bool:
@@ -135,5 +148,5 @@ def is_warm() -> bool:
 def announce_compilation(stream=None) -> None:
     """Tell the user, once, when this process is about to compile the kernels (a silent 30 s wait otherwise)."""
     if not is_warm():
-        print(f"compiling leglab's numba kernels (first run of this install only, up to about 30 s; cached in "
-              f"{cache_dir()}) ...", file=stream or sys.stderr, flush=True)
+        print(f"compiling leglab's numba kernels (none cached in {active_cache_dir()} yet; up to about 30 s, cached "
+              "there for the next runs) ...", file=stream or sys.stderr, flush=True)

@@ -11,15 +11,43 @@ from __future__ import annotations
 import contextlib
 import inspect
 import os
+import sys
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import Executor, ProcessPoolExecutor
 
 
 def quiet_worker() -> None:
-    """A pool worker ignores Ctrl-C: the terminal sends SIGINT to the whole process group, and the parent, which
-    handles it, shuts the pool down (the workers printed KeyboardInterrupt tracebacks before)."""
+    """A pool worker ignores Ctrl-C (the terminal sends SIGINT to the whole process group, and the parent, which
+    handles it, shuts the pool down) and dies with its parent: a parent killed by SIGKILL cannot shut its pool down,
+    and its workers (~240 MB each) ran on for ever, re-parented to init.  On Linux the kernel sends the worker
+    SIGTERM when the parent dies (prctl PR_SET_PDEATHSIG); elsewhere a daemon thread watches the parent's pid."""
     import signal
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)   # a fork inherits the parent's handler: let SIGTERM end it
+    parent = os.getppid()
+    if not _parent_death_signal(signal.SIGTERM):
+        import threading
+        import time
+
+        def watch():
+            while os.getppid() == parent:
+                time.sleep(1.0)
+            os._exit(1)
+        threading.Thread(target=watch, name="leglab-parent-watch", daemon=True).start()
+    if os.getppid() != parent:   # the parent died before the signal was armed
+        os._exit(1)
+
+
+def _parent_death_signal(sig) -> bool:
+    """Ask the kernel to send ``sig`` to this process when its parent dies (Linux prctl); False where unavailable."""
+    if not sys.platform.startswith("linux"):
+        return False
+    try:
+        import ctypes
+        libc = ctypes.CDLL(None, use_errno=True)
+        return libc.prctl(1, int(sig), 0, 0, 0) == 0   # 1 = PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        return False
 
 
 @contextlib.contextmanager
