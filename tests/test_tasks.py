@@ -256,3 +256,29 @@ def test_the_overview_camera_frames_the_jump_over_ground():
     lower = img[60:]
     sky = (lower[..., 2] > lower[..., 0] + 30) & (lower[..., 2] > 150)   # blue, bright: the sky's colour
     assert sky.mean() < 0.02
+
+
+@pytest.mark.parametrize("domain,task", tasks.ALL_TASKS)
+def test_a_closed_or_copied_environment_says_so(domain, task):
+    """Issue 35, class 3: after close() an environment stepped on silently; a copy or pickle taken mid-episode failed on
+    its next step with an AttributeError about a private field."""
+    import copy
+    import pickle
+    env = tasks.load(domain, task)
+    env.reset()
+    env.step(np.zeros(env.action_spec().shape))
+    for fn in (copy.deepcopy, copy.copy, pickle.dumps):
+        with pytest.raises(TypeError, match="cannot be copied or pickled"):
+            fn(env)
+    env.close()
+    for call in (env.reset, lambda: env.step(np.zeros(env.action_spec().shape))):
+        with pytest.raises(RuntimeError, match="this leglab environment is closed"):
+            call()
+
+
+@pytest.mark.parametrize("level", [-0.5, 1.5, float("nan"), "0.3"])
+def test_a_preactivation_level_outside_0_to_1_is_refused(level):
+    """Issue 35, class 2: a negative level was taken as a switch time."""
+    from leglab.util.validate import ArgumentError
+    with pytest.raises(ArgumentError, match="preactivation"):
+        tasks.load("longjump", "max_distance", task_kwargs={"preactivation": {"SOL": level}})

@@ -14,6 +14,7 @@ import mujoco
 import numpy as np
 from dm_control import mujoco as dm_mujoco
 from dm_control.mujoco import wrapper
+from dm_control.rl import control
 from dm_control.suite import base
 
 from leglab.physics import params
@@ -158,6 +159,37 @@ OBSERVATIONS = {"joint_angles": ("rad", "joints"), "joint_velocities": ("rad/s",
                 "com_position": ("m", ("x", "z")), "com_velocity": ("m/s", ("x", "z")),
                 "active_state": ("1", MUSCLES), "ce_length": ("m", MUSCLES), "se_force": ("N", MUSCLES),
                 "grf": ("N", ("Fx", "Fy"))}
+
+
+class Environment(control.Environment):
+    """dm_control's environment, with leglab's two rules: a closed environment says so (it stepped on silently), and
+    it is neither copied nor pickled (its run drives MuJoCo callbacks that belong to this process and this model;
+    a copy lost them and failed with an AttributeError on its next step)."""
+
+    _closed = False
+
+    def close(self):
+        super().close()
+        self._closed = True
+
+    def _check_open(self, what: str) -> None:
+        if self._closed:
+            raise RuntimeError(f"{what}: this leglab environment is closed (close() was called); make a new one with "
+                               "leglab.tasks.load(domain, task)")
+
+    def reset(self):
+        self._check_open("reset()")
+        return super().reset()
+
+    def step(self, action):
+        self._check_open("step()")
+        return super().step(action)
+
+    def _refuse_copy(self, *args):
+        raise TypeError("a leglab task environment cannot be copied or pickled: its run drives MuJoCo callbacks of "
+                        "this process and model; make another with leglab.tasks.load(domain, task, task_kwargs)")
+
+    __deepcopy__ = __copy__ = __reduce_ex__ = __reduce__ = _refuse_copy
 
 
 class MuscleTask(base.Task):

@@ -11,12 +11,11 @@ scores 0.  Episodes end at take-off or after
 from __future__ import annotations
 
 import numpy as np
-from dm_control.rl import control
 from dm_control.utils import containers
 
 from leglab.jumpers import longjump as lj
-from leglab.tasks.base import MUSCLES, LeglabPhysics, MuscleTask, task_spec
-from leglab.util.validate import keys
+from leglab.tasks.base import MUSCLES, Environment, LeglabPhysics, MuscleTask, task_spec
+from leglab.util.validate import keys, number
 
 _CONTROL_TIMESTEP = 0.001  # s (5 physics steps of 0.2 ms)
 _DEFAULT_TIME_LIMIT = 0.4   # s; contact lasts about 0.12 s
@@ -51,6 +50,8 @@ class MaxDistance(MuscleTask):
 
     def __init__(self, preactivation=None, jumper: lj.LongJumper | None = None, random=None):
         pre = keys("preactivation", preactivation or {}, MUSCLES, required=False, what="level", key="muscle")
+        for m, level in pre.items():   # N_PREACT in [0, 1]: a negative level became a switch time without a word
+            number(f"preactivation[{m!r}] (N_PREACT = F_TD / F_MAX)", level, 0.0, 1.0)
         # the run's onsets set only the touch-down state: preactivated muscles, the others not (an onset >= 0 gives
         # the same state at any time); the actions give STIM from then on
         self._onsets = lj.check_longjump_onsets({m: -float(pre[m]) if pre.get(m) else 1.0 for m in MUSCLES})
@@ -68,5 +69,5 @@ def max_distance(time_limit=_DEFAULT_TIME_LIMIT, random=None, environment_kwargs
     jumper = lj.LongJumper(wobbling=wobbling)
     physics = Physics.from_mujoco_model(get_model(jumper))
     task = MaxDistance(preactivation=preactivation, jumper=jumper, random=random)
-    return control.Environment(physics, task, time_limit=time_limit, control_timestep=control_timestep,
+    return Environment(physics, task, time_limit=time_limit, control_timestep=control_timestep,
                                **(environment_kwargs or {}))

@@ -10,11 +10,10 @@ take-off happens, 0 before (the physics steps a
 from __future__ import annotations
 
 import numpy as np
-from dm_control.rl import control
 from dm_control.utils import containers
 
 from leglab.jumpers import squatjump as sj
-from leglab.tasks.base import LeglabPhysics, MuscleTask, task_spec
+from leglab.tasks.base import Environment, LeglabPhysics, MuscleTask, task_spec
 
 _CONTROL_TIMESTEP = 0.001  # s (2 physics steps of 0.5 ms)
 _DEFAULT_TIME_LIMIT = 0.6
@@ -52,5 +51,5 @@ def max_height(time_limit=_DEFAULT_TIME_LIMIT, random=None, environment_kwargs=N
     setup = sj.reference_inputs(reference)
     physics = Physics.from_mujoco_model(sj.build_model(setup["variant"], setup["segments"], spec=task_spec("squatjump"),
                                                       display=True))
-    return control.Environment(physics, MaxHeight(reference, random=random), time_limit=time_limit,
+    return Environment(physics, MaxHeight(reference, random=random), time_limit=time_limit,
                                control_timestep=control_timestep, **(environment_kwargs or {}))
