@@ -168,3 +168,81 @@ def test_callbacks_read_parameters_from_the_model(backend):
         forces.append(run.data.actuator_force[vas])
     assert forces[1] == pytest.approx(2.0 * forces[0], rel=1e-12)
     assert params.MUSCLE_TABLE["VAS"][0] == 9000.0
+
+
+_PENDULUM = """<mujoco><option timestep="0.002"/><worldbody><body><joint name="j" type="hinge" axis="0 1 0" damping="0.1"/>
+<geom type="capsule" fromto="0 0 0 0 0 -0.5" size="0.05" mass="1"/></body></worldbody>
+<actuator><motor joint="j" gear="1"/></actuator></mujoco>"""
+
+
+def _foreign_run(m=None) -> np.ndarray:
+    m = m or mujoco.MjModel.from_xml_string(_PENDULUM)
+    d = mujoco.MjData(m)
+    d.qpos[0] = 0.7
+    for k in range(300):
+        d.ctrl[0] = 0.1 * np.sin(0.01 * k)
+        mujoco.mj_step(m, d)
+    return np.concatenate([d.qpos, d.qvel, d.qfrc_passive])
+
+
+@pytest.mark.parametrize("backend", ["native"])
+def test_a_foreign_model_in_another_thread_steps_as_if_leglab_were_not_there(backend):
+    """Issue 35, class 5: with the Python callbacks installed another thread's model failed ("Python exception
+    raised") in 7724 of 7733 rounds.  Native: it steps bit for bit as without leglab.  (Python callbacks fail inside
+    MuJoCo's bindings for a model being compiled or a step overlapping their removal, before any leglab code runs:
+    the Python backend says so once, and passes foreign models through, the next tests.)"""
+    import threading
+    foreign = mujoco.MjModel.from_xml_string(_PENDULUM)
+    expected = _foreign_run(foreign)
+    stop, errors, rounds = threading.Event(), [], []
+
+    def leglab_runs():
+        try:
+            while not stop.is_set():
+                squatjump.simulate(**REF, t_end=0.02, backend=backend)
+        except Exception as exc:   # pragma: no cover - reported below
+            errors.append(exc)
+    t = threading.Thread(target=leglab_runs)
+    t.start()
+    try:
+        while len(rounds) < 30:
+            if engine.installed():   # only rounds that ran while leglab's callbacks were in place count
+                got = _foreign_run(foreign)
+                if engine.installed():
+                    rounds.append(np.array_equal(got, expected))
+    finally:
+        stop.set()
+        t.join(60)
+    assert not errors and all(rounds), (errors, rounds.count(False))
+    assert not engine.installed()
+
+
+def test_the_python_callbacks_pass_foreign_models_through():
+    """A model that is not leglab's (no leglab_layout) is left untouched by every Python callback."""
+    m = mujoco.MjModel.from_xml_string(_PENDULUM)
+    d = mujoco.MjData(m)
+    d.qfrc_passive[:] = 1.25
+    assert engine._act_dyn(m, d, 0) == 0.0 and engine._act_bias(m, d, 0) == 0.0
+    engine._passive(m, d)
+    assert d.qfrc_passive.tolist() == [1.25] and not d.act_dot.size
+
+
+def test_the_python_backend_says_once_that_it_cannot_share_mujoco_with_other_threads(monkeypatch):
+    import threading
+    import warnings
+    monkeypatch.setitem(engine._SAID, "python_threads", False)
+    stop = threading.Event()
+    t = threading.Thread(target=stop.wait, args=(30,))
+    t.start()
+    try:
+        with warnings.catch_warnings(record=True) as seen:
+            warnings.simplefilter("always")
+            for _ in range(2):
+                with engine.hill_callbacks("python"):
+                    pass
+        said = [w for w in seen if "beside other MuJoCo threads" in str(w.message)]
+        assert len(said) == 1 and said[0].category is RuntimeWarning
+    finally:
+        stop.set()
+        t.join(10)
+    assert not engine.installed()

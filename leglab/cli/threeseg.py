@@ -77,9 +77,6 @@ def run(args) -> int:
         uses = ", ".join(sorted(USES[args.what])) or "no option but --json"
         raise UsageError(f"{ignored[0]} does not apply to 'threeseg {args.what}', which uses {uses}")
     design = _design(args.design)
-    if args.png and args.what not in FIGURE_DEFAULT:
-        raise UsageError(f"--png {args.png!r}: 'threeseg {args.what}' draws no figure; --png is for "
-                         f"{', '.join(FIGURE_DEFAULT)}")
     png = args.png or FIGURE_DEFAULT.get(args.what)
     if png:
         outputs(**{"--png": (png, ".png")})

@@ -45,8 +45,17 @@ from leglab.util.errors import SimulationDiverged  # noqa: F401  (re-exported)
 
 
 # ---- the Python callbacks -----------------------------------------------------------------------
-def _act_dyn(m, d, i):
+# MuJoCo's callbacks are process-wide: a model that is not leglab's (no leglab_layout of this version) passes through
+# untouched, as with the native callbacks, so another thread's MuJoCo model steps as if leglab were not there
+def _leglab_layout(m):
     lay = layout(m)
+    return lay if lay.size == passive.SIZE and lay[passive.H_VERSION] == passive.VERSION else None
+
+
+def _act_dyn(m, d, i):
+    lay = _leglab_layout(m)
+    if lay is None:
+        return 0.0
     row = int(lay[passive.H_ROWS]) + passive.ROW * i
     if lay[row] == passive.ROW_ANCHOR:
         return passive.anchor_rate(lay, d.qpos, d.qvel, d.act, m.numeric_data)
@@ -60,14 +69,18 @@ def _act_dyn(m, d, i):
 
 
 def _act_bias(m, d, i):
-    lay = layout(m)
+    lay = _leglab_layout(m)
+    if lay is None:
+        return 0.0
     if lay[int(lay[passive.H_ROWS]) + passive.ROW * i] != passive.ROW_MTC:
         return 0.0
     return passive.mtc_bias(lay, i, m.actuator_user[i], d.act, d.actuator_length[i], d.qpos)
 
 
 def _passive(m, d):
-    lay = layout(m)
+    lay = _leglab_layout(m)
+    if lay is None:
+        return
     if m.nu:
         passive.quadratic_torques(lay, m.actuator_user.ravel(), m.nuser_actuator, d.act, d.actuator_length, d.qpos,
                                   d.qfrc_passive)
@@ -91,6 +104,7 @@ BACKENDS = ("native", "python")
 
 def _callback_set(backend: str):
     if backend == "python":
+        _warn_python_beside_threads()
         return _OURS
     if backend == "native":
         from leglab.sim import native
@@ -176,6 +190,23 @@ def hill_callbacks(backend: str | None = None) -> Iterator[None]:
                     setter(None)
                 _HOLD["set"] = None
             _COND.notify_all()
+
+
+_SAID = {"python_threads": False}
+
+
+def _warn_python_beside_threads() -> None:
+    """Say once per process that the Python backend cannot share the process with other threads' MuJoCo work: its
+    callbacks are Python functions behind MuJoCo's global hooks, and MuJoCo's bindings fail a model being compiled
+    (no Python wrapper yet) or a step that overlaps their removal ("Python exception raised", "py_mjcb_passive is
+    null").  Foreign models that are only stepped pass through untouched; the native backend has neither limit."""
+    import threading
+    if _SAID["python_threads"] or threading.active_count() < 2:
+        return
+    _SAID["python_threads"] = True
+    warnings.warn("leglab: the Python callbacks are process-wide Python functions: another thread that compiles a "
+                  "MuJoCo model, or steps one while they are installed or removed, can fail inside MuJoCo's bindings; "
+                  "use the native backend (the default) beside other MuJoCo threads", RuntimeWarning, stacklevel=3)
 
 
 # ---- stepping -----------------------------------------------------------------------------------
