@@ -372,3 +372,16 @@ def test_threeseg_refuses_every_option_its_action_ignores(capsys):
                 continue
             assert cli.main(["threeseg", what, option, values.get(option, "5")]) == 2, (what, option)
             assert f"{option} does not apply to 'threeseg {what}'" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("existing", [True, False])
+def test_a_table_file_inside_the_opensim_set_is_refused_before_any_work(tmp_path, capsys, existing):
+    """Issue 35, class 1: '--sto DIR/states.sto --opensim DIR' overwrote one file with the other's content."""
+    folder = tmp_path / "osim"
+    if existing:
+        folder.mkdir()
+    for option, name in (("--sto", "states.sto"), ("--mot", "grf.mot"), ("--mot", "coordinates.mot")):
+        assert cli.main(["jump", "--no-video", option, str(folder / name), "--opensim", str(folder)]) == 2
+        err = capsys.readouterr().err
+        assert "is the same file as" in err and name in err, err
+    assert not any(folder.iterdir()) if existing else not folder.exists()

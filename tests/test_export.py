@@ -2,6 +2,7 @@
 parser of the format), columns and values checked against the result."""
 import json
 import os
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -106,3 +107,29 @@ def test_cli_writes_tables(tmp_path, capsys):
     assert labels[1] == "/jointset/root/ball_x/value" and header["inDegrees"] == "no"  # OpenSim's states
     assert cli.main(["jump", "--no-video", "--sto", str(tmp_path / "j.txt")]) == 2
     assert "--sto" in capsys.readouterr().err
+
+
+def test_the_opensim_set_is_replaced_whole_or_not_at_all(tmp_path, monkeypatch):
+    """Issue 35, class 1: the set was written file by file, so an interruption or a full disk in the middle left a new
+    grf.mot beside the earlier jump's states.  Every file is staged first and moved in as a set."""
+    from leglab.jumpers import longjump
+    from leglab.outputs import opensim
+    first = longjump.simulate()
+    folder = tmp_path / "osim"
+    paths = opensim.write_jump(first, folder)
+    (folder / "notes.txt").write_text("the user's own file")
+    before = {k: Path(p).read_bytes() for k, p in paths.items()}
+    second = longjump.simulate(flight=0.05)
+
+    def full_disk(*args, **kwargs):
+        raise OSError(28, "No space left on device")
+    for stage in ("write_grf", "write_external_loads", "write_motion"):   # a failure at any stage of the new set
+        with monkeypatch.context() as m:
+            m.setattr(opensim, stage, full_disk)
+            with pytest.raises(OSError, match="No space left"):
+                opensim.write_jump(second, folder)
+        assert {k: Path(p).read_bytes() for k, p in paths.items()} == before, stage
+        assert sorted(f.name for f in folder.iterdir()) == sorted([*(Path(p).name for p in paths.values()),
+                                                                   "notes.txt"])   # no staging folder left
+    opensim.write_jump(second, folder)
+    assert Path(paths["states"]).read_bytes() != before["states"] and (folder / "notes.txt").exists()

@@ -125,13 +125,33 @@ def say(msg):
     print(msg, file=sys.stderr, flush=True)
 
 
-def table_outputs(args) -> dict:
-    """The table files asked for, as :func:`outputs` checks them (the --opensim folder is checked here too)."""
+def table_outputs(args, model: str) -> dict:
+    """The table files asked for, as :func:`outputs` checks them, with every file of the --opensim set of skeleton
+    ``model`` (so that ``--sto DIR/states.sto --opensim DIR`` is refused before any work, not overwritten)."""
     folder = getattr(args, "opensim", None)
-    if folder and Path(folder).exists() and not Path(folder).is_dir():
-        raise UsageError(f"--opensim {folder!r} is a file; give a folder (leglab writes the model, states, "
-                         "coordinates and GRF files into it)")
-    return {"--sto": (args.sto, ".sto"), "--mot": (args.mot, ".mot"), "--csv": (args.csv, ".csv")}
+    out = {"--sto": (args.sto, ".sto"), "--mot": (args.mot, ".mot"), "--csv": (args.csv, ".csv")}
+    if folder:
+        if Path(folder).exists() and not Path(folder).is_dir():
+            raise UsageError(f"--opensim {folder!r} is a file; give a folder (leglab writes the model, states, "
+                             "coordinates and GRF files into it)")
+        from leglab.outputs import opensim
+        paths = opensim.set_paths(folder, model)
+        if Path(folder).is_dir():   # checked with the other outputs: writable, distinct
+            for path in paths.values():
+                out[f"--opensim's {path.name}"] = (str(path), path.suffix)
+        else:   # a new folder (made by the export): its nearest existing folder must be writable, its files distinct
+            import os
+            base = Path(folder).resolve().parent
+            while not base.exists():
+                base = base.parent
+            if not os.access(base, os.W_OK | os.X_OK):
+                raise UsageError(f"--opensim {folder!r}: cannot create it in {str(base)!r} (not writable)")
+            mine = {p.resolve(): p.name for p in paths.values()}
+            for option, (path, _) in out.items():
+                if path and Path(path).resolve() in mine:
+                    raise UsageError(f"{option} {path!r} is the same file as --opensim's {mine[Path(path).resolve()]}; "
+                                     "give them different names")
+    return out
 
 
 def write_tables(args, result) -> dict:

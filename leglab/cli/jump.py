@@ -73,7 +73,7 @@ def _check_outputs(args):
     figure = args.figure or (str(Path(args.out).with_suffix(".png")) if args.out else None)
     analysis_png = str(Path(figure).with_name(Path(figure).stem + "_analysis.png")) if figure else None
     outputs(**{"--out": (video, ".mp4"), "--figure": (figure, ".png"), "analysis figure": (analysis_png, ".png"),
-                **table_outputs(args)})
+                **table_outputs(args, "longjump")})
     if video:
         video_backend()
         from leglab.jumpers import longjump

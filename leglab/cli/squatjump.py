@@ -68,7 +68,7 @@ def run(args) -> int:
 
 def _check_outputs(args) -> None:
     from leglab.outputs import render
-    outputs(**{"--out": (args.out, ".mp4"), "--figure": (args.figure, ".png"), **table_outputs(args)})
+    outputs(**{"--out": (args.out, ".mp4"), "--figure": (args.figure, ".png"), **table_outputs(args, "squatjump")})
     if args.out:
         video_backend()
         try:   # every frame cap before the simulation: the video shows t_end seconds

@@ -186,9 +186,25 @@ def model_path(name: str) -> Path:
     return Path(mjcf.model_dir()) / name / f"{name}.osim"
 
 
+#: the files of :func:`write_jump`'s set, by key (``{model}``: the skeleton's name)
+SET_FILES = {"model": "{model}.osim", "states": "states.sto", "coordinates": "coordinates.mot", "grf": "grf.mot",
+             "external_loads": "grf.xml"}
+
+
+def set_paths(folder: str | os.PathLike, model: str) -> dict:
+    """The paths :func:`write_jump` writes for skeleton ``model`` into ``folder`` (the CLI checks them beside its other
+    outputs before any work)."""
+    return {k: Path(folder) / v.format(model=model) for k, v in SET_FILES.items()}
+
+
 def write_jump(result, folder: str | os.PathLike) -> dict:
     """Everything OpenSim needs for one jump, in ``folder`` (made if missing): the skeleton (``<model>.osim``, a copy
     of the shipped one), ``states.sto``, ``coordinates.mot``, ``grf.mot`` and ``grf.xml``.
+
+    The set is written whole or not at all: every file is first written into a temporary folder beside ``folder``,
+    and only then moved into place, with SIGINT and SIGTERM held back while the five renames run, so that an
+    interruption or a full disk leaves the earlier set untouched (never a new ``grf.mot`` beside old states).  Files
+    in ``folder`` that are not the set's are left alone.
 
     Args:
         result: a long or squat jump.
@@ -198,18 +214,39 @@ def write_jump(result, folder: str | os.PathLike) -> dict:
         {"model", "states", "coordinates", "grf", "external_loads"}: the paths written.
     """
     import shutil
+    import tempfile
     name, _ = _columns(result)
     folder = Path(folder)
     if folder.exists() and not folder.is_dir():
         raise ValueError(f"OpenSim output folder {str(folder)!r} is a file; give a folder")
     folder.mkdir(parents=True, exist_ok=True)
-    model = folder / f"{name}.osim"
-    with atomic_path(model, suffix=".osim") as tmp:
-        shutil.copyfile(model_path(name), tmp)
-    grf = write_grf(result, folder / "grf.mot")
-    return {"model": str(model), "states": str(write_states(result, folder / "states.sto")),
-            "coordinates": str(write_motion(result, folder / "coordinates.mot")), "grf": str(grf),
-            "external_loads": str(write_external_loads(folder / "grf.xml", grf))}
+    final = set_paths(folder, name)
+    stage = Path(tempfile.mkdtemp(prefix=f".{folder.name}.opensim.", dir=folder))
+    try:
+        staged = set_paths(stage, name)
+        shutil.copyfile(model_path(name), staged["model"])
+        write_states(result, staged["states"])
+        write_motion(result, staged["coordinates"])
+        write_grf(result, staged["grf"])
+        write_external_loads(staged["external_loads"], final["grf"])
+        _move_set(staged, final)
+    finally:
+        shutil.rmtree(stage, ignore_errors=True)
+    return {k: str(v) for k, v in final.items()}
+
+
+def _move_set(staged: dict, final: dict) -> None:
+    """Rename every staged file onto its final name with SIGINT and SIGTERM blocked (renames within one folder cannot
+    run out of space): the set changes as a whole."""
+    import signal
+    block = {signal.SIGINT, signal.SIGTERM}
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, block) if hasattr(signal, "pthread_sigmask") else None
+    try:
+        for key, path in staged.items():
+            os.replace(path, final[key])
+    finally:
+        if old is not None:
+            signal.pthread_sigmask(signal.SIG_SETMASK, old)
 
 
 #: the GRF file's columns (OpenSim's ExternalLoads naming, identifiers ``ground_force_`` and ``ground_torque_``)
