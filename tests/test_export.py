@@ -133,3 +133,41 @@ def test_the_opensim_set_is_replaced_whole_or_not_at_all(tmp_path, monkeypatch):
                                                                    "notes.txt"])   # no staging folder left
     opensim.write_jump(second, folder)
     assert Path(paths["states"]).read_bytes() != before["states"] and (folder / "notes.txt").exists()
+
+
+def test_an_output_through_a_symbolic_link_writes_the_target_and_a_dangling_link_is_refused(tmp_path):
+    """Issue 35, class 1: an atomic write replaced the link itself with a file; a dangling link lost the output."""
+    from leglab.util import io
+    target = tmp_path / "real" / "onsets.json"
+    target.parent.mkdir()
+    link = tmp_path / "link.json"
+    link.symlink_to(target)
+    io.write_json(link, {"a": 1})
+    assert link.is_symlink() and json.loads(target.read_text()) == {"a": 1}
+    dangling = tmp_path / "dangling.json"
+    dangling.symlink_to(tmp_path / "missing" / "x.json")
+    with pytest.raises(ValueError, match="dangling link"):
+        io.check_writable(dangling)
+    assert dangling.is_symlink() and not (tmp_path / "missing").exists()
+
+
+def test_a_relative_output_in_a_working_directory_deeper_than_path_max(tmp_path, monkeypatch):
+    """Issue 35, class 4: the temporary name was built as an absolute path, which fails (ENAMETOOLONG) in a working
+    directory deeper than PATH_MAX although the relative target is fine."""
+    import shutil
+
+    from leglab.util import io
+    monkeypatch.chdir(tmp_path)
+    depth = 0
+    while depth * 201 < os.pathconf(".", "PC_PATH_MAX") + 400:
+        os.mkdir("d" * 200)
+        os.chdir("d" * 200)
+        depth += 1
+    try:
+        assert len(os.path.join(str(tmp_path), *["d" * 200] * depth)) > os.pathconf(".", "PC_PATH_MAX")
+        io.write_json("out.json", {"deep": True})
+        with open("out.json") as fh:
+            assert json.load(fh) == {"deep": True}
+    finally:
+        os.chdir(tmp_path)
+        shutil.rmtree("d" * 200)

@@ -169,3 +169,23 @@ def test_force_replaces_a_foreign_folder_and_the_report_lists_its_files(tmp_path
     assert set(manifest["files"]) == {str(f.relative_to(mine)) for f in mine.rglob("*") if f.is_file()} - {
         reproduce.MARKER}
     assert reproduce.check_folder(mine) == mine   # its own report is replaced without --force
+
+
+def test_a_report_through_a_symbolic_link_lands_in_its_target_with_the_umask_s_mode(tmp_path):
+    """Issue 35, class 1: the report replaced the link by a folder (the linked target kept the old report), a
+    dangling link lost the finished report, and the folder was created 0700."""
+    target = tmp_path / "reports" / "r"
+    target.parent.mkdir()
+    link = tmp_path / "latest"
+    link.symlink_to(target, target_is_directory=True)
+    old = os.umask(0o022)
+    try:
+        reproduce.run(link, ["vsb"], quick=True, progress=False)
+    finally:
+        os.umask(old)
+    assert link.is_symlink() and (target / "scorecard.json").is_file()
+    assert (target.stat().st_mode & 0o777) == 0o755
+    dangling = tmp_path / "dangling"
+    dangling.symlink_to(tmp_path / "missing" / "r", target_is_directory=True)
+    with pytest.raises(ValueError, match="dangling link"):
+        reproduce.run(dangling, ["vsb"], quick=True, progress=False)

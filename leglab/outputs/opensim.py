@@ -221,7 +221,8 @@ def write_jump(result, folder: str | os.PathLike) -> dict:
         raise ValueError(f"OpenSim output folder {str(folder)!r} is a file; give a folder")
     folder.mkdir(parents=True, exist_ok=True)
     final = set_paths(folder, name)
-    stage = Path(tempfile.mkdtemp(prefix=f".{folder.name}.opensim.", dir=folder))
+    stage = folder / os.path.basename(tempfile.mkdtemp(prefix=f".{folder.name}.opensim.", dir=folder))  # relative:
+    # mkdtemp's absolute name can exceed PATH_MAX in a deep working directory
     try:
         staged = set_paths(stage, name)
         shutil.copyfile(model_path(name), staged["model"])

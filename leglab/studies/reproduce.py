@@ -71,6 +71,12 @@ def check_folder(out, force: bool = False) -> Path:
     from leglab.util.io import check_writable
     given = str(out)
     out = Path(out).expanduser()
+    if out.is_symlink():   # the report goes where the link points (replacing the folder would move the link)
+        target = Path(os.path.realpath(out))
+        if not target.parent.is_dir():
+            raise ValueError(f"--out {given!r} is a symbolic link to {str(target)!r}, whose folder does not exist "
+                             "(a dangling link)")
+        out = target
     if not out.name or out.name in (".", ".."):
         raise ValueError(f"--out {given!r} names no folder of its own; give a new folder name such as report/")
     resolved = out.resolve()
@@ -132,6 +138,9 @@ def run(out: str | os.PathLike, only: Sequence[str] = (), quick: bool = False, p
         files = sorted(str(f.relative_to(tmp)) for f in tmp.rglob("*") if f.is_file())
         (tmp / MARKER).write_text(json.dumps({"leglab": card["version"], "date": card["date"], "files": files},
                                              indent=1) + "\n")
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o777 & ~umask)   # mkdtemp makes the folder private; a report folder follows the umask
         _replace(tmp, out)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)

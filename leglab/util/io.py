@@ -5,13 +5,21 @@ import contextlib
 import errno
 import json
 import os
-import tempfile
 from pathlib import Path
 
 
 def check_writable(path) -> Path:
-    """Resolve ``path`` and fail early, with the reason, if its directory cannot be written."""
+    """Resolve ``path`` and fail early, with the reason, if its directory cannot be written.
+
+    A symbolic link is followed: the file written is the link's target (the link stays a link); a link whose target's
+    folder does not exist (dangling) is refused."""
     path = Path(path).expanduser()
+    if path.is_symlink():
+        target = Path(os.path.realpath(path))
+        if not target.parent.is_dir():
+            raise ValueError(f"output path {str(path)!r} is a symbolic link to {str(target)!r}, whose directory "
+                             f"{str(target.parent)!r} does not exist (a dangling link)")
+        path = target
     parent = path.parent if str(path.parent) else Path(".")
     if not parent.is_dir():
         raise ValueError(f"output path {str(path)!r}: directory {str(parent)!r} does not exist")
@@ -60,6 +68,20 @@ def _remove_stale_temporaries(path: Path, suffix: str) -> None:
                 tmp.unlink()
 
 
+def _new_temporary(folder: Path, prefix: str, suffix: str) -> str:
+    """Create an empty private file ``folder/prefix<random>suffix`` and return its name relative as ``folder`` is
+    (tempfile.mkstemp makes the name absolute, which exceeds PATH_MAX in a deep working directory)."""
+    import secrets
+    for _ in range(100):
+        name = str(folder / f"{prefix}{secrets.token_hex(4)}{suffix}")
+        try:
+            os.close(os.open(name, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o600))
+        except FileExistsError:
+            continue
+        return name
+    raise FileExistsError(f"no free temporary name in {str(folder)!r}")
+
+
 def glob_escape(name: str) -> str:
     import glob
     return glob.escape(name)
@@ -76,8 +98,7 @@ def atomic_path(path, suffix=None):
     path = check_writable(path)
     suffix = suffix or path.suffix
     _remove_stale_temporaries(path, suffix)
-    fd, tmp = tempfile.mkstemp(prefix=f".{_temp_stem(path)}.{os.getpid()}.", suffix=suffix, dir=path.parent)
-    os.close(fd)
+    tmp = _new_temporary(path.parent, f".{_temp_stem(path)}.{os.getpid()}.", suffix)
     try:
         yield Path(tmp)
         from leglab.util import interrupts
