@@ -385,3 +385,38 @@ def test_a_table_file_inside_the_opensim_set_is_refused_before_any_work(tmp_path
         err = capsys.readouterr().err
         assert "is the same file as" in err and name in err, err
     assert not any(folder.iterdir()) if existing else not folder.exists()
+
+
+def _rows(rows):
+    return "t,Fx,Fy\n" + "".join(f"{r}\n" for r in rows)
+
+
+_GOOD = [f"{i * 0.001},{i},{100 + i}" for i in range(12)]
+
+
+@pytest.mark.parametrize("kind,content,match", [
+    ("onsets", '{"SOL": 1' + "0" * 5000 + "}", "holds a value that cannot be read as a number"),
+    ("csv", _rows(_GOOD[:3] + ["0.003,1,\xe9"] + _GOOD[4:]).encode("latin-1"), "is not UTF-8 text"),
+    ("csv", _rows(_GOOD[:3] + ["0.003,nan,5"] + _GOOD[4:]), "line 5 has a non-finite fx"),
+    ("csv", _rows(_GOOD[:3] + ["inf,1,5"] + _GOOD[4:]), "line 5 has a non-finite t"),
+])
+def test_a_bad_input_file_is_named_with_what_is_wrong(tmp_path, capsys, kind, content, match):
+    """Issue 35, class 6: these messages named neither the file nor the value."""
+    path = tmp_path / ("in.json" if kind == "onsets" else "in.csv")
+    (path.write_bytes if isinstance(content, bytes) else path.write_text)(content)
+    argv = (["jump", "--no-video", "--onsets", str(path)] if kind == "onsets"
+            else ["fit", str(path), "--mass", "75", "--v0", "8", "--alpha0", "60"])
+    assert cli.main(argv) in (1, 2)
+    err = capsys.readouterr().err
+    assert match in err and str(path) in err and err.count("\n") == 1, err
+
+
+def test_no_usable_temporary_folder_is_one_line_with_what_to_do(monkeypatch, capsys):
+    from leglab.cli import threeseg
+
+    def full(*args):
+        raise FileNotFoundError(2, "No usable temporary directory found in ['/tmp', '/var/tmp', '/usr/tmp']")
+    monkeypatch.setitem(threeseg.WHAT, "tables", full)
+    assert cli.main(["threeseg", "tables"]) == 1
+    err = capsys.readouterr().err
+    assert "no temporary folder can be written" in err and "TMPDIR" in err

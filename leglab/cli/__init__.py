@@ -120,7 +120,10 @@ def _run(argv, debug, terminated) -> int:
     except Exception as exc:
         if debug:
             raise
-        if isinstance(exc, OSError) and exc.strerror:   # a file problem: say which file, without Python's wording
+        if isinstance(exc, FileNotFoundError) and "No usable temporary directory" in str(exc):
+            text = ("no temporary folder can be written (TMPDIR, /tmp, /var/tmp, the current folder: full or "
+                    "read-only); free some space or point TMPDIR at a writable folder")
+        elif isinstance(exc, OSError) and exc.strerror:   # a file problem: say which file, without Python's wording
             text = exc.strerror + (f": {exc.filename}" if exc.filename else "")
         else:
             text = f"{type(exc).__name__ + ': ' if not isinstance(exc, RunError) else ''}{exc}"

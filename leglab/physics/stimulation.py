@@ -91,10 +91,14 @@ def read_onset_file(path, check=None) -> dict:
     from leglab.util.io import read_text
     if check is None:
         check = lambda o: check_onsets(o, params.MUSCLES)
+    text = read_text(path, "onset file")
     try:
-        obj = json.loads(read_text(path, "onset file"))
+        obj = json.loads(text)
     except json.JSONDecodeError as exc:
         raise ValueError(f"onset file {str(path)!r} is not valid JSON: {exc}") from None
+    except ValueError as exc:   # e.g. an integer of more digits than Python converts (a 5 MB number)
+        raise ValueError(f"onset file {str(path)!r} holds a value that cannot be read as a number: "
+                         f"{str(exc).split(';')[0]}") from None
     onsets = obj.get("onsets", obj) if isinstance(obj, dict) else obj
     try:
         return check(onsets)

@@ -203,8 +203,9 @@ def read_force_csv(path: str | os.PathLike) -> tuple[np.ndarray, np.ndarray, np.
         (t in s, Fx in N, Fy in N).
     """
     import csv
-    with open(path, newline="") as fh:
-        rows = list(csv.reader(fh))
+
+    from leglab.util.io import read_text
+    rows = list(csv.reader(read_text(path, "force CSV").splitlines()))   # UTF-8, or an error naming the file
     if not rows:
         raise ValueError(f"{path}: empty file")
     header = [h.strip().lower() for h in rows[0]]
@@ -220,9 +221,14 @@ def read_force_csv(path: str | os.PathLike) -> tuple[np.ndarray, np.ndarray, np.
         if len(row) < len(header):
             raise ValueError(f"{path}: line {n} has {len(row)} values; expected {len(header)}")
         try:
-            data.append([float(row[i]) for i in idx])
+            values = [float(row[i]) for i in idx]
         except ValueError:
             raise ValueError(f"{path}: line {n} has a non-numeric value: {row}") from None
+        bad = [need[k] for k, v in enumerate(values) if not math.isfinite(v)]
+        if bad:
+            raise ValueError(f"{path}: line {n} has a non-finite {bad[0]} ({row[idx[need.index(bad[0])]]!r}); "
+                             "every t, Fx, Fy must be a finite number")
+        data.append(values)
     arr = np.array(data)
     if arr.shape[0] < 10:
         raise ValueError(f"{path}: {arr.shape[0]} data rows; at least 10 are needed")
