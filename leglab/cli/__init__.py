@@ -85,6 +85,16 @@ def _refuse_empty(args) -> None:
                              "its default")
 
 
+def _error_text(exc: Exception) -> str:
+    """One line for an error the run raised: a file problem names the file without Python's wording."""
+    if isinstance(exc, FileNotFoundError) and "No usable temporary directory" in str(exc):
+        return ("no temporary folder can be written (TMPDIR, /tmp, /var/tmp, the current folder: full or read-only); "
+                "free some space or point TMPDIR at a writable folder")
+    if isinstance(exc, OSError) and exc.strerror:
+        return exc.strerror + (f": {exc.filename}" if exc.filename else "")
+    return f"{type(exc).__name__ + ': ' if not isinstance(exc, RunError) else ''}{exc}"
+
+
 def _run(argv, debug, terminated) -> int:
     try:
         gl = os.environ.get("MUJOCO_GL", "egl")
@@ -120,14 +130,7 @@ def _run(argv, debug, terminated) -> int:
     except Exception as exc:
         if debug:
             raise
-        if isinstance(exc, FileNotFoundError) and "No usable temporary directory" in str(exc):
-            text = ("no temporary folder can be written (TMPDIR, /tmp, /var/tmp, the current folder: full or "
-                    "read-only); free some space or point TMPDIR at a writable folder")
-        elif isinstance(exc, OSError) and exc.strerror:   # a file problem: say which file, without Python's wording
-            text = exc.strerror + (f": {exc.filename}" if exc.filename else "")
-        else:
-            text = f"{type(exc).__name__ + ': ' if not isinstance(exc, RunError) else ''}{exc}"
-        print(f"leglab: error: {text}", file=sys.stderr)
+        print(f"leglab: error: {_error_text(exc)}", file=sys.stderr)
         return 1
     finally:
         from leglab.util import interrupts
