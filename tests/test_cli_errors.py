@@ -420,3 +420,12 @@ def test_no_usable_temporary_folder_is_one_line_with_what_to_do(monkeypatch, cap
     assert cli.main(["threeseg", "tables"]) == 1
     err = capsys.readouterr().err
     assert "no temporary folder can be written" in err and "TMPDIR" in err
+
+
+def test_video_options_with_no_video_are_refused(capsys):
+    """Issue 35, class 2: '--no-video --fps 60' ignored --fps without a word."""
+    from leglab.cli.jump import VIDEO_ONLY
+    values = {"--speed": ["0.5"], "--fps": ["60"], "--color-by": ["force"], "--no-muscles": [], "--panel": []}
+    for option in VIDEO_ONLY:
+        assert cli.main(["jump", "--no-video", option, *values[option]]) == 2, option
+        assert f"{option} shapes the video, which --no-video leaves out" in capsys.readouterr().err

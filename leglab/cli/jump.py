@@ -65,8 +65,16 @@ def run(args) -> int:
     return 0
 
 
+#: the options that only shape the video (refused with --no-video, not ignored)
+VIDEO_ONLY = ("--speed", "--fps", "--color-by", "--no-muscles", "--panel")
+
+
 def _check_outputs(args):
     """(video, figure, analysis figure) paths, every output checked before any work."""
+    if args.no_video:
+        given = sorted(set(VIDEO_ONLY) & set(getattr(args, "given", ())))
+        if given:
+            raise UsageError(f"{given[0]} shapes the video, which --no-video leaves out; drop one of them")
     video = None if args.no_video else args.out
     if args.out:   # the figure's default name is derived from it: check it first
         check_file_name("--out", args.out, ".mp4")

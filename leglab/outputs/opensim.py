@@ -214,15 +214,15 @@ def write_jump(result, folder: str | os.PathLike) -> dict:
         {"model", "states", "coordinates", "grf", "external_loads"}: the paths written.
     """
     import shutil
-    import tempfile
+
+    from leglab.util.io import new_folder
     name, _ = _columns(result)
     folder = Path(folder)
     if folder.exists() and not folder.is_dir():
         raise ValueError(f"OpenSim output folder {str(folder)!r} is a file; give a folder")
     folder.mkdir(parents=True, exist_ok=True)
     final = set_paths(folder, name)
-    stage = folder / os.path.basename(tempfile.mkdtemp(prefix=f".{folder.name}.opensim.", dir=folder))  # relative:
-    # mkdtemp's absolute name can exceed PATH_MAX in a deep working directory
+    stage = new_folder(folder, f".{folder.name}.opensim.")   # relative: an absolute name can exceed PATH_MAX
     try:
         staged = set_paths(stage, name)
         shutil.copyfile(model_path(name), staged["model"])

@@ -18,7 +18,6 @@ import json
 import os
 import shutil
 import subprocess
-import tempfile
 import time
 from collections.abc import Sequence
 from pathlib import Path
@@ -116,8 +115,8 @@ def run(out: str | os.PathLike, only: Sequence[str] = (), quick: bool = False, p
     """
     sections = check_sections(only)
     out = check_folder(out, force)
-    parent = out.resolve().parent
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.{os.getpid()}.", dir=parent))
+    from leglab.util.io import new_folder
+    tmp = new_folder(out.parent, f".{out.name}.{os.getpid()}.")   # beside it, relative as given (a deep cwd)
     try:
         results = []
         bar = progress_bar(sections, desc="reproduce", unit="section", enabled=progress)

@@ -82,6 +82,20 @@ def _new_temporary(folder: Path, prefix: str, suffix: str) -> str:
     raise FileExistsError(f"no free temporary name in {str(folder)!r}")
 
 
+def new_folder(parent: Path, prefix: str) -> Path:
+    """Create an empty private folder ``parent/prefix<random>`` and return it relative as ``parent`` is (mkdtemp
+    makes the name absolute, which exceeds PATH_MAX in a deep working directory)."""
+    import secrets
+    for _ in range(100):
+        path = Path(parent) / f"{prefix}{secrets.token_hex(4)}"
+        try:
+            os.mkdir(path, 0o700)
+        except FileExistsError:
+            continue
+        return path
+    raise FileExistsError(f"no free temporary folder name in {str(parent)!r}")
+
+
 def glob_escape(name: str) -> str:
     import glob
     return glob.escape(name)
