@@ -429,3 +429,21 @@ def test_video_options_with_no_video_are_refused(capsys):
     for option in VIDEO_ONLY:
         assert cli.main(["jump", "--no-video", option, *values[option]]) == 2, option
         assert f"{option} shapes the video, which --no-video leaves out" in capsys.readouterr().err
+
+
+def test_a_jump_that_fails_while_writing_leaves_the_earlier_outputs_whole(tmp_path, monkeypatch, capsys):
+    """Issue 35, class 1: the figures and tables were written one after another, so a failure (a full disk, Ctrl-C)
+    in the middle left a new figure beside the earlier tables.  They are staged and moved in as one set."""
+    from leglab.outputs import figures
+    argv = ["jump", "--no-video", "--figure", str(tmp_path / "g.png"), "--sto", str(tmp_path / "s.sto"),
+            "--csv", str(tmp_path / "s.csv"), "--flight", "0"]
+    assert cli.main(argv) == 0
+    before = {f.name: f.read_bytes() for f in tmp_path.iterdir()}
+    assert set(before) == {"g.png", "g_analysis.png", "s.sto", "s.csv"}
+
+    def full_disk(*args, **kwargs):
+        raise OSError(28, "No space left on device")
+    monkeypatch.setattr(figures, "longjump_analysis_figure", full_disk)   # after g.png is written
+    assert cli.main([*argv[:-1], "0.01"]) == 1
+    assert "No space left" in capsys.readouterr().err
+    assert {f.name: f.read_bytes() for f in tmp_path.iterdir()} == before   # nothing new, nothing staged left

@@ -51,13 +51,25 @@ def add_parser(sub) -> None:
 
 
 def run(args) -> int:
+    from argparse import Namespace
+
     from leglab import analysis
+    from leglab.util.io import output_set
     video, figure, analysis_png = _check_outputs(args)
     result, jumper = _simulate(args, video)
     stats = analysis.summary(result)
     summary = _summary(args, result, jumper, stats)
-    _write_pictures(args, jumper, result, stats, summary, video, figure, analysis_png)
-    summary.update(write_tables(args, result))
+    files = [p for p in (video, figure, analysis_png, args.sto, args.mot, args.csv) if p]
+    with output_set(files) as staged:   # the video, figures and tables replace the earlier ones as one set
+        _write_pictures(args, jumper, result, stats, summary, staged.get(video), staged.get(figure),
+                        staged.get(analysis_png))
+        tables = write_tables(Namespace(**{**vars(args), **{k: staged.get(getattr(args, k))
+                                                              for k in ("sto", "mot", "csv")}}), result)
+    final = {staged[p]: p for p in staged}
+    for key, value in list(summary.items()) + list(tables.items()):
+        if isinstance(value, str) and value in final:
+            (summary if key in summary else tables)[key] = final[value]
+    summary.update(tables)
     if args.json:
         print(json.dumps(jsonable(summary), sort_keys=True))
     else:

@@ -129,6 +129,40 @@ def atomic_path(path, suffix=None):
         raise
 
 
+@contextlib.contextmanager
+def output_set(paths):
+    """Write several files as one set: yields {path: staged name} (a hidden file beside each target); when the block
+    ends without an error every staged file is moved onto its target, with SIGINT and SIGTERM held back while the
+    renames run, so an interruption or a full disk leaves either the whole new set or the whole earlier one (and no
+    staged file).  Targets are checked as :func:`check_writable` does (links followed)."""
+    import signal
+    paths = list(paths)
+    finals = [check_writable(p) for p in paths]
+    staged = {}
+    try:
+        for p, final in zip(paths, finals):
+            staged[p] = _new_temporary(final.parent, f".{_temp_stem(final)}.{os.getpid()}.", final.suffix)
+        yield staged
+        from leglab.util import interrupts
+        interrupts.checkpoint()
+        umask = os.umask(0)
+        os.umask(umask)
+        block = {signal.SIGINT, signal.SIGTERM}
+        old = signal.pthread_sigmask(signal.SIG_BLOCK, block) if hasattr(signal, "pthread_sigmask") else None
+        try:
+            for p, final in zip(paths, finals):
+                os.chmod(staged[p], 0o666 & ~umask)
+                os.replace(staged[p], final)
+        finally:
+            if old is not None:
+                signal.pthread_sigmask(signal.SIG_SETMASK, old)
+    except BaseException:
+        for name in staged.values():
+            with contextlib.suppress(FileNotFoundError):
+                os.unlink(name)
+        raise
+
+
 def read_text(path, what: str = "file") -> str:
     """Text of a UTF-8 file, or ValueError naming the file and what is wrong with it."""
     path = Path(path)
