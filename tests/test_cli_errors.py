@@ -372,6 +372,8 @@ def test_threeseg_refuses_every_option_its_action_ignores(capsys):
                 continue
             assert cli.main(["threeseg", what, option, values.get(option, "5")]) == 2, (what, option)
             assert f"{option} does not apply to 'threeseg {what}'" in capsys.readouterr().err
+    assert cli.main(["threeseg", "bifurcation", "--desi", "2:5:5", "--json"]) == 0   # a prefix argparse accepts
+    assert cli.main(["threeseg", "tables", "--n", "7"]) == 2 and "--nu does not apply" in capsys.readouterr().err
 
 
 @pytest.mark.parametrize("existing", [True, False])

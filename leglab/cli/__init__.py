@@ -85,6 +85,20 @@ def _refuse_empty(args) -> None:
                              "its default")
 
 
+def _given_options(parser, command: str, argv) -> set:
+    """The options the user typed for ``command``, each as its full name (argparse accepts unique prefixes:
+    ``--ph`` is ``--phi0``)."""
+    import argparse
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction)).choices[command]
+    names = list(sub._option_string_actions)
+    given = set()
+    for token in (a.split("=", 1)[0] for a in argv if a.startswith("--")):
+        full = [token] if token in names else [n for n in names if n.startswith(token)]
+        if len(full) == 1:
+            given.add(full[0])
+    return given
+
+
 def _error_text(exc: Exception) -> str:
     """One line for an error the run raised: a file problem names the file without Python's wording."""
     if isinstance(exc, FileNotFoundError) and "No usable temporary directory" in str(exc):
@@ -106,10 +120,10 @@ def _run(argv, debug, terminated) -> int:
             requested_backend()
         except ValueError as exc:
             raise UsageError(str(exc)) from None
-        args = build_parser().parse_args(argv)
+        parser = build_parser()
+        args = parser.parse_args(argv)
         _refuse_empty(args)
-        args.given = {a.split("=", 1)[0] for a in argv if a.startswith("--")}   # what the user typed, for the
-        # subcommands that refuse options their action ignores (threeseg)
+        args.given = _given_options(parser, args.command, argv)   # for subcommands that refuse ignored options
         from leglab.util.jitcache import announce_compilation
         announce_compilation()  # after the usage checks: a bad option is refused at once, not after a compile note
         code = args.func(args)

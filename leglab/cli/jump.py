@@ -65,11 +65,10 @@ def run(args) -> int:
                         staged.get(analysis_png))
         tables = write_tables(Namespace(**{**vars(args), **{k: staged.get(getattr(args, k))
                                                               for k in ("sto", "mot", "csv")}}), result)
-    final = {staged[p]: p for p in staged}
-    for key, value in list(summary.items()) + list(tables.items()):
-        if isinstance(value, str) and value in final:
-            (summary if key in summary else tables)[key] = final[value]
-    summary.update(tables)
+    for key, path in (("video", video), ("figure", figure), ("analysis_figure", analysis_png)):
+        if summary.get(key):   # the files' own names, not the staged ones they were written under
+            summary[key] = path
+    summary.update(tables, **{k: getattr(args, k) for k in ("sto", "mot", "csv") if tables.get(k)})
     if args.json:
         print(json.dumps(jsonable(summary), sort_keys=True))
     else:

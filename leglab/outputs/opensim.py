@@ -201,10 +201,9 @@ def write_jump(result, folder: str | os.PathLike) -> dict:
     """Everything OpenSim needs for one jump, in ``folder`` (made if missing): the skeleton (``<model>.osim``, a copy
     of the shipped one), ``states.sto``, ``coordinates.mot``, ``grf.mot`` and ``grf.xml``.
 
-    The set is written whole or not at all: every file is first written into a temporary folder beside ``folder``,
-    and only then moved into place, with SIGINT and SIGTERM held back while the five renames run, so that an
-    interruption or a full disk leaves the earlier set untouched (never a new ``grf.mot`` beside old states).  Files
-    in ``folder`` that are not the set's are left alone.
+    The set is written whole or not at all (:func:`leglab.util.io.output_set`): every file is staged beside its target
+    and the five are moved in together, so that an interruption or a full disk leaves the earlier set untouched
+    (never a new ``grf.mot`` beside old states).  Files in ``folder`` that are not the set's are left alone.
 
     Args:
         result: a long or squat jump.
@@ -215,39 +214,20 @@ def write_jump(result, folder: str | os.PathLike) -> dict:
     """
     import shutil
 
-    from leglab.util.io import new_folder
+    from leglab.util.io import output_set
     name, _ = _columns(result)
     folder = Path(folder)
     if folder.exists() and not folder.is_dir():
         raise ValueError(f"OpenSim output folder {str(folder)!r} is a file; give a folder")
     folder.mkdir(parents=True, exist_ok=True)
     final = set_paths(folder, name)
-    stage = new_folder(folder, f".{folder.name}.opensim.")   # relative: an absolute name can exceed PATH_MAX
-    try:
-        staged = set_paths(stage, name)
-        shutil.copyfile(model_path(name), staged["model"])
-        write_states(result, staged["states"])
-        write_motion(result, staged["coordinates"])
-        write_grf(result, staged["grf"])
-        write_external_loads(staged["external_loads"], final["grf"])
-        _move_set(staged, final)
-    finally:
-        shutil.rmtree(stage, ignore_errors=True)
+    with output_set(final.values()) as staged:
+        shutil.copyfile(model_path(name), staged[final["model"]])
+        write_states(result, staged[final["states"]])
+        write_motion(result, staged[final["coordinates"]])
+        write_grf(result, staged[final["grf"]])
+        write_external_loads(staged[final["external_loads"]], final["grf"])   # refers to grf.mot by its final name
     return {k: str(v) for k, v in final.items()}
-
-
-def _move_set(staged: dict, final: dict) -> None:
-    """Rename every staged file onto its final name with SIGINT and SIGTERM blocked (renames within one folder cannot
-    run out of space): the set changes as a whole."""
-    import signal
-    block = {signal.SIGINT, signal.SIGTERM}
-    old = signal.pthread_sigmask(signal.SIG_BLOCK, block) if hasattr(signal, "pthread_sigmask") else None
-    try:
-        for key, path in staged.items():
-            os.replace(path, final[key])
-    finally:
-        if old is not None:
-            signal.pthread_sigmask(signal.SIG_SETMASK, old)
 
 
 #: the GRF file's columns (OpenSim's ExternalLoads naming, identifiers ``ground_force_`` and ``ground_torque_``)

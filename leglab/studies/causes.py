@@ -12,7 +12,6 @@ docs/causes.md and docs/causes.json; docs/discussion.md reads them.
 from __future__ import annotations
 
 import math
-from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
@@ -23,8 +22,6 @@ GRID_RL = np.arange(50.0, 80.1, 1.0)
 GRID_STEEP = np.arange(55.0, 88.1, 1.0)
 GRID_SPEED = np.arange(55.0, 80.1, 1.0)
 SPEEDS_LOSS = (6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 12.0)
-#: thick tendons (ch. IV Results: "R_A < 30"), sampled; below 10 the tendon is thicker than half the belly
-THICK = (10.0, 20.0, 25.0)
 
 
 def variants() -> dict:
@@ -68,7 +65,7 @@ def _best(fx, opt, alphas, **kw):
 
 def misses(fx: dict, opt: dict) -> dict:
     """Every missed ch. IV value (the scorecard's definitions, leglab.studies.chapters.ch4) under one variant."""
-    from leglab.studies.chapters.ch4 import SENSITIVITY
+    from leglab.studies.chapters.ch4 import SENSITIVITY, THICK_TENDONS
     out = {}
     if opt.get("reoptimise"):
         a0, d0, _ = _best(fx, opt, GRID_SPEED)
@@ -90,7 +87,7 @@ def misses(fx: dict, opt: dict) -> dict:
         out[f"φ0 = {knee:g}°: energy change (% points)"] = 100 * (r.energy_ratio - ref.energy_ratio) if ok else None
     for rl in (0.01, 0.15):
         out[f"R_ℓ = {100 * rl:g} %: best distance (m)"] = _best(fx, opt, GRID_RL, v0y=0.0, fibre_ratio=rl)[1]
-    thick = [_best(fx, opt, GRID_STEEP, v0y=0.0, area_ratio=ra)[0] for ra in THICK]
+    thick = [_best(fx, opt, GRID_STEEP, v0y=0.0, area_ratio=ra)[0] for ra in THICK_TENDONS]
     out["R_A = 10, 20, 25: smallest best angle (°)"] = None if None in thick else min(thick)
     out["4 m/s: best angle (°)"] = _best(fx, opt, GRID_STEEP, v0y=0.0, v0x=4.0)[0]
     out["5 m/s: best angle (°)"] = _best(fx, opt, GRID_STEEP, v0y=0.0, v0x=5.0)[0]
@@ -107,12 +104,12 @@ def misses(fx: dict, opt: dict) -> dict:
 
 #: the thesis's band of each miss (leglab.studies.scoring's rule applied to the statement's words)
 def bands() -> dict:
-    from leglab.studies.chapters.ch4 import SENSITIVITY
+    from leglab.studies.chapters.ch4 import KNEE_ANGLE, SENSITIVITY
     from leglab.studies.scoring import about, above, below, printed
     out = {}
     for label, _, stated in SENSITIVITY:
         out[f"distance change, {label} (%)"] = stated
-    for knee, (dd, da, de) in ((160.0, ("−19", "−2", "+1.7")), (150.0, ("−38", "−4", "+3.2"))):
+    for knee, (dd, da, de) in KNEE_ANGLE.items():
         out[f"φ0 = {knee:g}°: distance change (cm)"] = printed(dd)
         out[f"φ0 = {knee:g}°: take-off angle change (°)"] = printed(da)
         out[f"φ0 = {knee:g}°: energy change (% points)"] = printed(de)
@@ -135,10 +132,10 @@ def ch4_causes(workers: int | None = None) -> dict:
     """{"variants": [names], "rows": [{miss, band, lo, hi, values: {variant: value}, inside: [variants in band]}]}:
     the ch. IV cause-isolation table (about 2 minutes on 2 cores)."""
     from leglab.studies.scoring import verdict
+    from leglab.util.parallel import executor_context, pmap
     vs = variants()
-    from leglab.util.parallel import quiet_worker
-    with ProcessPoolExecutor(max_workers=workers, initializer=quiet_worker) as pool:
-        results = dict(pool.map(_run, vs.items()))
+    with executor_context("process", workers) as pool:
+        results = dict(pmap(_run, list(vs.items()), pool))
     rows = []
     for miss, stated in bands().items():
         values = {name: results[name][miss] for name in vs}

@@ -68,32 +68,28 @@ def _remove_stale_temporaries(path: Path, suffix: str) -> None:
                 tmp.unlink()
 
 
-def _new_temporary(folder: Path, prefix: str, suffix: str) -> str:
-    """Create an empty private file ``folder/prefix<random>suffix`` and return its name relative as ``folder`` is
-    (tempfile.mkstemp makes the name absolute, which exceeds PATH_MAX in a deep working directory)."""
+def _unique(parent, prefix: str, suffix: str, make) -> str:
+    """``make(name)`` for the first free ``parent/prefix<random>suffix``; the name stays relative as ``parent`` is
+    (tempfile's names are absolute, which exceeds PATH_MAX in a deep working directory)."""
     import secrets
     for _ in range(100):
-        name = str(folder / f"{prefix}{secrets.token_hex(4)}{suffix}")
+        name = str(Path(parent) / f"{prefix}{secrets.token_hex(4)}{suffix}")
         try:
-            os.close(os.open(name, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o600))
+            make(name)
         except FileExistsError:
             continue
         return name
-    raise FileExistsError(f"no free temporary name in {str(folder)!r}")
+    raise FileExistsError(f"no free temporary name in {str(parent)!r}")
+
+
+def _new_temporary(folder: Path, prefix: str, suffix: str) -> str:
+    """Create an empty private file ``folder/prefix<random>suffix`` (:func:`_unique`)."""
+    return _unique(folder, prefix, suffix, lambda n: os.close(os.open(n, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o600)))
 
 
 def new_folder(parent: Path, prefix: str) -> Path:
-    """Create an empty private folder ``parent/prefix<random>`` and return it relative as ``parent`` is (mkdtemp
-    makes the name absolute, which exceeds PATH_MAX in a deep working directory)."""
-    import secrets
-    for _ in range(100):
-        path = Path(parent) / f"{prefix}{secrets.token_hex(4)}"
-        try:
-            os.mkdir(path, 0o700)
-        except FileExistsError:
-            continue
-        return path
-    raise FileExistsError(f"no free temporary folder name in {str(parent)!r}")
+    """Create an empty private folder ``parent/prefix<random>`` (:func:`_unique`)."""
+    return Path(_unique(parent, prefix, "", lambda n: os.mkdir(n, 0o700)))
 
 
 def glob_escape(name: str) -> str:

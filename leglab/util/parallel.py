@@ -23,8 +23,10 @@ def quiet_worker() -> None:
     SIGTERM when the parent dies (prctl PR_SET_PDEATHSIG); elsewhere a daemon thread watches the parent's pid."""
     import signal
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    import multiprocessing
     signal.signal(signal.SIGTERM, signal.SIG_DFL)   # a fork inherits the parent's handler: let SIGTERM end it
-    parent = os.getppid()
+    known = multiprocessing.parent_process()   # the pool's process, known before this worker could be orphaned
+    parent = known.pid if known is not None else os.getppid()
     if not _parent_death_signal(signal.SIGTERM):
         import threading
         import time

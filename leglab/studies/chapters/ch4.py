@@ -243,12 +243,19 @@ def sensitivity_claims(base=None, **fixed) -> list:
     return out
 
 
+#: ch. IV Results (initial knee angle): φ0 (deg) -> the printed changes of distance (cm), take-off angle (°) and
+#: take-off / touch-down energy (% points) against the Fig. 2 case's 170°
+KNEE_ANGLE = {160.0: ("−19", "−2", "+1.7"), 150.0: ("−38", "−4", "+3.2")}
+#: thick tendons ("R_A < 30", ch. IV Results), sampled; the statement holds for every one of them or not at all
+THICK_TENDONS = (10.0, 20.0, 25.0)
+
+
 def knee_angle_claims(base=None, **fixed) -> list:
     """Touch-down knee angle 160° and 150° against the Fig. 2 case's 170° (ch. IV Results)."""
     from leglab.analytic import twoseg as tw
     r0 = base or tw.simulate(**fixed)
     out = []
-    for knee, (dd, da, de) in ((160.0, ("−19", "−2", "+1.7")), (150.0, ("−38", "−4", "+3.2"))):
+    for knee, (dd, da, de) in KNEE_ANGLE.items():
         r = tw.simulate(**{**fixed, "knee0_deg": knee})
         ok = r.distance is not None and r0.distance is not None
         src = "ch. IV Results (initial knee angle)"
@@ -334,7 +341,7 @@ def design_claims(alphas, grid_note, fig="", **fixed) -> list:
                      "α0 = 60°)", above(0.0, "slightly higher"), None if None in (d150, d100) else 100 * (d150 - d100),
                      "cm", src, figure=fig))
     grid25 = np.arange(60.0, 88.1, alphas[1] - alphas[0])
-    thick = [best_alpha(grid25, **{**fixed, "area_ratio": ra})[0] for ra in (10.0, 20.0, 25.0)]
+    thick = [best_alpha(grid25, **{**fixed, "area_ratio": ra})[0] for ra in THICK_TENDONS]
     a = None if None in thick else min(thick)
     out.append(Claim("Fig. 6B: thick tendons (R_A < 30: 10, 20, 25) shift the optimum to steeper angles (the smallest "
                      "best angle of the three)", above(70.0, "more than 70°"), a, "°", src,
