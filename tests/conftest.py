@@ -39,3 +39,19 @@ def assert_names_a_non_finite_state(exc, model):
     assert not np.isfinite(exc.state[label][idx]) and not np.isfinite(exc.value)
     assert exc.state["qpos"].shape == (model.nq,) and exc.state["qvel"].shape == (model.nv,)
     return exc.time
+
+
+@pytest.fixture
+def deep_cwd(tmp_path, monkeypatch):
+    """A working directory whose absolute name is longer than PATH_MAX (names relative to it still work)."""
+    import shutil
+    monkeypatch.chdir(tmp_path)
+    depth = 0
+    while depth * 201 < os.pathconf(".", "PC_PATH_MAX") + 400:
+        os.mkdir("d" * 200)
+        os.chdir("d" * 200)
+        depth += 1
+    assert len(os.path.join(str(tmp_path), *["d" * 200] * depth)) > os.pathconf(".", "PC_PATH_MAX")
+    yield
+    os.chdir(tmp_path)
+    shutil.rmtree("d" * 200)

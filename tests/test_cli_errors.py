@@ -103,7 +103,9 @@ def _run_and_signal(tmp_path, sig):
     video.write_bytes(b"previous output")
     log = tmp_path.parent / f"{tmp_path.name}.stderr"
     with open(log, "w") as err_fh:
-        proc = subprocess.Popen([sys.executable, "-m", "leglab", "squatjump", "--out", str(video), "--speed", "0.05"],
+        # -X faulthandler: a crash (seen once in CI as -11 after SIGINT) prints its Python stack into the log
+        proc = subprocess.Popen([sys.executable, "-X", "faulthandler", "-m", "leglab", "squatjump", "--out", str(video),
+                                 "--speed", "0.05"],
                                 stdout=subprocess.DEVNULL, stderr=err_fh, env={**os.environ, "MUJOCO_GL": "egl"})
         deadline = time.time() + 120
         while "rendering" not in log.read_text() and proc.poll() is None and time.time() < deadline:
@@ -424,13 +426,43 @@ def test_no_usable_temporary_folder_is_one_line_with_what_to_do(monkeypatch, cap
     assert "no temporary folder can be written" in err and "TMPDIR" in err
 
 
-def test_video_options_with_no_video_are_refused(capsys):
-    """Issue 35, class 2: '--no-video --fps 60' ignored --fps without a word."""
-    from leglab.cli.jump import VIDEO_ONLY
-    values = {"--speed": ["0.5"], "--fps": ["60"], "--color-by": ["force"], "--no-muscles": [], "--panel": []}
-    for option in VIDEO_ONLY:
-        assert cli.main(["jump", "--no-video", option, *values[option]]) == 2, option
-        assert f"{option} shapes the video, which --no-video leaves out" in capsys.readouterr().err
+_VALUES = {"--speed": ["0.5"], "--fps": ["60"], "--color-by": ["force"], "--no-muscles": [], "--panel": [],
+           "--flight": ["0.2"], "--optimum": ["global"], "--start": ["x.json"], "--starts": ["3"], "--seed": ["3"]}
+#: a context in which each rule's option does not apply, and one in which it does
+_CONTEXTS = {"jump": {"--optimum": (["--onsets", "x.json"], []), "*": (["--no-video"], [])},
+             "squatjump": {"*": ([], ["--out", "v.mp4"])},
+             "optimize": {"--start": (["--method", "global"], ["--method", "cma"]),
+                          "--starts": (["--method", "cma"], ["--method", "global"]),
+                          "--seed": (["--method", "nelder-mead"], ["--method", "cma"])}}
+
+
+def _rule_cases():
+    from leglab.cli import jump, optimize, squatjump
+    for module in (jump, optimize, squatjump):
+        command = module.__name__.rsplit(".", 1)[-1]
+        for option in module.RULES:
+            ctx = _CONTEXTS[command]
+            yield pytest.param(command, option, *ctx.get(option, ctx.get("*")), id=f"{command} {option}")
+
+
+@pytest.mark.parametrize("command,option,off,on", list(_rule_cases()))
+def test_an_option_the_run_would_ignore_is_refused_before_any_work(capsys, command, option, off, on):
+    """Issue 35, class 2: '--no-video --fps 60', 'optimize --method cma --starts 3', 'jump --onsets F --optimum ...'
+    ignored the option without a word.  Every rule of every subcommand (jump, squatjump, optimize: RULES) is refused
+    where it does not apply, at once (before any file is read), and passes the rule where it does."""
+    from leglab.cli import build_parser
+    from leglab.cli.__init__ import _given_options
+    from leglab.cli.common import refuse_inapplicable
+    t = time.perf_counter()
+    assert cli.main([command, *off, option, *_VALUES[option]]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"leglab: error: {option} ") and "drop it" in err, err
+    assert time.perf_counter() - t < 5.0
+    argv = [command, *on, option, *_VALUES[option]]
+    args = build_parser().parse_args(argv)
+    args.given = _given_options(build_parser(), command, argv)
+    module = __import__(f"leglab.cli.{command}", fromlist=["RULES"])
+    refuse_inapplicable(args, module.RULES)   # applies: no refusal
 
 
 def test_a_jump_that_fails_while_writing_leaves_the_earlier_outputs_whole(tmp_path, monkeypatch, capsys):
@@ -438,7 +470,7 @@ def test_a_jump_that_fails_while_writing_leaves_the_earlier_outputs_whole(tmp_pa
     in the middle left a new figure beside the earlier tables.  They are staged and moved in as one set."""
     from leglab.outputs import figures
     argv = ["jump", "--no-video", "--figure", str(tmp_path / "g.png"), "--sto", str(tmp_path / "s.sto"),
-            "--csv", str(tmp_path / "s.csv"), "--flight", "0"]
+            "--csv", str(tmp_path / "s.csv"), "--heel", "fixation"]
     assert cli.main(argv) == 0
     before = {f.name: f.read_bytes() for f in tmp_path.iterdir()}
     assert set(before) == {"g.png", "g_analysis.png", "s.sto", "s.csv"}
@@ -446,6 +478,39 @@ def test_a_jump_that_fails_while_writing_leaves_the_earlier_outputs_whole(tmp_pa
     def full_disk(*args, **kwargs):
         raise OSError(28, "No space left on device")
     monkeypatch.setattr(figures, "longjump_analysis_figure", full_disk)   # after g.png is written
-    assert cli.main([*argv[:-1], "0.01"]) == 1
+    assert cli.main([*argv[:-1], "pad"]) == 1
+    assert "No space left" in capsys.readouterr().err
+    assert {f.name: f.read_bytes() for f in tmp_path.iterdir()} == before   # nothing new, nothing staged left
+
+
+def test_a_squat_jump_that_fails_while_writing_leaves_the_earlier_outputs_whole(tmp_path, monkeypatch, capsys):
+    """Issue 35, class 1, for ``leglab squatjump``: its figure and tables were written one after another."""
+    from leglab.outputs import export
+    argv = ["squatjump", "--figure", str(tmp_path / "g.png"), "--mot", str(tmp_path / "s.mot"),
+            "--csv", str(tmp_path / "s.csv"), "--t-end", "0.35"]
+    assert cli.main(argv) == 0
+    before = {f.name: f.read_bytes() for f in tmp_path.iterdir()}
+    assert set(before) == {"g.png", "s.mot", "s.csv"}
+
+    def full_disk(*args, **kwargs):
+        raise OSError(28, "No space left on device")
+    monkeypatch.setattr(export, "write_csv", full_disk)   # after the figure and the motion file are written
+    assert cli.main([*argv[:-1], "0.3"]) == 1
+    assert "No space left" in capsys.readouterr().err
+    assert {f.name: f.read_bytes() for f in tmp_path.iterdir()} == before   # nothing new, nothing staged left
+
+
+def test_a_sweep_that_fails_while_writing_leaves_the_earlier_outputs_whole(tmp_path, monkeypatch, capsys):
+    """Issue 35, class 1, for ``leglab sweep``: its grids (.npz) and figure were written one after another."""
+    from leglab.outputs import figures
+    argv = ["sweep", "simple", "--n", "2", "--png", str(tmp_path / "s.png"), "--npz", str(tmp_path / "s.npz")]
+    assert cli.main([*argv, "--k-max", "30000"]) == 0
+    before = {f.name: f.read_bytes() for f in tmp_path.iterdir()}
+    assert set(before) == {"s.png", "s.npz"}
+
+    def full_disk(*args, **kwargs):
+        raise OSError(28, "No space left on device")
+    monkeypatch.setattr(figures, "sweep_figure", full_disk)   # after the grids are written
+    assert cli.main([*argv, "--k-max", "20000"]) == 1
     assert "No space left" in capsys.readouterr().err
     assert {f.name: f.read_bytes() for f in tmp_path.iterdir()} == before   # nothing new, nothing staged left

@@ -151,23 +151,10 @@ def test_an_output_through_a_symbolic_link_writes_the_target_and_a_dangling_link
     assert dangling.is_symlink() and not (tmp_path / "missing").exists()
 
 
-def test_a_relative_output_in_a_working_directory_deeper_than_path_max(tmp_path, monkeypatch):
+def test_a_relative_output_in_a_working_directory_deeper_than_path_max(deep_cwd):
     """Issue 35, class 4: the temporary name was built as an absolute path, which fails (ENAMETOOLONG) in a working
     directory deeper than PATH_MAX although the relative target is fine."""
-    import shutil
-
     from leglab.util import io
-    monkeypatch.chdir(tmp_path)
-    depth = 0
-    while depth * 201 < os.pathconf(".", "PC_PATH_MAX") + 400:
-        os.mkdir("d" * 200)
-        os.chdir("d" * 200)
-        depth += 1
-    try:
-        assert len(os.path.join(str(tmp_path), *["d" * 200] * depth)) > os.pathconf(".", "PC_PATH_MAX")
-        io.write_json("out.json", {"deep": True})
-        with open("out.json") as fh:
-            assert json.load(fh) == {"deep": True}
-    finally:
-        os.chdir(tmp_path)
-        shutil.rmtree("d" * 200)
+    io.write_json("out.json", {"deep": True})
+    with open("out.json") as fh:
+        assert json.load(fh) == {"deep": True}

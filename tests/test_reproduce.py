@@ -189,3 +189,13 @@ def test_a_report_through_a_symbolic_link_lands_in_its_target_with_the_umask_s_m
     dangling.symlink_to(tmp_path / "missing" / "r", target_is_directory=True)
     with pytest.raises(ValueError, match="dangling link"):
         reproduce.run(dangling, ["vsb"], quick=True, progress=False)
+
+
+def test_a_report_in_a_working_directory_deeper_than_path_max(deep_cwd):
+    """Issue 35, class 4: a working directory deeper than PATH_MAX failed after the run (a temporary name built as an
+    absolute path); the report's folder, its staging and its replacement all work relative to it."""
+    out = reproduce.check_folder("rep")
+    reproduce.run(out, ["vsb"], quick=True, progress=False)
+    reproduce.run(out, ["vsb"], quick=True, progress=False)   # replaces its own report
+    assert json.loads((Path("rep") / "scorecard.json").read_text())["sections"]
+    assert sorted(os.listdir(".")) == ["rep"]   # no staging folder left

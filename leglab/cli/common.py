@@ -171,6 +171,15 @@ def write_tables(args, result) -> dict:
     return out
 
 
+def write_staged_tables(args, result, staged: dict) -> dict:
+    """:func:`write_tables` into the staged names of an :func:`leglab.util.io.output_set`; {kind: the user's path
+    (not the staged one) or None}."""
+    from argparse import Namespace
+    kinds = ("sto", "mot", "csv")
+    out = write_tables(Namespace(**{**vars(args), **{k: staged.get(getattr(args, k)) for k in kinds}}), result)
+    return {**out, **{k: getattr(args, k) for k in kinds if out.get(k)}}
+
+
 def fmt(v) -> str:
     """Readable text of a JSON value: 4 significant digits, lists inline."""
     if isinstance(v, bool) or v is None:
@@ -208,6 +217,23 @@ def print_result(obj, as_json, indent=""):
                 print(f"{indent}  " + ", ".join(f"{a} {fmt(b)}" for a, b in row.items()))
         else:
             print(f"{indent}{k}: {fmt(v)}")
+
+
+#: the options that only shape a video
+VIDEO_ONLY = ("--speed", "--fps", "--color-by", "--no-muscles", "--panel")
+
+
+def refuse_inapplicable(args, rules: dict) -> None:
+    """Refuse an option the user typed that this run would ignore (issue 35: ignored without a word).
+
+    Args:
+        args: the parsed arguments, with ``given`` (the options typed, full names).
+        rules: {option: (applies(args) -> bool, why it does not apply)}.
+    """
+    for option in sorted(set(getattr(args, "given", ())) & set(rules)):
+        applies, why = rules[option]
+        if not applies(args):
+            raise UsageError(f"{option} {why}; drop it")
 
 
 def video_options(p):

@@ -5,6 +5,7 @@ import json
 from pathlib import Path
 
 from leglab.cli.common import (
+    VIDEO_ONLY,
     RunError,
     UsageError,
     check_file_name,
@@ -12,12 +13,13 @@ from leglab.cli.common import (
     number,
     outcome,
     outputs,
+    refuse_inapplicable,
     say,
     table_options,
     table_outputs,
     video_backend,
     video_options,
-    write_tables,
+    write_staged_tables,
 )
 from leglab.physics.params import GRAVITY
 
@@ -51,8 +53,6 @@ def add_parser(sub) -> None:
 
 
 def run(args) -> int:
-    from argparse import Namespace
-
     from leglab import analysis
     from leglab.util.io import output_set
     video, figure, analysis_png = _check_outputs(args)
@@ -63,12 +63,11 @@ def run(args) -> int:
     with output_set(files) as staged:   # the video, figures and tables replace the earlier ones as one set
         _write_pictures(args, jumper, result, stats, summary, staged.get(video), staged.get(figure),
                         staged.get(analysis_png))
-        tables = write_tables(Namespace(**{**vars(args), **{k: staged.get(getattr(args, k))
-                                                              for k in ("sto", "mot", "csv")}}), result)
+        tables = write_staged_tables(args, result, staged)
     for key, path in (("video", video), ("figure", figure), ("analysis_figure", analysis_png)):
         if summary.get(key):   # the files' own names, not the staged ones they were written under
             summary[key] = path
-    summary.update(tables, **{k: getattr(args, k) for k in ("sto", "mot", "csv") if tables.get(k)})
+    summary.update(tables)
     if args.json:
         print(json.dumps(jsonable(summary), sort_keys=True))
     else:
@@ -76,16 +75,18 @@ def run(args) -> int:
     return 0
 
 
-#: the options that only shape the video (refused with --no-video, not ignored)
-VIDEO_ONLY = ("--speed", "--fps", "--color-by", "--no-muscles", "--panel")
+def _with_video(args) -> bool:
+    return not args.no_video
+
+
+#: the options a run may ignore, refused then (issue 35): {option: (applies(args), why not)}
+RULES = {**{o: (_with_video, "shapes the video, which --no-video leaves out") for o in (*VIDEO_ONLY, "--flight")},
+         "--optimum": (lambda a: not a.onsets, "picks a stored optimum, which --onsets replaces")}
 
 
 def _check_outputs(args):
     """(video, figure, analysis figure) paths, every output checked before any work."""
-    if args.no_video:
-        given = sorted(set(VIDEO_ONLY) & set(getattr(args, "given", ())))
-        if given:
-            raise UsageError(f"{given[0]} shapes the video, which --no-video leaves out; drop one of them")
+    refuse_inapplicable(args, RULES)
     video = None if args.no_video else args.out
     if args.out:   # the figure's default name is derived from it: check it first
         check_file_name("--out", args.out, ".mp4")

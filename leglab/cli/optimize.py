@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import json
 
-from leglab.cli.common import RunError, UsageError, jsonable, number, outputs, usage_error
+from leglab.cli.common import RunError, UsageError, jsonable, number, outputs, refuse_inapplicable, usage_error
 
 
 def add_parser(sub) -> None:
@@ -33,12 +33,19 @@ def add_parser(sub) -> None:
     op.set_defaults(func=run)
 
 
+#: the options a run may ignore, refused then (issue 35): {option: (applies(args), why not)}
+RULES = {"--start": (lambda a: a.method != "global", "is for --method nelder-mead or cma; the global search draws "
+                                                      "its own starts"),
+         "--starts": (lambda a: a.method == "global", "counts the global search's starts; --method nelder-mead and "
+                                                       "cma make one"),
+         "--seed": (lambda a: a.method != "nelder-mead", "seeds random draws, and --method nelder-mead makes none")}
+
+
 def _inputs(args) -> tuple:
     """(jumper, start, budget), checked by the library's rules before any simulation."""
     from leglab.jumpers import longjump
     from leglab.optimization import longjump as longjump_opt
-    if args.start and args.method == "global":
-        raise UsageError("--start is for --method nelder-mead or cma; the global search draws its own starts")
+    refuse_inapplicable(args, RULES)
     budget = args.max_evaluations or longjump_opt.DEFAULT_EVALUATIONS[args.method]
     try:
         if args.method == "global":

@@ -5,16 +5,18 @@ import json
 from pathlib import Path
 
 from leglab.cli.common import (
+    VIDEO_ONLY,
     UsageError,
     load_onsets,
     number,
     outputs,
+    refuse_inapplicable,
     say,
     table_options,
     table_outputs,
     video_backend,
     video_options,
-    write_tables,
+    write_staged_tables,
 )
 
 
@@ -40,6 +42,7 @@ def add_parser(sub) -> None:
 def run(args) -> int:
     from leglab.jumpers import squatjump
     from leglab.outputs import figures, render
+    from leglab.util.io import output_set
     from leglab.util.validate import ArgumentError
     _check_outputs(args)
     kwargs = _inputs(args)
@@ -51,14 +54,18 @@ def run(args) -> int:
     summary = result.to_dict()
     summary["video"] = None
     summary["figure"] = None
-    if args.out:
-        model = squatjump.build_model(kwargs["variant"], kwargs["segments"], display=True)
-        summary["video"] = render.render_video(model, result, args.out, speed=args.speed, fps=args.fps, progress=True,
-                                               muscles=not args.no_muscles, color_by=args.color_by, panel=args.panel)
-    if args.figure:
-        summary["figure"] = figures.grf_figure(result, args.figure, title="squat jump",
-                                               peaks={"peak Fy": (result.peak_grf_y, result.peak_grf_y_time)})
-    summary.update(write_tables(args, result))
+    files = [p for p in (args.out, args.figure, args.sto, args.mot, args.csv) if p]
+    with output_set(files) as staged:   # the video, the figure and the tables replace the earlier ones as one set
+        if args.out:
+            model = squatjump.build_model(kwargs["variant"], kwargs["segments"], display=True)
+            render.render_video(model, result, staged[args.out], speed=args.speed, fps=args.fps, progress=True,
+                                muscles=not args.no_muscles, color_by=args.color_by, panel=args.panel)
+            summary["video"] = args.out
+        if args.figure:
+            figures.grf_figure(result, staged[args.figure], title="squat jump",
+                               peaks={"peak Fy": (result.peak_grf_y, result.peak_grf_y_time)})
+            summary["figure"] = args.figure
+        summary.update(write_staged_tables(args, result, staged))
     if args.json:
         print(json.dumps(summary, sort_keys=True))
     else:
@@ -66,8 +73,13 @@ def run(args) -> int:
     return 0
 
 
+#: the options a run may ignore, refused then (issue 35): {option: (applies(args), why not)}
+RULES = {o: (lambda a: bool(a.out), "shapes the video, which only --out writes") for o in VIDEO_ONLY}
+
+
 def _check_outputs(args) -> None:
     from leglab.outputs import render
+    refuse_inapplicable(args, RULES)
     outputs(**{"--out": (args.out, ".mp4"), "--figure": (args.figure, ".png"), **table_outputs(args, "squatjump")})
     if args.out:
         video_backend()

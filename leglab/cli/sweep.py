@@ -58,7 +58,12 @@ def run(args) -> int:
         if executor:
             executor.shutdown()
     from leglab.outputs import figures
-    files = {"npz": s.save(args.npz) if args.npz else None, "png": figures.sweep_figure(s, args.png) if args.png else None}
-    files = {k: v for k, v in files.items() if v}
+    from leglab.util.io import output_set
+    with output_set([p for p in (args.npz, args.png) if p]) as staged:   # the grids and their figure as one set
+        if args.npz:
+            s.save(staged[args.npz])
+        if args.png:
+            figures.sweep_figure(s, staged[args.png])
+    files = {k: v for k, v in (("npz", args.npz), ("png", args.png)) if v}
     print_result({"optimum": s.optimum, "minimal_stiffness_99_N_per_m": s.minimal_stiffness, **files}, args.json)
     return 0

@@ -215,7 +215,9 @@ def render_video(model: mujoco.MjModel, result: MuscleJumpResult, path: str | os
     media = _ffmpeg()
     shape = (height, width + (panel_width(width) if panel else 0))
     # each frame goes to the encoder as it is rendered: memory does not grow with the video's length
-    with atomic_path(path, suffix=".mp4") as tmp:
+    # closing: an error or a signal while a frame is encoded closes the GL context here, not whenever (or, at
+    # interpreter exit, after the EGL display is gone) the suspended generator is collected
+    with atomic_path(path, suffix=".mp4") as tmp, contextlib.closing(frames):
         try:
             with media.VideoWriter(str(tmp), shape=shape, fps=fps) as writer:
                 for img in frames:
@@ -307,12 +309,13 @@ def _frames(model, data, result, qpos_traj, idx, paths, side, width, height, cam
         cam.type = mujoco.mjtCamera.mjCAMERA_FREE
         cam.distance, cam.azimuth, cam.elevation = distance, 90.0, -8.0
     from leglab.util import interrupts
-    with interrupts.deferred():  # GL set-up, every frame and the tear-down run uninterrupted
-        renderer = mujoco.Renderer(model, height=height, width=width)
     option = mujoco.MjvOption()
     option.flags[mujoco.mjtVisFlag.mjVIS_TENDON] = bool(muscles and paths)   # only the paths are tendons drawn
     rgba = model.tendon_rgba.copy()   # the frames colour the paths; the caller's model gets its colours back
+    renderer = None
     try:
+        with interrupts.deferred():  # GL set-up, every frame and the tear-down run uninterrupted
+            renderer = mujoco.Renderer(model, height=height, width=width)
         with contextlib.closing(bar):
             for k in idx:
                 interrupts.checkpoint()  # a Ctrl-C / SIGTERM that arrived during the last frame stops here
@@ -329,8 +332,9 @@ def _frames(model, data, result, qpos_traj, idx, paths, side, width, height, cam
                 yield img
     finally:
         model.tendon_rgba[:] = rgba
-        with interrupts.deferred():
-            renderer.close()
+        if renderer is not None:
+            with interrupts.deferred():
+                renderer.close()
 
 
 def _frame(model, data, renderer, result, qpos_traj, k, cam, camera, grf_point, grf_scale, option):

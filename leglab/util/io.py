@@ -152,10 +152,16 @@ def output_set(paths):
         finally:
             if old is not None:
                 signal.pthread_sigmask(signal.SIG_SETMASK, old)
-    except BaseException:
+    except BaseException as exc:
         for name in staged.values():
             with contextlib.suppress(FileNotFoundError):
                 os.unlink(name)
+        if isinstance(exc, OSError) and exc.errno in _FULL:   # name the file the user asked for, not its staged twin
+            text = str(exc.strerror or exc)
+            for p, name in staged.items():   # the writer names it as check_writable resolves it, or by its own name
+                for written in (str(Path(name).parent.resolve() / Path(name).name), str(name)):
+                    text = text.replace(written, str(p))
+            raise OSError(exc.errno, text) from None
         raise
 
 
