@@ -16,7 +16,7 @@ LAYERS = [
     {"leglab.util"},
     {"leglab.physics"},
     {"leglab.results", "leglab.sim"},
-    {"leglab.jumpers", "leglab.analytic", "leglab.twins"},
+    {"leglab.jumpers", "leglab.analytic", "leglab.twins", "leglab.muscles"},
     {"leglab.optimization", "leglab.analysis"},
     {"leglab.studies", "leglab.outputs"},
     {"leglab.tasks", "leglab.cli", "leglab.__main__", "leglab"},

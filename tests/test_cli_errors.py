@@ -161,19 +161,29 @@ def test_threeseg_text_output_is_tidy(capsys):
     assert "design: 2:5:5" in out and "0.1666" not in out
 
 
-def _optimize_and_signal(tmp_path, sig, after_s, cold):
-    """``leglab optimize`` over an existing onsets file, signalled ``after_s`` seconds in; with ``cold`` a fresh numba
-    cache, so the signal lands inside the first compile (issue 22: 3 of 8 SIGINTs were swallowed there)."""
+def _catches_sigterm(pid: int) -> bool:
+    """True once the process has installed a SIGTERM handler (leglab's CLI does, Python itself does not)."""
+    with open(f"/proc/{pid}/status") as fh:
+        caught = next(line.split()[1] for line in fh if line.startswith("SigCgt:"))
+    return bool(int(caught, 16) >> (signal.SIGTERM - 1) & 1)
+
+
+def _optimize_and_signal(tmp_path, sig, after_s):
+    """``leglab optimize`` over an existing onsets file with a fresh numba cache, signalled ``after_s`` seconds after
+    its CLI installed the signal handlers: in its imports or its first compile (issue 22: 3 of 8 SIGINTs were
+    swallowed there).  Timed from the handlers, not from the start: under CI's load the interpreter's own imports
+    took over 1.5 s, and a signal there is Python's (a traceback), not leglab's."""
     out = tmp_path / "onsets.json"
     out.write_text('{"previous": true}\n')
-    env = {**os.environ, "MUJOCO_GL": "egl"}
-    if cold:
-        env["LEGLAB_CACHE_DIR"] = str(tmp_path / "cache")
+    env = {**os.environ, "MUJOCO_GL": "egl", "LEGLAB_CACHE_DIR": str(tmp_path / "cache")}
     log = tmp_path / "stderr.txt"
     with open(log, "w") as err_fh:
         proc = subprocess.Popen([sys.executable, "-m", "leglab", "optimize", "--method", "nelder-mead",
                                  "--max-evaluations", "40", "--out", str(out)], stdout=subprocess.DEVNULL,
                                 stderr=err_fh, env=env, cwd=tmp_path)
+        deadline = time.time() + 60
+        while proc.poll() is None and not _catches_sigterm(proc.pid) and time.time() < deadline:
+            time.sleep(0.01)
         time.sleep(after_s)
         proc.send_signal(sig)
         proc.wait(timeout=180)
@@ -181,10 +191,11 @@ def _optimize_and_signal(tmp_path, sig, after_s, cold):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("sig,code,after_s", [(signal.SIGINT, 130, t) for t in (1.5, 2.5, 3.5, 4.5)] +
-                         [(signal.SIGTERM, 143, t) for t in (2.0, 3.0, 4.0)])
+@pytest.mark.skipif(not os.path.exists("/proc/self/status"), reason="needs Linux's /proc to see the handlers")
+@pytest.mark.parametrize("sig,code,after_s", [(signal.SIGINT, 130, t) for t in (0.0, 0.5, 1.0, 2.0)] +
+                         [(signal.SIGTERM, 143, t) for t in (0.3, 0.8, 1.5)])
 def test_a_signal_during_the_first_compile_ends_the_run_and_keeps_the_old_output(tmp_path, sig, code, after_s):
-    rc, err, out = _optimize_and_signal(tmp_path, sig, after_s, cold=True)
+    rc, err, out = _optimize_and_signal(tmp_path, sig, after_s)
     assert rc == code, err
     assert out.read_text() == '{"previous": true}\n'
     assert sorted(p.name for p in tmp_path.iterdir() if p.name != "cache") == ["onsets.json", "stderr.txt"]

@@ -12,11 +12,11 @@ import os
 import sys
 from collections.abc import Sequence
 
-from leglab.cli import fit, jump, optimize, reproduce, springmass, squatjump, sweep, threeseg, twoseg
+from leglab.cli import convert, fit, jump, optimize, reproduce, springmass, squatjump, sweep, threeseg, twoseg
 from leglab.cli.common import GL_BACKENDS, Parser, RunError, UsageError
 
 #: the subcommands in the order of ``leglab --help``; each module has ``add_parser(sub)`` and ``run(args)``
-SUBCOMMANDS = (squatjump, jump, optimize, reproduce, threeseg, springmass, sweep, fit, twoseg)
+SUBCOMMANDS = (squatjump, jump, optimize, reproduce, threeseg, springmass, sweep, fit, twoseg, convert)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -49,7 +49,9 @@ from leglab.util.errors import SimulationDiverged  # noqa: F401  (re-exported)
 # untouched, as with the native callbacks, so another thread's MuJoCo model steps as if leglab were not there
 def _leglab_layout(m):
     lay = layout(m)
-    return lay if lay.size == passive.SIZE and lay[passive.H_VERSION] == passive.VERSION else None
+    if lay.size < passive.SIZE or lay[passive.H_VERSION] != passive.VERSION:
+        return None
+    return lay if lay[passive.H_NU] == m.nu and lay[passive.H_NUSER] == m.nuser_actuator else None
 
 
 def _act_dyn(m, d, i):

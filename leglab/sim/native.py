@@ -122,7 +122,6 @@ def callbacks():
     off_user, off_numeric = o["actuator_user"], o["numeric_data"]
     off_act, off_act_dot, off_ctrl = o["act"], o["act_dot"], o["ctrl"]
     off_len, off_qpos, off_qvel, off_qfrc = o["actuator_length"], o["qpos"], o["qvel"], o["qfrc_passive"]
-    size = passive.SIZE
     big = 1 << 20  # view length for arrays indexed only at layout addresses (no bounds check in cfuncs)
 
     f64 = _f64
@@ -130,7 +129,7 @@ def callbacks():
 
     @cfunc(sig_act, nopython=True)
     def act_dyn(m, d, i):
-        lay = f64(m, off_numeric, size)
+        lay = f64(m, off_numeric, big)
         row = _mtc_row(lay, i)
         if row < 0:
             if _is_anchor(lay, i):
@@ -149,7 +148,7 @@ def callbacks():
 
     @cfunc(sig_act, nopython=True)
     def act_bias(m, d, i):
-        lay = f64(m, off_numeric, size)
+        lay = f64(m, off_numeric, big)
         row = _mtc_row(lay, i)
         if row < 0:
             return 0.0
@@ -160,7 +159,7 @@ def callbacks():
 
     @cfunc(types.void(types.voidptr, types.voidptr), nopython=True)
     def passive_cb(m, d):
-        lay = f64(m, off_numeric, size)
+        lay = f64(m, off_numeric, big)
         if lay[passive.H_VERSION] != passive.VERSION:
             return
         nu, nuser = int(lay[passive.H_NU]), int(lay[passive.H_NUSER])

@@ -1,10 +1,11 @@
 """Passive force laws applied in ``mjcb_passive``, dispatched on the model's ``leglab_layout`` (numba kernels).
 
 The same kernels run in the Python callbacks and in the native ones (:mod:`leglab.sim.native`), so the
-two paths share one description of every model.  Layout (float64, ``numeric_data[0:96]``):
+two paths share one description of every model.  Layout (float64, the first numeric, at least ``numeric_data[0:96]``; :func:`layout_size`):
 
 * [0] version (1), [1] nu, [2] nuser_actuator, [3] passive kind, [4] first actuator row (8), [5] passive section
-* per actuator (8 values): is_mtc, actadr, qpos address of the tendon's joints (3, -1 = none), their dofs (3)
+* per actuator (8 values): is_mtc, actadr, qpos address of the tendon's joints (3, -1 = none: a spatial tendon or
+  a joint without quadratic term), their dofs (3)
 * kind 1 (long jump): ball qpos x, z; ball dof x, z; numeric address of the ball-contact law; foot-angle qpos,
   dof; numeric address of the heel-pad law; act address of the friction anchor (-1: none); n soft-mass slides;
   then per slide (qpos, dof, numeric address of its coupling constants)
@@ -22,9 +23,10 @@ from numba import njit
 from leglab.physics import contact
 from leglab.physics import muscle as mus
 
-SIZE = 96
+SIZE = 96   # the smallest layout (the jumpers'); a model with more actuators has a longer one (layout_size)
 VERSION = 1.0
 ROW = 8
+HEADER = 8
 #: header entries of the layout
 H_VERSION, H_NU, H_NUSER, H_KIND, H_ROWS, H_SECTION = range(6)
 #: offsets in an actuator row: its kind, act address, then 3 joint qpos addresses and their 3 dofs
@@ -37,6 +39,12 @@ TM_Q_ROD, TM_Q_R1, TM_V_R1, TM_Q_DQ, TM_V_DQ, TM_Q_DS, TM_V_DS, TM_LAW = range(8
 KIND_NONE, KIND_LONGJUMP, KIND_TWOMASS = 0, 1, 2
 ROW_MTC, ROW_ANCHOR = 1.0, 2.0  # actuator row kinds
 ANCHOR = "ball_anchor"  # name of the long jumper's friction-anchor actuator
+
+
+def layout_size(nu: int, section: int = 0) -> int:
+    """Values a model's ``leglab_layout`` needs: the header, one row per actuator and its passive section (at least
+    :data:`SIZE`)."""
+    return max(SIZE, HEADER + ROW * nu + section)
 
 
 @njit(cache=True)

@@ -30,14 +30,14 @@ class _Structure:
                 continue
             self.is_mtc[i] = True
             if m.actuator_trntype[i] != mujoco.mjtTrn.mjTRN_TENDON:
-                raise ValueError(f"MTC actuator {i} must act on a fixed tendon")
+                raise ValueError(f"MTC actuator {i} must act on a tendon (fixed or spatial)")
             tid = m.actuator_trnid[i, 0]
             adr, num = m.tendon_adr[tid], m.tendon_num[tid]
+            if any(m.wrap_type[adr + k] != mujoco.mjtWrap.mjWRAP_JOINT for k in range(num)):
+                continue   # a spatial tendon: length and moment arms are MuJoCo's, no quadratic terms (VSB §3)
             if num > mus.N_QUADRATIC:
-                raise ValueError(f"tendon of MTC actuator {i} crosses {num} joints; at most {mus.N_QUADRATIC}")
+                raise ValueError(f"fixed tendon of MTC actuator {i} crosses {num} joints; at most {mus.N_QUADRATIC}")
             for k in range(num):
-                if m.wrap_type[adr + k] != mujoco.mjtWrap.mjWRAP_JOINT:
-                    raise ValueError(f"tendon of MTC actuator {i} must be a fixed (joint) tendon")
                 jid = m.wrap_objid[adr + k]
                 self.qadr[i, k] = m.jnt_qposadr[jid]
                 self.dof[i, k] = m.jnt_dofadr[jid]
@@ -53,8 +53,9 @@ def structure(m: mujoco.MjModel) -> _Structure:
 
 
 def layout(m: mujoco.MjModel) -> np.ndarray:
-    """The model's ``leglab_layout`` numeric (a view; see :mod:`leglab.sim.passive`)."""
-    return m.numeric_data[:passive.SIZE]
+    """The model's ``leglab_layout`` numeric, its first (a view; see :mod:`leglab.sim.passive`; empty without
+    numerics)."""
+    return m.numeric_data[:m.numeric_size[0] if m.nnumeric else 0]
 
 
 def write_layout(m: mujoco.MjModel, kind: int = passive.KIND_NONE, section=()) -> None:
@@ -63,19 +64,18 @@ def write_layout(m: mujoco.MjModel, kind: int = passive.KIND_NONE, section=()) -
     Derived from the same structure the Python callbacks use, so both paths describe the model alike.
     """
     nid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_NUMERIC, "leglab_layout")
-    if nid != 0 or m.numeric_adr[0] != 0 or m.numeric_size[0] < passive.SIZE:
-        raise ValueError(f"the model needs <numeric name=\"leglab_layout\" size=\"{passive.SIZE}\"/> as its first numeric")
+    need = passive.layout_size(m.nu, len(section))
+    if nid != 0 or m.numeric_adr[0] != 0 or m.numeric_size[0] < need:
+        raise ValueError(f"the model needs <numeric name=\"leglab_layout\" size=\"{need}\"/> as its first numeric")
     s = structure(m)
     rows = []
     for i in range(m.nu):
         row_kind = passive.ROW_MTC if s.is_mtc[i] else passive.ROW_ANCHOR if s.is_anchor[i] else 0.0
         rows += [row_kind, float(s.actadr[i]), *s.qadr[i].astype(float), *s.dof[i].astype(float)]
-    start = 8   # the header's size (passive.H_*, two spare entries)
+    start = passive.HEADER   # the header's size (passive.H_*, two spare entries)
     sec = start + len(rows)
     vec = [passive.VERSION, float(m.nu), float(m.nuser_actuator), float(kind), float(start), float(sec), 0.0, 0.0]
     vec += rows + [float(x) for x in section]
-    if len(vec) > passive.SIZE:
-        raise ValueError(f"leglab_layout needs {len(vec)} values; the numeric holds {passive.SIZE}")
-    lay = m.numeric_data[:passive.SIZE]
+    lay = layout(m)
     lay[:] = 0.0
     lay[:len(vec)] = vec
