@@ -40,16 +40,22 @@ def step_costs(models: dict, ctrl, steps=4000, repeats=5, backend="native"):
     return {k: float(np.median(v)) for k, v in runs.items()}
 
 
-def moments_table(conv, elbow, angles):
+def moments_table(conv, rigid, elbow, angles):
     moments = val.isometric_moments(conv, elbow, JOINT, angles, settle=1.0)
+    stiff = val.isometric_moments(rigid, rigid.model, JOINT, angles, settle=1.0)
     rows = {}
     for name, (ours, theirs) in moments.items():
+        hard = stiff[name][0]
         k, j = int(np.argmax(np.abs(ours))), int(np.argmax(np.abs(theirs)))
         p = conv.parameters[name]
         rows[name] = {"leglab_Nm": ours.tolist(), "mujoco_Nm": theirs.tolist(),
                       "peak_leglab_Nm": float(ours[k]), "peak_angle_leglab_deg": float(np.degrees(angles[k])),
                       "peak_mujoco_Nm": float(theirs[j]), "peak_angle_mujoco_deg": float(np.degrees(angles[j])),
                       "rms_difference_of_mujoco_peak": float(np.sqrt(np.mean((ours - theirs) ** 2)) / abs(theirs[j])),
+                      "rigid_Nm": hard.tolist(),
+                      # the two causes apart: the VSB laws with a rigid tendon against MuJoCo's, then the SE alone
+                      "rms_laws_of_mujoco_peak": float(np.sqrt(np.mean((hard - theirs) ** 2)) / abs(theirs[j])),
+                      "rms_tendon_of_mujoco_peak": float(np.sqrt(np.mean((ours - hard) ** 2)) / abs(theirs[j])),
                       "se_stretch_at_fmax_over_lopt": 0.04 * p[2] / p[1]}
     return rows
 
@@ -77,7 +83,8 @@ def main():
     elbow = mujoco.MjModel.from_xml_path(str(myosuite.path()))
     conv = muscles.compliant(myosuite.path())
     angles = np.radians(np.linspace(0.0, 130.0, 27))
-    rows = moments_table(conv, elbow, angles)
+    rigid = muscles.compliant(myosuite.path(), tendon="rigid")
+    rows = moments_table(conv, rigid, elbow, angles)
     dl = delays(conv, elbow)
     speed = step_costs({"converted_native_us": conv.model, "mujoco_us": elbow}, 0.5)
     speed["converted_python_us"] = step_costs({"m": conv.model}, 0.5, steps=500, repeats=2, backend="python")["m"]
@@ -113,14 +120,19 @@ def markdown(doc):
           "SE strain 0.04 at F_MAX.", "",
           "## Isometric moment at full excitation, each muscle alone, elbow held", "",
           "| muscle | F_MAX (N) | l_opt (cm) | L_SE,0 (cm) | SE stretch at F_MAX / l_opt | peak leglab (N m at deg) | "
-          "peak MuJoCo (N m at deg) | RMS difference / MuJoCo peak |", "|---|---|---|---|---|---|---|---|"]
+          "peak MuJoCo (N m at deg) | RMS difference / MuJoCo peak | of it: laws (rigid VSB vs MuJoCo) | of it: "
+          "tendon (SE vs rigid VSB) |", "|---|---|---|---|---|---|---|---|---|---|"]
     for name, r in doc["moments"].items():
         p = doc["parameters"][name]
         md.append(f"| {name} | {p['f_max_N']:.0f} | {p['l_opt_m'] * 100:.2f} | {p['l_se0_m'] * 100:.2f} | "
                   f"{r['se_stretch_at_fmax_over_lopt'] * 100:.1f} % | {r['peak_leglab_Nm']:.2f} at "
                   f"{r['peak_angle_leglab_deg']:.0f} | {r['peak_mujoco_Nm']:.2f} at {r['peak_angle_mujoco_deg']:.0f} | "
-                  f"{r['rms_difference_of_mujoco_peak'] * 100:.1f} % |")
-    md += ["", "Why they differ: (1) the force-length curves: VSB's parabola of half-width 0.56 l_opt (zero below "
+                  f"{r['rms_difference_of_mujoco_peak'] * 100:.1f} % | {r['rms_laws_of_mujoco_peak'] * 100:.1f} % | "
+                  f"{r['rms_tendon_of_mujoco_peak'] * 100:.1f} % |")
+    md += ["", "The last two columns split the difference by running the same VSB laws with `tendon=\"rigid\"` "
+           "(l_CE = l_MTC − L_SE,0): the rigid VSB muscle against MuJoCo's isolates the laws, the compliant against the "
+           "rigid VSB muscle the tendon (RMS differences do not add; each is measured).", "",
+           "Why they differ: (1) the force-length curves: VSB's parabola of half-width 0.56 l_opt (zero below "
            "0.44 and above 1.56 l_opt) against MuJoCo's piecewise quadratic between `lmin` and `lmax` (MyoSuite: "
            "about 0.42 and 1.9 of L0), so on the curve's flanks the two part; (2) the PE: VSB's quadratic from 1.5 "
            "l_opt (0.5 F_MAX at 1.56) against MuJoCo's `fpmax` from L0; (3) the tendon: at F_MAX the SE stretches "

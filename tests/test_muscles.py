@@ -238,3 +238,56 @@ def test_the_legs_at_mujoco_s_step_stop_with_the_fibre_that_diverged(legs):
             d.ctrl[:] = 0.0 if k < 250 else 0.3
             mujoco.mj_step(m, d)
             engine.check_state(m, d)
+
+
+@pytest.fixture(scope="module")
+def rigid():
+    return muscles.compliant(myosuite.path(), tendon="rigid")
+
+
+def test_the_rigid_tendon_reproduces_the_ce_only_force_length_curve(rigid):
+    """tendon="rigid": l_CE = l_MTC - L_SE,0, so the isometric force at full excitation is the CE and PE laws alone,
+    F_MAX q(1, l_rel) f_L(l_rel) + F_PE(l_rel), evaluated here from the VSB functions (to 1e-4: gamma after 1 s)."""
+    m = rigid.model
+    const = params.VARIANTS["casius2013"]
+    moments = val.isometric_moments(rigid, m, JOINT, ANGLES, settle=1.0)
+    for name, (ours, _) in moments.items():
+        i = m.actuator(name).id
+        f_max, l_opt, l_se0 = rigid.parameters[name]
+        for a, tau in zip(ANGLES, ours):
+            d = mujoco.MjData(m)
+            d.qpos[m.joint(JOINT).qposadr[0]] = a
+            mujoco.mj_fwdPosition(m, d)
+            rel = (d.actuator_length[i] - l_se0) / l_opt
+            force = (f_max * mus.active_state(1.0, rel, const) * mus.force_length(rel, const.width)
+                     + mus.pe_force(rel, l_opt, f_max, const.width, const.pe_slack, const.pe_stress))
+            assert tau == pytest.approx(-force * val.moment_arms(m, JOINT, a)[i], rel=1e-4), (name, a)
+
+
+def test_the_rigid_tendon_passes_a_stretch_at_once(rigid, converted):
+    i = rigid.model.actuator("BRA").id
+    ctrl = np.zeros(rigid.model.nu)
+    ctrl[i] = 1.0
+    tr = val.prescribed(rigid.model, JOINT, np.radians(80.0), ctrl, 0.7, rate=-2.0, hold=0.6)
+    assert val.force_delay(tr, i, 0.6) == 0.0
+    assert rigid.se_strain == 0.0 and rigid.parameters == converted.parameters
+    with pytest.raises(ArgumentError, match="tendon"):
+        muscles.compliant(myosuite.path(), tendon="stiff")
+
+
+def test_a_dm_control_physics_steps_the_converted_model_as_the_bare_loop(converted):
+    from leglab.tasks.converted import CompliantPhysics
+    physics = CompliantPhysics.from_converted(converted)
+    physics.rest()
+    m = converted.model
+    d = mujoco.MjData(m)
+    muscles.rest(m, d)
+    for k in range(40):
+        ctrl = np.full(m.nu, 0.3 + 0.01 * k)
+        physics.set_control(ctrl)
+        physics.step(5)
+        d.ctrl[:] = ctrl
+        with engine.hill_callbacks():
+            mujoco.mj_step(m, d, 5)
+    assert np.array_equal(physics.data.qpos, d.qpos) and np.array_equal(physics.data.act, d.act)
+    assert not engine.installed()

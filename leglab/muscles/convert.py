@@ -79,8 +79,11 @@ def derived(m: mujoco.MjModel, i: int) -> tuple:
     return float(f0), float(l0), float(lr0 - r0 * l0)
 
 
+TENDONS = ("compliant", "rigid")
+
+
 def compliant(source, *, muscles=None, se_strain: float = 0.04, variant: str = DEFAULT_VARIANT,
-              overrides: dict | None = None, timestep: float | None = None) -> Conversion:
+              overrides: dict | None = None, timestep: float | None = None, tendon: str = "compliant") -> Conversion:
     """Compile an MJCF with its MuJoCo muscles replaced by leglab's compliant-tendon MTCs (module docstring: the rule).
 
     Args:
@@ -94,10 +97,14 @@ def compliant(source, *, muscles=None, se_strain: float = 0.04, variant: str = D
             fibre's ODE stiff where the tendon is short: MyoSuite's legs (glmin1's 1.6 cm SE) diverge at their
             2 ms and run at 0.5 ms (Euler) or 1 ms (RK4); the divergence stops with a message naming the fibre.
 
+        tendon: ``"compliant"`` (the SE) or ``"rigid"`` (for comparison: l_CE = l_MTC - L_SE,0, v_CE = v_MTC, the
+            VSB CE and PE laws without an SE; marked by an SE strain of 0 in the parameter vector).
+
     Returns:
         The :class:`Conversion`; step its model inside :func:`leglab.sim.engine.hill_callbacks` after :func:`rest`.
     """
     se_strain = number("se_strain", se_strain, 0.0, 0.2, lo_open=True)
+    choice("tendon", tendon, TENDONS)
     if timestep is not None:
         timestep = number("timestep", timestep, 0.0, 0.01, lo_open=True)
     choice("variant", variant, params.VARIANTS)
@@ -111,12 +118,12 @@ def compliant(source, *, muscles=None, se_strain: float = 0.04, variant: str = D
             raise ArgumentError(f"muscles: {name!r} is not a MuJoCo muscle actuator of the model; its muscles are "
                                 f"{found}")
     table = _table(original, chosen, dict(overrides or {}))
-    const = replace(params.VARIANTS[variant], se_strain=se_strain)
+    const = replace(params.VARIANTS[variant], se_strain=se_strain if tendon == "compliant" else 0.0)
     _edit(spec, {name: mus.parameter_vector(*values, const) for name, values in table.items()}, original.nu)
     if timestep is not None:
         spec.option.timestep = timestep
     model = load(spec)
-    return Conversion(model, MappingProxyType(table), se_strain, variant, spec)
+    return Conversion(model, MappingProxyType(table), const.se_strain, variant, spec)
 
 
 def write(conversion: Conversion, path) -> str:
@@ -200,7 +207,8 @@ def _edit(spec: mujoco.MjSpec, vectors: dict, nu: int) -> None:
 def rest(model: mujoco.MjModel, data: mujoco.MjData, stim: float = 0.0) -> None:
     """Give every converted MTC its resting fibre state at the current posture: gamma = 0 (not activated) and the
     l_CE at which SE, PE and CE forces balance at the minimal active state q0 (VSB §6; the isometric balance of
-    :mod:`leglab.physics.fibres`).  ``stim`` is written to the MTCs' controls."""
+    :mod:`leglab.physics.fibres`; a rigid tendon's fibre is l_MTC - L_SE,0).  ``stim`` is written to the MTCs'
+    controls."""
     stim = number("stim", stim, 0.0, 1.0)
     mujoco.mj_fwdPosition(model, data)
     ids = [i for i in range(model.nu)
@@ -209,8 +217,13 @@ def rest(model: mujoco.MjModel, data: mujoco.MjData, stim: float = 0.0) -> None:
         return
     P = np.array([model.actuator_user[i] for i in ids])
     l_mtc = np.array([data.actuator_length[i] + model.actuator_user[i, mus.P_LMTC0] for i in ids])
-    out = fibres.touchdown_fibres(P, l_mtc, np.zeros(len(ids)), np.ones(len(ids)), False,
-                                  [model.actuator(i).name for i in ids])
+    rigid = P[:, mus.P_SE_STRAIN] == 0.0
+    out = np.zeros((len(ids), 4))
+    if np.any(~rigid):
+        out[~rigid] = fibres.touchdown_fibres(P[~rigid], l_mtc[~rigid], np.zeros(int(np.sum(~rigid))),
+                                              np.ones(int(np.sum(~rigid))), False,
+                                              [model.actuator(i).name for i, r in zip(ids, rigid) if not r])
+    out[rigid, 2] = l_mtc[rigid] - P[rigid, mus.P_LSE0]   # a rigid tendon: the fibre is the rest of the MTC
     for i, (_, gamma, l_ce, _) in zip(ids, out):
         adr = model.actuator_actadr[i]
         data.act[adr], data.act[adr + 1] = gamma, l_ce

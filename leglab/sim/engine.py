@@ -64,7 +64,8 @@ def _act_dyn(m, d, i):
     if lay[row] != passive.ROW_MTC:
         return 0.0
     adr = int(lay[row + passive.R_ACTADR])
-    dg, dl = passive.mtc_dyn(lay, i, m.actuator_user[i], d.act, d.ctrl[i], d.actuator_length[i], d.qpos)
+    dg, dl = passive.mtc_dyn(lay, i, m.actuator_user[i], d.act, d.ctrl[i], d.actuator_length[i],
+                             d.actuator_velocity[i], d.qpos)
     d.act_dot[adr] = dg      # with actdim > 1 MuJoCo ignores the return value
     d.act_dot[adr + 1] = dl
     return 0.0
@@ -76,7 +77,8 @@ def _act_bias(m, d, i):
         return 0.0
     if lay[int(lay[passive.H_ROWS]) + passive.ROW * i] != passive.ROW_MTC:
         return 0.0
-    return passive.mtc_bias(lay, i, m.actuator_user[i], d.act, d.actuator_length[i], d.qpos)
+    return passive.mtc_bias(lay, i, m.actuator_user[i], d.act, d.actuator_length[i], d.actuator_velocity[i],
+                            d.qpos)
 
 
 def _passive(m, d):

@@ -23,7 +23,7 @@ from leglab.sim import passive
 from leglab.sim.hold import compile_guard
 
 _MODEL_FIELDS = ("actuator_user", "numeric_data")
-_DATA_FIELDS = ("act", "act_dot", "ctrl", "actuator_length", "qpos", "qvel", "qfrc_passive")
+_DATA_FIELDS = ("act", "act_dot", "ctrl", "actuator_length", "actuator_velocity", "qpos", "qvel", "qfrc_passive")
 
 
 @intrinsic
@@ -122,6 +122,7 @@ def callbacks():
     off_user, off_numeric = o["actuator_user"], o["numeric_data"]
     off_act, off_act_dot, off_ctrl = o["act"], o["act_dot"], o["ctrl"]
     off_len, off_qpos, off_qvel, off_qfrc = o["actuator_length"], o["qpos"], o["qvel"], o["qfrc_passive"]
+    off_vel = o["actuator_velocity"]
     big = 1 << 20  # view length for arrays indexed only at layout addresses (no bounds check in cfuncs)
 
     f64 = _f64
@@ -141,7 +142,7 @@ def callbacks():
         act_dot = f64(d, off_act_dot, adr + 2)
         dg, dl = passive.mtc_dyn(lay, i, f64(m, off_user, nu * nuser)[i * nuser:(i + 1) * nuser],
                                  f64(d, off_act, adr + 2), f64(d, off_ctrl, nu)[i], f64(d, off_len, nu)[i],
-                                 f64(d, off_qpos, big))
+                                 f64(d, off_vel, nu)[i], f64(d, off_qpos, big))
         act_dot[adr] = dg
         act_dot[adr + 1] = dl
         return 0.0
@@ -155,7 +156,7 @@ def callbacks():
         nu, nuser = int(lay[passive.H_NU]), int(lay[passive.H_NUSER])
         return passive.mtc_bias(lay, i, f64(m, off_user, nu * nuser)[i * nuser:(i + 1) * nuser],
                                 f64(d, off_act, int(lay[row + passive.R_ACTADR]) + 2), f64(d, off_len, nu)[i],
-                                f64(d, off_qpos, big))
+                                f64(d, off_vel, nu)[i], f64(d, off_qpos, big))
 
     @cfunc(types.void(types.voidptr, types.voidptr), nopython=True)
     def passive_cb(m, d):

@@ -1,7 +1,8 @@
 """Passive force laws applied in ``mjcb_passive``, dispatched on the model's ``leglab_layout`` (numba kernels).
 
 The same kernels run in the Python callbacks and in the native ones (:mod:`leglab.sim.native`), so the
-two paths share one description of every model.  Layout (float64, the first numeric, at least ``numeric_data[0:96]``; :func:`layout_size`):
+two paths share one description of every model.  Layout (float64, the first numeric, at least
+``numeric_data[0:96]``; :func:`layout_size`):
 
 * [0] version (1), [1] nu, [2] nuser_actuator, [3] passive kind, [4] first actuator row (8), [5] passive section
 * per actuator (8 values): is_mtc, actadr, qpos address of the tendon's joints (3, -1 = none: a spatial tendon or
@@ -222,18 +223,34 @@ def grf_series(lay, qpos, qvel, act, numeric):
 
 
 @njit(cache=True)
-def mtc_dyn(lay, i, p, act, ctrl_i, l_tendon, qpos):
+def rigid_force(p, l_mtc, v_mtc, gamma):
+    """F_CE + F_PE (N) of an MTC with a rigid tendon (``P_SE_STRAIN`` = 0, a converted model's ``tendon="rigid"``):
+    l_CE = l_MTC - L_SE,0 and v_CE = v_MTC, so the VSB CE law (§5A-C, Hatze's q §6) gives the force directly."""
+    l_rel = (l_mtc - p[mus.P_LSE0]) / p[mus.P_LOPT]
+    q = mus.k_active_state(gamma, l_rel, p[mus.P_RHO0C], p[mus.P_NU], p[mus.P_Q0], p[mus.P_HATZE_K])
+    f = max(mus.k_ce_force(p, v_mtc / p[mus.P_LOPT], q, l_rel), 0.0)
+    return p[mus.P_FMAX] * f + mus.k_pe_force(l_rel, p[mus.P_LOPT], p[mus.P_FMAX], p[mus.P_WIDTH], p[mus.P_PE_SLACK],
+                                               p[mus.P_PE_STRESS])
+
+
+@njit(cache=True)
+def mtc_dyn(lay, i, p, act, ctrl_i, l_tendon, v_tendon, qpos):
     """(d gamma/dt, d l_CE/dt) of MTC actuator i (VSB §5-§6); STIM = ctrl clamped to [0, 1], as MuJoCo's
-    ctrlrange does for built-in actuators (user dynamics receive ctrl unclamped)."""
+    ctrlrange does for built-in actuators (user dynamics receive ctrl unclamped).  A rigid tendon's l_CE follows
+    the MTC (d l_CE/dt = v_MTC)."""
     adr = int(lay[int(lay[H_ROWS]) + ROW * i + R_ACTADR])
     stim = min(max(ctrl_i, 0.0), 1.0)
+    if p[mus.P_SE_STRAIN] == 0.0:
+        return p[mus.P_HATZE_M] * (stim - act[adr]), v_tendon
     dg, dl, _ = mus.mtc_derivatives(p, mtc_length(lay, i, p, l_tendon, qpos), act[adr], act[adr + 1], stim)
     return dg, dl
 
 
 @njit(cache=True)
-def mtc_bias(lay, i, p, act, l_tendon, qpos):
-    """Actuator force -F_SE of MTC actuator i (muscles pull)."""
+def mtc_bias(lay, i, p, act, l_tendon, v_tendon, qpos):
+    """Actuator force -F_SE of MTC actuator i (muscles pull); a rigid tendon's is -(F_CE + F_PE)."""
     adr = int(lay[int(lay[H_ROWS]) + ROW * i + R_ACTADR])
+    if p[mus.P_SE_STRAIN] == 0.0:
+        return -rigid_force(p, l_tendon + p[mus.P_LMTC0], v_tendon, act[adr])
     fse, _ = mus.mtc_forces(p, mtc_length(lay, i, p, l_tendon, qpos), act[adr + 1])
     return -fse
