@@ -298,6 +298,27 @@ def _stage(k, n, name, fn, *a):
     return out
 
 
+def myosuite_converted(quick):
+    """µs per step of MyoSuite's elbow and legs, converted (leglab's compliant-tendon MTC, native callbacks) and as
+    MuJoCo's own muscles, on the same steps (issue 34); None where MyoSuite's models are not installed."""
+    from leglab import muscles
+    from leglab.muscles import myosuite
+    from leglab.muscles.validation import step_costs
+    if not myosuite.available():
+        return None
+    elbow = mujoco.MjModel.from_xml_path(str(myosuite.path()))
+    out = {"elbow": step_costs({"converted": muscles.compliant(myosuite.path()).model, "mujoco": elbow}, 0.5,
+                               repeats=3 if quick else 5)}
+    legs = myosuite.legs_spec()
+    names = [n for n in muscles.muscle_actuators(legs) if not n.startswith("glmax3")]
+    original = myosuite.legs_model(timestep=5e-4)   # the converted legs' step (MyoSuite's 2 ms diverges with the SE)
+    out["legs_dt0.5ms"] = step_costs({"converted": muscles.compliant(legs, muscles=names, timestep=5e-4).model,
+                                      "mujoco": original}, 0.3, steps=1000, repeats=3 if quick else 5)
+    for v in out.values():
+        v["ratio"] = v["converted"] / v["mujoco"]
+    return out
+
+
 def table(res) -> str:
     """leglab against each anchor, side by side: (what, leglab, anchor, ratio anchor / leglab)."""
     s, r = res["us_per_step_rk4"], res["ratios"]
@@ -309,6 +330,8 @@ def table(res) -> str:
              res["opensim_4.6_squat_0.3s"].get("acc0.001", {}).get("wall_ms", float("nan"))),
             ("long jump, lean MuJoCo (ms)", res["jumps"]["longjump_lean_dt0.2ms"]["wall_ms"], "planar twin",
              res["long_jump_engines"]["planar_one_jump"]["wall_ms"])]
+    for name, v in (res.get("myosuite_converted") or {}).items():
+        rows.append((f"MyoSuite {name} step, converted (us)", v["converted"], "its MuJoCo <muscle>s", v["mujoco"]))
     lines = [f"{'what':42s} {'leglab':>10s}  {'anchor':30s} {'anchor':>10s} {'ratio':>7s}"]
     for what, mine, name, theirs in rows:
         if theirs != theirs:   # NaN: that anchor was not measured here (e.g. OpenSim not installed)
@@ -341,7 +364,8 @@ def main():
               ("opensim_4.6_squat_0.3s", "OpenSim 4.6 figures", opensim_figures),
               ("long_jump_optimisation", "long-jump optimisation", optimisation, args.quick),
               ("spring_mass_sweeps", "spring-mass sweeps", sweeps, args.quick),
-              ("dask_localcluster", "Dask LocalCluster", dask_speedup)]
+              ("dask_localcluster", "Dask LocalCluster", dask_speedup),
+              ("myosuite_converted", "MyoSuite models converted", myosuite_converted, args.quick)]
     ode = None
     for k, (key, name, fn, *a) in enumerate(stages, start=1):
         if key == "jumps":

@@ -13,31 +13,9 @@ import numpy as np
 from leglab import muscles
 from leglab.muscles import myosuite
 from leglab.muscles import validation as val
-from leglab.sim import engine
 from leglab.util import io
 
 JOINT = "r_elbow_flex"
-
-
-def _one_run(model, ctrl, steps, backend):
-    d = mujoco.MjData(model)
-    muscles.rest(model, d)
-    d.ctrl[:] = ctrl
-    with engine.hill_callbacks(backend):
-        mujoco.mj_step(model, d, 50)   # warm
-        t = time.perf_counter()
-        mujoco.mj_step(model, d, steps)
-        return (time.perf_counter() - t) / steps * 1e6
-
-
-def step_costs(models: dict, ctrl, steps=4000, repeats=5, backend="native"):
-    """Median µs per mj_step of each model under constant ``ctrl``, the models' runs interleaved (so that a change
-    of the machine's load falls on all of them alike)."""
-    runs = {k: [] for k in models}
-    for _ in range(repeats):
-        for k, model in models.items():
-            runs[k].append(_one_run(model, ctrl, steps, backend))
-    return {k: float(np.median(v)) for k, v in runs.items()}
 
 
 def moments_table(conv, rigid, elbow, angles):
@@ -86,15 +64,14 @@ def main():
     rigid = muscles.compliant(myosuite.path(), tendon="rigid")
     rows = moments_table(conv, rigid, elbow, angles)
     dl = delays(conv, elbow)
-    speed = step_costs({"converted_native_us": conv.model, "mujoco_us": elbow}, 0.5)
-    speed["converted_python_us"] = step_costs({"m": conv.model}, 0.5, steps=500, repeats=2, backend="python")["m"]
+    speed = val.step_costs({"converted_native_us": conv.model, "mujoco_us": elbow}, 0.5)
+    speed["converted_python_us"] = val.step_costs({"m": conv.model}, 0.5, steps=500, repeats=2, backend="python")["m"]
     speed["ratio_native"] = speed["converted_native_us"] / speed["mujoco_us"]
     legs = myosuite.legs_spec()
     names = [n for n in muscles.muscle_actuators(legs) if not n.startswith("glmax3")]
     legs_conv = muscles.compliant(legs, muscles=names, timestep=5e-4).model
-    legs_orig = legs.compile()
-    legs_orig.opt.timestep = 5e-4
-    speed.update({f"legs_{k}": v for k, v in step_costs({"converted_native_us": legs_conv, "mujoco_us": legs_orig}, 0.3,
+    legs_orig = myosuite.legs_model(timestep=5e-4)
+    speed.update({f"legs_{k}": v for k, v in val.step_costs({"converted_native_us": legs_conv, "mujoco_us": legs_orig}, 0.3,
                                                          steps=1000, repeats=5).items()})
     speed["legs_ratio_native"] = speed["legs_converted_native_us"] / speed["legs_mujoco_us"]
     doc = {"model": myosuite.ELBOW, "mujoco": mujoco.__version__, "timestep_s": elbow.opt.timestep,

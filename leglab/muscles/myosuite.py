@@ -42,3 +42,15 @@ def legs_spec():
     with warnings.catch_warnings():   # its composition warns about attaching with an empty prefix
         warnings.simplefilter("ignore")
         return compose.build_spec("myolegs")
+
+
+def legs_model(timestep: float | None = None):
+    """MyoSuite's legs as MuJoCo compiles them (their own muscles), at ``timestep`` (s; None: theirs, 2 ms)."""
+    import warnings
+    spec = legs_spec()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        model = spec.compile()
+    if timestep is not None:
+        model.opt.timestep = timestep
+    return model

@@ -127,3 +127,25 @@ def energy_balance(conversion: Conversion, trace: Trace, name: str) -> dict:
     w_fibre = -float(np.trapezoid(f, l_ce))    # F_CE + F_PE = F_SE along the run
     return {"work_on_mtc_J": w_mtc, "fibre_work_J": w_fibre, "se_energy_change_J": float(e_se[-1] - e_se[0]),
             "residual_J": w_mtc - (w_fibre - float(e_se[-1] - e_se[0]))}
+
+
+def _one_run(model, ctrl, steps, backend):
+    import time
+    d = mujoco.MjData(model)
+    rest(model, d)
+    d.ctrl[:] = ctrl
+    with engine.hill_callbacks(backend):
+        mujoco.mj_step(model, d, 50)   # warm
+        t = time.perf_counter()
+        mujoco.mj_step(model, d, steps)
+        return (time.perf_counter() - t) / steps * 1e6
+
+
+def step_costs(models: dict, ctrl, steps: int = 4000, repeats: int = 5, backend: str | None = None) -> dict:
+    """Median µs per ``mj_step`` of each model (from rest, constant ``ctrl``), the models' runs interleaved so that a
+    change of the machine's load falls on all of them alike: {name: µs}."""
+    runs = {k: [] for k in models}
+    for _ in range(repeats):
+        for k, model in models.items():
+            runs[k].append(_one_run(model, ctrl, steps, backend))
+    return {k: float(np.median(v)) for k, v in runs.items()}
