@@ -291,3 +291,18 @@ def test_a_dm_control_physics_steps_the_converted_model_as_the_bare_loop(convert
             mujoco.mj_step(m, d, 5)
     assert np.array_equal(physics.data.qpos, d.qpos) and np.array_equal(physics.data.act, d.act)
     assert not engine.installed()
+
+
+def test_convert_takes_overrides_from_a_file_and_names_a_bad_one(tmp_path, capsys):
+    good = tmp_path / "o.json"
+    good.write_text('{"BRA": {"l_se0": 0.06, "f_max": 1000}}')
+    out = tmp_path / "e.xml"
+    assert cli.main(["convert", str(myosuite.path()), "--out", str(out), "--overrides", str(good), "--json"]) == 0
+    m = muscles.load(out)
+    p = m.actuator_user[m.actuator("BRA").id]
+    assert p[mus.P_LSE0] == pytest.approx(0.06, rel=1e-6) and p[mus.P_FMAX] == pytest.approx(1000.0, rel=1e-6)
+    for text, message in (('{"BRA": {"l_se0": "x"}}', "BRA.l_se0 = 'x' is not a number"), ("[1]", "must hold"),
+                          ("{", "is not JSON"), ('{"XX": {"l_se0": 0.1}}', "overrides: 'XX' is not a converted")):
+        good.write_text(text)
+        assert cli.main(["convert", str(myosuite.path()), "--out", str(out), "--overrides", str(good)]) == 2
+        assert message in capsys.readouterr().err
