@@ -525,3 +525,29 @@ def test_a_sweep_that_fails_while_writing_leaves_the_earlier_outputs_whole(tmp_p
     assert cli.main([*argv, "--k-max", "20000"]) == 1
     assert "No space left" in capsys.readouterr().err
     assert {f.name: f.read_bytes() for f in tmp_path.iterdir()} == before   # nothing new, nothing staged left
+
+
+@pytest.mark.parametrize("kind,code,word", [("int", 130, "interrupted"), ("term", 143, "terminated")])
+def test_a_signal_whose_exception_an_import_converted_still_stops_the_run(monkeypatch, capsys, kind, code, word):
+    """CI: a SIGINT inside a C extension's import came out as 'leglab: error: ImportError: initialization failed'
+    (exit 1); the pending signal decides the outcome."""
+    from leglab.cli import twoseg
+    from leglab.util import interrupts
+
+    def run(args):
+        interrupts._state["pending"] = KeyboardInterrupt if kind == "int" else interrupts.Terminated
+        raise ImportError("initialization failed")
+    monkeypatch.setattr(twoseg, "run", run)
+    parser_default = cli.build_parser
+    monkeypatch.setattr(cli, "build_parser", lambda: _with_func(parser_default(), "twoseg", run))
+    assert cli.main(["twoseg"]) == code
+    err = capsys.readouterr().err
+    assert f"leglab: {word}" in err and "ImportError" not in err
+    assert not interrupts.pending()
+
+
+def _with_func(parser, command, func):
+    import argparse
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    sub.choices[command].set_defaults(func=func)
+    return parser

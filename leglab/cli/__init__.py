@@ -109,6 +109,15 @@ def _error_text(exc: Exception) -> str:
     return f"{type(exc).__name__ + ': ' if not isinstance(exc, RunError) else ''}{exc}"
 
 
+def _stopped(kind, terminated) -> int:
+    """The line and exit code of a run that a signal stopped (\n: past a progress bar)."""
+    if kind is terminated:
+        print("\nleglab: terminated (SIGTERM); no output was left half-written", file=sys.stderr)
+        return 143
+    print("\nleglab: interrupted (Ctrl-C); no output was left half-written", file=sys.stderr)
+    return 130
+
+
 def _run(argv, debug, terminated) -> int:
     try:
         gl = os.environ.get("MUJOCO_GL", "egl")
@@ -136,12 +145,13 @@ def _run(argv, debug, terminated) -> int:
         print(f"leglab: error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print("\nleglab: interrupted (Ctrl-C); no output was left half-written", file=sys.stderr)  # \n: past a progress bar
-        return 130
+        return _stopped(KeyboardInterrupt, terminated)
     except terminated:
-        print("\nleglab: terminated (SIGTERM); no output was left half-written", file=sys.stderr)
-        return 143
+        return _stopped(terminated, terminated)
     except Exception as exc:
+        from leglab.util import interrupts
+        if interrupts.pending_signal() is not None:   # the signal's exception was converted (an import's C code)
+            return _stopped(interrupts.pending_signal(), terminated)
         if debug:
             raise
         print(f"leglab: error: {_error_text(exc)}", file=sys.stderr)

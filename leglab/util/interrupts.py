@@ -56,6 +56,13 @@ def pending() -> bool:
     return _state["pending"] is not None
 
 
+def pending_signal():
+    """The exception class of a SIGINT / SIGTERM that arrived and was not handled (KeyboardInterrupt, Terminated), or
+    None.  Set before its exception is raised, so it survives an exception that a C extension converted (a Ctrl-C
+    during an import becomes "ImportError: initialization failed")."""
+    return _state["pending"]
+
+
 def clear() -> None:
     """Forget a signal that was handled (the command line's exit handlers call this)."""
     _state["pending"] = None
