@@ -225,7 +225,8 @@ def grf_series(lay, qpos, qvel, act, numeric):
 @njit(cache=True)
 def rigid_force(p, l_mtc, v_mtc, gamma):
     """F_CE + F_PE (N) of an MTC with a rigid tendon (``P_SE_STRAIN`` = 0, a converted model's ``tendon="rigid"``):
-    l_CE = l_MTC - L_SE,0 and v_CE = v_MTC, so the VSB CE law (§5A-C, Hatze's q §6) gives the force directly."""
+    l_CE = l_MTC - L_SE,0 and v_CE = v_MTC, so the VSB CE law (§5A-C, Hatze's q §6) gives the force directly.  Only
+    for MTCs without quadratic length-angle terms (converted models): ``v_mtc`` is the tendon's velocity."""
     l_rel = (l_mtc - p[mus.P_LSE0]) / p[mus.P_LOPT]
     q = mus.k_active_state(gamma, l_rel, p[mus.P_RHO0C], p[mus.P_NU], p[mus.P_Q0], p[mus.P_HATZE_K])
     f = max(mus.k_ce_force(p, v_mtc / p[mus.P_LOPT], q, l_rel), 0.0)
@@ -251,6 +252,6 @@ def mtc_bias(lay, i, p, act, l_tendon, v_tendon, qpos):
     """Actuator force -F_SE of MTC actuator i (muscles pull); a rigid tendon's is -(F_CE + F_PE)."""
     adr = int(lay[int(lay[H_ROWS]) + ROW * i + R_ACTADR])
     if p[mus.P_SE_STRAIN] == 0.0:
-        return -rigid_force(p, l_tendon + p[mus.P_LMTC0], v_tendon, act[adr])
+        return -rigid_force(p, mtc_length(lay, i, p, l_tendon, qpos), v_tendon, act[adr])
     fse, _ = mus.mtc_forces(p, mtc_length(lay, i, p, l_tendon, qpos), act[adr + 1])
     return -fse
