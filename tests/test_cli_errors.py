@@ -359,11 +359,13 @@ def _subcommand_options():
     for name, p in sub.choices.items():
         positionals = [a.choices and next(iter(a.choices)) for a in p._actions if not a.option_strings
                        and not isinstance(a, argparse._HelpAction)]
+        required = [a.option_strings[-1] for a in p._actions if a.option_strings and a.required]
         for a in p._actions:
             if a.option_strings and a.nargs is None and not isinstance(a, (argparse._StoreTrueAction,
                                                                            argparse._StoreFalseAction,
                                                                            argparse._HelpAction)):
-                yield name, [str(x) for x in positionals], a.option_strings[-1]
+                others = [x for o in required if o != a.option_strings[-1] for x in (o, "1")]   # any non-empty value
+                yield name, [str(x) for x in positionals] + others, a.option_strings[-1]
 
 
 @pytest.mark.parametrize("sub,positionals,option", list(_subcommand_options()))
@@ -531,23 +533,14 @@ def test_a_sweep_that_fails_while_writing_leaves_the_earlier_outputs_whole(tmp_p
 def test_a_signal_whose_exception_an_import_converted_still_stops_the_run(monkeypatch, capsys, kind, code, word):
     """CI: a SIGINT inside a C extension's import came out as 'leglab: error: ImportError: initialization failed'
     (exit 1); the pending signal decides the outcome."""
-    from leglab.cli import twoseg
     from leglab.util import interrupts
 
     def run(args):
         interrupts._state["pending"] = KeyboardInterrupt if kind == "int" else interrupts.Terminated
         raise ImportError("initialization failed")
-    monkeypatch.setattr(twoseg, "run", run)
-    parser_default = cli.build_parser
-    monkeypatch.setattr(cli, "build_parser", lambda: _with_func(parser_default(), "twoseg", run))
+    monkeypatch.setattr(cli, "build_parser", lambda real=cli.build_parser: _with_func(real(), run))
     assert cli.main(["twoseg"]) == code
     err = capsys.readouterr().err
     assert f"leglab: {word}" in err and "ImportError" not in err
     assert not interrupts.pending()
 
-
-def _with_func(parser, command, func):
-    import argparse
-    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
-    sub.choices[command].set_defaults(func=func)
-    return parser
