@@ -186,3 +186,20 @@ def test_readme_documents_every_subcommand_and_option():
     r = subprocess.run([sys.executable, str(root / "scripts" / "cli_reference.py"), "--check"], capture_output=True,
                        text=True)
     assert r.returncode == 0, r.stderr
+
+
+def test_sweep_max_lengthening_straight_is_the_library_s_bounded_sweep(tmp_path, capsys):
+    """The ch. II Fig. 5 D-I sweeps of the report are bounded by the straight leg (issue 31); the CLI offers it."""
+
+    import numpy as np
+
+    from leglab.analytic import springmass as sm
+    argv = ["sweep", "lengthening", "--n", "3", "--alpha-min", "40", "--alpha-max", "70", "--k-min", "8000",
+            "--k-max", "30000", "--png", str(tmp_path / "s.png"), "--npz", str(tmp_path / "s.npz"), "--json"]
+    assert cli.main([*argv, "--max-lengthening", "straight"]) == 0
+    got = json.loads(capsys.readouterr().out)
+    ref = sm.sweep("lengthening", alpha0_deg=np.linspace(40, 70, 3), k=np.linspace(8000, 30000, 3), executor="serial",
+                   max_lengthening=sm.reference_lengthening())
+    assert got["optimum"]["distance"] == pytest.approx(ref.optimum["distance"], rel=1e-12)
+    assert cli.main(argv) == 0   # unbounded: a different grid of distances
+    assert json.loads(capsys.readouterr().out)["optimum"]["distance"] != got["optimum"]["distance"]

@@ -440,18 +440,20 @@ def test_no_usable_temporary_folder_is_one_line_with_what_to_do(monkeypatch, cap
 
 
 _VALUES = {"--speed": ["0.5"], "--fps": ["60"], "--color-by": ["force"], "--no-muscles": [], "--panel": [],
-           "--flight": ["0.2"], "--optimum": ["global"], "--start": ["x.json"], "--starts": ["3"], "--seed": ["3"]}
+           "--flight": ["0.2"], "--optimum": ["global"], "--start": ["x.json"], "--starts": ["3"], "--seed": ["3"],
+           "--max-lengthening": ["0.1"]}
 #: a context in which each rule's option does not apply, and one in which it does
 _CONTEXTS = {"jump": {"--optimum": (["--onsets", "x.json"], []), "*": (["--no-video"], [])},
              "squatjump": {"*": ([], ["--out", "v.mp4"])},
              "optimize": {"--start": (["--method", "global"], ["--method", "cma"]),
                           "--starts": (["--method", "cma"], ["--method", "global"]),
-                          "--seed": (["--method", "nelder-mead"], ["--method", "cma"])}}
+                          "--seed": (["--method", "nelder-mead"], ["--method", "cma"])},
+             "sweep": {"--max-lengthening": (["simple"], ["lengthening"])}}
 
 
 def _rule_cases():
-    from leglab.cli import jump, optimize, squatjump
-    for module in (jump, optimize, squatjump):
+    from leglab.cli import jump, optimize, squatjump, sweep
+    for module in (jump, optimize, squatjump, sweep):
         command = module.__name__.rsplit(".", 1)[-1]
         for option in module.RULES:
             ctx = _CONTEXTS[command]

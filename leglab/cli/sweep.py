@@ -1,11 +1,20 @@
 """``leglab sweep``: angle of attack x stiffness sweep of a ch. II model (Fig. 5)."""
 from __future__ import annotations
 
-from leglab.cli.common import SPRINGMASS_OPTIONS, UsageError, number, outputs, print_result, usage_error
+from leglab.cli.common import (
+    SPRINGMASS_OPTIONS,
+    UsageError,
+    number,
+    outputs,
+    print_result,
+    refuse_inapplicable,
+    usage_error,
+)
 from leglab.physics.params import CH2_REFERENCE as REF
 
 #: the sweep's options by the library parameter they set (its grid's ends set alpha0_deg and k)
-OPTIONS = {**SPRINGMASS_OPTIONS, "alpha0_deg": "--alpha-min/--alpha-max", "k": "--k-min/--k-max"}
+OPTIONS = {**SPRINGMASS_OPTIONS, "alpha0_deg": "--alpha-min/--alpha-max", "k": "--k-min/--k-max",
+           "max_lengthening": "--max-lengthening"}
 
 
 def add_parser(sub) -> None:
@@ -26,6 +35,9 @@ def add_parser(sub) -> None:
                     help="largest leg stiffness (N/m, default 40000)")
     sw.add_argument("--v0", type=number("--v0"), default=REF["v0"],
                     help=f"horizontal touch-down speed (m/s, default {REF['v0']:g})")
+    sw.add_argument("--max-lengthening", type=_lengthening, default=None,
+                    help="the most the relaxed leg lengthens (m; default unbounded, Eq. 2); 'straight' bounds it by "
+                         "the Tab. 1 jump's take-off lengthening (ch. II Discussion: a completely straight leg)")
     sw.add_argument("--workers", type=number("--workers", 1, 64, integer=True), default=1,
                     help="processes, 1-64 (default 1)")
     sw.add_argument("--png", default="sweep.png", help="figure of the three grids (default sweep.png)")
@@ -34,10 +46,21 @@ def add_parser(sub) -> None:
     sw.set_defaults(func=run)
 
 
+def _lengthening(text):
+    """argparse type of --max-lengthening: 'straight' or a number (m)."""
+    return "straight" if text == "straight" else number("--max-lengthening")(text)
+
+
+#: the options a run may ignore, refused then (issue 35): {option: (applies(args), why not)}
+RULES = {"--max-lengthening": (lambda a: a.model != "simple", "bounds the leg's lengthening, and the simple model "
+                                                                "has none (eps = 0)")}
+
+
 def run(args) -> int:
     import numpy as np
 
     from leglab.analytic import springmass as sm
+    refuse_inapplicable(args, RULES)
     outputs(**{"--png": (args.png, ".png"), "--npz": (args.npz, ".npz")})
     if args.alpha_min >= args.alpha_max or args.k_min >= args.k_max:
         raise UsageError(f"sweep ranges must be increasing: --alpha-min {args.alpha_min} < --alpha-max "
@@ -51,7 +74,9 @@ def run(args) -> int:
         from leglab.util.parallel import quiet_worker
         executor = ProcessPoolExecutor(args.workers, initializer=quiet_worker)
     try:
-        s = sm.sweep(args.model, alpha0_deg=alphas, k=ks, v0=args.v0, executor=executor, progress=True)
+        bound = sm.reference_lengthening() if args.max_lengthening == "straight" else args.max_lengthening
+        s = sm.sweep(args.model, alpha0_deg=alphas, k=ks, v0=args.v0, executor=executor, progress=True,
+                     max_lengthening=bound)
     except (TypeError, ValueError) as exc:
         raise usage_error(exc, OPTIONS) from None
     finally:
