@@ -96,7 +96,6 @@ def compliant(source, *, muscles=None, se_strain: float = 0.04, variant: str = D
         timestep: the converted model's step (s), (0, 0.01]; None keeps the MJCF's.  A compliant SE makes the
             fibre's ODE stiff where the tendon is short: MyoSuite's legs (glmin1's 1.6 cm SE) diverge at their
             2 ms and run at 0.5 ms (Euler) or 1 ms (RK4); the divergence stops with a message naming the fibre.
-
         tendon: ``"compliant"`` (the SE) or ``"rigid"`` (for comparison: l_CE = l_MTC - L_SE,0, v_CE = v_MTC, the
             VSB CE and PE laws without an SE; marked by an SE strain of 0 in the parameter vector).
 
