@@ -24,7 +24,7 @@ import numpy as np
 from leglab.physics import fibres, params
 from leglab.physics import muscle as mus
 from leglab.sim import passive
-from leglab.sim.engine import write_layout
+from leglab.sim.engine import structure, write_layout
 from leglab.sim.hold import compile_guard
 from leglab.util.validate import ArgumentError, choice, number
 
@@ -210,8 +210,7 @@ def rest(model: mujoco.MjModel, data: mujoco.MjData, stim: float = 0.0) -> None:
     controls."""
     stim = number("stim", stim, 0.0, 1.0)
     mujoco.mj_fwdPosition(model, data)
-    ids = [i for i in range(model.nu)
-           if model.actuator_dyntype[i] == mujoco.mjtDyn.mjDYN_USER and model.actuator_actnum[i] == 2]
+    ids = structure(model).mtc_ids.tolist()   # the engine's own list of leglab MTCs
     if not ids:
         return
     P = np.array([model.actuator_user[i] for i in ids])

@@ -24,10 +24,6 @@ class Trace:
     l_ce: np.ndarray
 
 
-def _is_mtc(m, i):
-    return m.actuator_dyntype[i] == mujoco.mjtDyn.mjDYN_USER and m.actuator_actnum[i] == 2
-
-
 def prescribed(model: mujoco.MjModel, joint: str, angle, ctrl, duration: float, *, rate: float = 0.0,
                hold: float | None = None, backend: str | None = None) -> Trace:
     """Run ``model`` for ``duration`` s with ``joint`` at ``angle`` (rad), then (after ``hold`` s, default the whole
@@ -44,7 +40,7 @@ def prescribed(model: mujoco.MjModel, joint: str, angle, ctrl, duration: float, 
     n = int(round(duration / m.opt.timestep))
     t, force, length, l_ce = (np.empty(n + 1), np.empty((n + 1, m.nu)), np.empty((n + 1, m.nu)),
                               np.full((n + 1, m.nu), np.nan))
-    mtcs = [i for i in range(m.nu) if _is_mtc(m, i)]
+    mtcs = engine.structure(m).mtc_ids   # the engine's own list of leglab MTCs
     with engine.hill_callbacks(backend):
         for k in range(n + 1):
             time = k * m.opt.timestep
