@@ -11,6 +11,7 @@ from conftest import LEGLAB_0_2_OPTIMUM, assert_names_a_non_finite_state
 
 from leglab.jumpers import longjump
 from leglab.jumpers.longjump import MUSCLES
+from leglab.jumpers.longjump import warp_batch
 from leglab.jumpers.longjump.batch import MujocoBatch
 from leglab.optimization import engines
 from leglab.optimization import longjump as longjump_opt
@@ -256,7 +257,15 @@ def test_twin_infeasible_preactivation_message():
         planar.twin().simulate(onsets)
 
 
-@pytest.mark.parametrize("engine_name", list(engines.ENGINES))
+#: each engine, the Warp one (float32, slow on Warp's CPU device) only where MuJoCo Warp is installed
+ENGINE_NAMES = [pytest.param(n, marks=[pytest.mark.slow, pytest.mark.skipif(not warp_batch.available(),
+                                                                            reason=warp_batch.INSTALL)])
+                if n == "warp" else n for n in engines.ENGINES]
+#: how close each engine's distance is to MuJoCo's (m): the twin to round-off, Warp to float32 (tests/test_warp.py)
+AGREEMENT = {"mujoco": 1e-9, "planar": 1e-9, "warp": 1e-3}
+
+
+@pytest.mark.parametrize("engine_name", ENGINE_NAMES)
 def test_an_infeasible_preactivation_is_the_infeasible_status_in_every_engine(engine_name):
     """One outcome type: an infeasible touch-down is a status (never a bare ValueError, never a number), in a batch
     of one and of several, beside a feasible set that keeps its distance."""
@@ -268,11 +277,11 @@ def test_an_infeasible_preactivation_is_the_infeasible_status_in_every_engine(en
     many = eng.outcomes(rows, 2)
     assert one[0].status == INFEASIBLE and one[0].distance is None and one[0].contact_time is None
     assert [o.status for o in many] == [INFEASIBLE, TOOK_OFF, INFEASIBLE]
-    assert many[1].distance == pytest.approx(longjump.simulate(good).distance, abs=1e-9)
+    assert many[1].distance == pytest.approx(longjump.simulate(good).distance, abs=AGREEMENT[engine_name])
     assert longjump_opt.DistanceObjective(engine=eng)(rows[0]) == longjump_opt.FAILED
 
 
-@pytest.mark.parametrize("engine_name", list(engines.ENGINES))
+@pytest.mark.parametrize("engine_name", ENGINE_NAMES)
 def test_an_argument_bug_inside_a_search_raises_instead_of_scoring(engine_name):
     """A bad value reaching an engine (NaN onsets, a wrong shape) is an ArgumentError out of the search, not a failed
     jump; so is an ArgumentError raised by an engine itself."""
@@ -294,7 +303,7 @@ def test_an_argument_bug_inside_a_search_raises_instead_of_scoring(engine_name):
 
 @pytest.mark.parametrize("make, match", [
     (lambda: engines.make("bullet", longjump.LongJumper()),
-     r"engine = 'bullet' is unknown; expected one of \['mujoco', 'planar'\]"),
+     r"engine = 'bullet' is unknown; expected one of \['mujoco', 'planar', 'warp'\]"),
     (lambda: engines.make("mujoco", longjump.LongJumper()).outcomes(np.zeros((2, 6)), nthread=-1),
      r"nthread = -1 is out of range"),
     (lambda: engines.make("mujoco", longjump.LongJumper()).outcomes(np.zeros((2, 6)), nthread=2.5),
@@ -333,7 +342,7 @@ def test_a_diverging_population_scores_minus_one_on_both_engines():
     with pytest.warns(RuntimeWarning):
         jumper = longjump.LongJumper(ball_law={"v_unit": 1e-4}, timestep=9e-4, heel={"mode": "pad"},
                                      touchdown=params.TOUCHDOWN_LEGLAB_0_2)
-    for eng in engines.ENGINES:
+    for eng in ("mujoco", "planar"):   # Warp's: tests/test_warp.py
         obj = longjump_opt.DistanceObjective(jumper, engine=eng)
         assert obj.batch([x, x], nthread=2) == [-1.0, -1.0] == [obj(x), obj(x)]
         assert [o.status for o in obj.outcomes([x, x], 2)] == [DIVERGED, DIVERGED]

@@ -27,7 +27,10 @@ def add_parser(sub) -> None:
                     help="seed of the global search's and CMA-ES's random starts (default 0)")
     op.add_argument("--engine", choices=list(ENGINES), default="planar",
                     help="simulate the search on the compiled planar twin (default; the optimum is then "
-                         "re-simulated in MuJoCo, agreement ~1e-13 m) or on MuJoCo itself")
+                         "re-simulated in MuJoCo, agreement ~1e-13 m), on MuJoCo itself, or on MuJoCo Warp (one "
+                         "world per onset set, float32, agreement ~0.1 mm; needs leglab[warp])")
+    op.add_argument("--device", help="Warp device of --engine warp: cpu, cuda, cuda:N (default: Warp's default, a "
+                                     "GPU where there is one; the CPU device is for checking, not speed)")
     op.add_argument("--out", default="onsets.json", help="where to write the best onsets (JSON)")
     op.add_argument("--json", action="store_true", help="print one JSON object instead of text")
     op.set_defaults(func=run)
@@ -38,7 +41,8 @@ RULES = {"--start": (lambda a: a.method != "global", "is for --method nelder-mea
                                                       "its own starts"),
          "--starts": (lambda a: a.method == "global", "counts the global search's starts; --method nelder-mead and "
                                                        "cma make one"),
-         "--seed": (lambda a: a.method != "nelder-mead", "seeds random draws, and --method nelder-mead makes none")}
+         "--seed": (lambda a: a.method != "nelder-mead", "seeds random draws, and --method nelder-mead makes none"),
+         "--device": (lambda a: a.engine == "warp", "is the Warp device of --engine warp")}
 
 
 def _inputs(args) -> tuple:
@@ -56,14 +60,30 @@ def _inputs(args) -> tuple:
     return longjump.LongJumper(wobbling=args.wobbling), start, budget
 
 
+def _engine(args, jumper):
+    """The engine's name, or for --engine warp the Warp engine on --device (checked before any simulation)."""
+    if args.engine != "warp":
+        return args.engine
+    from leglab.jumpers.longjump import warp_batch
+    if not warp_batch.available():
+        raise UsageError(f"--engine warp needs MuJoCo Warp: {warp_batch.INSTALL}")
+    import warp as wp
+    wp.config.log_level = wp.LOG_WARNING   # leglab's own process: no line per compiled Warp module
+    try:
+        return warp_batch.WarpBatch(jumper, device=args.device)
+    except ValueError as exc:
+        raise UsageError(str(exc).replace("device = ", "--device ", 1)) from None
+
+
 def run(args) -> int:
     from leglab.optimization import longjump as longjump_opt
     from leglab.util.validate import ArgumentError
     outputs(**{"--out": (args.out, ".json")})
     jumper, start, budget = _inputs(args)
+    engine = _engine(args, jumper)
     try:
         res = longjump_opt.optimize(jumper, start, method=args.method, budget=budget, progress=True, seed=args.seed,
-                                    engine=args.engine, starts=args.starts)
+                                    engine=engine, starts=args.starts)
     except ArgumentError as exc:
         raise UsageError(str(exc)) from None
     except RuntimeError as exc:

@@ -7,12 +7,14 @@ adding its class to :data:`ENGINES` (or by passing an instance wherever an engin
 from __future__ import annotations
 
 from leglab.jumpers.longjump.batch import MujocoBatch
+from leglab.jumpers.longjump.warp_batch import WarpBatch
 from leglab.physics.longjumper import LongJumper
 from leglab.twins.planar import PlanarTwin
 from leglab.util.validate import ArgumentError, choice
 
-#: engine name -> class: ``"mujoco"`` the MJCF model (threaded rollout), ``"planar"`` the compiled planar twin
-ENGINES = {"mujoco": MujocoBatch, "planar": PlanarTwin}
+#: engine name -> class: ``"mujoco"`` the MJCF model (threaded rollout), ``"planar"`` the compiled planar twin,
+#: ``"warp"`` the MJCF model on MuJoCo Warp (one world per onset set, float32; needs the ``warp`` extra)
+ENGINES = {"mujoco": MujocoBatch, "planar": PlanarTwin, "warp": WarpBatch}
 #: the engine every optimum is re-simulated in (the package's reference: MuJoCo itself)
 REFERENCE = "mujoco"
 

@@ -1,0 +1,413 @@
+"""leglab's muscle on MuJoCo Warp (issue 33): the Warp laws against the numba ones on every branch, and the Warp batch
+against CPU MuJoCo on the stored optimum and 100 random onset sets, on Warp's CPU device (no GPU needed).
+
+Measured with mujoco 4.1.0, mujoco-warp 4.1.0, warp-lang 1.20.1 (the lock).  Skipped, naming the install command,
+where MuJoCo Warp is not installed (CI installs the ``warp`` extra)."""
+import mujoco
+import numpy as np
+import pytest
+
+from leglab.jumpers.longjump import warp_batch
+from leglab.jumpers.longjump.batch import MujocoBatch
+from leglab.jumpers.longjump.model import MUSCLES
+from leglab.jumpers.longjump.onsets import stored_optimum
+from leglab.jumpers.longjump.run import LongJumpRun, preactivation_limits
+from leglab.physics import contact, params
+from leglab.physics import muscle as mus
+from leglab.physics.grf import grf_peaks
+from leglab.physics.longjumper import LongJumper
+from leglab.results import DIVERGED, INFEASIBLE, TOOK_OFF
+from leglab.sim import engine, passive
+from leglab.util.errors import InfeasibleTouchdown
+
+pytestmark = pytest.mark.skipif(not warp_batch.available(), reason=f"MuJoCo Warp not installed: {warp_batch.INSTALL}")
+if warp_batch.available():
+    import warp as wp
+
+    from leglab.sim import warp_law as law
+    wp.config.log_level = wp.LOG_WARNING
+
+EPS32 = float(np.finfo(np.float32).eps)
+
+
+# ---- the laws, branch by branch -----------------------------------------------------------------------------
+def _rows():
+    """One MTC parameter row per force-velocity version (VSB §5B 1993, §5C 2003)."""
+    return np.array([mus.parameter_vector(1500.0, 0.09, 0.25, params.VARIANTS[v]) for v in ("vansoest1993",
+                                                                                          "casius2013")])
+
+
+if warp_batch.available():
+    @wp.kernel
+    def _fv_kernel(p: wp.array2d(dtype=float), row: wp.array(dtype=int), inverse: wp.array(dtype=int),
+                   x: wp.array(dtype=float), q: wp.array(dtype=float), l_rel: wp.array(dtype=float),
+                   out: wp.array(dtype=float)):
+        k = wp.tid()
+        if inverse[k] != 0:
+            out[k] = law.ce_velocity(p, row[k], x[k], q[k], l_rel[k])
+        else:
+            out[k] = law.ce_force(p, row[k], x[k], q[k], l_rel[k])
+
+    @wp.kernel
+    def _mtc_kernel(p: wp.array2d(dtype=float), row: wp.array(dtype=int), l_mtc: wp.array(dtype=float),
+                    gamma: wp.array(dtype=float), lce: wp.array(dtype=float), v_mtc: wp.array(dtype=float),
+                    out: wp.array2d(dtype=float)):
+        k = wp.tid()
+        i = row[k]
+        out[k, 0] = law.mtc_se_force(p, i, l_mtc[k], lce[k])
+        out[k, 1] = law.mtc_pe_force(p, i, lce[k])
+        out[k, 2] = law.mtc_active_state(p, i, gamma[k], lce[k])
+        out[k, 3] = law.mtc_lce_rate(p, i, l_mtc[k], gamma[k], lce[k])
+        out[k, 4] = law.rigid_force(p, i, l_mtc[k], v_mtc[k], gamma[k])
+        out[k, 5] = law.force_length(lce[k] / p[i, law.P_LOPT], p[i, law.P_WIDTH])
+
+    @wp.kernel
+    def _contact_kernel(a: wp.array2d(dtype=float), out: wp.array2d(dtype=float)):
+        k = wp.tid()
+        fx, fy = law.ball_contact_force(a[k, 0], a[k, 1], a[k, 2], a[k, 3], a[k, 4], a[k, 5], a[k, 6], a[k, 7],
+                                        a[k, 8], a[k, 9])
+        out[k, 0] = fx
+        out[k, 1] = fy
+        f, rate = law.ball_friction_force(a[k, 10], a[k, 11], a[k, 0], a[k, 12], a[k, 1], a[k, 2], a[k, 4], a[k, 8],
+                                          a[k, 9], a[k, 13])
+        out[k, 2] = f
+        out[k, 3] = rate
+        out[k, 4] = law.heel_pad_force(a[k, 14], a[k, 15], a[k, 16], a[k, 17], a[k, 7])
+        out[k, 5] = law.coupling_force(a[k, 18], a[k, 19], a[k, 20], a[k, 21], a[k, 22])
+
+
+def _agree(y32, y64, label, scale, cond=1.0):
+    """float32 against float64 at the same (float32) inputs: within 256 float32 ulps of the larger of the value and
+    ``scale`` (the law's typical magnitude, where a value passes through zero), times ``cond``, the condition number of
+    a difference the law takes of its inputs (the SE stretch l_MTC - l_CE - L_SE,0); NaN where the numba law gives
+    NaN."""
+    y32, y64 = np.asarray(y32, float), np.asarray(y64, float)
+    assert np.array_equal(np.isnan(y32), np.isnan(y64)), f"{label}: NaN in one law only"
+    ok = ~np.isnan(y64)
+    err = np.abs(y32[ok] - y64[ok]) / (np.maximum(np.abs(y64[ok]), scale) * np.broadcast_to(cond, y64.shape)[ok])
+    assert err.max() < 256 * EPS32, f"{label}: worst relative difference {err.max():.3g} at {np.argmax(err)}"
+    return err.max()
+
+
+def _branch_2003_inverse(p, f, q, l_rel):
+    fl = mus.k_force_length(l_rel, p[mus.P_WIDTH])
+    a, b, s_lin = mus.k_fv2003_coeffs(q, fl, l_rel, p[mus.P_AREL], p[mus.P_BREL], p[mus.P_SLOPFAC],
+                                      p[mus.P_VFACTMIN], p[mus.P_Q0], p[mus.P_QCRIT], p[mus.P_WIDTH])
+    if f < 0:
+        return "f<0"
+    degenerate = b / (q * (fl + a)) > s_lin
+    return ("degenerate " if degenerate else "") + ("concentric" if f <= q * fl else "eccentric")
+
+
+def _branch_1993(p, x, q, l_rel, inverse):
+    fl = mus.k_force_length(l_rel, p[mus.P_WIDTH])
+    a, vf, kk, n_star, v_star = mus.k_fv1993_coeffs(q, fl, l_rel, p[mus.P_AREL], p[mus.P_BREL], p[mus.P_FASYM],
+                                                    p[mus.P_SLOPFAC], p[mus.P_SLIN], p[mus.P_QCRIT])
+    if inverse:
+        n = x / q
+        return "concentric" if n <= fl else "eccentric" if n < n_star else "linear"
+    return "concentric" if x <= 0 else "eccentric" if x < v_star else "linear"
+
+
+def test_the_force_velocity_laws_agree_with_numba_on_every_branch():
+    """Both versions, both directions: the Warp functions give the numba law's value to float32 precision on every
+    branch (each branch is visited by at least 20 samples)."""
+    p = _rows()
+    grid_q = np.array([0.006, 0.02, 0.1, 0.25, 0.29, 0.31, 0.5, 0.8, 0.99])
+    grid_l = np.array([0.45, 0.7, 0.95, 1.0, 1.05, 1.3, 1.55])
+    cases = []
+    for row in (0, 1):
+        for inverse, xs in ((1, np.r_[np.linspace(-0.2, 1.9, 85), np.linspace(0.0, 0.02, 41)]),
+                           (0, np.linspace(-9.0, 6.0, 91))):
+            for q in grid_q:
+                for lr in grid_l:
+                    for x in xs:
+                        cases.append((row, inverse, x, q, lr))
+    c = np.array(cases)
+    row, inverse = c[:, 0].astype(np.int32), c[:, 1].astype(np.int32)
+    x, q, lr = (c[:, k].astype(np.float32) for k in (2, 3, 4))
+    if np.any((row == 0) & (inverse == 1) & (x < 0)):   # the 1993 law has no f < 0 branch: f = max(...) >= 0
+        keep = ~((row == 0) & (inverse == 1) & (x < 0))
+        row, inverse, x, q, lr = row[keep], inverse[keep], x[keep], q[keep], lr[keep]
+    out = wp.zeros(x.size, dtype=float, device="cpu")
+    wp.launch(_fv_kernel, dim=x.size, device="cpu",
+              inputs=[wp.array(p.astype(np.float32), dtype=float, device="cpu"),
+                      *(wp.array(a, device="cpu") for a in (row, inverse, x, q, lr))], outputs=[out])
+    y32 = out.numpy()
+    y64 = np.array([mus.k_ce_velocity(p[r], float(xx), float(qq), float(ll)) if inv else
+                    mus.k_ce_force(p[r], float(xx), float(qq), float(ll))
+                    for r, inv, xx, qq, ll in zip(row, inverse, x, q, lr)])
+    seen = {}
+    for k in range(x.size):
+        pk = p[row[k]]
+        if row[k] == 1:
+            b = _branch_2003_inverse(pk, x[k], q[k], lr[k]) if inverse[k] else None
+        else:
+            b = _branch_1993(pk, float(x[k]), float(q[k]), float(lr[k]), inverse[k])
+        key = (int(row[k]), int(inverse[k]), b)
+        seen.setdefault(key, []).append(k)
+    for key, idx in seen.items():
+        assert len(idx) >= 20, f"branch {key} visited by {len(idx)} samples only"
+        _agree(y32[idx], y64[idx], f"force-velocity {key}", scale=1.0)
+    want = {(1, 1, b) for b in ("f<0", "concentric", "eccentric", "degenerate concentric", "degenerate eccentric")}
+    want |= {(0, inv, b) for inv in (0, 1) for b in ("concentric", "eccentric", "linear")}
+    assert want <= set(seen)
+
+
+def test_the_elastic_elements_activation_and_mtc_rate_agree_with_numba():
+    """SE (slack and stretched), PE (slack and stretched), force-length, Hatze's active state (inside and outside
+    (0, k) l_opt: NaN in both), the CE rate of the whole MTC and the rigid tendon's force, both versions."""
+    p = _rows()
+    rng = np.random.default_rng(3)
+    n = 4000
+    row = rng.integers(0, 2, n).astype(np.int32)
+    lce = rng.uniform(0.02, 0.30, n).astype(np.float32)          # l_rel 0.2 .. 3.3: PE slack and stretched, NaN rho
+    l_mtc = (lce + 0.25 + rng.uniform(-0.01, 0.02, n)).astype(np.float32)   # SE slack and up to 2 F_MAX
+    gamma = np.exp(rng.uniform(np.log(1e-6), np.log(5e3), n)).astype(np.float32)
+    v_mtc = rng.uniform(-1.0, 0.5, n).astype(np.float32)
+    out = wp.zeros((n, 6), dtype=float, device="cpu")
+    wp.launch(_mtc_kernel, dim=n, device="cpu",
+              inputs=[wp.array(p.astype(np.float32), dtype=float, device="cpu"),
+                      *(wp.array(a, device="cpu") for a in (row, l_mtc, gamma, lce, v_mtc))], outputs=[out])
+    y32 = out.numpy()
+    y64 = np.empty((n, 6))
+    for k in range(n):
+        pk = p[row[k]]
+        lm, g, lc, v = float(l_mtc[k]), float(gamma[k]), float(lce[k]), float(v_mtc[k])
+        fse, fpe = mus.mtc_forces(pk, lm, lc)
+        dg, dl, _ = mus.mtc_derivatives(pk, lm, g, lc, 0.5)
+        y64[k] = (fse, fpe, mus.mtc_active_state(pk, g, lc), dl, passive.rigid_force(pk, lm, v, g),
+                  mus.k_force_length(lc / pk[mus.P_LOPT], pk[mus.P_WIDTH]))
+    fmax = p[0, mus.P_FMAX]
+    assert np.mean(y64[:, 0] == 0) > 0.1 and np.mean(y64[:, 0] > 0) > 0.5       # SE slack and stretched
+    assert np.mean(y64[:, 1] == 0) > 0.1 and np.mean(y64[:, 1] > 0) > 0.1       # PE slack and stretched
+    assert np.isnan(y64[:, 2]).any() and (~np.isnan(y64[:, 2])).mean() > 0.5    # outside and inside Hatze's range
+    stretch = l_mtc.astype(float) - lce - p[row, mus.P_LSE0]
+    cond = np.maximum(1.0, l_mtc / np.maximum(np.abs(stretch), 1e-9))   # F_SE's and the CE rate's, none elsewhere
+    for col, label, scale, c in ((0, "F_SE", fmax, cond), (1, "F_PE", fmax, 1.0), (2, "q", 1.0, 1.0),
+                                 (3, "l_CE rate", 1.0, cond), (4, "rigid F", fmax, 1.0), (5, "f_L", 1.0, 1.0)):
+        _agree(y32[:, col], y64[:, col], label, scale, c)
+
+
+def test_the_contact_laws_agree_with_numba():
+    """Ball contact (above ground, below, the floored pull), friction (mu < 0 unbounded, sticking, slipping both
+    ways), heel pad (unloaded, compressing, releasing to the floor) and the wobbling-mass coupling."""
+    rng = np.random.default_rng(5)
+    n = 3000
+    a = np.zeros((n, 23))
+    a[:, 0] = rng.uniform(-0.02, 0.02, n)          # dx
+    a[:, 1] = rng.uniform(-2, 2, n)                # vx
+    a[:, 2] = rng.uniform(-0.03, 0.005, n)         # dy
+    a[:, 3] = rng.uniform(-3, 3, n)                # vy
+    a[:, 4:10] = (2e8, 1.2e9, 3.0, 1.0, 1.0, 0.004)
+    a[:, 10] = rng.uniform(-3000, 3000, n)         # fx trial
+    a[:, 11] = rng.uniform(-100, 5000, n)          # fy
+    a[:, 12] = rng.uniform(-0.01, 0.01, n)         # anchor
+    a[:, 13] = np.where(rng.random(n) < 0.15, -1.0, 0.8)   # mu
+    a[:, 14] = rng.uniform(-0.005, 0.015, n)       # heel depth
+    a[:, 15] = rng.uniform(-3, 1, n)               # heel rate
+    a[:, 16:18] = (5e6, 2.0)
+    a[:, 18] = rng.uniform(-0.02, 0.02, n)         # coupling delta
+    a[:, 19] = rng.uniform(-1, 1, n)
+    a[:, 20:23] = (1e7, 3e5, 3.0)
+    a32 = a.astype(np.float32)
+    out = wp.zeros((n, 6), dtype=float, device="cpu")
+    wp.launch(_contact_kernel, dim=n, device="cpu", inputs=[wp.array(a32, dtype=float, device="cpu")], outputs=[out])
+    y32 = out.numpy()
+    b = a32.astype(float)
+    y64 = np.empty((n, 6))
+    for k in range(n):
+        r = b[k]
+        y64[k, :2] = contact.ball_contact_force(*r[:10])
+        y64[k, 2:4] = contact.ball_friction_force(r[10], r[11], r[0], r[12], r[1], r[2], r[4], r[8], r[9], r[13])
+        y64[k, 4] = contact.heel_pad_force(r[14], r[15], r[16], r[17], r[7])
+        y64[k, 5] = contact.coupling_force(r[18], r[19], r[20], r[21], r[22])
+    slip = np.abs(b[:, 10]) > b[:, 13] * b[:, 11]
+    assert ((y64[:, 1] == 0) & (b[:, 2] < 0)).any() and (y64[:, 1] > 0).any()       # floored pull, and pressing
+    assert (slip & (b[:, 13] > 0) & (b[:, 11] > 0) & (b[:, 10] > 0)).any()
+    assert (slip & (b[:, 13] > 0) & (b[:, 11] > 0) & (b[:, 10] < 0)).any()
+    assert (~slip & (b[:, 11] > 0)).any() and (y64[:, 4] == 0).sum() > 100 and (y64[:, 4] > 0).sum() > 100
+    for col, label, scale in ((0, "ball F_X", 1e3), (1, "ball F_Y", 1e3), (2, "friction F_X", 1e3),
+                              (3, "anchor rate", 1.0), (4, "heel pad", 1e3), (5, "coupling", 1e2)):
+        _agree(y32[:, col], y64[:, col], label, scale)
+
+
+# ---- the long jump on Warp's CPU device against CPU MuJoCo ----------------------------------------------------
+N_RANDOM = 100
+
+
+def _random_rows(jumper, n, seed=11):
+    """The stored optimum, then ``n`` random onset sets with a feasible touch-down state (seeded)."""
+    limits = preactivation_limits(jumper)
+    rng = np.random.default_rng(seed)
+    rows = [[stored_optimum(jumper.wobbling)[m] for m in MUSCLES]]
+    run = LongJumpRun(jumper)
+    while len(rows) < n + 1:
+        o = {m: (-rng.uniform(0.0, 0.999 * limits[m]) if rng.random() < 0.4 else rng.uniform(0.0, 0.12))
+             for m in MUSCLES}
+        run.set_onsets(o)
+        try:
+            run.reset()
+        except InfeasibleTouchdown:
+            continue
+        rows.append([o[m] for m in MUSCLES])
+    return np.array(rows)
+
+
+@pytest.fixture(scope="module")
+def batch():
+    jumper = LongJumper()
+    rows = _random_rows(jumper, N_RANDOM)
+    infeasible = np.array(rows[:3])
+    infeasible[2, 0] = -1.0     # SOL fully preactivated: no touch-down fibre state (checked below)
+    rows = np.vstack([rows, infeasible[2:]])
+    wb = warp_batch.WarpBatch(jumper, device="cpu")
+    return jumper, rows, wb, wb.rollout(rows, grf=True)
+
+
+@pytest.mark.slow
+def test_the_stored_optimum_and_100_random_sets_jump_as_in_cpu_mujoco(batch):
+    """Distance within 1 mm and contact time within one step (0.2 ms) of CPU MuJoCo (float64) for every set; the
+    statuses are the same, the infeasible set is refused as on the CPU.  Measured: at most 0.11 mm, median 0.015."""
+    jumper, rows, wb, r = batch
+    cpu = MujocoBatch(jumper).outcomes(rows, 2)
+    assert [o.status for o in r.outcomes] == [o.status for o in cpu]
+    assert r.outcomes[-1].status == INFEASIBLE and sum(o.status == TOOK_OFF for o in cpu) >= N_RANDOM - 5
+    dd = np.array([abs(a.distance - b.distance) for a, b in zip(r.outcomes, cpu) if b.distance is not None])
+    dt = np.array([abs(a.contact_time - b.contact_time) for a, b in zip(r.outcomes, cpu) if b.status == TOOK_OFF])
+    assert dd.size >= N_RANDOM - 5
+    assert dd.max() < 1e-3, f"worst distance difference {dd.max() * 1e3:.3f} mm"
+    assert dt.max() < jumper.timestep
+    assert r.outcomes[0].distance == pytest.approx(cpu[0].distance, abs=1e-3)
+
+
+@pytest.mark.slow
+def test_the_grf_and_its_peaks_follow_cpu_mujoco_within_one_percent(batch):
+    """The passive and active peaks (thesis ch. V definitions) within 1 % and two samples, present in both or in
+    neither; every sample of F_Y within 1 % of the jump's peak of the CPU's F_Y over that sample and its neighbours.
+    The neighbours are needed where the heel fixation engages: F_Y steps by up to 140 N within one sample there, and
+    the step lands one sample apart (measured 1.5 % sample to sample; 0.06 % elsewhere; the peaks 0.05 %)."""
+    jumper, rows, wb, r = batch
+    b = 0
+    for ok, row in zip(r.valid, rows):
+        if not ok:
+            continue
+        res = LongJumpRun(jumper, dict(zip(MUSCLES, row))).run()
+        fy_w = r.grf[b, :, 1].astype(float)
+        b += 1
+        k = min(res.t.size, int(np.isfinite(fy_w).sum()))
+        fy_c = res.grf[:k, 1]
+        peak = fy_c.max()
+        pad = np.r_[fy_c[0], fy_c, fy_c[-1]]
+        lo = np.minimum(np.minimum(pad[:-2], pad[1:-1]), pad[2:])
+        hi = np.maximum(np.maximum(pad[:-2], pad[1:-1]), pad[2:])
+        assert np.max(np.maximum(lo - fy_w[:k], fy_w[:k] - hi)) < 0.01 * peak
+        for pw, pc in zip(grf_peaks(res.t[:k], fy_w[:k], res.contact_time), grf_peaks(res.t[:k], fy_c,
+                                                                                         res.contact_time)):
+            assert (pw.value is None) == (pc.value is None)
+            if pc.value is not None:
+                assert pw.value == pytest.approx(pc.value, rel=0.01)
+                assert abs(pw.time - pc.time) <= 2 * jumper.timestep
+
+
+@pytest.mark.slow
+def test_one_world_per_onset_set_bit_identical_run_to_run(batch):
+    """Three of the sets alone, in another order: each world's take-off sample, history and GRF are the bits it had in
+    the batch of 102 (no world sees another; Warp's CPU device is deterministic)."""
+    jumper, rows, wb, r = batch
+    pick = [5, 0, 17]
+    alone = wb.rollout(rows[pick], grf=True)
+    for k, b in enumerate(pick):
+        assert alone.step[k] == r.step[b]
+        assert np.array_equal(alone.grf[k], r.grf[b], equal_nan=True)
+        assert alone.outcomes[k] == r.outcomes[b]
+
+
+def test_the_callbacks_belong_to_the_warp_model_alone():
+    """Another MuJoCo Warp model (MuJoCo's own muscle) steps bit for bit as if leglab's were not there while leglab's
+    model steps between its steps; its callbacks stay empty, and no CPU MuJoCo callback is installed."""
+    import mujoco_warp as mjw
+    xml = """<mujoco><worldbody><body><joint name="j" type="slide"/><geom size="0.1" mass="1"/></body></worldbody>
+      <actuator><muscle joint="j" lengthrange="-1 1"/></actuator></mujoco>"""
+    other = mujoco.MjModel.from_xml_string(xml)
+    wb = warp_batch.WarpBatch(device="cpu")
+    run = wb.run()
+    run.set_onsets(stored_optimum())
+    run.reset()
+
+    def stepped(between):
+        with wp.ScopedDevice("cpu"):
+            m = mjw.put_model(other)
+            d = mjw.put_data(other, mujoco.MjData(other), nworld=2)
+            d.ctrl.fill_(0.7)
+            for k in range(20):
+                mjw.step(m, d)
+                if k == 9:
+                    between()
+            assert m.callback.act_dyn is None and m.callback.act_bias is None and m.callback.passive is None
+            return d.qpos.numpy().copy(), d.act.numpy().copy(), d.actuator_force.numpy().copy()
+
+    def leglab_steps():
+        mw = wb._warp_model()
+        dw = mjw.put_data(run.model, run.data, nworld=1, njmax=8)
+        for _ in range(3):
+            mjw.step(mw, dw)
+        act = dw.act.numpy()[0]
+        assert np.all(np.isfinite(act)) and np.all(act[1::2][:6] != run.data.act[1::2][:6].astype(np.float32))  # l_CE moved
+    alone = stepped(lambda: None)
+    beside = stepped(leglab_steps)
+    assert all(np.array_equal(a, b) for a, b in zip(alone, beside))
+    assert not engine.installed()
+
+
+@pytest.mark.slow
+def test_a_diverging_world_is_the_diverged_status_beside_a_jump():
+    """A jumper whose ball law diverges (v_unit 1e-4 at a 0.9 ms step) diverges on Warp too: the DIVERGED status for
+    every world, found by the take-off kernel's check of the state (non-finite, or l_CE outside (0, k) l_opt)."""
+    from conftest import LEGLAB_0_2_OPTIMUM
+    x = np.array([LEGLAB_0_2_OPTIMUM[k] for k in MUSCLES])
+    with pytest.warns(RuntimeWarning):
+        jumper = LongJumper(ball_law={"v_unit": 1e-4}, timestep=9e-4, heel={"mode": "pad"},
+                            touchdown=params.TOUCHDOWN_LEGLAB_0_2)
+    r = warp_batch.WarpBatch(jumper, device="cpu").rollout(np.array([x, x]))
+    assert [o.status for o in r.outcomes] == [DIVERGED, DIVERGED]
+    assert [o.status for o in MujocoBatch(jumper).outcomes(np.array([x, x]), 2)] == [DIVERGED, DIVERGED]
+
+
+@pytest.mark.slow
+def test_leglab_optimize_on_warp_keeps_the_stored_optimum(tmp_path, capsys):
+    """``leglab optimize --engine warp --device cpu``: Nelder-Mead from the stored optimum (a polished optimum: every
+    vertex of fmins' simplex jumps shorter) returns it, with the Warp distance within 1 mm of MuJoCo's and the
+    reported distance MuJoCo's own (the optimum re-simulated there)."""
+    import json
+
+    from leglab import cli
+    from leglab.jumpers.longjump import save_onsets
+    start = tmp_path / "start.json"
+    save_onsets(start, stored_optimum())
+    out = tmp_path / "onsets.json"
+    assert cli.main(["optimize", "--engine", "warp", "--device", "cpu", "--method", "nelder-mead", "--start",
+                     str(start), "--max-evaluations", "3", "--out", str(out), "--json"]) == 0
+    rep = json.loads(capsys.readouterr().out)
+    reference = MujocoBatch().outcomes(np.array([[stored_optimum()[m] for m in MUSCLES]]), 1)[0].distance
+    assert rep["onsets"] == stored_optimum() and rep["n_evaluations"] == 3 and rep["engine"] == "warp"
+    assert rep["distance_m"] == reference
+    assert abs(rep["distances_m"]["warp"] - reference) < 1e-3
+    assert json.loads(out.read_text())["engine"] == "warp"
+
+
+@pytest.mark.slow
+def test_a_population_near_the_optimum_ranks_on_warp_as_on_mujoco():
+    """Twelve onset sets near the stored optimum, what a converging search sees (preactivations up to 5 % below
+    their feasible limits, where the optimum sits, and GAS's switch within 5 ms): the search's objective on Warp ranks
+    them as on MuJoCo, each value within 1 mm."""
+    from leglab.optimization import longjump as longjump_opt
+    rng = np.random.default_rng(4)
+    x0 = np.array([stored_optimum()[m] for m in MUSCLES])
+    pre = x0 < 0
+    xs = [np.where(pre, x0 * (1 - rng.uniform(0, 0.05, 6)), np.maximum(x0 + rng.uniform(-0.005, 0.005, 6), 0.0))
+          for _ in range(12)]
+    on_warp = np.array(longjump_opt.DistanceObjective(engine=warp_batch.WarpBatch(device="cpu")).batch(xs))
+    on_mujoco = np.array(longjump_opt.DistanceObjective(engine="mujoco").batch(xs))
+    assert np.all(on_mujoco > 4.0)
+    assert np.array_equal(np.argsort(on_warp), np.argsort(on_mujoco)) and np.max(np.abs(on_warp - on_mujoco)) < 1e-3
