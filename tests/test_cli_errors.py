@@ -441,13 +441,14 @@ def test_no_usable_temporary_folder_is_one_line_with_what_to_do(monkeypatch, cap
 
 _VALUES = {"--speed": ["0.5"], "--fps": ["60"], "--color-by": ["force"], "--no-muscles": [], "--panel": [],
            "--flight": ["0.2"], "--optimum": ["global"], "--start": ["x.json"], "--starts": ["3"], "--seed": ["3"],
-           "--max-lengthening": ["0.1"]}
+           "--max-lengthening": ["0.1"], "--device": ["cpu"]}
 #: a context in which each rule's option does not apply, and one in which it does
 _CONTEXTS = {"jump": {"--optimum": (["--onsets", "x.json"], []), "*": (["--no-video"], [])},
              "squatjump": {"*": ([], ["--out", "v.mp4"])},
              "optimize": {"--start": (["--method", "global"], ["--method", "cma"]),
                           "--starts": (["--method", "cma"], ["--method", "global"]),
-                          "--seed": (["--method", "nelder-mead"], ["--method", "cma"])},
+                          "--seed": (["--method", "nelder-mead"], ["--method", "cma"]),
+                          "--device": (["--engine", "planar"], ["--engine", "warp"])},
              "sweep": {"--max-lengthening": (["simple"], ["lengthening"])}}
 
 

@@ -10,8 +10,7 @@ import pytest
 from conftest import LEGLAB_0_2_OPTIMUM, assert_names_a_non_finite_state
 
 from leglab.jumpers import longjump
-from leglab.jumpers.longjump import MUSCLES
-from leglab.jumpers.longjump import warp_batch
+from leglab.jumpers.longjump import MUSCLES, warp_batch
 from leglab.jumpers.longjump.batch import MujocoBatch
 from leglab.optimization import engines
 from leglab.optimization import longjump as longjump_opt
@@ -258,8 +257,8 @@ def test_twin_infeasible_preactivation_message():
 
 
 #: each engine, the Warp one (float32, slow on Warp's CPU device) only where MuJoCo Warp is installed
-ENGINE_NAMES = [pytest.param(n, marks=[pytest.mark.slow, pytest.mark.skipif(not warp_batch.available(),
-                                                                            reason=warp_batch.INSTALL)])
+ENGINE_NAMES = [pytest.param(n, marks=[pytest.mark.slow, pytest.mark.xdist_group("warp"),
+                                       pytest.mark.skipif(not warp_batch.available(), reason=warp_batch.INSTALL)])
                 if n == "warp" else n for n in engines.ENGINES]
 #: how close each engine's distance is to MuJoCo's (m): the twin to round-off, Warp to float32 (tests/test_warp.py)
 AGREEMENT = {"mujoco": 1e-9, "planar": 1e-9, "warp": 1e-3}

@@ -275,13 +275,14 @@ def _diverged(lay: wp.array(dtype=float), p: wp.array2d(dtype=float), qpos: wp.a
 
 @wp.kernel
 def track_kernel(lay: wp.array(dtype=float), p: wp.array2d(dtype=float), qpos: wp.array2d(dtype=float),
-                 qvel: wp.array2d(dtype=float), act: wp.array2d(dtype=float), j: int, n_max: int, past_min: int,
-                 record: int, status: wp.array(dtype=wp.int32), step: wp.array(dtype=wp.int32),
-                 hist: wp.array3d(dtype=float), grf: wp.array3d(dtype=float)):
-    """The take-off rule of leglab.physics.takeoff at sample ``j`` of each running world: take-off at the first sample
-    past MIN_CONTACT (``past_min``, decided in float64 by the host) with F_Y <= 0; else keep the state as the last of
-    two (qpos, qvel, act), the crossing's input."""
+                 qvel: wp.array2d(dtype=float), act: wp.array2d(dtype=float), sample: wp.array(dtype=int),
+                 k_min: int, n_max: int, record: int, status: wp.array(dtype=wp.int32),
+                 step: wp.array(dtype=wp.int32), hist: wp.array3d(dtype=float), grf: wp.array3d(dtype=float)):
+    """The take-off rule of leglab.physics.takeoff at sample j = ``sample[0]`` of each running world: take-off at the
+    first sample from ``k_min`` on (the first past MIN_CONTACT, found in float64 by the host) with F_Y <= 0; else keep
+    the state as the last of two (qpos, qvel, act), the crossing's input."""
     w = wp.tid()
+    j = sample[0]
     if status[w] != RUNNING:
         return
     if _diverged(lay, p, qpos, qvel, act, w):
@@ -292,7 +293,7 @@ def track_kernel(lay: wp.array(dtype=float), p: wp.array2d(dtype=float), qpos: w
     if record != 0:
         grf[w, j, 0] = fx
         grf[w, j, 1] = fy + fh
-    if past_min != 0 and fy + fh <= 0.0:
+    if j >= k_min and fy + fh <= 0.0:
         status[w] = TOOK_OFF
         step[w] = j
         return
@@ -312,7 +313,13 @@ def track_kernel(lay: wp.array(dtype=float), p: wp.array2d(dtype=float), qpos: w
 
 
 @wp.kernel
-def control_kernel(table: wp.array3d(dtype=float), j: int, ctrl: wp.array2d(dtype=float)):
-    """Each world's controls of step ``j`` from its own control table (its own onsets)."""
+def control_kernel(table: wp.array3d(dtype=float), sample: wp.array(dtype=int), ctrl: wp.array2d(dtype=float)):
+    """Each world's controls of step j = ``sample[0]`` from its own control table (its own onsets)."""
     w, i = wp.tid()
-    ctrl[w, i] = table[w, j, i]
+    ctrl[w, i] = table[w, sample[0], i]
+
+
+@wp.kernel
+def next_sample_kernel(sample: wp.array(dtype=int)):
+    """j += 1 on the device, so that one captured step serves every step of the rollout."""
+    sample[0] = sample[0] + 1

@@ -31,6 +31,30 @@ INSTALL = 'pip install "leglab[warp]"  (mujoco-warp and warp-lang)'
 RUNNING, TOOK_OFF_CODE, NO_TAKEOFF_CODE, DIVERGED_CODE = 0, 1, 2, 3
 #: steps between the host's checks whether every world has finished
 CHECK_EVERY = 16
+#: replay one captured step (False: launch every kernel from Python, the reference the capture is tested against)
+CAPTURE = True
+
+
+def _advance(one_step, n_max: int, status) -> None:
+    """``one_step`` up to ``n_max`` times, until no world runs: the first call plain (Warp compiles and loads its
+    modules), the rest replayed from one captured graph (Warp's CPU device too: a replay costs microseconds, a plain
+    step hundreds of kernel launches from Python).  Bit-identical to plain calls (tested)."""
+    import warp as wp
+    if n_max < 1:
+        return
+    one_step()
+    graph = None
+    if n_max > 1 and CAPTURE:
+        with wp.ScopedCapture() as cap:
+            one_step()
+        graph = cap.graph
+    for j in range(2, n_max + 1):
+        if graph is None:
+            one_step()
+        else:
+            wp.capture_launch(graph)
+        if j % CHECK_EVERY == 0 and not np.any(status.numpy() == RUNNING):
+            return
 
 
 def available() -> bool:
@@ -114,8 +138,7 @@ class WarpBatch:
         if self._model is None:
             m = self.run().model
             mw = mjw.put_model(m)
-            warp_callbacks.install(m, mw)
-            self._model = mw
+            self._model = mw, warp_callbacks.install(m, mw)
         return self._model
 
     def outcomes(self, onset_rows: np.ndarray, nthread: int | None = None) -> list:
@@ -154,7 +177,7 @@ class WarpBatch:
         n = len(states)
         n_max = runs.n_steps()
         dt = m.opt.timestep
-        mw = self._warp_model()
+        mw, cb = self._warp_model()
         status = np.full(n, NO_TAKEOFF_CODE, dtype=np.int32)
         step = np.full(n, -1, dtype=np.int32)
         hist = np.zeros((n, 2, m.nq + m.nv + m.na), dtype=np.float32)
@@ -168,20 +191,25 @@ class WarpBatch:
             dw.act.assign(state0[:, 1 + nq + nv:1 + nq + nv + na].astype(np.float32))
             dw.time.assign(np.zeros(n, dtype=np.float32))
             ctrl = wp.array(np.stack(controls).astype(np.float32), dtype=float, ndim=3)
-            cb = mw.callback.passive.__self__
             w_status = wp.zeros(n, dtype=wp.int32)
             w_step = wp.full(n, -1, dtype=wp.int32)
             w_hist = wp.zeros((n, 2, nq + nv + na), dtype=float)
             w_grf = wp.array(fgrf, dtype=float, ndim=3) if record_grf else wp.zeros((1, 1, 2), dtype=float)
-            for j in range(n_max + 1):
+            sample = wp.zeros(1, dtype=int)
+            k_min = next(k for k in range(n_max + 2) if k * dt > MIN_CONTACT)   # in float64, as the CPU runs
+
+            def track():
                 wp.launch(wcb.track_kernel, dim=n,
-                          inputs=[cb.numeric, cb.user, dw.qpos, dw.qvel, dw.act, j, n_max, int(j * dt > MIN_CONTACT),
-                                  int(record_grf)],
-                          outputs=[w_status, w_step, w_hist, w_grf])
-                if j == n_max or (j % CHECK_EVERY == 0 and not np.any(w_status.numpy() == RUNNING)):
-                    break
-                wp.launch(wcb.control_kernel, dim=(n, m.nu), inputs=[ctrl, j], outputs=[dw.ctrl])
+                          inputs=[cb.numeric, cb.user, dw.qpos, dw.qvel, dw.act, sample, k_min, n_max,
+                                  int(record_grf)], outputs=[w_status, w_step, w_hist, w_grf])
+
+            def one_step():
+                wp.launch(wcb.control_kernel, dim=(n, m.nu), inputs=[ctrl, sample], outputs=[dw.ctrl])
                 mjw.step(mw, dw)
+                wp.launch(wcb.next_sample_kernel, dim=1, inputs=[sample])
+                track()
+            track()
+            _advance(one_step, n_max, w_status)
             status, step, hist = w_status.numpy(), w_step.numpy(), w_hist.numpy()
             if record_grf:
                 fgrf = w_grf.numpy()
