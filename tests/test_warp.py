@@ -442,3 +442,90 @@ def test_a_population_near_the_optimum_ranks_on_warp_as_on_mujoco():
     on_mujoco = np.array(longjump_opt.DistanceObjective(engine="mujoco").batch(xs))
     assert np.all(on_mujoco > 4.0)
     assert np.array_equal(np.argsort(on_warp), np.argsort(on_mujoco)) and np.max(np.abs(on_warp - on_mujoco)) < 1e-3
+
+
+# ---- the batched task ----------------------------------------------------------------------------------------
+def _episode(env_step, actions):
+    """Step until the episode ends: (observations per step, the rewards, the step it ended, terminated)."""
+    series, rewards = [], []
+    for k, a in enumerate(actions):
+        obs, reward, terminated, truncated, _ = env_step(a)
+        series.append(obs)
+        rewards.append(reward)
+        if terminated or truncated:
+            return series, rewards, k, bool(terminated)
+    raise AssertionError("the episode did not end")
+
+
+@pytest.mark.slow
+def test_the_vector_task_steps_each_world_as_the_single_task():
+    """Three worlds in one call: world 0 with the stored optimum's stimulation, world 1 with random stimulations,
+    world 2 with constant 0.5 (no partner).  Worlds 0 and 1 against ``leglab/LongJump-v0`` on the CPU with the same
+    actions: the same spaces, every observation element within 1e-3 of its largest value over the episode (measured
+    5e-4, joint velocities), the reward within 1 mm, termination at the same step; the ended worlds restart on the next
+    step (Gymnasium's next-step autoreset) with the reset observation and reward 0."""
+    import gymnasium
+
+    import leglab.tasks.gym  # noqa: F401  (registers the ids)
+    from leglab.tasks.warp_vector import LongJumpVectorEnv
+    opt = stored_optimum()
+    pre = {m: -o for m, o in opt.items() if o < 0}
+    rng = np.random.default_rng(8)
+    n_max = 400
+    stim = np.array([[1.0 if opt[m] < 0 else float(0.001 * (k + 1) > opt[m]) for m in MUSCLES] for k in range(n_max)])
+    rand = np.clip(stim + rng.uniform(-0.4, 0.2, stim.shape), 0.0, 1.0)
+    vec = LongJumpVectorEnv(3, device="cpu", preactivation=pre)
+    single = gymnasium.make("leglab/LongJump-v0", task_kwargs={"preactivation": pre})
+    assert vec.single_action_space == single.action_space
+    assert vec.single_observation_space == single.observation_space
+    reset_obs, _ = vec.reset()
+    assert vec.observation_space.contains({k: v for k, v in reset_obs.items()})
+    rows, ends = [], {}
+    for k in range(n_max):
+        rows.append(vec.step(np.stack([stim[k], rand[k], np.full(6, 0.5)])))
+        for w in np.flatnonzero(rows[-1][2] | rows[-1][3]):
+            ends.setdefault(int(w), k)
+        if len(rows) > 2 + max(ends.get(0, n_max), ends.get(1, n_max)):
+            break
+    for w, actions in ((0, stim), (1, rand)):
+        single.reset()
+        series, rewards, end, terminated = _episode(single.step, actions)
+        assert terminated and ends[w] == end and rows[end][2][w]
+        assert abs(rows[end][1][w] - rewards[end]) < 1e-3 and rewards[end] > 1.0
+        assert all(rows[k][1][w] == 0.0 for k in range(end))
+        for key in series[0]:
+            ref = np.array([s[key] for s in series])
+            got = np.array([rows[k][0][key][w] for k in range(end + 1)])
+            scale = np.maximum(np.abs(ref).max(axis=0), 1e-9)
+            assert np.max(np.abs(got - ref) / scale) < 1e-3, (w, key, np.max(np.abs(got - ref) / scale))
+        obs, reward, terminated, truncated, _ = rows[end + 1]   # the next step restarts the world
+        assert reward[w] == 0.0 and not terminated[w] and not truncated[w]
+        assert all(np.array_equal(obs[key][w], reset_obs[key][w]) for key in obs)
+    vec.close()
+
+
+@pytest.mark.slow
+def test_make_vec_gives_warp_worlds_that_truncate_as_the_single_task():
+    """``gymnasium.make_vec("leglab/LongJump-v0", 2, device="cpu")`` is the Warp vector environment; with a 20 ms time
+    limit both worlds are truncated at step 20, as the single task is, and restart on the next step."""
+    import gymnasium
+
+    import leglab.tasks.gym  # noqa: F401
+    from leglab.tasks.warp_vector import LongJumpVectorEnv
+    vec = gymnasium.make_vec("leglab/LongJump-v0", num_envs=2, device="cpu", task_kwargs={"time_limit": 0.02})
+    single = gymnasium.make("leglab/LongJump-v0", task_kwargs={"time_limit": 0.02})
+    assert isinstance(vec.unwrapped, LongJumpVectorEnv) and vec.num_envs == 2
+    vec.reset()
+    single.reset()
+    a = np.full(6, 0.3)
+    for _ in range(20):
+        _, r, te, tr, _ = vec.step(np.stack([a, a]))
+        _, r1, te1, tr1, _ = single.step(a)
+        assert list(tr) == [tr1, tr1] and not te.any() and not te1 and list(r) == [0.0, 0.0]
+    assert tr1 and tr.all()
+    _, r, te, tr, _ = vec.step(np.stack([a, a]))
+    assert not tr.any() and not te.any()
+    with pytest.raises(ValueError, match=r"squatjump/max_height has no MuJoCo Warp vector environment"):
+        from leglab.tasks.warp_vector import make_vector_env
+        make_vector_env(1, "squatjump", "max_height")
+    vec.close()

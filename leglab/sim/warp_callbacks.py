@@ -278,11 +278,11 @@ def track_kernel(lay: wp.array(dtype=float), p: wp.array2d(dtype=float), qpos: w
                  qvel: wp.array2d(dtype=float), act: wp.array2d(dtype=float), sample: wp.array(dtype=int),
                  k_min: int, n_max: int, record: int, status: wp.array(dtype=wp.int32),
                  step: wp.array(dtype=wp.int32), hist: wp.array3d(dtype=float), grf: wp.array3d(dtype=float)):
-    """The take-off rule of leglab.physics.takeoff at sample j = ``sample[0]`` of each running world: take-off at the
+    """The take-off rule of leglab.physics.takeoff at sample j = ``sample[w]`` of each running world: take-off at the
     first sample from ``k_min`` on (the first past MIN_CONTACT, found in float64 by the host) with F_Y <= 0; else keep
     the state as the last of two (qpos, qvel, act), the crossing's input."""
     w = wp.tid()
-    j = sample[0]
+    j = sample[w]
     if status[w] != RUNNING:
         return
     if _diverged(lay, p, qpos, qvel, act, w):
@@ -314,12 +314,60 @@ def track_kernel(lay: wp.array(dtype=float), p: wp.array2d(dtype=float), qpos: w
 
 @wp.kernel
 def control_kernel(table: wp.array3d(dtype=float), sample: wp.array(dtype=int), ctrl: wp.array2d(dtype=float)):
-    """Each world's controls of step j = ``sample[0]`` from its own control table (its own onsets)."""
+    """Each world's controls of its step j = ``sample[w]`` from its own control table (its own onsets)."""
     w, i = wp.tid()
-    ctrl[w, i] = table[w, sample[0], i]
+    ctrl[w, i] = table[w, sample[w], i]
 
 
 @wp.kernel
 def next_sample_kernel(sample: wp.array(dtype=int)):
-    """j += 1 on the device, so that one captured step serves every step of the rollout."""
-    sample[0] = sample[0] + 1
+    """Each world's j += 1 on the device, so that one captured step serves every step of a rollout."""
+    w = wp.tid()
+    sample[w] = sample[w] + 1
+
+
+# ---- the vector task's kernels (leglab.tasks.warp_vector) ------------------------------------------------------
+@wp.kernel
+def reset_kernel(mask: wp.array(dtype=wp.int32), qpos0: wp.array(dtype=float), qvel0: wp.array(dtype=float),
+                 act0: wp.array(dtype=float), qpos: wp.array2d(dtype=float), qvel: wp.array2d(dtype=float),
+                 act: wp.array2d(dtype=float), qacc_warmstart: wp.array2d(dtype=float), time: wp.array(dtype=float),
+                 sample: wp.array(dtype=int), status: wp.array(dtype=wp.int32), step: wp.array(dtype=wp.int32),
+                 hist: wp.array3d(dtype=float)):
+    """The worlds with ``mask[w]`` back to the touch-down state (a fresh run: no warm start, sample 0, running)."""
+    w = wp.tid()
+    if mask[w] == 0:
+        return
+    for k in range(qpos.shape[1]):
+        qpos[w, k] = qpos0[k]
+    for k in range(qvel.shape[1]):
+        qvel[w, k] = qvel0[k]
+        qacc_warmstart[w, k] = 0.0
+    for k in range(act.shape[1]):
+        act[w, k] = act0[k]
+    for r in range(2):
+        for k in range(hist.shape[2]):
+            hist[w, r, k] = 0.0
+    time[w] = 0.0
+    sample[w] = 0
+    status[w] = RUNNING
+    step[w] = -1
+
+
+@wp.kernel
+def observe_kernel(lay: wp.array(dtype=float), p: wp.array2d(dtype=float), qpos: wp.array2d(dtype=float),
+                   qvel: wp.array2d(dtype=float), act: wp.array2d(dtype=float), length: wp.array2d(dtype=float),
+                   muscles: wp.array(dtype=int), mtc: wp.array3d(dtype=float), grf: wp.array2d(dtype=float)):
+    """Per world and muscle (order of ``muscles``): active state q, l_CE (m), F_SE (N) (VSB §5-§6; the rows of
+    leglab.sim.diagnostics.mtc_state the task observes), and the GRF (F_X, F_Y) (ball + heel pad)."""
+    w, k = wp.tid()
+    i = muscles[k]
+    adr = _at(lay, _at(lay, H_ROWS) + ROW * i + R_ACTADR)
+    lce = act[w, adr + 1]
+    mtc[w, 0, k] = law.mtc_active_state(p, i, act[w, adr], lce)
+    mtc[w, 1, k] = lce
+    mtc[w, 2, k] = law.mtc_se_force(p, i, mtc_length(lay, p, qpos, w, i, length[w, i]), lce)
+    if k == 0:
+        fx, fy, rate = ball(lay, qpos, qvel, act, w)
+        fh, x_h = heel(lay, qpos, qvel, w)
+        grf[w, 0] = fx
+        grf[w, 1] = fy + fh

@@ -195,7 +195,7 @@ class WarpBatch:
             w_step = wp.full(n, -1, dtype=wp.int32)
             w_hist = wp.zeros((n, 2, nq + nv + na), dtype=float)
             w_grf = wp.array(fgrf, dtype=float, ndim=3) if record_grf else wp.zeros((1, 1, 2), dtype=float)
-            sample = wp.zeros(1, dtype=int)
+            sample = wp.zeros(n, dtype=int)
             k_min = next(k for k in range(n_max + 2) if k * dt > MIN_CONTACT)   # in float64, as the CPU runs
 
             def track():
@@ -206,7 +206,7 @@ class WarpBatch:
             def one_step():
                 wp.launch(wcb.control_kernel, dim=(n, m.nu), inputs=[ctrl, sample], outputs=[dw.ctrl])
                 mjw.step(mw, dw)
-                wp.launch(wcb.next_sample_kernel, dim=1, inputs=[sample])
+                wp.launch(wcb.next_sample_kernel, dim=n, inputs=[sample])
                 track()
             track()
             _advance(one_step, n_max, w_status)
