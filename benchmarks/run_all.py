@@ -319,6 +319,29 @@ def myosuite_converted(quick):
     return out
 
 
+def warp_engine(quick):
+    """The long jump on MuJoCo Warp (issue 33): on Warp's CPU device (correctness: distance against CPU MuJoCo on the
+    same sets) and on every CUDA device present (speed), plus CMA-ES on each device; None without MuJoCo Warp."""
+    from leglab.jumpers.longjump import warp_batch
+    if not warp_batch.available():
+        return None
+    import warp as wp
+    from warp_engine import warp_figures
+    wp.config.log_level = wp.LOG_WARNING
+    jumper = longjump.LongJumper()
+    out = {}
+    n = 300 if quick else 1500
+    for device in ["cpu"] + [d.alias for d in wp.get_cuda_devices()]:
+        cuda = wp.get_device(device).is_cuda
+        out[device] = warp_figures(jumper, device, [1024, 8192] if cuda else [64], agreement=True)
+        t0 = time.perf_counter()
+        res = longjump_opt.optimize(method="cma", budget=n, progress=False, executor="rollout",
+                                    engine=warp_batch.WarpBatch(jumper, device=device))
+        out[device][f"cma_{n}_evals"] = dict(wall_s=time.perf_counter() - t0, distance_m=res.value,
+                                             distances_m=res.distances, onsets=res.best)
+    return out
+
+
 def table(res) -> str:
     """leglab against each anchor, side by side: (what, leglab, anchor, ratio anchor / leglab)."""
     s, r = res["us_per_step_rk4"], res["ratios"]
@@ -330,6 +353,12 @@ def table(res) -> str:
              res["opensim_4.6_squat_0.3s"].get("acc0.001", {}).get("wall_ms", float("nan"))),
             ("long jump, lean MuJoCo (ms)", res["jumps"]["longjump_lean_dt0.2ms"]["wall_ms"], "planar twin",
              res["long_jump_engines"]["planar_one_jump"]["wall_ms"])]
+    twin = res["long_jump_engines"]["planar_400_random_jumps_2_threads"]["jumps_per_s"]
+    for device, fig in (res.get("warp_engine") or {}).items():
+        for key, v in fig.items():
+            if key.endswith("_worlds"):
+                rows.append((f"long jumps/s, Warp {device}, {key.split('_')[0]} worlds", v["jumps_per_s"],
+                             "planar twin, 2 threads", twin))
     for name, v in (res.get("myosuite_converted") or {}).items():
         rows.append((f"MyoSuite {name} step, converted (us)", v["converted"], "its MuJoCo <muscle>s", v["mujoco"]))
     lines = [f"{'what':42s} {'leglab':>10s}  {'anchor':30s} {'anchor':>10s} {'ratio':>7s}"]
@@ -365,7 +394,8 @@ def main():
               ("long_jump_optimisation", "long-jump optimisation", optimisation, args.quick),
               ("spring_mass_sweeps", "spring-mass sweeps", sweeps, args.quick),
               ("dask_localcluster", "Dask LocalCluster", dask_speedup),
-              ("myosuite_converted", "MyoSuite models converted", myosuite_converted, args.quick)]
+              ("myosuite_converted", "MyoSuite models converted", myosuite_converted, args.quick),
+              ("warp_engine", "MuJoCo Warp engine", warp_engine, args.quick)]
     ode = None
     for k, (key, name, fn, *a) in enumerate(stages, start=1):
         if key == "jumps":

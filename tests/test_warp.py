@@ -457,25 +457,41 @@ def _episode(env_step, actions):
     raise AssertionError("the episode did not end")
 
 
+def _task_actions(domain, n_max):
+    """(the single task's options, its reference stimulation per 1 ms control step): the long jump's stored optimum
+    (preactivation as the task option, GAS switching on), the squat jump's VSB reference (STIM0, then 1 from each
+    onset)."""
+    if domain == "longjump":
+        opt = stored_optimum()
+        stim = [[1.0 if opt[m] < 0 else float(0.001 * (k + 1) > opt[m]) for m in MUSCLES] for k in range(n_max)]
+        return {"preactivation": {m: -o for m, o in opt.items() if o < 0}}, np.array(stim)
+    from leglab.jumpers import squatjump as sj
+    jumper, onsets = sj.reference("casius2013")
+    stim = [[1.0 if 0.001 * (k + 1) > onsets[m] else jumper.stim0[m] for m in MUSCLES] for k in range(n_max)]
+    return {"reference": "casius2013"}, np.array(stim)
+
+
 @pytest.mark.slow
-def test_the_vector_task_steps_each_world_as_the_single_task():
-    """Three worlds in one call: world 0 with the stored optimum's stimulation, world 1 with random stimulations,
-    world 2 with constant 0.5 (no partner).  Worlds 0 and 1 against ``leglab/LongJump-v0`` on the CPU with the same
-    actions: the same spaces, every observation element within 1e-3 of its largest value over the episode (measured
-    5e-4, joint velocities), the reward within 1 mm, termination at the same step; the ended worlds restart on the next
-    step (Gymnasium's next-step autoreset) with the reset observation and reward 0."""
+@pytest.mark.parametrize("domain, gym_id, cls, least", [
+    ("longjump", "leglab/LongJump-v0", "LongJumpVectorEnv", 1.0),
+    ("squatjump", "leglab/SquatJump-v0", "SquatJumpVectorEnv", 0.1)])
+def test_the_vector_task_steps_each_world_as_the_single_task(domain, gym_id, cls, least):
+    """Three worlds in one call: world 0 with the task's reference stimulation, world 1 with random stimulations,
+    world 2 with constant 0.5 (no partner).  Worlds 0 and 1 against the single task (``leglab/LongJump-v0``,
+    ``leglab/SquatJump-v0``) on the CPU with the same actions: the same spaces, every observation element within 1e-3
+    of its largest value over the episode (measured 5e-4 in the long jump, joint velocities), the reward within 1 mm,
+    termination at the same step; the ended worlds restart on the next step (Gymnasium's next-step autoreset) with
+    the reset observation and reward 0."""
     import gymnasium
 
     import leglab.tasks.gym  # noqa: F401  (registers the ids)
-    from leglab.tasks.warp_vector import LongJumpVectorEnv
-    opt = stored_optimum()
-    pre = {m: -o for m, o in opt.items() if o < 0}
+    from leglab.tasks import warp_vector
     rng = np.random.default_rng(8)
-    n_max = 400
-    stim = np.array([[1.0 if opt[m] < 0 else float(0.001 * (k + 1) > opt[m]) for m in MUSCLES] for k in range(n_max)])
+    n_max = 600
+    options, stim = _task_actions(domain, n_max)
     rand = np.clip(stim + rng.uniform(-0.4, 0.2, stim.shape), 0.0, 1.0)
-    vec = LongJumpVectorEnv(3, device="cpu", preactivation=pre)
-    single = gymnasium.make("leglab/LongJump-v0", task_kwargs={"preactivation": pre})
+    vec = getattr(warp_vector, cls)(3, device="cpu", **options)
+    single = gymnasium.make(gym_id, task_kwargs=options)
     assert vec.single_action_space == single.action_space
     assert vec.single_observation_space == single.observation_space
     reset_obs, _ = vec.reset()
@@ -491,7 +507,7 @@ def test_the_vector_task_steps_each_world_as_the_single_task():
         single.reset()
         series, rewards, end, terminated = _episode(single.step, actions)
         assert terminated and ends[w] == end and rows[end][2][w]
-        assert abs(rows[end][1][w] - rewards[end]) < 1e-3 and rewards[end] > 1.0
+        assert abs(rows[end][1][w] - rewards[end]) < 1e-3 and rewards[end] > least
         assert all(rows[k][1][w] == 0.0 for k in range(end))
         for key in series[0]:
             ref = np.array([s[key] for s in series])
@@ -525,7 +541,20 @@ def test_make_vec_gives_warp_worlds_that_truncate_as_the_single_task():
     assert tr1 and tr.all()
     _, r, te, tr, _ = vec.step(np.stack([a, a]))
     assert not tr.any() and not te.any()
-    with pytest.raises(ValueError, match=r"squatjump/max_height has no MuJoCo Warp vector environment"):
+    with pytest.raises(ValueError, match=r"squatjump/max_jump has no MuJoCo Warp vector environment"):
         from leglab.tasks.warp_vector import make_vector_env
-        make_vector_env(1, "squatjump", "max_height")
+        make_vector_env(1, "squatjump", "max_jump")
     vec.close()
+
+
+@pytest.mark.slow
+def test_the_wobbling_jumper_and_the_heel_pad_jump_as_in_cpu_mujoco():
+    """The kernels of the other layouts' laws: the jumper with wobbling masses (the soft-tissue couplings, ch. II
+    Eqs. 6, 9) at its stored optimum, and the heel pad instead of the fixation: within 1 mm of CPU MuJoCo."""
+    for jumper in (LongJumper(wobbling=True), LongJumper(heel={"mode": "pad"})):
+        rows = np.array([[stored_optimum(jumper.wobbling)[m] for m in MUSCLES]])
+        warp_out = warp_batch.WarpBatch(jumper, device="cpu").outcomes(rows)[0]
+        cpu = MujocoBatch(jumper).outcomes(rows, 1)[0]
+        assert warp_out.status == cpu.status == TOOK_OFF
+        assert abs(warp_out.distance - cpu.distance) < 1e-3, (jumper, warp_out, cpu)
+        assert abs(warp_out.contact_time - cpu.contact_time) < jumper.timestep

@@ -273,33 +273,22 @@ def _diverged(lay: wp.array(dtype=float), p: wp.array2d(dtype=float), qpos: wp.a
     return False
 
 
-@wp.kernel
-def track_kernel(lay: wp.array(dtype=float), p: wp.array2d(dtype=float), qpos: wp.array2d(dtype=float),
-                 qvel: wp.array2d(dtype=float), act: wp.array2d(dtype=float), sample: wp.array(dtype=int),
-                 k_min: int, n_max: int, record: int, status: wp.array(dtype=wp.int32),
-                 step: wp.array(dtype=wp.int32), hist: wp.array3d(dtype=float), grf: wp.array3d(dtype=float)):
-    """The take-off rule of leglab.physics.takeoff at sample j = ``sample[w]`` of each running world: take-off at the
-    first sample from ``k_min`` on (the first past MIN_CONTACT, found in float64 by the host) with F_Y <= 0; else keep
-    the state as the last of two (qpos, qvel, act), the crossing's input."""
-    w = wp.tid()
-    j = sample[w]
-    if status[w] != RUNNING:
-        return
-    if _diverged(lay, p, qpos, qvel, act, w):
-        status[w] = DIVERGED
-        return
+@wp.func
+def task_grf(lay: wp.array(dtype=float), qpos: wp.array2d(dtype=float), qvel: wp.array2d(dtype=float),
+             act: wp.array2d(dtype=float), qfrc_constraint: wp.array2d(dtype=float), toe_dofs: wp.vec2i, w: int):
+    """(F_X, F_Y) on the body: the squat jumper's toe constraint forces where ``toe_dofs`` (x, z) are given (of the
+    forward pass just run; SquatJumpRun.grf), else the long jumper's ball and heel pad (leglab.sim.passive)."""
+    if toe_dofs[1] >= 0:
+        return qfrc_constraint[w, toe_dofs[0]], qfrc_constraint[w, toe_dofs[1]]
     fx, fy, rate = ball(lay, qpos, qvel, act, w)
     fh, x_h = heel(lay, qpos, qvel, w)
-    if record != 0:
-        grf[w, j, 0] = fx
-        grf[w, j, 1] = fy + fh
-    if j >= k_min and fy + fh <= 0.0:
-        status[w] = TOOK_OFF
-        step[w] = j
-        return
-    if j == n_max:
-        status[w] = NO_TAKEOFF
-        return
+    return fx, fy + fh
+
+
+@wp.func
+def keep(qpos: wp.array2d(dtype=float), qvel: wp.array2d(dtype=float), act: wp.array2d(dtype=float), w: int,
+         hist: wp.array3d(dtype=float)):
+    """World w's state (qpos, qvel, act) as the last of its two kept samples; the last becomes the one before."""
     nq = qpos.shape[1]
     nv = qvel.shape[1]
     for k in range(hist.shape[2]):
@@ -310,6 +299,41 @@ def track_kernel(lay: wp.array(dtype=float), p: wp.array2d(dtype=float), qpos: w
         hist[w, 1, nq + k] = qvel[w, k]
     for k in range(act.shape[1]):
         hist[w, 1, nq + nv + k] = act[w, k]
+
+
+@wp.kernel
+def track_kernel(lay: wp.array(dtype=float), p: wp.array2d(dtype=float), qpos: wp.array2d(dtype=float),
+                 qvel: wp.array2d(dtype=float), act: wp.array2d(dtype=float), qfrc_constraint: wp.array2d(dtype=float),
+                 sample: wp.array(dtype=int), k_min: int, n_max: int, record: int, toe_dofs: wp.vec2i, toe_eq: int,
+                 status: wp.array(dtype=wp.int32), step: wp.array(dtype=wp.int32), hist: wp.array3d(dtype=float),
+                 grf: wp.array3d(dtype=float), eq_active: wp.array2d(dtype=bool)):
+    """The take-off rule of leglab.physics.takeoff at sample j = ``sample[w]`` of each running world: take-off at the
+    first sample from ``k_min`` on (the first past MIN_CONTACT, found in float64 by the host) with F_Y <= 0; else keep
+    the state as the last of two (qpos, qvel, act), the crossing's input.  F_Y: the long jumper's ball and heel pad,
+    or with ``toe_dofs`` (x, z) >= 0 the squat jumper's toe constraint force (of the forward pass just run), whose
+    equality ``toe_eq`` is released at take-off (``SquatJumpRun.on_takeoff``)."""
+    w = wp.tid()
+    j = sample[w]
+    if status[w] != RUNNING:
+        return
+    if _diverged(lay, p, qpos, qvel, act, w):
+        status[w] = DIVERGED
+        return
+    fx, f_y = task_grf(lay, qpos, qvel, act, qfrc_constraint, toe_dofs, w)
+    if record != 0:
+        grf[w, j, 0] = fx
+        grf[w, j, 1] = f_y
+    if j >= k_min and f_y <= 0.0:
+        status[w] = TOOK_OFF
+        step[w] = j
+        if toe_eq >= 0:
+            eq_active[w, toe_eq] = False
+        return
+    if j == n_max:
+        status[w] = NO_TAKEOFF
+        return
+    keep(qpos, qvel, act, w, hist)
+
 
 
 @wp.kernel
@@ -332,11 +356,14 @@ def reset_kernel(mask: wp.array(dtype=wp.int32), qpos0: wp.array(dtype=float), q
                  act0: wp.array(dtype=float), qpos: wp.array2d(dtype=float), qvel: wp.array2d(dtype=float),
                  act: wp.array2d(dtype=float), qacc_warmstart: wp.array2d(dtype=float), time: wp.array(dtype=float),
                  sample: wp.array(dtype=int), status: wp.array(dtype=wp.int32), step: wp.array(dtype=wp.int32),
-                 hist: wp.array3d(dtype=float)):
-    """The worlds with ``mask[w]`` back to the touch-down state (a fresh run: no warm start, sample 0, running)."""
+                 hist: wp.array3d(dtype=float), toe_eq: int, eq_active: wp.array2d(dtype=bool)):
+    """The worlds with ``mask[w]`` back to the start state (a fresh run: no warm start, sample 0, running, the toe's
+    equality ``toe_eq`` held again where there is one)."""
     w = wp.tid()
     if mask[w] == 0:
         return
+    if toe_eq >= 0:
+        eq_active[w, toe_eq] = True
     for k in range(qpos.shape[1]):
         qpos[w, k] = qpos0[k]
     for k in range(qvel.shape[1]):
@@ -356,9 +383,11 @@ def reset_kernel(mask: wp.array(dtype=wp.int32), qpos0: wp.array(dtype=float), q
 @wp.kernel
 def observe_kernel(lay: wp.array(dtype=float), p: wp.array2d(dtype=float), qpos: wp.array2d(dtype=float),
                    qvel: wp.array2d(dtype=float), act: wp.array2d(dtype=float), length: wp.array2d(dtype=float),
-                   muscles: wp.array(dtype=int), mtc: wp.array3d(dtype=float), grf: wp.array2d(dtype=float)):
+                   muscles: wp.array(dtype=int), qfrc_constraint: wp.array2d(dtype=float), toe_dofs: wp.vec2i,
+                   mtc: wp.array3d(dtype=float), grf: wp.array2d(dtype=float)):
     """Per world and muscle (order of ``muscles``): active state q, l_CE (m), F_SE (N) (VSB §5-§6; the rows of
-    leglab.sim.diagnostics.mtc_state the task observes), and the GRF (F_X, F_Y) (ball + heel pad)."""
+    leglab.sim.diagnostics.mtc_state the task observes), and the GRF (F_X, F_Y): ball + heel pad, or with ``toe_dofs``
+    the toe's constraint forces."""
     w, k = wp.tid()
     i = muscles[k]
     adr = _at(lay, _at(lay, H_ROWS) + ROW * i + R_ACTADR)
@@ -367,7 +396,6 @@ def observe_kernel(lay: wp.array(dtype=float), p: wp.array2d(dtype=float), qpos:
     mtc[w, 1, k] = lce
     mtc[w, 2, k] = law.mtc_se_force(p, i, mtc_length(lay, p, qpos, w, i, length[w, i]), lce)
     if k == 0:
-        fx, fy, rate = ball(lay, qpos, qvel, act, w)
-        fh, x_h = heel(lay, qpos, qvel, w)
+        fx, fy = task_grf(lay, qpos, qvel, act, qfrc_constraint, toe_dofs, w)
         grf[w, 0] = fx
-        grf[w, 1] = fy + fh
+        grf[w, 1] = fy

@@ -10,8 +10,8 @@ step (one frame per step).  The long jump's preactivation is a task option:
 ``gymnasium.make("leglab/LongJump-v0", task_kwargs={"preactivation": {"VAS": 0.9, ...}})`` (muscle -> N_PREACT;
 leglab's stored optimum: ``{m: -o for m, o in leglab.jumpers.longjump.stored_optimum().items() if o < 0}``).
 ``gymnasium.make_vec("leglab/LongJump-v0", num_envs=N, device="cpu")`` gives N long jumps on MuJoCo Warp worlds,
-stepped in one call (:class:`leglab.tasks.warp_vector.LongJumpVectorEnv`; the ``warp`` extra); ``vectorization_mode=
-"sync"`` gives N single tasks.
+stepped in one call (:mod:`leglab.tasks.warp_vector`, also ``leglab/SquatJump-v0``; the ``warp`` extra);
+``vectorization_mode="sync"`` gives N single tasks.
 """
 from __future__ import annotations
 
@@ -52,7 +52,8 @@ def make_env(domain, task, render_mode=None, render_kwargs=None, task_kwargs=Non
 
 
 #: ids with a batched MuJoCo Warp entry point (``gymnasium.make_vec``; :mod:`leglab.tasks.warp_vector`)
-VECTOR = {"leglab/LongJump-v0": "leglab.tasks.warp_vector:make_vector_env"}
+VECTOR = {"leglab/LongJump-v0": "leglab.tasks.warp_vector:make_vector_env",
+          "leglab/SquatJump-v0": "leglab.tasks.warp_vector:make_vector_env"}
 
 for _id, (_domain, _task) in IDS.items():
     if _id not in gymnasium.registry:

@@ -1,63 +1,49 @@
-"""The long-jump task on MuJoCo Warp worlds: a Gymnasium vector environment, N episodes stepped in one call.
+"""leglab's tasks on MuJoCo Warp worlds: Gymnasium vector environments, N episodes stepped in one call.
 
-``LongJumpVectorEnv(num_envs)`` is ``leglab/LongJump-v0`` (:mod:`leglab.tasks.gym`) N times: the same action space
-(six STIM in [0, 1], clipped), the same observation Dict (joint angles and velocities, COM position and velocity,
-active state, l_CE, F_SE, GRF), the same reward (the jump distance, ch. IV Eq. A10 from the ball, at the step in which
-take-off happens, 0 before), termination at take-off and truncation at the time limit.  Episodes reset on the step
-after they end (Gymnasium's ``NEXT_STEP`` autoreset: that step returns the new episode's first observation, reward 0).
+``LongJumpVectorEnv(num_envs)`` is ``leglab/LongJump-v0`` (:mod:`leglab.tasks.gym`) N times, ``SquatJumpVectorEnv``
+``leglab/SquatJump-v0``: the same action space (six STIM in [0, 1], clipped), the same observation Dict (joint angles
+and velocities, COM position and velocity, active state, l_CE, F_SE, GRF), the same reward (the jump distance, ch. IV
+Eq. A10 from the ball, or the apex height, VSB §8, at the step in which take-off happens, 0 before), termination at
+take-off and truncation at the time limit.  Episodes reset on the step after they end (Gymnasium's ``NEXT_STEP``
+autoreset: that step returns the new episode's first observation, reward 0).
 
-Each control step is one captured Warp graph: per physics step the take-off rule (:mod:`leglab.physics.takeoff`, in
-a kernel), MuJoCo Warp's step with leglab's callbacks, then a forward pass for the observations, as the single task's
-run settles.  Float32 (MuJoCo Warp); the take-off crossing and the distance are evaluated on the CPU in float64 from
-each world's last two states, as :class:`~leglab.jumpers.longjump.warp_batch.WarpBatch` does.  Needs the ``warp``
-extra; tested against the single task on Warp's CPU device (tests/test_warp.py).
+Each control step is one captured Warp graph: per physics step MuJoCo Warp's forward pass, the take-off rule
+(:mod:`leglab.physics.takeoff`, in a kernel; the squat jumper's toe is released there, ``SquatJumpRun.on_takeoff``),
+the RK4 stages with leglab's callbacks; then a forward pass for the observations, as the single task's run settles.
+Float32 (MuJoCo Warp); the take-off crossing and the reward are evaluated on the CPU in float64 from each world's last
+two states by the single task's run (``takeoff_sample``, :func:`leglab.physics.takeoff.crossing`).  Needs the
+``warp`` extra; tested against the single tasks on Warp's CPU device (tests/test_warp.py).
 """
 from __future__ import annotations
 
 import gymnasium
-import mujoco
 import numpy as np
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from leglab.jumpers.longjump.batch import ROLLOUT_STATE
-from leglab.jumpers.longjump.warp_batch import DIVERGED_CODE, TOOK_OFF_CODE, WarpBatch, _device
+from leglab.jumpers.longjump.warp_batch import DIVERGED_CODE, TOOK_OFF_CODE, _device, _require
+from leglab.physics import takeoff as to
 from leglab.physics.params import MUSCLES
-from leglab.physics.takeoff import MIN_CONTACT
-from leglab.sim.engine import hill_callbacks
+from leglab.sim import engine
 from leglab.util.errors import SimulationDiverged
 from leglab.util.validate import number
 
 
-class LongJumpVectorEnv(VectorEnv):
-    """``num_envs`` long-jump episodes on MuJoCo Warp worlds (see the module docstring).
-
-    Args:
-        num_envs: worlds, >= 1.
-        device: Warp device (``"cpu"``, ``"cuda:0"``); None for Warp's default.
-        preactivation: muscle -> N_PREACT at touch-down, as the single task's ``task_kwargs``.
-        wobbling: the jumper with wobbling masses.
-        control_timestep: s each action is held (a multiple of the 0.2 ms physics step).
-        time_limit: s of an episode before it is truncated.
-    """
+class _WarpVectorEnv(VectorEnv):
+    """The shared machinery; a domain sets :attr:`DOMAIN`, :attr:`TASK`, :meth:`_make_run` and :meth:`_objective`."""
 
     metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP}
+    DOMAIN = TASK = ""
 
-    def __init__(self, num_envs: int, device: str | None = None, preactivation: dict | None = None,
-                 wobbling: bool = False, control_timestep: float | None = None, time_limit: float | None = None):
+    def __init__(self, num_envs: int, device: str | None = None, **task_kwargs):
         from shimmy.utils.dm_env import dm_spec2gym_space
 
         from leglab import tasks
-        from leglab.tasks import longjump as domain
+        _require()
         self.num_envs = int(number("num_envs", num_envs, 1, 1 << 24, integer=True))
         self.device = None if device is None else _device(device)
-        kwargs = dict(preactivation=preactivation, wobbling=wobbling)
-        if control_timestep is not None:
-            kwargs["control_timestep"] = control_timestep
-        if time_limit is not None:
-            kwargs["time_limit"] = time_limit
-        self._single = tasks.load("longjump", "max_distance", task_kwargs=kwargs)   # its specs, episode and rules
-        env = self._single
+        kwargs = {k: v for k, v in task_kwargs.items() if v is not None}
+        self._single = env = tasks.load(self.DOMAIN, self.TASK, task_kwargs=kwargs)   # its specs, start and rules
         self.single_action_space = dm_spec2gym_space(env.action_spec())
         self.single_observation_space = dm_spec2gym_space(env.observation_spec())
         self.action_space = batch_space(self.single_action_space, self.num_envs)
@@ -66,30 +52,42 @@ class LongJumpVectorEnv(VectorEnv):
         task, physics = env.task, env.physics
         self._n_sub = int(round(env.control_timestep() / physics.timestep()))
         self._step_limit = env._step_limit   # dm_control's own: time_limit / control_timestep
-        self._batch = WarpBatch(task._jumper, device=self.device)
-        run = self._run = self._batch.run()   # the plain scene (the task's adds display only): Warp's model
-        run.set_onsets(task._onsets)          # the task's touch-down state: its preactivation
+        run = self._run = task.RUN(task._jumper, task._onsets)   # the plain scene: the task's adds display only
+        if run.model.opt.timestep != physics.timestep():
+            raise ValueError(f"the task's physics step {physics.timestep()} s is not its run's "
+                             f"{run.model.opt.timestep} s")
         run.reset()
         m = run.model
         self._muscles = np.array([m.actuator(n).id for n in MUSCLES])
-        self._joints_q = np.array([m.jnt_qposadr[m.joint(n).id] for n in domain.lj.JOINTS])
-        self._joints_v = np.array([m.jnt_dofadr[m.joint(n).id] for n in domain.lj.JOINTS])
+        self._joints_q = np.array([m.jnt_qposadr[m.joint(n).id] for n in task.JOINTS])
+        self._joints_v = np.array([m.jnt_dofadr[m.joint(n).id] for n in task.JOINTS])
+        self._toe = self._toe_constraint(m)
         self._state0 = (run.data.qpos.copy(), run.data.qvel.copy(), run.data.act.copy())
-        self._k_min = next(k for k in range(1 << 20) if k * m.opt.timestep > MIN_CONTACT)
+        self._k_min = next(k for k in range(1 << 20) if k * m.opt.timestep > run.MIN_CONTACT)
         self._build()
         self._ended = np.ones(self.num_envs, bool)
         self._steps = np.zeros(self.num_envs, int)
         self._rewarded = np.zeros(self.num_envs, bool)
         self._graph = None
 
+    def _toe_constraint(self, m) -> tuple:
+        """((dof x, dof z), equality) of a toe whose constraint force is the GRF; (-1, -1), -1 where there is none."""
+        return (-1, -1), -1
+
+    def _objective(self, takeoff: tuple) -> float | None:  # pragma: no cover - domains override
+        raise NotImplementedError
+
     # -- device arrays ------------------------------------------------------------------------------------
     def _build(self) -> None:
         import mujoco_warp as mjw
         import warp as wp
+
+        from leglab.sim import warp_callbacks
         m, n = self._run.model, self.num_envs
         with wp.ScopedDevice(self.device):
-            self._mw, self._cb = self._batch._warp_model()
-            self._dw = mjw.put_data(m, self._run.data, nworld=n, njmax=2 * m.njnt)
+            self._mw = mjw.put_model(m)
+            self._cb = warp_callbacks.install(m, self._mw)
+            self._dw = mjw.put_data(m, self._run.data, nworld=n, njmax=2 * m.njnt + 2 * m.neq)
             size = m.nq + m.nv + m.na
             self._w = dict(sample=wp.zeros(n, dtype=int), status=wp.zeros(n, dtype=wp.int32),
                            step=wp.full(n, -1, dtype=wp.int32), hist=wp.zeros((n, 2, size), dtype=float),
@@ -98,7 +96,8 @@ class LongJumpVectorEnv(VectorEnv):
                            muscles=wp.array(self._muscles.astype(np.int32), dtype=int),
                            q0=wp.array(self._state0[0].astype(np.float32), dtype=float),
                            v0=wp.array(self._state0[1].astype(np.float32), dtype=float),
-                           a0=wp.array(self._state0[2].astype(np.float32), dtype=float))
+                           a0=wp.array(self._state0[2].astype(np.float32), dtype=float),
+                           toe=wp.vec2i(*self._toe[0]))
 
     def _launch_reset(self) -> None:
         import warp as wp
@@ -108,7 +107,7 @@ class LongJumpVectorEnv(VectorEnv):
         wp.launch(wcb.reset_kernel, dim=self.num_envs,
                   inputs=[w["mask"], w["q0"], w["v0"], w["a0"]],
                   outputs=[d.qpos, d.qvel, d.act, d.qacc_warmstart, d.time, w["sample"], w["status"], w["step"],
-                           w["hist"]])
+                           w["hist"], self._toe[1], d.eq_active])
 
     def _observe_device(self) -> None:
         import mujoco_warp as mjw
@@ -119,22 +118,25 @@ class LongJumpVectorEnv(VectorEnv):
         mjw.forward(self._mw, d)
         mjw.subtree_vel(self._mw, d)
         wp.launch(wcb.observe_kernel, dim=(self.num_envs, len(self._muscles)),
-                  inputs=[self._cb.numeric, self._cb.user, d.qpos, d.qvel, d.act, d.actuator_length, w["muscles"]],
-                  outputs=[w["mtc"], w["grf"]])
+                  inputs=[self._cb.numeric, self._cb.user, d.qpos, d.qvel, d.act, d.actuator_length, w["muscles"],
+                          d.qfrc_constraint, w["toe"]], outputs=[w["mtc"], w["grf"]])
 
     def _control_step(self) -> None:
-        """One control step: per physics step the take-off rule at the current sample, then the step; then the
-        observations' forward pass (what the single task's run does between two actions)."""
+        """One control step: per physics step the forward pass, the take-off rule at the current sample, the RK4
+        stages (``mujoco_warp.step`` is forward + RK4); then the observations' forward pass (what the single task's
+        run does between two actions)."""
         import mujoco_warp as mjw
         import warp as wp
 
         from leglab.sim import warp_callbacks as wcb
         d, w, cb = self._dw, self._w, self._cb
         for _ in range(self._n_sub):
+            mjw.forward(self._mw, d)
             wp.launch(wcb.track_kernel, dim=self.num_envs,
-                      inputs=[cb.numeric, cb.user, d.qpos, d.qvel, d.act, w["sample"], self._k_min, 1 << 30, 0],
-                      outputs=[w["status"], w["step"], w["hist"], w["grf_rec"]])
-            mjw.step(self._mw, d)
+                      inputs=[cb.numeric, cb.user, d.qpos, d.qvel, d.act, d.qfrc_constraint, w["sample"], self._k_min,
+                              1 << 30, 0, w["toe"], self._toe[1]],
+                      outputs=[w["status"], w["step"], w["hist"], w["grf_rec"], d.eq_active])
+            mjw.rungekutta4(self._mw, d)
             wp.launch(wcb.next_sample_kernel, dim=self.num_envs, inputs=[w["sample"]])
         self._observe_device()
 
@@ -151,7 +153,7 @@ class LongJumpVectorEnv(VectorEnv):
 
     # -- the Gymnasium interface ----------------------------------------------------------------------------
     def reset(self, *, seed=None, options=None):
-        """Every world back to the touch-down state; (observations, {})."""
+        """Every world back to the start state; (observations, {})."""
         import warp as wp
         super().reset(seed=seed)
         with wp.ScopedDevice(self.device):
@@ -210,52 +212,114 @@ class LongJumpVectorEnv(VectorEnv):
                 terminated[w] = True
                 if not self._rewarded[w]:
                     self._rewarded[w] = True
-                    d = self._run.distance_of(self._crossing(hist[w], int(step[w])))
-                    rewards[w] = 0.0 if d is None else float(d)
+                    value = self._objective(self._crossing(hist[w], int(step[w])))
+                    rewards[w] = 0.0 if value is None else float(value)
         truncated = ~restart & (self._steps >= self._step_limit)   # dm_control: the time limit before termination
         terminated &= ~truncated
         self._ended = terminated | truncated
         return obs, rewards, terminated, truncated, {}
 
     def _crossing(self, pair: np.ndarray, k: int) -> tuple:
-        """Take-off values from a world's last two states (samples k - 2, k - 1), in float64 on the CPU."""
-        m = self._run.model
+        """Take-off values from a world's last two states (samples k - 2, k - 1), in float64 on the CPU: the run's
+        forward pass and :meth:`takeoff_sample` on each, then :func:`leglab.physics.takeoff.crossing`."""
+        run = self._run
+        m, d = run.model, run.data
         nq, nv = m.nq, m.nv
-        d = mujoco.MjData(m)
-        states = np.empty((2, mujoco.mj_stateSize(m, ROLLOUT_STATE)))
-        for r in range(2):
-            d.time = (k - 2 + r) * m.opt.timestep
-            d.qpos[:], d.qvel[:], d.act[:] = pair[r, :nq], pair[r, nq:nq + nv], pair[r, nq + nv:]
-            mujoco.mj_getState(m, d, states[r], ROLLOUT_STATE)
-        with hill_callbacks("native"):   # F_Y, COM and its velocity depend on the state only, not on the controls
-            return self._run.crossing_from_states(states, k, np.zeros((k + 1, m.nu)), ROLLOUT_STATE)
+        if k < 2:
+            raise RuntimeError(f"take-off at sample {k}: fewer than two samples before it")
+        fys, samples = [], []
+        with engine.hill_callbacks("native"):   # F_Y, COM and its velocity follow from the state, not the controls
+            for r, j in enumerate((k - 2, k - 1)):
+                d.qpos[:], d.qvel[:], d.act[:] = pair[r, :nq], pair[r, nq:nq + nv], pair[r, nq + nv:]
+                if self._toe[1] >= 0:
+                    d.eq_active[self._toe[1]] = 1   # held until take-off
+                engine.forward_at(m, d, j * m.opt.timestep, np.zeros(m.nu))
+                fy, values = run.takeoff_sample(j * m.opt.timestep)
+                fys.append(fy)
+                samples.append(values)
+        return to.crossing(fys[0], fys[1], samples[0], samples[1])
 
     def close_extras(self, **kwargs) -> None:
         self._single.close()
 
 
+class LongJumpVectorEnv(_WarpVectorEnv):
+    """``num_envs`` long-jump episodes on MuJoCo Warp worlds (see the module docstring).
+
+    Args:
+        num_envs: worlds, >= 1.
+        device: Warp device (``"cpu"``, ``"cuda:0"``); None for Warp's default.
+        preactivation: muscle -> N_PREACT at touch-down, as the single task's ``task_kwargs``.
+        wobbling: the jumper with wobbling masses.
+        control_timestep: s each action is held (a multiple of the 0.2 ms physics step).
+        time_limit: s of an episode before it is truncated.
+    """
+
+    DOMAIN, TASK = "longjump", "max_distance"
+
+    def __init__(self, num_envs: int, device: str | None = None, preactivation: dict | None = None,
+                 wobbling: bool = False, control_timestep: float | None = None, time_limit: float | None = None):
+        super().__init__(num_envs, device, preactivation=preactivation, wobbling=wobbling,
+                         control_timestep=control_timestep, time_limit=time_limit)
+
+    def _objective(self, takeoff):
+        return self._run.distance_of(takeoff)
+
+
+class SquatJumpVectorEnv(_WarpVectorEnv):
+    """``num_envs`` squat-jump episodes on MuJoCo Warp worlds (see the module docstring); the toe's equality is
+    held per world until its take-off.
+
+    Args:
+        num_envs: worlds, >= 1.
+        device: Warp device; None for Warp's default.
+        reference: the VSB reference jumper (``"casius2013"``, ``"wong2016"``), as the single task's.
+        control_timestep: s each action is held (a multiple of the 0.5 ms physics step).
+        time_limit: s of an episode before it is truncated.
+    """
+
+    DOMAIN, TASK = "squatjump", "max_height"
+
+    def __init__(self, num_envs: int, device: str | None = None, reference: str = "casius2013",
+                 control_timestep: float | None = None, time_limit: float | None = None):
+        super().__init__(num_envs, device, reference=reference, control_timestep=control_timestep,
+                         time_limit=time_limit)
+
+    def _toe_constraint(self, m):
+        return (int(self._run.dof_x), int(self._run.dof_z)), int(self._run.eq_toe)
+
+    def _objective(self, takeoff):
+        return self._run.apex_of(takeoff)
+
+
+VECTOR_ENVS = {("longjump", "max_distance"): LongJumpVectorEnv, ("squatjump", "max_height"): SquatJumpVectorEnv}
+
+
 def make_vector_env(num_envs: int = 1, domain: str = "longjump", task: str = "max_distance",
                     task_kwargs: dict | None = None, device: str | None = None,
-                    max_episode_steps: int | None = None) -> LongJumpVectorEnv:
-    """The vector entry point of ``leglab/LongJump-v0``: ``gymnasium.make_vec("leglab/LongJump-v0", num_envs=N,
-    device="cpu", task_kwargs={"preactivation": ...})`` (Gymnasium's default mode for the id; ``vectorization_mode=
+                    max_episode_steps: int | None = None) -> _WarpVectorEnv:
+    """The vector entry point of ``leglab/LongJump-v0`` and ``leglab/SquatJump-v0``: ``gymnasium.make_vec(id,
+    num_envs=N, device="cpu", task_kwargs={...})`` (Gymnasium's default mode for these ids; ``vectorization_mode=
     "sync"`` steps N single tasks on the CPU instead).  ``max_episode_steps`` truncates as the single id's TimeLimit."""
-    from leglab.jumpers.longjump import warp_batch
-    if (domain, task) != ("longjump", "max_distance"):
-        raise ValueError(f"{domain}/{task} has no MuJoCo Warp vector environment (the long jump's max_distance has); "
-                         "use vectorization_mode=\"sync\"")
-    if not warp_batch.available():
-        raise ImportError(f"the vector environment runs on MuJoCo Warp: {warp_batch.INSTALL}; or use "
-                          "vectorization_mode=\"sync\" (N single tasks on the CPU)")
+    cls = VECTOR_ENVS.get((domain, task))
+    if cls is None:
+        raise ValueError(f"{domain}/{task} has no MuJoCo Warp vector environment; expected one of "
+                         f"{['/'.join(k) for k in VECTOR_ENVS]}, or vectorization_mode=\"sync\"")
+    try:
+        _require()
+    except ImportError as exc:
+        raise ImportError(f"{exc}; or use vectorization_mode=\"sync\" (N single tasks on the CPU)") from None
     kwargs = dict(task_kwargs or {})
-    allowed = {"preactivation", "wobbling", "control_timestep", "time_limit"}
+    import inspect
+    allowed = set(inspect.signature(cls.__init__).parameters) - {"self", "num_envs", "device"}
     if set(kwargs) - allowed:
-        raise ValueError(f"task_kwargs {sorted(set(kwargs) - allowed)} are not accepted; allowed {sorted(allowed)}")
-    env = LongJumpVectorEnv(num_envs, device=device, **kwargs)
+        raise ValueError(f"task_kwargs {sorted(set(kwargs) - allowed)} are not accepted by {domain}/{task}; allowed "
+                         f"{sorted(allowed)}")
+    env = cls(num_envs, device=device, **kwargs)
     if max_episode_steps is not None:
         env._step_limit = min(env._step_limit, int(number("max_episode_steps", max_episode_steps, 1, None,
                                                           integer=True)))
     return env
 
 
-__all__ = ["LongJumpVectorEnv", "make_vector_env", "gymnasium"]
+__all__ = ["LongJumpVectorEnv", "SquatJumpVectorEnv", "make_vector_env", "VECTOR_ENVS", "gymnasium"]

@@ -200,8 +200,9 @@ class WarpBatch:
 
             def track():
                 wp.launch(wcb.track_kernel, dim=n,
-                          inputs=[cb.numeric, cb.user, dw.qpos, dw.qvel, dw.act, sample, k_min, n_max,
-                                  int(record_grf)], outputs=[w_status, w_step, w_hist, w_grf])
+                          inputs=[cb.numeric, cb.user, dw.qpos, dw.qvel, dw.act, dw.qfrc_constraint, sample, k_min,
+                                  n_max, int(record_grf), wp.vec2i(-1, -1), -1],
+                          outputs=[w_status, w_step, w_hist, w_grf, dw.eq_active])
 
             def one_step():
                 wp.launch(wcb.control_kernel, dim=(n, m.nu), inputs=[ctrl, sample], outputs=[dw.ctrl])
