@@ -353,12 +353,28 @@ def table(res) -> str:
              res["opensim_4.6_squat_0.3s"].get("acc0.001", {}).get("wall_ms", float("nan"))),
             ("long jump, lean MuJoCo (ms)", res["jumps"]["longjump_lean_dt0.2ms"]["wall_ms"], "planar twin",
              res["long_jump_engines"]["planar_one_jump"]["wall_ms"])]
-    twin = res["long_jump_engines"]["planar_400_random_jumps_2_threads"]["jumps_per_s"]
+    lj = res["long_jump_engines"]
+    twin = lj["planar_400_random_jumps_2_threads"]["jumps_per_s"]
+    rows.append(("long jumps/s, planar twin, 2 threads", twin, "MuJoCo rollout, 2 threads",
+                 lj["mujoco_rollout_64_random_jumps_2_threads"]["jumps_per_s"]))
+    rows.append(("long jump, MuJoCo native callbacks (ms)", lj["mujoco_native_callbacks_c_loop"]["wall_ms"],
+                 "same steps without callbacks", lj["mujoco_floor_no_callbacks"]["wall_ms"]))
+    opt = res["long_jump_optimisation"]
+    cma = next((k for k in opt if k.endswith("_planar_2_threads")), None)
+    if cma:
+        rows.append((f"CMA-ES {cma.split('_')[1]} on the twin, 2 threads (s)", opt[cma]["wall_s"],
+                     "on MuJoCo, rollout, 2 threads", opt[cma.replace("planar_2_threads", "rollout_2_threads")]["wall_s"]))
     for device, fig in (res.get("warp_engine") or {}).items():
         for key, v in fig.items():
             if key.endswith("_worlds"):
                 rows.append((f"long jumps/s, Warp {device}, {key.split('_')[0]} worlds", v["jumps_per_s"],
                              "planar twin, 2 threads", twin))
+                if "max_distance_difference_m" in v:
+                    rows.append((f"Warp {device} vs CPU MuJoCo, max |distance| (mm)",
+                                 v["max_distance_difference_m"] * 1e3, "limit", 1.0))
+            elif key.startswith("cma_"):
+                rows.append((f"CMA-ES {key.split('_')[1]} on Warp {device} (s)", v["wall_s"], "on the twin, 2 threads",
+                             opt[cma]["wall_s"] if cma else float("nan")))
     for name, v in (res.get("myosuite_converted") or {}).items():
         rows.append((f"MyoSuite {name} step, converted (us)", v["converted"], "its MuJoCo <muscle>s", v["mujoco"]))
     lines = [f"{'what':42s} {'leglab':>10s}  {'anchor':30s} {'anchor':>10s} {'ratio':>7s}"]
