@@ -182,7 +182,7 @@ def test_importing_leglab_changes_no_environment_variable():
 def test_tasks_choose_egl_only_where_dm_control_could_not_render():
     """dm_control fixes its GL backend at import: without a display and without MUJOCO_GL, leglab.tasks picks EGL
     (and EGL sets PYOPENGL_PLATFORM); with either given, importing it changes nothing."""
-    gym = ("leglab.tasks.gym",)  # Gymnasium's own import sets PYGAME_HIDE_SUPPORT_PROMPT
+    gym = ("leglab.tasks.gym", "leglab.tasks.warp_vector")  # Gymnasium's own import sets PYGAME_HIDE_SUPPORT_PROMPT
     changed = _changed_env(gym, HEADLESS)
     assert "MUJOCO_GL" in changed and set(changed) <= {"MUJOCO_GL", "PYOPENGL_PLATFORM"}
     assert _changed_env(gym, {**HEADLESS, "MUJOCO_GL": "egl", "PYOPENGL_PLATFORM": "egl"}) == []
