@@ -16,7 +16,7 @@ from leglab.physics import contact, params
 from leglab.physics import muscle as mus
 from leglab.physics.grf import grf_peaks
 from leglab.physics.longjumper import LongJumper
-from leglab.results import DIVERGED, INFEASIBLE, TOOK_OFF
+from leglab.results import DIVERGED, INFEASIBLE, NO_TAKEOFF, TOOK_OFF
 from leglab.sim import engine, passive
 from leglab.util.errors import InfeasibleTouchdown
 
@@ -191,6 +191,12 @@ def test_the_elastic_elements_activation_and_mtc_rate_agree_with_numba():
         _agree(y32[:, col], y64[:, col], label, scale, c)
 
 
+def test_the_world_status_codes_are_the_kernels():
+    from leglab.sim import warp_callbacks as wcb
+    assert (int(wcb.RUNNING), int(wcb.TOOK_OFF), int(wcb.NO_TAKEOFF), int(wcb.DIVERGED)) == (
+        warp_batch.RUNNING, warp_batch.TOOK_OFF_CODE, warp_batch.NO_TAKEOFF_CODE, warp_batch.DIVERGED_CODE)
+
+
 def test_the_contact_laws_agree_with_numba():
     """Ball contact (above ground, below, the floored pull), friction (mu < 0 unbounded, sticking, slipping both
     ways), heel pad (unloaded, compressing, releasing to the floor) and the wobbling-mass coupling."""
@@ -339,21 +345,35 @@ def _perturbed_peak(jumper, onsets, which, seed):
 
 @pytest.mark.slow
 def test_one_world_per_onset_set_bit_identical_run_to_run(batch, monkeypatch):
-    """Three of the sets alone, in another order, and two of them stepped by plain launches instead of the captured
-    graph's replays: each world's take-off sample, GRF and outcome are the bits it had in the batch of 102 (no world
-    sees another; Warp's CPU device is deterministic; the capture changes nothing)."""
+    """Three of the sets alone, in another order: each world's take-off sample, GRF and outcome are the bits it had in
+    the batch of 102 (no world sees another; Warp's CPU device is deterministic).  And the captured graph's replays
+    are the bits of launching every kernel, which a device that cannot capture falls back to with a warning (checked
+    over the first 30 ms: launches cost 24-41 ms per step here)."""
     jumper, rows, wb, r = batch
     pick = [5, 0, 17]
     alone = wb.rollout(rows[pick], grf=True)
-    monkeypatch.setattr(warp_batch, "CAPTURE", False)
-    plain = wb.rollout(rows[pick[:2]], grf=True)
-    for again, ks in ((alone, pick), (plain, pick[:2])):
-        for k, b in enumerate(ks):
-            assert again.step[k] == r.step[b]
-            assert np.array_equal(again.grf[k], r.grf[b], equal_nan=True)
-            assert again.outcomes[k] == r.outcomes[b]
+    for k, b in enumerate(pick):
+        assert alone.step[k] == r.step[b]
+        assert np.array_equal(alone.grf[k], r.grf[b], equal_nan=True)
+        assert alone.outcomes[k] == r.outcomes[b]
+    short = warp_batch.WarpBatch(LongJumper(t_max=0.03), device="cpu")
+    replayed = short.rollout(rows[pick[:2]], grf=True)
+
+    class NoCapture:
+        def __enter__(self):
+            raise RuntimeError("no memory pool")
+
+        def __exit__(self, *exc):
+            return False
+    monkeypatch.setattr(wp, "ScopedCapture", NoCapture)
+    with pytest.warns(RuntimeWarning, match=r"cannot capture the step on this device \(no memory pool\)"):
+        launched = short.rollout(rows[pick[:2]], grf=True)
+    assert replayed.status == launched.status == [NO_TAKEOFF, NO_TAKEOFF]
+    assert np.isfinite(replayed.grf[:, :150]).all()
+    assert np.array_equal(replayed.grf, launched.grf, equal_nan=True)
 
 
+@pytest.mark.slow
 def test_the_callbacks_belong_to_the_warp_model_alone():
     """Another MuJoCo Warp model (MuJoCo's own muscle) steps bit for bit as if leglab's were not there while leglab's
     model steps between its steps; its callbacks stay empty, and no CPU MuJoCo callback is installed."""

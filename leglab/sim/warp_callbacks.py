@@ -161,7 +161,7 @@ def passive_kernel(lay: wp.array(dtype=float), p: wp.array2d(dtype=float), act: 
         row = _at(lay, H_ROWS) + ROW * i
         if lay[row] == ROW_MTC:
             adr = _at(lay, row + R_ACTADR)
-            fse = -1.0
+            fse = float(-1.0)  # noqa: UP018  (Warp: a variable changed inside a dynamic loop is declared so)
             for k in range(3):
                 q = _at(lay, row + R_QPOS + k)
                 a2 = p[i, law.P_A2_0 + k]

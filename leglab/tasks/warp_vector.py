@@ -21,7 +21,7 @@ import numpy as np
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from leglab.jumpers.longjump.warp_batch import DIVERGED_CODE, TOOK_OFF_CODE, _device, _require
+from leglab.jumpers.longjump.warp_batch import DIVERGED_CODE, TOOK_OFF_CODE, _device, _require, capture
 from leglab.physics import takeoff as to
 from leglab.physics.params import MUSCLES
 from leglab.sim import engine
@@ -185,9 +185,9 @@ class _WarpVectorEnv(VectorEnv):
             self._dw.ctrl.assign(ctrl)
             if self._graph is None:
                 self._control_step()       # compiles and loads every module (a capture cannot), and steps
-                with wp.ScopedCapture() as cap:
-                    self._control_step()   # recorded, not run
-                self._graph = cap.graph
+                self._graph = capture(self._control_step) or False   # recorded, not run; False: cannot capture
+            elif self._graph is False:
+                self._control_step()
             else:
                 wp.capture_launch(self._graph)
             if restart.any():   # NEXT_STEP autoreset: their step is the reset (the action is ignored)

@@ -27,7 +27,7 @@ from leglab.util.validate import ArgumentError
 
 #: the command that installs what this engine needs
 INSTALL = 'pip install "leglab[warp]"  (mujoco-warp and warp-lang)'
-#: world status codes of the take-off kernel
+#: world status codes of the take-off kernel (leglab.sim.warp_callbacks.RUNNING ...; tests/test_warp.py checks them)
 RUNNING, TOOK_OFF_CODE, NO_TAKEOFF_CODE, DIVERGED_CODE = 0, 1, 2, 3
 #: steps between the host's checks whether every world has finished
 CHECK_EVERY = 16
@@ -43,11 +43,7 @@ def _advance(one_step, n_max: int, status) -> None:
     if n_max < 1:
         return
     one_step()
-    graph = None
-    if n_max > 1 and CAPTURE:
-        with wp.ScopedCapture() as cap:
-            one_step()
-        graph = cap.graph
+    graph = capture(one_step) if n_max > 1 and CAPTURE else None
     for j in range(2, n_max + 1):
         if graph is None:
             one_step()
@@ -55,6 +51,23 @@ def _advance(one_step, n_max: int, status) -> None:
             wp.capture_launch(graph)
         if j % CHECK_EVERY == 0 and not np.any(status.numpy() == RUNNING):
             return
+
+
+def capture(fn):
+    """``fn``'s kernels captured as one Warp graph (recorded, not run), or None where this device cannot capture them
+    (a CUDA device without a memory pool for MuJoCo Warp's per-step arrays): the caller then launches ``fn`` itself,
+    with the same results, and a RuntimeWarning says so once."""
+    import warnings
+
+    import warp as wp
+    try:
+        with wp.ScopedCapture() as cap:
+            fn()
+    except RuntimeError as exc:
+        warnings.warn(f"leglab: Warp cannot capture the step on this device ({exc}); launching every kernel "
+                      "instead (the same results, slower)", RuntimeWarning, stacklevel=3)
+        return None
+    return cap.graph
 
 
 def available() -> bool:
@@ -132,13 +145,16 @@ class WarpBatch:
         return self._run
 
     def _warp_model(self):
+        """(MuJoCo Warp model on this batch's device, its leglab callbacks), made once."""
         import mujoco_warp as mjw
+        import warp as wp
 
         from leglab.sim import warp_callbacks
         if self._model is None:
             m = self.run().model
-            mw = mjw.put_model(m)
-            self._model = mw, warp_callbacks.install(m, mw)
+            with wp.ScopedDevice(self.device):
+                mw = mjw.put_model(m)
+                self._model = mw, warp_callbacks.install(m, mw)
         return self._model
 
     def outcomes(self, onset_rows: np.ndarray, nthread: int | None = None) -> list:
