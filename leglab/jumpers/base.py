@@ -128,6 +128,22 @@ class JumpRun:
         self.sample += 1
         return self.detector.done
 
+    def crossing_from_states(self, states: np.ndarray, k: int, controls: np.ndarray,
+                             spec: int = engine.STATE_SPEC) -> tuple:
+        """The take-off values (:meth:`takeoff_sample`'s) at the crossing, sample k being the first with F_Y <= 0 and
+        ``states`` (2, n) the states (in ``spec``, ``mj_getState``'s) of samples k - 2 and k - 1: one forward pass on
+        each, then :func:`leglab.physics.takeoff.crossing`, as the recorded run.  Callers hold :meth:`callbacks`."""
+        m, d = self.model, self.data
+        dt = m.opt.timestep
+        fys, samples = [], []
+        for state, j in zip(states, (k - 2, k - 1)):
+            mujoco.mj_setState(m, d, state, spec)
+            engine.forward_at(m, d, j * dt, controls[j])
+            fy, values = self.takeoff_sample(j * dt)
+            fys.append(fy)
+            samples.append(values)
+        return takeoff.crossing(fys[0], fys[1], samples[0], samples[1])
+
     def settle(self, ctrl: np.ndarray) -> None:
         """Forward at the current sample (derived quantities for observations) without stepping."""
         engine.forward_at(self.model, self.data, self.sample * self.model.opt.timestep, ctrl)

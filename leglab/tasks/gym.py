@@ -11,9 +11,11 @@ step (one frame per step).  The long jump's preactivation is a task option:
 leglab's stored optimum: ``{m: -o for m, o in leglab.jumpers.longjump.stored_optimum().items() if o < 0}``).
 ``gymnasium.make_vec("leglab/LongJump-v0", num_envs=N, device="cpu")`` gives N long jumps on MuJoCo Warp worlds,
 stepped in one call (:mod:`leglab.tasks.warp_vector`, also ``leglab/SquatJump-v0``; the ``warp`` extra);
-``vectorization_mode="sync"`` gives N single tasks.
+``vectorization_mode="sync"`` gives N single tasks (the default where MuJoCo Warp is not installed).
 """
 from __future__ import annotations
+
+import importlib.util
 
 import gymnasium
 from shimmy import DmControlCompatibilityV0
@@ -51,11 +53,13 @@ def make_env(domain, task, render_mode=None, render_kwargs=None, task_kwargs=Non
     return _EpisodeGuard(gym_env)
 
 
-#: ids with a batched MuJoCo Warp entry point (``gymnasium.make_vec``; :mod:`leglab.tasks.warp_vector`)
+#: ids with a batched MuJoCo Warp entry point (``gymnasium.make_vec``; :mod:`leglab.tasks.warp_vector`), registered
+#: where MuJoCo Warp is installed (elsewhere ``make_vec`` keeps Gymnasium's default, N single tasks)
 VECTOR = {"leglab/LongJump-v0": "leglab.tasks.warp_vector:make_vector_env",
           "leglab/SquatJump-v0": "leglab.tasks.warp_vector:make_vector_env"}
+_WARP = importlib.util.find_spec("mujoco_warp") is not None and importlib.util.find_spec("warp") is not None
 
 for _id, (_domain, _task) in IDS.items():
     if _id not in gymnasium.registry:
         gymnasium.register(_id, entry_point=make_env, kwargs={"domain": _domain, "task": _task},
-                           max_episode_steps=1000, vector_entry_point=VECTOR.get(_id))
+                           max_episode_steps=1000, vector_entry_point=VECTOR.get(_id) if _WARP else None)

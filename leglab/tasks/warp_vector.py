@@ -16,13 +16,13 @@ two states by the single task's run (``takeoff_sample``, :func:`leglab.physics.t
 """
 from __future__ import annotations
 
-import gymnasium
+import mujoco
 import numpy as np
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from leglab.jumpers.longjump.warp_batch import DIVERGED_CODE, TOOK_OFF_CODE, _device, _require, capture
-from leglab.physics import takeoff as to
+from leglab.jumpers.longjump.batch import ROLLOUT_STATE
+from leglab.jumpers.longjump.warp_batch import DIVERGED_CODE, TOOK_OFF_CODE, _device, _require, capture, state_pair
 from leglab.physics.params import MUSCLES
 from leglab.sim import engine
 from leglab.util.errors import SimulationDiverged
@@ -63,6 +63,8 @@ class _WarpVectorEnv(VectorEnv):
         self._joints_v = np.array([m.jnt_dofadr[m.joint(n).id] for n in task.JOINTS])
         self._toe = self._toe_constraint(m)
         self._state0 = (run.data.qpos.copy(), run.data.qvel.copy(), run.data.act.copy())
+        self._start = mujoco.MjData(m)   # the start state's equality activations (the toe held), for the crossing
+        self._start.eq_active[:] = run.data.eq_active
         self._k_min = next(k for k in range(1 << 20) if k * m.opt.timestep > run.MIN_CONTACT)
         self._build()
         self._ended = np.ones(self.num_envs, bool)
@@ -219,25 +221,15 @@ class _WarpVectorEnv(VectorEnv):
         self._ended = terminated | truncated
         return obs, rewards, terminated, truncated, {}
 
-    def _crossing(self, pair: np.ndarray, k: int) -> tuple:
-        """Take-off values from a world's last two states (samples k - 2, k - 1), in float64 on the CPU: the run's
-        forward pass and :meth:`takeoff_sample` on each, then :func:`leglab.physics.takeoff.crossing`."""
-        run = self._run
-        m, d = run.model, run.data
-        nq, nv = m.nq, m.nv
+    def _crossing(self, kept: np.ndarray, k: int) -> tuple:
+        """Take-off values from a world's last two states (samples k - 2, k - 1), in float64 on the CPU by the run
+        (:meth:`~leglab.jumpers.base.JumpRun.crossing_from_states`; the toe still held there, as at the start)."""
         if k < 2:
             raise RuntimeError(f"take-off at sample {k}: fewer than two samples before it")
-        fys, samples = [], []
+        run = self._run
+        states = state_pair(run.model, self._start, kept, k)
         with engine.hill_callbacks("native"):   # F_Y, COM and its velocity follow from the state, not the controls
-            for r, j in enumerate((k - 2, k - 1)):
-                d.qpos[:], d.qvel[:], d.act[:] = pair[r, :nq], pair[r, nq:nq + nv], pair[r, nq + nv:]
-                if self._toe[1] >= 0:
-                    d.eq_active[self._toe[1]] = 1   # held until take-off
-                engine.forward_at(m, d, j * m.opt.timestep, np.zeros(m.nu))
-                fy, values = run.takeoff_sample(j * m.opt.timestep)
-                fys.append(fy)
-                samples.append(values)
-        return to.crossing(fys[0], fys[1], samples[0], samples[1])
+            return run.crossing_from_states(states, k, np.zeros((k + 1, run.model.nu)), ROLLOUT_STATE)
 
     def close_extras(self, **kwargs) -> None:
         self._single.close()
@@ -322,4 +314,4 @@ def make_vector_env(num_envs: int = 1, domain: str = "longjump", task: str = "ma
     return env
 
 
-__all__ = ["LongJumpVectorEnv", "SquatJumpVectorEnv", "make_vector_env", "VECTOR_ENVS", "gymnasium"]
+__all__ = ["LongJumpVectorEnv", "SquatJumpVectorEnv", "make_vector_env", "VECTOR_ENVS"]

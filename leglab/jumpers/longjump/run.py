@@ -20,7 +20,7 @@ from leglab.physics import fibres, params
 from leglab.physics import mtc_geometry as geo
 from leglab.physics.ballistics import forward_distance
 from leglab.physics.longjumper import COORDINATES, LongJumper
-from leglab.physics.takeoff import MIN_CONTACT, crossing, took_off
+from leglab.physics.takeoff import MIN_CONTACT, took_off
 from leglab.results import LongJumpResult
 from leglab.sim import engine, mjcf, passive
 from leglab.sim.recording import Recorder, mtc_result
@@ -155,22 +155,6 @@ class LongJumpRun(JumpRun):
                     return None
                 return res.contact_time, res.takeoff_com, res.takeoff_velocity, res.takeoff_ball
             return self.crossing_from_states(hist, j, ctrl)
-
-    def crossing_from_states(self, states: np.ndarray, k: int, controls: np.ndarray,
-                             spec: int = engine.STATE_SPEC) -> tuple:
-        """(t, COM, COM velocity, ball) at take-off, sample k being the first with F_Y <= 0 and ``states`` (2, n)
-        the states (in ``spec``, ``mj_getState``'s) of samples k - 2 and k - 1: one forward pass on each, then
-        :func:`leglab.physics.takeoff.crossing`, as the recorded run.  Callers hold the callbacks."""
-        m, d = self.model, self.data
-        dt = m.opt.timestep
-        fys, samples = [], []
-        for state, j in zip(states, (k - 2, k - 1)):
-            mujoco.mj_setState(m, d, state, spec)
-            engine.forward_at(m, d, j * dt, controls[j])
-            fy, values = self.takeoff_sample(j * dt)
-            fys.append(fy)
-            samples.append(values)
-        return crossing(fys[0], fys[1], samples[0], samples[1])
 
     def distance_of(self, takeoff: tuple | None) -> float | None:
         """The jump distance (m, ch. IV Eq. A10 from the ball) of take-off values (t, COM, COM velocity, ball); None

@@ -237,10 +237,6 @@ class WarpBatch:
                            grf=fgrf, timestep=dt, steps=n_max)
 
     def _outcomes(self, runs: LongJumpRun, status, step, hist, controls, feasible) -> list:
-        m = runs.model
-        nq, nv = m.nq, m.nv
-        d = mujoco.MjData(m)
-        size = mujoco.mj_stateSize(m, ROLLOUT_STATE)
         out = []
         with hill_callbacks("native"):
             for b in range(len(status)):
@@ -251,13 +247,22 @@ class WarpBatch:
                 elif step[b] < 3:
                     out.append(None)   # too little history: the recorded CPU run decides, below
                 else:
-                    pair = np.empty((2, size))
-                    for r in range(2):
-                        d.time = (step[b] - 2 + r) * m.opt.timestep
-                        d.qpos[:] = hist[b, r, :nq]
-                        d.qvel[:] = hist[b, r, nq:nq + nv]
-                        d.act[:] = hist[b, r, nq + nv:]
-                        mujoco.mj_getState(m, d, pair[r], ROLLOUT_STATE)
+                    pair = state_pair(runs.model, runs.data, hist[b], int(step[b]))
                     out.append(outcome_of(runs, runs.crossing_from_states(pair, int(step[b]), controls[b],
                                                                           ROLLOUT_STATE)))
         return [_recorded(self.jumper, feasible[b]) if o is None else o for b, o in enumerate(out)]
+
+
+def state_pair(m: mujoco.MjModel, start: mujoco.MjData, kept: np.ndarray, k: int) -> np.ndarray:
+    """(2, n) ``ROLLOUT_STATE`` vectors of samples k - 2 and k - 1 from a world's two kept (qpos, qvel, act) rows, the
+    rest of the state (equality activations) as in ``start`` (the run's start state): the input of
+    :meth:`~leglab.jumpers.base.JumpRun.crossing_from_states`."""
+    nq, nv = m.nq, m.nv
+    d = mujoco.MjData(m)
+    d.eq_active[:] = start.eq_active
+    out = np.empty((2, mujoco.mj_stateSize(m, ROLLOUT_STATE)))
+    for r in range(2):
+        d.time = (k - 2 + r) * m.opt.timestep
+        d.qpos[:], d.qvel[:], d.act[:] = kept[r, :nq], kept[r, nq:nq + nv], kept[r, nq + nv:]
+        mujoco.mj_getState(m, d, out[r], ROLLOUT_STATE)
+    return out
