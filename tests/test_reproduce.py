@@ -21,6 +21,7 @@ def report(tmp_path_factory):
     return out
 
 
+@pytest.mark.xdist_group("report")   # one worker builds the module's report once
 def test_quick_report_has_every_figure_and_a_consistent_scorecard(report):
     card = json.loads((report / "scorecard.json").read_text())
     assert set(card["sections"]) == set(reproduce.SECTIONS)
@@ -71,6 +72,7 @@ def test_quick_report_has_every_figure_and_a_consistent_scorecard(report):
 FULL_SCORECARD = Path(__file__).resolve().parents[1] / "docs" / "scorecard.json"
 
 
+@pytest.mark.xdist_group("report")   # one worker builds the module's report once
 def test_every_counted_claim_quotes_its_own_thesis_words(report):
     """Each counted statement stores the thesis's words it scores, with every stated number in them; no two claims
     score one statement (with the thesis beside the checkout: the words are the thesis's and do not overlap); every
@@ -86,6 +88,7 @@ def test_every_counted_claim_quotes_its_own_thesis_words(report):
         assert set(table) <= names, f"{key}: quotes of claims that no longer exist: {sorted(set(table) - names)[:3]}"
 
 
+@pytest.mark.xdist_group("report")   # one worker builds the module's report once
 def test_quick_agrees_with_the_full_report_or_marks_the_claim(report):
     """docs/scorecard.json is the full run (docs/results.md is its Markdown): the quick report has the same claims,
     and every verdict that differs belongs to a claim marked as grid-dependent."""
