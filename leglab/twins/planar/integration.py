@@ -17,8 +17,8 @@ from leglab.physics import contact, fibres
 from leglab.physics import muscle as mus
 from leglab.physics.ballistics import jump_distance
 from leglab.physics.takeoff import MIN_CONTACT, crossing_weight, lerp, took_off
+from leglab.twins.planar import limits
 from leglab.twins.planar.kinematics import NB, cholesky_solve, com_state, dynamics
-from leglab.twins.planar.limits import limit_forces
 
 _jit = njit(cache=True, nogil=True)
 NMUS = 6
@@ -40,36 +40,50 @@ INFO_SIZE = 11
 
 
 @_jit
-def _mtc_length(i, q, P, A1, A2):
-    """l_MTC of MTC i: a0 sum + sum_j a1_j theta_j + a2_j theta_j^2 (VSB §3)."""
+def mtc_length(i, P, A1, A2, th0, th1, th2, th3):
+    """l_MTC of MTC i at joint angles (ball, ankle, knee, hip): a0 sum + sum_j a1_j theta_j + a2_j theta_j^2
+    (VSB §3)."""
     length = P[i, mus.P_LMTC0]
-    for j in range(4):
-        th = q[2 + j]
-        length += A1[i, j] * th + A2[i, j] * th * th
+    length += A1[i, 0] * th0 + A2[i, 0] * th0 * th0
+    length += A1[i, 1] * th1 + A2[i, 1] * th1 * th1
+    length += A1[i, 2] * th2 + A2[i, 2] * th2 * th2
+    length += A1[i, 3] * th3 + A2[i, 3] * th3 * th3
     return length
 
 
 @_jit
-def contact_forces(q, v, act, ball, heel):
-    """(F_X, F_Y of the ball, anchor rate, F_H of the heel pad, its lever x_H): the ball of the foot (thesis ch. V
-    Eq. 1, friction-limited; the anchor is act[12]) and leglab's heel pad, a vertical force at the heel point."""
-    anchor = act[2 * NMUS]
-    fx, fy = contact.ball_contact_force(q[0] - anchor, v[0], q[1], v[1], ball[BALL_DX], ball[BALL_DY],
+def _mtc_length(i, q, P, A1, A2):
+    return mtc_length(i, P, A1, A2, q[2], q[3], q[4], q[5])
+
+
+@_jit
+def foot_contact(x, y, phi1, vx, vy, w1, anchor, ball, heel):
+    """(F_X, F_Y of the ball, anchor rate, F_H of the heel pad, its lever x_H) for the ball at (x, y) moving at
+    (vx, vy), foot angle phi1 turning at w1: the ball of the foot (thesis ch. V Eq. 1, friction-limited, from the
+    ``anchor``) and leglab's heel pad, a vertical force at the heel point."""
+    fx, fy = contact.ball_contact_force(x - anchor, vx, y, vy, ball[BALL_DX], ball[BALL_DY],
                                         ball[BALL_EXP], ball[BALL_VUNIT], ball[BALL_XEXP], ball[BALL_XTAU])
-    fx, rate = contact.ball_friction_force(fx, fy, q[0], anchor, v[0], q[1], ball[BALL_DX], ball[BALL_XEXP],
+    fx, rate = contact.ball_friction_force(fx, fy, x, anchor, vx, y, ball[BALL_DX], ball[BALL_XEXP],
                                            ball[BALL_XTAU], ball[BALL_MU])
     fh, x_h = 0.0, 0.0
     if heel[HEEL_ON] != 0.0:
-        phi = q[2] + heel[HEEL_SOLE]
+        phi = phi1 + heel[HEEL_SOLE]
         x_h = heel[HEEL_LEVER] * math.cos(phi)
-        fh = contact.heel_pad_force(-heel[HEEL_LEVER] * math.sin(phi), -x_h * v[2], heel[HEEL_D], heel[HEEL_EXP],
+        fh = contact.heel_pad_force(-heel[HEEL_LEVER] * math.sin(phi), -x_h * w1, heel[HEEL_D], heel[HEEL_EXP],
                                     heel[HEEL_VUNIT])
     return fx, fy, rate, fh, x_h
 
 
 @_jit
+def contact_forces(q, v, act, ball, heel):
+    """:func:`foot_contact` at generalised positions q, velocities v and activations act (the anchor is
+    act[12])."""
+    return foot_contact(q[0], q[1], q[2], v[0], v[1], v[2], act[2 * NMUS], ball, heel)
+
+
+@_jit
 def _rhs(q, v, act, stim, seg, soft, P, A1, A2, ball, heel, lim, limprm, invw, g, M, f, L, qacc, dact, out, wk,
-         stats):
+         stats, lw):
     """q'' into ``qacc`` and act' into ``dact``; ``out`` gets (F_X, F_Y ball, F_H heel, x_H); stats[0] counts limit
     solves whose active set did not settle."""
     dynamics(q, v, seg, soft, g, M, f, wk)
@@ -92,7 +106,7 @@ def _rhs(q, v, act, stim, seg, soft, P, A1, A2, ball, heel, lim, limprm, invw, g
     cholesky_solve(M, f, qacc, L)
     for j in range(4):  # joint limits only when one is violated (MuJoCo adds a constraint row only then)
         if q[2 + j] < lim[j, 0] or q[2 + j] > lim[j, 1]:
-            if limit_forces(q, v, M, qacc, lim, limprm, invw, L, f) < 0:
+            if limits.limit_forces(q, v, qacc, lim, limprm, invw, L, f, lw) < 0:
                 stats[0] += 1
             break
     out[0], out[1], out[2], out[3] = fx, fy, fh, x_h
@@ -103,9 +117,9 @@ def derivative(x, stim, seg, soft, P, A1, A2, ball, heel, lim, limprm, invw, g):
     """dx/dt = (q', q'', act') at state x with stimulation ``stim`` (the right-hand side RK4 integrates)."""
     nx = x.shape[0]
     nv = (nx - NACT) // 2
-    M, f, L, qacc, dact, out, xs, F, wk, stats = _workspace(nv, nx, soft.shape[0])
+    M, f, L, qacc, dact, out, xs, F, wk, stats, lw = _workspace(nv, nx, soft.shape[0])
     _rhs(x[:nv], x[nv:2 * nv], x[2 * nv:], stim, seg, soft, P, A1, A2, ball, heel, lim, limprm, invw, g, M, f, L,
-         qacc, dact, out, wk, stats)
+         qacc, dact, out, wk, stats, lw)
     dx = np.empty(nx)
     dx[:nv] = x[nv:2 * nv]
     dx[nv:2 * nv] = qacc
@@ -117,7 +131,7 @@ def derivative(x, stim, seg, soft, P, A1, A2, ball, heel, lim, limprm, invw, g):
 def _step(x, stim, h, seg, soft, P, A1, A2, ball, heel, lim, limprm, invw, g, w):
     """One RK4 step of x = (q, v, act) in place, the stage layout of MuJoCo's mj_RungeKutta."""
     nv = (x.shape[0] - NACT) // 2
-    M, f, L, qacc, dact, out, xs, F, wk, stats = w
+    M, f, L, qacc, dact, out, xs, F, wk, stats, lw = w
     aa = (0.5, 0.5, 1.0)
     bw = (1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0)
     n = x.shape[0]
@@ -130,7 +144,7 @@ def _step(x, stim, h, seg, soft, P, A1, A2, ball, heel, lim, limprm, invw, g, w)
                 xs[k] = x[k] + c * F[s - 1, k]
         q, v, act = xs[:nv], xs[nv:2 * nv], xs[2 * nv:]
         _rhs(q, v, act, stim, seg, soft, P, A1, A2, ball, heel, lim, limprm, invw, g, M, f, L, qacc, dact, out, wk,
-             stats)
+             stats, lw)
         F[s, :nv] = v
         F[s, nv:2 * nv] = qacc
         F[s, 2 * nv:] = dact
@@ -155,7 +169,7 @@ def _channels(x, seg, soft, nv, out):
 @_jit
 def _workspace(nv, nx, nsoft):
     return (np.empty((nv, nv)), np.empty(nv), np.empty((nv, nv)), np.empty(nv), np.empty(NACT), np.empty(4),
-            np.empty(nx), np.empty((4, nx)), np.empty((NB + nsoft, 16)), np.zeros(1, np.int64))
+            np.empty(nx), np.empty((4, nx)), np.empty((NB + nsoft, 16)), np.zeros(1, np.int64), limits.workspace(nv))
 
 
 @_jit
@@ -185,6 +199,52 @@ def jump(x0, onsets, dt, n_max, seg, soft, P, A1, A2, ball, heel, lim, limprm, i
     return status
 
 
+#: :func:`sample`'s status of a jump that goes on
+RUNNING = -1
+
+
+@_jit
+def sample(x, k, dt, n_max, onsets, hist, fyh, stim, info, smp, seg, soft, P, ball, heel, nv):
+    """Sample k of a jump at state x: the divergence check, the take-off rule (the crossing extrapolated from the
+    two samples before, :mod:`leglab.physics.takeoff`) and the step-mean STIM of step k -> k + 1 into ``stim``
+    (as LongJumpRun.stim).  ``hist`` (2, nx) / ``fyh`` (2,) keep the two samples before; ``info`` gets the
+    take-off values; ``smp`` (8,) is work.  Returns RUNNING, or the jump's status (TOOK_OFF, NO_TAKEOFF, DIVERGED)."""
+    t = k * dt
+    bad = _check(x, P, nv)
+    if bad != -2:
+        info[INFO_SAMPLES], info[INFO_DIV_STEP], info[INFO_DIV_VAR] = k, k, bad
+        return DIVERGED
+    fx, fy = _grf(x, ball, heel, nv)
+    if k > 0 and took_off(t, fy, MIN_CONTACT):
+        info[INFO_SAMPLES] = k + 1
+        if k < 2:
+            _channels(x, seg, soft, nv, smp)
+            info[INFO_T] = t
+            info[INFO_COM_X:INFO_BALL_Y + 1] = smp[2:8]
+            return TOOK_OFF
+        wgt = crossing_weight(fyh[0], fyh[1])
+        info[INFO_T] = lerp((k - 2) * dt, (k - 1) * dt, wgt)
+        _channels(hist[0], seg, soft, nv, smp)
+        s0 = smp[2:8].copy()
+        _channels(hist[1], seg, soft, nv, smp)
+        for j in range(6):
+            info[INFO_COM_X + j] = lerp(s0[j], smp[2 + j], wgt)
+        return TOOK_OFF
+    hist[0] = hist[1]
+    hist[1] = x
+    fyh[0], fyh[1] = fyh[1], fy
+    if k == n_max:
+        info[INFO_SAMPLES] = n_max + 1
+        return NO_TAKEOFF
+    for i in range(NMUS):
+        o = onsets[i]
+        if o < 0.0:
+            stim[i] = 1.0
+        else:
+            stim[i] = min(max((t + dt - o) / dt, 0.0), 1.0)
+    return RUNNING
+
+
 @_jit
 def _jump_loop(x0, onsets, dt, n_max, seg, soft, P, A1, A2, ball, heel, lim, limprm, invw, g, trace, info, w):
     nx = x0.shape[0]
@@ -196,46 +256,15 @@ def _jump_loop(x0, onsets, dt, n_max, seg, soft, P, A1, A2, ball, heel, lim, lim
     fyh = np.empty(2)
     smp = np.empty(8)
     for k in range(n_max + 1):
-        t = k * dt
-        bad = _check(x, P, nv)
-        if bad != -2:
-            info[INFO_SAMPLES], info[INFO_DIV_STEP], info[INFO_DIV_VAR] = k, k, bad
-            return DIVERGED
-        fx, fy = _grf(x, ball, heel, nv)
-        if rec:
-            trace[k, 0], trace[k, 1] = fx, fy
+        if rec:  # a diverged sample is recorded too, but lies past info[INFO_SAMPLES]
+            trace[k, 0], trace[k, 1] = _grf(x, ball, heel, nv)
             _channels(x, seg, soft, nv, smp)
             trace[k, 2:8] = smp[2:8]
             trace[k, 8:] = x
-        if k > 0 and took_off(t, fy, MIN_CONTACT):
-            # leglab.physics.takeoff.crossing: extrapolated from the two samples before this one
-            info[INFO_SAMPLES] = k + 1
-            if k < 2:
-                _channels(x, seg, soft, nv, smp)
-                info[INFO_T] = t
-                info[INFO_COM_X:INFO_BALL_Y + 1] = smp[2:8]
-                return TOOK_OFF
-            wgt = crossing_weight(fyh[0], fyh[1])
-            info[INFO_T] = lerp((k - 2) * dt, (k - 1) * dt, wgt)
-            _channels(hist[0], seg, soft, nv, smp)
-            s0 = smp[2:8].copy()
-            _channels(hist[1], seg, soft, nv, smp)
-            for j in range(6):
-                info[INFO_COM_X + j] = lerp(s0[j], smp[2 + j], wgt)
-            return TOOK_OFF
-        hist[0] = hist[1]
-        hist[1] = x
-        fyh[0], fyh[1] = fyh[1], fy
-        if k == n_max:
-            break
-        for i in range(NMUS):  # step-mean STIM, as LongJumpRun.stim
-            o = onsets[i]
-            if o < 0.0:
-                stim[i] = 1.0
-            else:
-                stim[i] = min(max((t + dt - o) / dt, 0.0), 1.0)
+        status = sample(x, k, dt, n_max, onsets, hist, fyh, stim, info, smp, seg, soft, P, ball, heel, nv)
+        if status != RUNNING:
+            return status
         _step(x, stim, dt, seg, soft, P, A1, A2, ball, heel, lim, limprm, invw, g, w)
-    info[INFO_SAMPLES] = n_max + 1
     return NO_TAKEOFF
 
 

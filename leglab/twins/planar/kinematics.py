@@ -240,8 +240,8 @@ def com_state(q, v, seg, soft):
 
 
 @_jit
-def cholesky_solve(M, b, x, L):
-    """x = M^-1 b for symmetric positive definite M (L: work array; its diagonal holds 1 / L_ii)."""
+def cholesky_factor(M, L):
+    """The Cholesky factor of symmetric positive definite M into L's lower triangle, its diagonal as 1 / L_ii."""
     n = M.shape[0]
     for i in range(n):
         for j in range(i):
@@ -253,6 +253,12 @@ def cholesky_solve(M, b, x, L):
         for k in range(i):
             s -= L[i, k] * L[i, k]
         L[i, i] = 1.0 / math.sqrt(s)
+
+
+@_jit
+def cholesky_substitute(L, b, x):
+    """x = M^-1 b from the factor L of :func:`cholesky_factor`."""
+    n = L.shape[0]
     for i in range(n):
         s = b[i]
         for k in range(i):
@@ -263,3 +269,10 @@ def cholesky_solve(M, b, x, L):
         for k in range(i + 1, n):
             s -= L[k, i] * x[k]
         x[i] = s * L[i, i]
+
+
+@_jit
+def cholesky_solve(M, b, x, L):
+    """x = M^-1 b for symmetric positive definite M (L: work array; it keeps the factor, its diagonal 1 / L_ii)."""
+    cholesky_factor(M, L)
+    cholesky_substitute(L, b, x)

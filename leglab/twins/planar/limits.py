@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from leglab.twins.planar.kinematics import cholesky_solve
+from leglab.twins.planar.kinematics import cholesky_substitute
 
 _jit = njit(cache=True, nogil=True)
 
@@ -33,6 +33,14 @@ MAX_ACTIVE_SET_ITERATIONS = 16
 
 
 @_jit
+def workspace(nv):
+    """Work arrays of :func:`limit_forces` (allocated once per jump): rows, signs, a_ref, R, the rows of M^-1,
+    the unconstrained qacc, the active set, the forces, a unit vector and the active rows' indices."""
+    return (np.empty(4, np.int64), np.empty(4), np.empty(4), np.empty(4), np.empty((4, nv)), np.empty(nv),
+            np.zeros(4, np.bool_), np.zeros(4), np.empty(nv), np.empty(4, np.int64))
+
+
+@_jit
 def _violated_rows(q, v, lim, limprm, invw, rows, sgn, aref, R):
     """The violated hinge limits as constraint rows (dof, sign, a_ref, R); returns their number."""
     tau, zeta = limprm[0], limprm[1]
@@ -56,25 +64,28 @@ def _violated_rows(q, v, lim, limprm, invw, rows, sgn, aref, R):
 
 
 @_jit
-def _inverse_columns(M, L, rows, n, Minv):
-    """Rows of M^-1 (its columns: M is symmetric) for the ``n`` constrained dofs."""
-    nv = M.shape[0]
-    e = np.zeros(nv)
-    col = np.empty(nv)
+def _inverse_columns(L, rows, n, Minv, e):
+    """Rows of M^-1 (its columns: M is symmetric) for the ``n`` constrained dofs, from M's Cholesky factor L."""
     for i in range(n):
         e[:] = 0.0
         e[rows[i]] = 1.0
-        cholesky_solve(M, e, col, L)
-        Minv[i] = col
+        cholesky_substitute(L, e, Minv[i])
 
 
 @_jit
-def _active_forces(active, aref, sgn, a0, rows, Minv, R, f):
+def _active_forces(active, aref, sgn, a0, rows, Minv, R, f, n, idx):
     """f on the active rows from (A + R) f = a_ref - J a0 (A = J M^-1 J^T), 0 on the others."""
-    idx = np.flatnonzero(active)
-    na = idx.shape[0]
-    f[:] = 0.0
+    na = 0
+    for i in range(n):
+        f[i] = 0.0
+        if active[i]:
+            idx[na] = i
+            na += 1
     if na == 0:
+        return
+    if na == 1:  # the usual case, one limit: LAPACK's 1 x 1 solve is this division (tested bit for bit)
+        ia = idx[0]
+        f[ia] = (aref[ia] - sgn[ia] * a0[rows[ia]]) / (sgn[ia] * sgn[ia] * Minv[ia, rows[ia]] + R[ia])
         return
     A = np.empty((na, na))
     rhs = np.empty(na)
@@ -112,35 +123,31 @@ def _update_active(active, sgn, qacc, rows, aref, f, n):
 
 
 @_jit
-def limit_forces(q, v, M, qacc, lim, limprm, invw, L, qfrc):
+def limit_forces(q, v, qacc, lim, limprm, invw, L, qfrc, lw):
     """Joint-limit forces of MuJoCo's soft constraint model on the four hinges; updates ``qacc`` in place.
 
     Per violated limit (distance r < 0, Jacobian +-e_j): reference acceleration a_ref = -b J v - k d(r) r with
     b = 2 / (d_max tau), k = 1 / (d_max^2 tau^2 zeta^2), regulariser R = (1 - d) / d * invweight0; the forces
     minimise the Gauss cost with the constraint cost 1/(2R) (J a - a_ref)^2 on the rows that push (exact
-    active-set solution of MuJoCo's convex problem).
+    active-set solution of MuJoCo's convex problem).  ``L``: the Cholesky factor of M
+    (:func:`~leglab.twins.planar.kinematics.cholesky_factor`); ``lw``: :func:`workspace`.
 
     Returns:
         The number of constraint rows; its negative when the active set still changed after
         :data:`MAX_ACTIVE_SET_ITERATIONS` iterations (the last iterate is applied; the twin counts and reports it).
     """
-    rows = np.empty(4, np.int64)
-    sgn = np.empty(4)
-    aref = np.empty(4)
-    R = np.empty(4)
+    rows, sgn, aref, R, Minv, a0, active, f, e, idx = lw
     n = _violated_rows(q, v, lim, limprm, invw, rows, sgn, aref, R)
     if n == 0:
         return 0
-    Minv = np.empty((n, q.shape[0]))
-    _inverse_columns(M, L, rows, n, Minv)
-    a0 = qacc.copy()
-    active = np.zeros(n, np.bool_)
+    _inverse_columns(L, rows, n, Minv, e)
+    a0[:] = qacc
     for i in range(n):
         active[i] = sgn[i] * a0[rows[i]] - aref[i] < 0.0
-    f = np.zeros(n)
+        f[i] = 0.0
     settled = False
     for _ in range(MAX_ACTIVE_SET_ITERATIONS):
-        _active_forces(active, aref, sgn, a0, rows, Minv, R, f)
+        _active_forces(active, aref, sgn, a0, rows, Minv, R, f, n, idx)
         _accelerations(a0, Minv, sgn, f, n, qacc)
         if not _update_active(active, sgn, qacc, rows, aref, f, n):
             settled = True

@@ -22,6 +22,7 @@ from leglab.physics import mtc_geometry as geo
 from leglab.physics import muscle as mus
 from leglab.results import Outcome
 from leglab.twins.planar import integration as ig
+from leglab.twins.planar import population
 from leglab.twins.planar.integration import (
     CE_RANGE,
     DIVERGED,
@@ -43,6 +44,9 @@ from leglab.twins.planar.limits import MAX_ACTIVE_SET_ITERATIONS
 from leglab.util.errors import SimulationDiverged
 from leglab.util.validate import ArgumentError
 
+#: fewer rows per thread than this run one jump after another (measured 2026-12-20: 2 lanes 0.8 x, 4 lanes 1.1 x
+#: one jump at a time)
+MIN_LANES = 4
 #: the twin's jump status codes as :class:`~leglab.results.Outcome` statuses
 STATUS = {TOOK_OFF: results.TOOK_OFF, NO_TAKEOFF: results.NO_TAKEOFF, DIVERGED: results.DIVERGED,
           INFEASIBLE: results.INFEASIBLE}
@@ -277,8 +281,18 @@ class PlanarTwin:
             return "friction anchor of the ball is not finite"
         return f"{'gamma' if a % 2 == 0 else 'l_CE'} of {MUSCLES[a // 2]} is not finite"
 
+    def _batch(self, x0s, rows, dist, status, t_c):
+        """The compiled jumps of one thread: the population kernel (:mod:`~leglab.twins.planar.population`, up to
+        :data:`~leglab.twins.planar.population.LANES` jumps stepped together), or one jump after another for fewer
+        than :data:`MIN_LANES` rows, where lanes cost more than they save; both give the same bits (tested)."""
+        if rows.shape[0] >= MIN_LANES:
+            population.batch(x0s, rows, self.timestep, self.n_max, *self._args(), dist, status, t_c,
+                             population.LANES)
+        else:
+            batch(x0s, rows, self.timestep, self.n_max, *self._args(), dist, status, t_c)
+
     def outcomes(self, onset_rows: np.ndarray, nthread: int | None = 1) -> list:
-        """The outcome of each onset row, the compiled loop on ``nthread`` threads in parallel (no GIL).
+        """The outcome of each onset row, the compiled population loop on ``nthread`` threads in parallel (no GIL).
 
         Args:
             onset_rows: (n, 6) onsets (s; order SOL, GAS, VAS, RF, GLM, HAM; negative = N_PREACT), checked
@@ -293,16 +307,14 @@ class PlanarTwin:
         x0s, _ = self.initial_states(rows)
         n = rows.shape[0]
         dist, t_c, status = np.empty(n), np.empty(n), np.empty(n, np.int64)
-        args = self._args()
         parts = np.array_split(np.arange(n), max(1, min(nthread, n)))
 
         def work(ix):
             d, t, st = np.empty(ix.size), np.empty(ix.size), np.empty(ix.size, np.int64)
-            batch(np.ascontiguousarray(x0s[ix]), np.ascontiguousarray(rows[ix]), self.timestep, self.n_max, *args,
-                  d, st, t)
+            self._batch(np.ascontiguousarray(x0s[ix]), np.ascontiguousarray(rows[ix]), d, st, t)
             return ix, d, t, st
         if len(parts) == 1:
-            batch(x0s, rows, self.timestep, self.n_max, *args, dist, status, t_c)
+            self._batch(x0s, rows, dist, status, t_c)
         else:
             with ThreadPoolExecutor(len(parts)) as ex:
                 for ix, d, t, st in ex.map(work, parts):
