@@ -90,6 +90,26 @@ def test_joint_limit_force_matches_mujoco():
     assert np.allclose(dx[2 * twin.nv:], d.act_dot, rtol=1e-12, atol=1e-12)
 
 
+def test_the_one_row_limit_solve_is_lapacks_division():
+    """The limit solve of one active row divides (limits._active_forces) where it called LAPACK's gesv; the twin's
+    bits hold only if that is LAPACK's 1 x 1 result, bit for bit (measured: gesv divides, b * (1 / a) does not)."""
+    from numba import njit
+
+    @njit
+    def solve(a, b, out):
+        A, r = np.empty((1, 1)), np.empty(1)
+        for i in range(a.shape[0]):
+            A[0, 0], r[0] = a[i], b[i]
+            out[i] = np.linalg.solve(A, r)[0]
+    rng = np.random.default_rng(RNG_SEED)
+    a = rng.uniform(0.1, 10.0, 20000) * 10.0 ** rng.uniform(-6, 6, 20000)
+    b = rng.normal(size=20000) * 10.0 ** rng.uniform(-6, 6, 20000)
+    out = np.empty_like(a)
+    solve(a, b, out)
+    assert out.tobytes() == (b / a).tobytes()
+    assert out.tobytes() != (b * (1.0 / a)).tobytes()     # the check can tell the two apart
+
+
 def _compare(jumper, onsets):
     ref = longjump.LongJumpRun(jumper, onsets).run()
     r = planar.PlanarTwin(jumper).simulate(onsets)
