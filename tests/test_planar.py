@@ -233,6 +233,40 @@ def test_cached_touchdown_and_lean_paths_are_bit_identical(study_sets):
     assert [o.contact_time for o in batch] == [longjump.LongJumpRun(jumper, o).run().contact_time for o in onsets]
 
 
+#: two onset sets of benchmarks/run_all.py's random draw (rounded) whose ball leaves the ground for about 1.2 ms
+#: (6 samples) and lands again before the leg finally leaves it: shorter than the 8-step chunks the lean path once
+#: tested at, which missed it and took off 58 ms later (4.826 m instead of 4.868 m, 4.462 m instead of 4.473 m)
+BRIEF_RELEASE_SETS = [{"SOL": -0.232, "GAS": 0.0034, "VAS": 0.0019, "RF": 0.0615, "GLM": 0.0079, "HAM": 0.0080},
+                      {"SOL": 0.0979, "GAS": -0.0702, "VAS": 0.0230, "RF": -0.711, "GLM": 0.0478, "HAM": -0.0448}]
+
+
+@pytest.mark.parametrize("onsets", BRIEF_RELEASE_SETS)
+def test_a_ground_release_shorter_than_a_chunk_is_the_takeoff_on_every_path(onsets):
+    jumper = longjump.LongJumper()
+    flight = longjump.LongJumpRun(jumper.with_(flight=0.03), onsets).run()
+    tc = flight.contact_time
+    released = flight.t[(flight.t > tc) & (flight.grf[:, 1] <= 0.0)]
+    again = flight.t[(flight.t > tc) & (flight.grf[:, 1] > 0.0)]
+    assert again.size and again[0] - tc < 8 * jumper.timestep and released[0] < again[0]   # the case is present
+    recorded = longjump.LongJumpRun(jumper, onsets).run()
+    assert recorded.contact_time == tc
+    run = longjump.LongJumpRun(jumper, onsets)
+    run.reset()
+    assert run.distance() == recorded.distance
+    run.reset()
+    fast = run.run(fast=True)
+    assert (fast.distance, fast.contact_time) == (recorded.distance, recorded.contact_time)
+    row = np.array([[onsets[m] for m in MUSCLES]])
+    batch = MujocoBatch(jumper)
+    assert batch.outcomes(row, 1)[0].distance == recorded.distance                       # one row: the lean path
+    assert batch.outcomes(np.vstack([row, row]), 1)[1].distance == recorded.distance     # the rollout batch
+    python = longjump.LongJumpRun(jumper, onsets, backend="python")                      # the stepwise scan
+    python.reset()
+    assert python.distance() == recorded.distance
+    twin = planar.PlanarTwin(jumper).outcomes(row, 1)[0]
+    assert abs(twin.distance - recorded.distance) < 1e-9 and abs(twin.contact_time - tc) < 1e-9 * jumper.timestep
+
+
 def test_optimiser_on_twin_and_on_mujoco_agree():
     kw = dict(method="cma", budget=40, progress=False, seed=3)
     res_t = longjump_opt.optimize(engine="planar", **kw)

@@ -18,13 +18,21 @@ from leglab.jumpers.longjump.touchdown import (
 )
 from leglab.physics import fibres, params
 from leglab.physics import mtc_geometry as geo
+from leglab.physics import muscle as mus
 from leglab.physics.ballistics import forward_distance
 from leglab.physics.longjumper import COORDINATES, LongJumper
-from leglab.physics.takeoff import MIN_CONTACT, took_off
+from leglab.physics.takeoff import MIN_CONTACT, first_takeoff, took_off
 from leglab.results import LongJumpResult
 from leglab.sim import engine, mjcf, passive
 from leglab.sim.recording import Recorder, mtc_result
 from leglab.util.validate import ArgumentError
+
+#: the lean path's state of the rolled-out samples (``mujoco.rollout``'s)
+SCAN_STATE = mujoco.mjtState.mjSTATE_FULLPHYSICS
+#: the first window (s) of the lean path's take-off scan: a little above the stored optimum's 96 ms contact
+SCAN_WINDOW = 0.11
+#: the windows (s) of the recorded run's fast path (``run(fast=True)``), which steps its take-off window again
+FAST_WINDOW = 0.0128
 
 
 class LongJumpRun(JumpRun):
@@ -119,42 +127,106 @@ class LongJumpRun(JumpRun):
                                      d.subtree_linvel[self.root, [0, 2]].copy(), d.qpos[self.ball_q].copy())
 
     def takeoff(self) -> tuple | None:
-        """The take-off state by the lean path (the optimiser's): C steps in chunks to just before take-off, then
-        single steps that keep the last two states, and one forward pass on each of them; nothing is recorded.  The
-        values are those of :meth:`run` bit for bit (tested).  Call after :meth:`reset`.
+        """The take-off state by the lean path (the optimiser's): :meth:`scan` for the first sample that takes off,
+        then one forward pass on each of the two samples before it; nothing is recorded.  The values are those of
+        :meth:`run` bit for bit (tested).  Call after :meth:`reset`.
 
         Returns:
             (contact time (s), COM (m), COM velocity (m/s), ball position (m)), or None without take-off within
             ``jumper.t_max``.
         """
-        m, d = self.model, self.data
-        dt = m.opt.timestep
-        n_max = self.n_steps()
         ctrl = self.control_table()
-        spec = engine.STATE_SPEC
-        hist = np.empty((2, mujoco.mj_stateSize(m, spec)))
         with self.callbacks():
-            k = engine.fast_forward(m, d, 0, n_max, ctrl,
-                                    lambda k_, d_: took_off(k_ * dt, self.vertical_grf(d_), MIN_CONTACT))
-            kept = 0
-            for j in range(k, n_max + 1):
-                if took_off(j * dt, self.vertical_grf(), MIN_CONTACT):
-                    break
-                if j == n_max:
-                    return None
-                hist[0] = hist[1]
-                mujoco.mj_getState(m, d, hist[1], spec)
-                kept += 1
-                d.ctrl[:] = ctrl[j]
-                mujoco.mj_step(m, d)
-                engine.check_state(m, d)
-            if kept < 2:  # too little history for the extrapolation: the recorded run decides
+            found = self.scan(ctrl)
+            if found is None:
+                return None
+            k, states, spec, _ = found
+            if k < 2:  # too little history for the extrapolation (a coarse step): the recorded run decides
                 self.reset()
                 res = self.run()
                 if res.contact_time is None:
                     return None
                 return res.contact_time, res.takeoff_com, res.takeoff_velocity, res.takeoff_ball
-            return self.crossing_from_states(hist, j, ctrl)
+            return self.crossing_from_states(states, k, ctrl, spec)
+
+    def scan(self, ctrl: np.ndarray, window: float = None) -> tuple | None:
+        """The first sample k that takes off (:func:`~leglab.physics.takeoff.took_off`) from the current state,
+        every sample tested: a ground release shorter than a chunk of steps, with contact again after it, is the
+        take-off, as in :meth:`run`.  Native callbacks: ``mujoco.rollout`` in windows (the first
+        :data:`SCAN_WINDOW` s, then 1.5 x longer, each from the last state and its warm start), F_Y and the
+        divergence check on the kept states; a window that diverged is stepped again one step at a time, which
+        names the variable and time.  Python callbacks: one step at a time.  Callers hold :meth:`callbacks`.
+
+        Args:
+            ctrl: the control table (:meth:`control_table`).
+            window: the first window (s); None for :data:`SCAN_WINDOW`.
+
+        Returns:
+            (k, the states of samples k - 2 and k - 1, their ``mjtState`` spec, (k0, state, warm start) of the
+            window's first sample, from which ``mj_step`` repeats the window's steps bit for bit), or None without
+            take-off within ``jumper.t_max``.
+
+        Raises:
+            SimulationDiverged: naming the time and the variable.
+        """
+        if self.backend != "native":
+            return self._scan_stepwise(ctrl)
+        import mujoco.rollout as rollout
+        m, d = self.model, self.data
+        dt, n_max, nq, nv = m.opt.timestep, self.n_steps(), m.nq, m.nv
+        kept = np.empty((1, mujoco.mj_stateSize(m, SCAN_STATE)))
+        mujoco.mj_getState(m, d, kept[0], SCAN_STATE)
+        warm = d.qacc_warmstart.copy()
+        k0, nstep = 0, max(3, int(round((SCAN_WINDOW if window is None else window) / dt)))
+        while k0 < n_max:
+            n = min(nstep, n_max - k0)
+            states = rollout.rollout(m, d, kept[-1], np.ascontiguousarray(ctrl[k0:k0 + n]), nstep=n,
+                                     initial_warmstart=warm)[0][0]
+            if not self._window_ok(states):
+                self.reset()
+                return self._scan_stepwise(ctrl)
+            start = (k0, kept[-1].copy(), warm)
+            warm = d.qacc_warmstart.copy()
+            fy = passive.grf_y_series(engine.layout(m), np.ascontiguousarray(states[:, 1:1 + nq]),
+                                      np.ascontiguousarray(states[:, 1 + nq:1 + nq + nv]), m.numeric_data)
+            i = first_takeoff((k0 + 1 + np.arange(n)) * dt, fy, MIN_CONTACT)
+            both = np.vstack([kept, states])   # row r holds sample k0 - len(kept) + 1 + r
+            if i >= 0:
+                row = kept.shape[0] + i      # the take-off sample's row
+                return k0 + 1 + i, both[row - 2:row], SCAN_STATE, start
+            kept = both[-2:]
+            k0 += n
+            nstep = int(nstep * 1.5)
+        return None
+
+    def _window_ok(self, states: np.ndarray) -> bool:
+        """Whether rolled-out states (``SCAN_STATE`` rows) are finite, keep every CE length inside (0, k) l_opt, and
+        MuJoCo reported no bad acceleration (it would have reset the data)."""
+        m = self.model
+        if not np.all(np.isfinite(states)) or self.data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number:
+            return False
+        s = engine.structure(m)
+        col = 1 + m.nq + m.nv + s.actadr[s.mtc_ids] + 1
+        user = m.actuator_user[s.mtc_ids]
+        l_rel = states[:, col] / user[:, mus.P_LOPT]
+        return bool(np.all((l_rel > 0.0) & (l_rel < user[:, mus.P_HATZE_K])))
+
+    def _scan_stepwise(self, ctrl: np.ndarray) -> tuple | None:
+        """:meth:`scan` one step at a time (``mj_step`` and the divergence check after each step)."""
+        m, d = self.model, self.data
+        dt, n_max = m.opt.timestep, self.n_steps()
+        hist = np.empty((2, mujoco.mj_stateSize(m, engine.STATE_SPEC)))
+        for k in range(n_max + 1):
+            if k > 0 and took_off(k * dt, self.vertical_grf(), MIN_CONTACT):
+                return k, hist, engine.STATE_SPEC, None
+            if k == n_max:
+                return None
+            hist[0] = hist[1]
+            mujoco.mj_getState(m, d, hist[1], engine.STATE_SPEC)
+            d.ctrl[:] = ctrl[k]
+            mujoco.mj_step(m, d)
+            engine.check_state(m, d)
+        return None
 
     def distance_of(self, takeoff: tuple | None) -> float | None:
         """The jump distance (m, ch. IV Eq. A10 from the ball) of take-off values (t, COM, COM velocity, ball); None
@@ -200,9 +272,19 @@ class LongJumpRun(JumpRun):
         k_start = 0
         with self.callbacks():
             if fast and s.flight == 0.0:
+                # the take-off sample first (every sample tested, short windows), then C steps from the start of
+                # its window to just before it
+                found = self.scan(ctrl, window=FAST_WINDOW)
+                k_take, k0 = n_max + 1, 0
+                self.reset()
+                if found is not None:
+                    k_take = found[0]
+                    if found[3] is not None and found[3][0] <= k_take - 2:  # else: from touch-down
+                        k0, state, warm = found[3]
+                        mujoco.mj_setState(m, d, state, SCAN_STATE)
+                        d.qacc_warmstart[:] = warm
                 k_min = int(MIN_CONTACT / dt) + 1
-                k_start = engine.fast_forward(m, d, 0, n_max, ctrl,
-                                              lambda k_, d_: took_off(k_ * dt, self.vertical_grf(d_), MIN_CONTACT))
+                k_start = engine.fast_forward(m, d, k0, n_max, ctrl, lambda k_, d_: k_ >= k_take - 1)
                 k_start = max(0, min(k_start, n_max) if k_start >= k_min else 0)
                 if k_start == 0:
                     self.reset()
