@@ -165,3 +165,23 @@ def test_fast_path_gives_identical_takeoff(casius):
     fast = run.run(stop_at_takeoff=True, fast=True)
     assert fast.takeoff_time == casius.takeoff_time and fast.apex_height == casius.apex_height
     assert fast.t[0] > 0.1  # it recorded only the last steps
+
+
+#: onsets near the reference (one of 10 in 60 random perturbations, sd 80 ms, that show it): at 0.279 s the toe
+#: rises 8 µm past its ground limit's margin for one sample, the limit force drops from 943 N to 0 and the toe lands
+#: again; the recorded run takes off there (apex 1.209 m), the fast path, which tests the toe only at the ends of
+#: 8-step chunks, at 0.3365 s (apex 1.285 m).  VSB §8's toe is a bilateral hinge whose reaction crosses zero, which
+#: the unilateral limit with a margin does not reproduce; which take-off is meant is open (docs/provenance.md).
+TOE_CHATTER_ONSETS = {"SOL": 0.0665, "GAS": 0.1201, "VAS": 0.0284, "RF": 0.0602, "GLM": 0.0020, "HAM": 0.0036}
+
+
+@pytest.mark.xfail(strict=True, reason="known: a one-sample toe release is the recorded run's take-off, not the fast "
+                                       "path's (open; see TOE_CHATTER_ONSETS)")
+def test_the_fast_path_takes_off_where_the_recorded_run_does_after_a_one_sample_toe_release():
+    run = squatjump.SquatJumpRun(squatjump.SquatJumper.make(), TOE_CHATTER_ONSETS)
+    run.reset()
+    recorded = run.run(stop_at_takeoff=True)
+    assert recorded.takeoff_time == pytest.approx(0.279, abs=1e-9)     # the case is present
+    run.reset()
+    fast = run.run(stop_at_takeoff=True, fast=True)
+    assert (fast.takeoff_time, fast.apex_height) == (recorded.takeoff_time, recorded.apex_height)
