@@ -149,7 +149,7 @@ class LongJumpRun(JumpRun):
                 return res.contact_time, res.takeoff_com, res.takeoff_velocity, res.takeoff_ball
             return self.crossing_from_states(states, k, ctrl, spec)
 
-    def scan(self, ctrl: np.ndarray, window: float = None) -> tuple | None:
+    def scan(self, ctrl: np.ndarray, window: float | None = None) -> tuple | None:
         """The first sample k that takes off (:func:`~leglab.physics.takeoff.took_off`) from the current state,
         every sample tested: a ground release shorter than a chunk of steps, with contact again after it, is the
         take-off, as in :meth:`run`.  Native callbacks: ``mujoco.rollout`` in windows (the first
