@@ -20,6 +20,7 @@ from leglab.sim import engine
 from leglab.studies import timestep as ts
 from leglab.twins import planar
 from leglab.util.errors import InfeasibleTouchdown
+from leglab.util.validate import ArgumentError
 
 RNG_SEED = 7
 
@@ -265,6 +266,15 @@ def test_a_ground_release_shorter_than_a_chunk_is_the_takeoff_on_every_path(onse
     assert python.distance() == recorded.distance
     twin = planar.PlanarTwin(jumper).outcomes(row, 1)[0]
     assert abs(twin.distance - recorded.distance) < 1e-9 and abs(twin.contact_time - tc) < 1e-9 * jumper.timestep
+
+
+@pytest.mark.parametrize("window", [0.0, -0.01, 3.0, float("nan")])
+def test_a_bad_scan_window_is_named_before_any_step(window):
+    run = longjump.LongJumpRun(longjump.LongJumper(), longjump.stored_optimum())
+    run.reset()
+    with pytest.raises(ArgumentError, match=r"window \(s\) = .*"):
+        run.scan(run.control_table(), window=window)
+    assert run.data.time == 0.0
 
 
 def test_optimiser_on_twin_and_on_mujoco_agree():

@@ -25,7 +25,7 @@ from leglab.physics.takeoff import MIN_CONTACT, first_takeoff, took_off
 from leglab.results import LongJumpResult
 from leglab.sim import engine, mjcf, passive
 from leglab.sim.recording import Recorder, mtc_result
-from leglab.util.validate import ArgumentError
+from leglab.util.validate import ArgumentError, number
 
 #: the lean path's state of the rolled-out samples (``mujoco.rollout``'s)
 SCAN_STATE = mujoco.mjtState.mjSTATE_FULLPHYSICS
@@ -169,6 +169,7 @@ class LongJumpRun(JumpRun):
         Raises:
             SimulationDiverged: naming the time and the variable.
         """
+        window = SCAN_WINDOW if window is None else number("window (s)", window, 0.0, 2.0, lo_open=True)
         if self.backend != "native":
             return self._scan_stepwise(ctrl)
         import mujoco.rollout as rollout
@@ -177,7 +178,7 @@ class LongJumpRun(JumpRun):
         kept = np.empty((1, mujoco.mj_stateSize(m, SCAN_STATE)))
         mujoco.mj_getState(m, d, kept[0], SCAN_STATE)
         warm = d.qacc_warmstart.copy()
-        k0, nstep = 0, max(3, int(round((SCAN_WINDOW if window is None else window) / dt)))
+        k0, nstep = 0, max(3, int(round(window / dt)))
         while k0 < n_max:
             n = min(nstep, n_max - k0)
             states = rollout.rollout(m, d, kept[-1], np.ascontiguousarray(ctrl[k0:k0 + n]), nstep=n,
